@@ -1,0 +1,44 @@
+#include "sim_board.hpp"
+
+#include <cmath>
+
+namespace phenorig::fw::sim {
+
+void SimMotor::Advance(double dt_s) {
+  if (stalled_) return;
+  const double before = physical_;
+  // First-order lag: the table follows the step train like a mass on a stiff belt.
+  const double alpha = 1.0 - std::exp(-dt_s / tau_s_);
+  physical_ += (static_cast<double>(commanded_) - physical_) * alpha;
+  if (stall_at_deg_) {
+    const double stall_steps = *stall_at_deg_ / 360.0 * steps_per_rev_;
+    // Jam on crossing the stall angle in either direction (compare within one turn).
+    const double a = std::fmod(before, steps_per_rev_), b = a + (physical_ - before);
+    const double s = std::fmod(stall_steps, steps_per_rev_);
+    if ((a < s && b >= s) || (a > s && b <= s)) {
+      physical_ = before + (s - a);
+      stalled_ = true;
+    }
+  }
+}
+
+double SimMotor::PhysicalDeg() const {
+  double deg = std::fmod(physical_ / steps_per_rev_ * 360.0, 360.0);
+  return deg < 0 ? deg + 360.0 : deg;
+}
+
+bool SimHomeSensor::Read() {
+  double d = std::fabs(motor_.PhysicalDeg() - at_deg_);
+  if (d > 180.0) d = 360.0 - d;
+  return d <= width_deg_ / 2;
+}
+
+void SimTriggerLine::Write(bool level) {
+  if (level && !level_) {
+    ++rises_;
+    if (on_rise) on_rise();
+  }
+  level_ = level;
+}
+
+}  // namespace phenorig::fw::sim

@@ -1,0 +1,12 @@
+add_library(phenorig_util STATIC util/result.cpp util/toml_reader.cpp)
+target_include_directories(phenorig_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(phenorig_util PUBLIC tl::expected PRIVATE tomlplusplus::tomlplusplus)
+
+add_library(phenorig_plc STATIC plc/endpoint.cpp plc/register_profile.cpp plc/turntable_client.cpp)
+target_link_libraries(phenorig_plc PUBLIC phenorig_util phenorig_common PkgConfig::MODBUS)
+
+add_library(phenorig_rig STATIC rig/rig_file.cpp)
+target_link_libraries(phenorig_rig PUBLIC phenorig_plc phenorig_util)
+
+add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp)
+target_link_libraries(phenorig PRIVATE phenorig_rig phenorig_plc CLI11::CLI11 nlohmann_json::nlohmann_json)

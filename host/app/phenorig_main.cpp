@@ -1,0 +1,23 @@
+// phenorig: the rig's command-line tool.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "turntable_command.hpp"
+#include "util/toml_reader.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"phenorig: run the plant-phenotyping turntable rig and measure plants in 3D"};
+  app.require_subcommand(1);
+  int exit_code = 0;
+  phenorig::app::AddTurntableCommand(app, &exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const phenorig::ConfigError& e) {
+    std::cerr << "phenorig: " << e.what() << "\n";
+    return 2;
+  }
+  return exit_code;
+}

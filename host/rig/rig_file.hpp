@@ -1,0 +1,66 @@
+// A rig file (rigs/*.toml) maps one to one onto these option structs. Each has the papers'
+// defaults and a Check() that names the bad value; LoadRigFile() throws ConfigError with the
+// file, line and column of anything wrong, including keys it does not know.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "plc/endpoint.hpp"
+#include "plc/register_profile.hpp"
+#include "util/toml_reader.hpp"
+
+namespace phenorig::rig {
+
+struct TurntableOptions {
+  std::string connect = "tcp://127.0.0.1:1502";  // tcp://HOST:PORT or rtu:///dev/ttyX?baud=..&parity=..
+  int timeout_ms = 500;
+  int retries = 3;
+  double rpm = 1.2;          // the soybean rig paper's best speed: ghosting appears at 1.4 rpm
+  int watchdog_ms = 3000;
+  plc::RegisterProfile profile;
+
+  void Check(const std::string& where) const;
+};
+
+struct AcquisitionOptions {
+  int images_vegetative = 36;   // per turn, V stages (soybean rig paper)
+  int images_reproductive = 48; // per turn, R stages
+  double camera_elevation_deg = 30;
+  std::string trigger = "hardware";  // hardware line from the controller, or "stop-and-shoot"
+  double settle_s = 0.5;             // stop-and-shoot: wait after each move
+
+  void Check(const std::string& where) const;
+};
+
+struct CameraOptions {
+  std::string driver = "sim";  // sim | aravis | v4l2 | libcamera
+  std::string id;              // device id, serial or address; empty takes the first found
+  int width = 1280;
+  int height = 1024;
+  double exposure_us = 10000;
+  double gain_db = 0;
+  std::string pixel_format = "RGB8";
+
+  void Check(const std::string& where) const;
+};
+
+struct ReferenceObject {
+  std::string shape = "sphere";  // sphere | cube | cylinder
+  double size_m = 0.05;          // diameter or edge
+  std::vector<double> colour_rgb = {230, 40, 40};
+
+  void Check(const std::string& where) const;
+};
+
+struct RigFile {
+  std::string path;
+  std::string name;
+  TurntableOptions turntable;
+  AcquisitionOptions acquisition;
+  CameraOptions camera;
+  ReferenceObject reference;
+};
+
+RigFile LoadRigFile(const std::string& path);
+
+}  // namespace phenorig::rig

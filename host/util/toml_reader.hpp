@@ -1,0 +1,70 @@
+// Strict reading of a TOML table into plain option structs: each key read is ticked off, and
+// Finish() rejects whatever was not read, so a typo in a rig file is an error with its line and
+// column (and the nearest known key), never a silently ignored setting.
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace toml {
+inline namespace v3 {
+class table;
+class node;
+}  // namespace v3
+}  // namespace toml
+
+namespace phenorig {
+
+// Thrown while loading configuration only (DESIGN.md: the host throws only there).
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class TomlReader {
+ public:
+  // `where` names the table in messages, e.g. "rigs/sim.toml [turntable]".
+  TomlReader(const toml::table& table, std::string file, std::string section);
+
+  void Read(const char* key, std::string& out);
+  void Read(const char* key, double& out);
+  void Read(const char* key, int& out);
+  void Read(const char* key, bool& out);
+  void Read(const char* key, std::vector<double>& out);
+  // A sub-table, or nullopt when absent.
+  std::optional<TomlReader> Table(const char* key);
+  // Every key of this table (for free-form tables such as a register profile).
+  std::vector<std::string> Keys() const;
+  std::string ReadScalarAsString(const std::string& key);
+
+  // Throws for the first key that nothing read.
+  void Finish() const;
+  [[noreturn]] void Fail(const std::string& key, const std::string& message) const;
+  const std::string& file() const { return file_; }
+
+ private:
+  const toml::node* Get(const char* key);
+  std::string Where(const toml::node* node) const;
+
+  const toml::table& table_;
+  std::string file_;
+  std::string section_;
+  std::set<std::string> used_;
+};
+
+// Parses a whole file; a syntax error becomes a ConfigError naming file, line and column.
+class TomlDocument {
+ public:
+  explicit TomlDocument(const std::string& path);
+  ~TomlDocument();
+  TomlReader Root() const;
+
+ private:
+  std::string path_;
+  toml::table* table_;
+};
+
+}  // namespace phenorig

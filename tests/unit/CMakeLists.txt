@@ -1,0 +1,6 @@
+add_executable(unit_tests
+  motion_test.cpp trigger_plan_test.cpp controller_test.cpp modbus_slave_test.cpp rtu_framer_test.cpp
+  endpoint_test.cpp register_profile_test.cpp rig_file_test.cpp)
+target_link_libraries(unit_tests PRIVATE fw_core phenorig_rig GTest::gtest_main)
+target_compile_definitions(unit_tests PRIVATE PHENORIG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 30)
