@@ -118,13 +118,17 @@ void TomlReader::Finish() const {
     const std::string key(k.str());
     if (used_.count(key)) continue;
     std::string hint;
-    size_t best = 3;  // suggest only close matches
+    size_t best = 3;  // suggest only close matches: two edits, or a key missing its unit suffix
     for (const std::string& candidate : known) {
-      const size_t d = EditDistance(key, candidate);
+      const bool prefix = candidate.rfind(key + "_", 0) == 0;
+      const size_t d = prefix ? 1 : EditDistance(key, candidate);
       if (d < best) best = d, hint = " (did you mean '" + candidate + "'?)";
     }
     const std::string name = section_.empty() ? key : section_ + "." + key;
-    throw ConfigError(Where(&v) + ": unknown key '" + name + "'" + hint);
+    std::string where = file_;
+    if (k.source().begin.line > 0)
+      where += ":" + std::to_string(k.source().begin.line) + ":" + std::to_string(k.source().begin.column);
+    throw ConfigError(where + ": unknown key '" + name + "'" + hint);
   }
 }
 

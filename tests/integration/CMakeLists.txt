@@ -1,1 +1,9 @@
-
+# The host's client against the firmware's sim port over loopback Modbus TCP and an RTU pty pair.
+add_executable(integration_tests turntable_link_test.cpp link_fault_test.cpp turntable_cli_test.cpp)
+target_link_libraries(integration_tests PRIVATE phenorig_plc nlohmann_json::nlohmann_json GTest::gtest_main)
+target_include_directories(integration_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+target_compile_definitions(integration_tests PRIVATE PHENORIG_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                                                     PHENORIG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(integration_tests turntable-sim phenorig)
+gtest_discover_tests(integration_tests TEST_PREFIX "integration." DISCOVERY_TIMEOUT 30
+                     PROPERTIES TIMEOUT 120)

@@ -1,0 +1,88 @@
+// Starts a program of ours (turntable-sim, socat) for an integration test, reads the line it
+// prints when ready, and kills it when the test ends, whatever happens in between.
+#pragma once
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <optional>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace phenorig::testing {
+
+class ChildProcess {
+ public:
+  explicit ChildProcess(std::vector<std::string> argv) {
+    int out[2];
+    if (pipe(out) != 0) return;
+    pid_ = fork();
+    if (pid_ == 0) {
+      dup2(out[1], STDOUT_FILENO);
+      close(out[0]);
+      std::vector<char*> args;
+      for (auto& a : argv) args.push_back(a.data());
+      args.push_back(nullptr);
+      execv(args[0], args.data());
+      _exit(127);
+    }
+    close(out[1]);
+    stdout_ = fdopen(out[0], "r");
+  }
+  ~ChildProcess() { Kill(); }
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  // The first line on stdout (blocks until the child prints it or exits).
+  std::string ReadLine() {
+    char buf[512];
+    if (stdout_ == nullptr || std::fgets(buf, sizeof buf, stdout_) == nullptr) return "";
+    return buf;
+  }
+  // Sends SIGTERM, then SIGKILL if it lingers; returns the exit status.
+  int Kill() {
+    if (pid_ <= 0) return -1;
+    kill(pid_, SIGTERM);
+    int status = 0;
+    for (int i = 0; i < 50; ++i) {
+      if (waitpid(pid_, &status, WNOHANG) == pid_) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      if (i == 49) {
+        kill(pid_, SIGKILL);
+        waitpid(pid_, &status, 0);
+      }
+    }
+    pid_ = -1;
+    if (stdout_ != nullptr) fclose(stdout_), stdout_ = nullptr;
+    return status;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  FILE* stdout_ = nullptr;
+};
+
+// turntable-sim on an ephemeral loopback port; port() is what it bound.
+class TurntableSim {
+ public:
+  explicit TurntableSim(std::vector<std::string> extra = {}) {
+    std::vector<std::string> argv = {PHENORIG_BIN_DIR "/turntable-sim", "--modbus-tcp", "127.0.0.1:0"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    process_.emplace(argv);
+    const std::string line = process_->ReadLine();
+    std::smatch m;
+    if (std::regex_search(line, m, std::regex(R"(127\.0\.0\.1:(\d+))"))) port_ = std::stoi(m[1]);
+  }
+  int port() const { return port_; }
+  std::string url() const { return "tcp://127.0.0.1:" + std::to_string(port_); }
+
+ private:
+  std::optional<ChildProcess> process_;
+  int port_ = 0;
+};
+
+}  // namespace phenorig::testing
