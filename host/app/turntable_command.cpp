@@ -83,6 +83,7 @@ struct Session {
 Result<Session> Open(const TurntableArgs& a) {
   plc::ClientOptions opts;
   Session session;
+  int watchdog_ms = 0;
   if (!a.rig.empty()) {
     rig::RigFile rig = rig::LoadRigFile(a.rig);  // ConfigError is caught in main
     auto ep = plc::ParseEndpoint(rig.turntable.connect);
@@ -92,6 +93,7 @@ Result<Session> Open(const TurntableArgs& a) {
     opts.timeout_ms = rig.turntable.timeout_ms;
     opts.retries = rig.turntable.retries;
     session.rpm = rig.turntable.rpm;
+    watchdog_ms = rig.turntable.watchdog_ms;
   }
   if (!a.connect.empty()) {
     auto ep = plc::ParseEndpoint(a.connect);
@@ -104,6 +106,10 @@ Result<Session> Open(const TurntableArgs& a) {
   auto client = plc::TurntableClient::Connect(opts);
   if (!client) return tl::unexpected(client.error());
   session.client = std::move(*client);
+  if (!a.rig.empty() && opts.profile.identify) {
+    // The rig file's watchdog, so the table stops by itself if this host goes away mid-turn.
+    if (auto ok = session.client->SetWatchdog(static_cast<uint16_t>(watchdog_ms)); !ok) return tl::unexpected(ok.error());
+  }
   return session;
 }
 

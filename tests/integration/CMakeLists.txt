@@ -7,3 +7,5 @@ target_compile_definitions(integration_tests PRIVATE PHENORIG_BIN_DIR="${CMAKE_B
 add_dependencies(integration_tests turntable-sim phenorig)
 gtest_discover_tests(integration_tests TEST_PREFIX "integration." DISCOVERY_TIMEOUT 30
                      PROPERTIES TIMEOUT 120)
+add_test(NAME integration.linux_port_without_gpio
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/linux_port_no_gpio_test.sh $<TARGET_FILE:turntable-linux>)

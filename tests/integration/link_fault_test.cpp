@@ -60,7 +60,7 @@ TEST(LinkFault, DroppedLinkMidTurnStopsTheTableWithinTheWatchdogTime) {
 TEST(LinkFault, StallIsReportedAsAFollowingError) {
   TurntableSim sim({"--time-scale", "20", "--stall-at-deg", "100"});
   auto c = TurntableClient::Connect(Options(sim.url(), 2));
-  ASSERT_TRUE(c);
+  ASSERT_TRUE(c && (*c)->SetWatchdog(10000));
   ASSERT_TRUE((*c)->StartRotation({}));
   auto r = (*c)->WaitUntilIdle(std::chrono::seconds(30), {});
   ASSERT_FALSE(r);
@@ -73,7 +73,7 @@ TEST(LinkFault, StallIsReportedAsAFollowingError) {
 TEST(LinkFault, EstopInputStopsAndLatches) {
   TurntableSim sim({"--time-scale", "20", "--estop-at-s", "5", "--estop-release-s", "8"});
   auto c = TurntableClient::Connect(Options(sim.url(), 2));
-  ASSERT_TRUE(c);
+  ASSERT_TRUE(c && (*c)->SetWatchdog(10000));
   ASSERT_TRUE((*c)->StartRotation({}));
   auto r = (*c)->WaitUntilIdle(std::chrono::seconds(30), {});
   ASSERT_FALSE(r);

@@ -27,7 +27,7 @@ CommandRun Shell(const std::string& command) {
 const std::string kCli = PHENORIG_BIN_DIR "/phenorig";
 
 TEST(TurntableCli, RotateJsonListsEveryPulse) {
-  phenorig::testing::TurntableSim sim({"--time-scale", "20"});
+  phenorig::testing::TurntableSim sim({"--time-scale", "10"});
   ASSERT_EQ(Shell(kCli + " turntable home --connect " + sim.url()).status, 0);
   const CommandRun r = Shell(kCli + " turntable rotate --turns 1 --rpm 1.2 --triggers 36 --json --connect " + sim.url() +
                       " 2>/dev/null");
@@ -67,7 +67,7 @@ TEST(TurntableCli, BadInputGetsOneLineAndANonZeroExit) {
 }
 
 TEST(TurntableCli, RefusedCommandSaysWhy) {
-  phenorig::testing::TurntableSim sim({"--time-scale", "20"});
+  phenorig::testing::TurntableSim sim({"--time-scale", "10"});
   const CommandRun r = Shell(kCli + " turntable goto 90 --connect " + sim.url());
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.out.find("refused 'goto': the table is not homed"), std::string::npos) << r.out;

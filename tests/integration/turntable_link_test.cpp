@@ -26,6 +26,8 @@ std::unique_ptr<TurntableClient> ConnectOrDie(const std::string& url) {
 // Homes, turns once with `per_turn` pulses and checks each pulse against the plan. The sim runs at
 // 20x, so a 50 s turn takes 2.5 s; the tolerance is one microstep of 16000 per turn.
 void HomeAndTurn(TurntableClient& c, uint16_t per_turn) {
+  // 10 s virtual is 0.5 s real at 20x: room for a loaded CI machine between polls.
+  ASSERT_TRUE(c.SetWatchdog(10000));
   ASSERT_TRUE(c.Home()) << "home";
   auto homed = c.WaitUntilIdle(std::chrono::seconds(30), {});
   ASSERT_TRUE(homed) << homed.error().message;
@@ -73,7 +75,7 @@ TEST(TurntableTcp, RefusalsComeBackAsTypedErrorsWithTheReason) {
 TEST(TurntableTcp, ExplicitAnglesAndGoto) {
   TurntableSim sim({"--time-scale", "20"});
   auto c = ConnectOrDie(sim.url());
-  ASSERT_TRUE(c && c->Home());
+  ASSERT_TRUE(c && c->SetWatchdog(10000) && c->Home());
   ASSERT_TRUE(c->WaitUntilIdle(std::chrono::seconds(30), {}));
   ASSERT_TRUE(c->Goto(123.45, false, 3.0));
   auto at = c->WaitUntilIdle(std::chrono::seconds(30), {});

@@ -1,1 +1,5 @@
-
+# Peers: Modbus masters nobody here wrote, talking to turntable-sim. Exit 77 means the peer tool
+# is not installed, which ctest reports as skipped.
+add_test(NAME peers.mbpoll COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mbpoll_test.sh $<TARGET_FILE:turntable-sim>)
+add_test(NAME peers.pymodbus COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/pymodbus_test.py $<TARGET_FILE:turntable-sim>)
+set_tests_properties(peers.mbpoll peers.pymodbus PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)

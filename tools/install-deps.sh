@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages phenorig builds and tests with. Idempotent: it calls apt only
+# when a package is missing. Run as root (or with sudo).
+set -euo pipefail
+packages=(
+  build-essential cmake ninja-build pkg-config ccache git
+  libmodbus-dev libgpiod-dev libexpected-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
+  libgtest-dev libgmock-dev
+  clang libclang-rt-14-dev                      # libFuzzer and the sanitizers
+  gcc-arm-none-eabi libnewlib-arm-none-eabi     # the Cortex-M image
+  mbpoll python3-pymodbus socat                 # peers and the RTU pty pair
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2> /dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "phenorig: installing ${missing[*]}" >&2
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" > /dev/null
+fi
