@@ -19,7 +19,8 @@ add_executable(turntable-sim ports/sim/turntable_sim_main.cpp)
 target_link_libraries(turntable-sim PRIVATE fw_sim CLI11::CLI11)
 
 add_executable(turntable-linux ports/linux/turntable_linux_main.cpp ports/linux/gpio_board.cpp)
-target_link_libraries(turntable-linux PRIVATE fw_server PkgConfig::GPIOD CLI11::CLI11 tomlplusplus::tomlplusplus)
+find_package(Threads REQUIRED)
+target_link_libraries(turntable-linux PRIVATE fw_server PkgConfig::GPIOD CLI11::CLI11 tomlplusplus::tomlplusplus Threads::Threads)
 
 if(PHENORIG_MCU)
   find_program(ARM_GXX arm-none-eabi-g++)

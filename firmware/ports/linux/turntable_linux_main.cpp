@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <ctime>
 #include <iostream>
+#include <mutex>
+#include <thread>
 
 #include "core/controller.hpp"
 #include "gpio_board.hpp"
@@ -90,16 +92,26 @@ int main(int argc, char** argv) {
   std::printf("turntable-linux: serving %s on %s\n", (*modbus)->Describe().c_str(), lines.chip.c_str());
   std::fflush(stdout);
 
+  // Modbus in its own thread, so a slow frame never holds up the step train; the lock keeps a
+  // request and a control tick from touching the controller at once.
+  std::mutex lock;
+  (*modbus)->SetLock(&lock);
+  std::thread serving([&] {
+    while (!g_stop) (*modbus)->Poll(100'000);
+  });
   // A fixed-rate loop on absolute deadlines so the control period does not drift with load.
   timespec next;
   clock_gettime(CLOCK_MONOTONIC, &next);
   const long period_ns = static_cast<long>(controller.period_us()) * 1000;
   while (!g_stop) {
-    controller.Tick(MonotonicUs());
-    (*modbus)->Poll(0);
+    {
+      std::lock_guard<std::mutex> guard(lock);
+      controller.Tick(MonotonicUs());
+    }
     next.tv_nsec += period_ns;
     if (next.tv_nsec >= 1'000'000'000L) next.tv_nsec -= 1'000'000'000L, ++next.tv_sec;
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
   }
+  serving.join();
   return 0;
 }

@@ -70,6 +70,9 @@ tl::expected<std::unique_ptr<ModbusServer>, std::string> ModbusServer::Open(cons
     if (modbus_connect(s->ctx_) != 0)
       return tl::unexpected("cannot open serial device " + options.rtu_device + ": " + modbus_strerror(errno));
   }
+  // Once a frame has begun, its remaining bytes must follow promptly; a sender that stalls
+  // mid-frame is dropped after this long instead of holding the server.
+  modbus_set_byte_timeout(s->ctx_, 0, 50'000);
   return s;
 }
 
@@ -148,6 +151,8 @@ void ModbusServer::ServeOne(int fd) {
       return;
     }
   }
+  std::unique_lock<std::mutex> guard;
+  if (lock_ != nullptr) guard = std::unique_lock<std::mutex>(*lock_);
   controller_.NoteTraffic(clock_());
   ++requests_;
   const Status status = slave_.Check(pdu, pdu_length);

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,9 @@ class ModbusServer {
 
   // Waits up to timeout_us for traffic and serves every complete request that arrived.
   void Poll(int timeout_us);
+  // Serve from another thread than the control loop: the lock is held while a request touches
+  // the bank and the controller, never while waiting for bytes (a slow RTU frame takes 100 ms).
+  void SetLock(std::mutex* lock) { lock_ = lock; }
   // Fault injection: a dropped link closes every connection and ignores all traffic until restored.
   void SetLinkDown(bool down);
   bool link_down() const { return link_down_; }
@@ -69,6 +73,7 @@ class ModbusServer {
   std::vector<int> clients_;
   bool link_down_ = false;
   uint64_t requests_ = 0;
+  std::mutex* lock_ = nullptr;
 };
 
 }  // namespace phenorig::fw

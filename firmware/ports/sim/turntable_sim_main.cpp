@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
   app.add_option("--unit-id", opts.server.unit_id, "Modbus unit (slave) id")->check(CLI::Range(1, 247))->capture_default_str();
   app.add_option("--time-scale", opts.time_scale, "Run K times faster than real time")->capture_default_str();
   app.add_option("--home-at-deg", opts.home_at_deg, "Physical angle of the home flag")->capture_default_str();
-  app.add_option("--no-encoder", opts.encoder, "Simulate a motor without encoder feedback")->default_val(true);
+  bool no_encoder = false;
+  app.add_flag("--no-encoder", no_encoder, "Simulate a motor without encoder feedback (no stall detection)");
   app.add_option("--stall-at-deg", stall, "Fault: the table jams at this angle");
   app.add_option("--estop-at-s", estop, "Fault: the e-stop is pressed at this virtual time");
   app.add_option("--estop-release-s", estop_release, "... and released at this one");
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
     }
   }
   opts.server.parity = parity[0];
+  opts.encoder = !no_encoder;
   opts.faults = {stall, estop, estop_release};
   opts.drop_link_at_s = drop;
   opts.drop_link_for_s = drop_for;
