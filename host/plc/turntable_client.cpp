@@ -50,6 +50,18 @@ bool IsModbusException(int e) { return e > MODBUS_ENOBASE && e <= MODBUS_ENOBASE
 
 uint16_t ToWire(double value, double scale) { return static_cast<uint16_t>(std::lround(value / scale)); }
 
+// An angle in [0, 360), as centidegrees in [0, 36000).
+uint16_t WrappedCentidegrees(double deg) {
+  const double wrapped = std::fmod(std::fmod(deg, 360.0) + 360.0, 360.0);
+  return static_cast<uint16_t>(ToWire(wrapped, 0.01) % 36000);
+}
+
+// A signed 32-bit value as the map stores it: high word first.
+std::vector<uint16_t> Words32(int32_t v) {
+  const auto u = static_cast<uint32_t>(v);
+  return {static_cast<uint16_t>(u >> 16), static_cast<uint16_t>(u)};
+}
+
 }  // namespace
 
 TurntableClient::~TurntableClient() {
@@ -239,15 +251,13 @@ Result<void> TurntableClient::StartRotation(const RotationPlan& plan) {
   if (plan.triggers_per_turn == 0 && plan.angles_deg.size() > 64)
     return Fail(ErrorCode::kInvalidArgument, "at most 64 explicit trigger angles, not " + std::to_string(plan.angles_deg.size()));
   if (auto ok = WriteSpeed(plan.rpm); !ok) return ok;
-  const double offset = std::fmod(std::fmod(plan.offset_deg, 360.0) + 360.0, 360.0);
   if (auto ok = WriteWords(reg::HR_TURNS, {plan.turns, static_cast<uint16_t>(plan.negative ? 1 : 0),
-                                           plan.triggers_per_turn, static_cast<uint16_t>(ToWire(offset, 0.01) % 36000)});
+                                           plan.triggers_per_turn, WrappedCentidegrees(plan.offset_deg)});
       !ok)
     return ok;
   if (plan.triggers_per_turn == 0) {
     std::vector<uint16_t> list;
-    for (double a : plan.angles_deg)
-      list.push_back(static_cast<uint16_t>(ToWire(std::fmod(std::fmod(a, 360.0) + 360.0, 360.0), 0.01) % 36000));
+    for (double a : plan.angles_deg) list.push_back(WrappedCentidegrees(a));
     if (!list.empty())
       if (auto ok = WriteWords(reg::HR_TRIGGER_LIST, list); !ok) return ok;
     if (auto ok = WriteWords(reg::HR_TRIGGER_LIST_LEN, {static_cast<uint16_t>(list.size())}); !ok) return ok;
@@ -257,9 +267,7 @@ Result<void> TurntableClient::StartRotation(const RotationPlan& plan) {
 
 Result<void> TurntableClient::Goto(double angle_deg, bool negative, double rpm) {
   if (auto ok = WriteSpeed(rpm); !ok) return ok;
-  const int32_t cdeg = static_cast<int32_t>(std::lround(std::fmod(std::fmod(angle_deg, 360.0) + 360.0, 360.0) * 100)) % 36000;
-  if (auto ok = WriteWords(reg::HR_TARGET_CDEG, {static_cast<uint16_t>(cdeg >> 16), static_cast<uint16_t>(cdeg)}); !ok)
-    return ok;
+  if (auto ok = WriteWords(reg::HR_TARGET_CDEG, Words32(WrappedCentidegrees(angle_deg))); !ok) return ok;
   if (auto ok = WriteWords(reg::HR_DIRECTION, {static_cast<uint16_t>(negative ? 1 : 0)}); !ok) return ok;
   return SendCommand(Command::kGoto, "goto");
 }
@@ -268,8 +276,7 @@ Result<void> TurntableClient::MoveBy(double delta_deg, double rpm) {
   if (!(std::fabs(delta_deg) <= 360000))
     return Fail(ErrorCode::kInvalidArgument, "a relative move is at most 1000 turns");
   if (auto ok = WriteSpeed(rpm); !ok) return ok;
-  const auto cdeg = static_cast<uint32_t>(static_cast<int32_t>(std::lround(delta_deg * 100)));
-  if (auto ok = WriteWords(reg::HR_TARGET_CDEG, {static_cast<uint16_t>(cdeg >> 16), static_cast<uint16_t>(cdeg)}); !ok)
+  if (auto ok = WriteWords(reg::HR_TARGET_CDEG, Words32(static_cast<int32_t>(std::lround(delta_deg * 100)))); !ok)
     return ok;
   return SendCommand(Command::kMoveRelative, "move");
 }
