@@ -33,6 +33,8 @@ find_package(tomlplusplus REQUIRED)
 # libgpiodcxx must be linked together with libgpiod.
 pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiodcxx libgpiod)
 find_package(GTest REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 
 add_subdirectory(common)
 add_subdirectory(firmware)

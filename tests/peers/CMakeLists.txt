@@ -3,3 +3,8 @@
 add_test(NAME peers.mbpoll COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mbpoll_test.sh $<TARGET_FILE:turntable-sim>)
 add_test(NAME peers.pymodbus COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/pymodbus_test.py $<TARGET_FILE:turntable-sim>)
 set_tests_properties(peers.mbpoll peers.pymodbus PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
+
+# Open3D reads the clouds the trait engine writes.
+add_executable(peer_tests open3d_ply_test.cpp)
+target_link_libraries(peer_tests PRIVATE phenorig_traits GTest::gtest_main)
+gtest_discover_tests(peer_tests TEST_PREFIX "peers." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)

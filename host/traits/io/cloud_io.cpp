@@ -1,0 +1,201 @@
+#include "cloud_io.hpp"
+
+#include <fcntl.h>
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/console/print.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "ply_header.hpp"
+
+namespace phenorig::traits {
+
+namespace {
+
+std::string Extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+// One field of a PCLPointCloud2 read as double, whatever its stored type.
+class FieldReader {
+ public:
+  FieldReader(const pcl::PCLPointCloud2& c, const pcl::PCLPointField& f) : cloud_(c), field_(f) {}
+  double At(size_t i) const {
+    const uint8_t* p = cloud_.data.data() + i * cloud_.point_step + field_.offset;
+    switch (field_.datatype) {
+      case pcl::PCLPointField::INT8: return *reinterpret_cast<const int8_t*>(p);
+      case pcl::PCLPointField::UINT8: return *p;
+      case pcl::PCLPointField::INT16: return Load<int16_t>(p);
+      case pcl::PCLPointField::UINT16: return Load<uint16_t>(p);
+      case pcl::PCLPointField::INT32: return Load<int32_t>(p);
+      case pcl::PCLPointField::UINT32: return Load<uint32_t>(p);
+      case pcl::PCLPointField::FLOAT32: return Load<float>(p);
+      case pcl::PCLPointField::FLOAT64: return Load<double>(p);
+      default: return std::nan("");
+    }
+  }
+  uint32_t Bits32(size_t i) const { return Load<uint32_t>(cloud_.data.data() + i * cloud_.point_step + field_.offset); }
+
+ private:
+  template <class T>
+  static T Load(const uint8_t* p) {
+    T v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  }
+  const pcl::PCLPointCloud2& cloud_;
+  const pcl::PCLPointField& field_;
+};
+
+const pcl::PCLPointField* FindField(const pcl::PCLPointCloud2& c, std::initializer_list<const char*> names) {
+  for (const char* n : names)
+    for (const auto& f : c.fields)
+      if (f.name == n) return &f;
+  return nullptr;
+}
+
+Result<Cloud> Convert(const std::string& path, const pcl::PCLPointCloud2& c, const ReadOptions& opts, ReadReport* report) {
+  const size_t n = static_cast<size_t>(c.width) * c.height;
+  const auto* fx = FindField(c, {"x"});
+  const auto* fy = FindField(c, {"y"});
+  const auto* fz = FindField(c, {"z"});
+  if (fx == nullptr || fy == nullptr || fz == nullptr)
+    return Fail(ErrorCode::kInvalidArgument, path + ": the points have no x, y and z properties");
+  Cloud cloud;
+  cloud.xyz.resize(n);
+  const FieldReader x(c, *fx), y(c, *fy), z(c, *fz);
+  for (size_t i = 0; i < n; ++i) cloud.xyz[i] = Eigen::Vector3d(x.At(i), y.At(i), z.At(i)).cast<float>();
+
+  if (const auto* packed = FindField(c, {"rgb", "rgba"})) {
+    const FieldReader f(c, *packed);
+    cloud.rgb.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      const uint32_t v = f.Bits32(i);
+      cloud.rgb[i] = {static_cast<uint8_t>(v >> 16), static_cast<uint8_t>(v >> 8), static_cast<uint8_t>(v)};
+    }
+  } else if (const auto* r = FindField(c, {"red", "diffuse_red"})) {
+    const auto* g = FindField(c, {"green", "diffuse_green"});
+    const auto* b = FindField(c, {"blue", "diffuse_blue"});
+    if (g != nullptr && b != nullptr) {
+      const FieldReader fr(c, *r), fg(c, *g), fb(c, *b);
+      cloud.rgb.resize(n);
+      for (size_t i = 0; i < n; ++i)
+        cloud.rgb[i] = {static_cast<uint8_t>(fr.At(i)), static_cast<uint8_t>(fg.At(i)), static_cast<uint8_t>(fb.At(i))};
+    }
+  }
+  const auto* nx = FindField(c, {"normal_x", "nx"});
+  const auto* ny = FindField(c, {"normal_y", "ny"});
+  const auto* nz = FindField(c, {"normal_z", "nz"});
+  if (nx != nullptr && ny != nullptr && nz != nullptr) {
+    const FieldReader a(c, *nx), b(c, *ny), d(c, *nz);
+    cloud.normals.resize(n);
+    for (size_t i = 0; i < n; ++i) cloud.normals[i] = Eigen::Vector3d(a.At(i), b.At(i), d.At(i)).cast<float>();
+  }
+  static const char* kKnown[] = {"x", "y", "z", "rgb", "rgba", "red", "green", "blue", "alpha", "diffuse_red",
+                                 "diffuse_green", "diffuse_blue", "normal_x", "normal_y", "normal_z", "nx", "ny",
+                                 "nz", "_"};
+  for (const auto& f : c.fields) {
+    bool known = false;
+    for (const char* k : kKnown) known = known || f.name == k;
+    if (known || f.count != 1) continue;
+    const FieldReader r(c, f);
+    std::vector<float>& values = cloud.scalars[f.name];
+    values.resize(n);
+    for (size_t i = 0; i < n; ++i) values[i] = static_cast<float>(r.At(i));
+  }
+
+  std::vector<bool> keep(n, true);
+  size_t bad = 0, first_bad = 0;
+  for (size_t i = 0; i < n; ++i)
+    if (!cloud.xyz[i].allFinite()) {
+      if (bad++ == 0) first_bad = i;
+      keep[i] = false;
+    }
+  if (bad > 0 && !opts.drop_non_finite)
+    return Fail(ErrorCode::kInvalidArgument, path + ": " + std::to_string(bad) +
+                                                 " points have NaN or infinite coordinates (the first is point " +
+                                                 std::to_string(first_bad) + "); allow dropping them to go on");
+  if (bad > 0) cloud.Filter(keep);
+  if (cloud.empty()) return Fail(ErrorCode::kInvalidArgument, path + ": the cloud has no points");
+  if (report != nullptr) *report = {n, bad};
+  return cloud;
+}
+
+}  // namespace
+
+Result<Cloud> ReadCloud(const std::string& path, const ReadOptions& options, ReadReport* report) {
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);  // our messages, not PCL's console lines
+  if (!std::filesystem::exists(path)) return Fail(ErrorCode::kIo, path + ": no such file");
+  const std::string ext = Extension(path);
+  pcl::PCLPointCloud2 blob;
+  if (ext == ".ply") {
+    auto header = ReadPlyHeader(path);
+    if (!header) return tl::unexpected(header.error());
+    bool has_vertex = false;
+    for (const PlyElement& e : header->elements) has_vertex = has_vertex || e.name == "vertex";
+    if (!has_vertex) return Fail(ErrorCode::kInvalidArgument, path + ": no 'vertex' element in the PLY header");
+    if (auto body = CheckPlyBody(path, *header); !body) return tl::unexpected(body.error());
+    pcl::PLYReader reader;
+    if (reader.read(path, blob) < 0)
+      return Fail(ErrorCode::kInvalidArgument, path + ": PCL could not parse the PLY data (malformed values?)");
+  } else if (ext == ".pcd") {
+    pcl::PCDReader reader;
+    if (reader.read(path, blob) < 0)
+      return Fail(ErrorCode::kInvalidArgument, path + ": not a readable PCD file (bad header, or data shorter than declared)");
+  } else {
+    return Fail(ErrorCode::kInvalidArgument, path + ": unknown point cloud format '" + ext + "' (use .ply or .pcd)");
+  }
+  return Convert(path, blob, options, report);
+}
+
+Result<void> WritePly(const std::string& path, const Cloud& cloud) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return Fail(ErrorCode::kIo, path + ": cannot write (" + std::strerror(errno) + ")");
+    out << "ply\nformat binary_little_endian 1.0\ncomment written by phenorig\n";
+    out << "element vertex " << cloud.size() << "\n";
+    out << "property float x\nproperty float y\nproperty float z\n";
+    if (cloud.has_normals()) out << "property float nx\nproperty float ny\nproperty float nz\n";
+    if (cloud.has_rgb()) out << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+    for (const auto& [name, values] : cloud.scalars) out << "property float " << name << "\n";
+    out << "end_header\n";
+    // Records are little-endian: this host is (x86-64 and the usual ARM boards).
+    std::vector<char> row;
+    for (size_t i = 0; i < cloud.size(); ++i) {
+      row.clear();
+      auto put = [&row](const void* p, size_t n) { row.insert(row.end(), static_cast<const char*>(p), static_cast<const char*>(p) + n); };
+      put(cloud.xyz[i].data(), 12);
+      if (cloud.has_normals()) put(cloud.normals[i].data(), 12);
+      if (cloud.has_rgb()) put(cloud.rgb[i].data(), 3);
+      for (const auto& [name, values] : cloud.scalars) put(&values[i], 4);
+      out.write(row.data(), static_cast<std::streamsize>(row.size()));
+    }
+    out.flush();
+    if (!out) {
+      std::filesystem::remove(tmp);
+      return Fail(ErrorCode::kIo, path + ": write failed (" + std::strerror(errno) + "); nothing was replaced");
+    }
+  }
+  // fsync before rename, so a crash leaves the old file or the whole new one, never half of it.
+  const int fd = open(tmp.c_str(), O_RDONLY);
+  if (fd >= 0) {
+    fsync(fd);
+    close(fd);
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) return Fail(ErrorCode::kIo, path + ": " + ec.message());
+  return {};
+}
+
+}  // namespace phenorig::traits

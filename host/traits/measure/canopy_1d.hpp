@@ -1,0 +1,22 @@
+// The soybean rig paper's one-dimensional canopy parameters (TRAITS.md section 2), on a cloud that
+// is metric, levelled and z up.
+#pragma once
+#include <Eigen/Core>
+
+#include "traits/cloud.hpp"
+
+namespace phenorig::traits {
+
+struct Canopy1d {
+  double plant_height_m = 0;         // z_max - z_min
+  double plant_length_m = 0;         // extent along the principal axis of the top view
+  double plant_width_m = 0;          // extent across it
+  Eigen::Vector3d centroid_m{0, 0, 0};
+  double centroid_height_m = 0;      // centroid z - z_min
+  double centroid_height_ratio = 0;  // centroid height / plant height
+};
+
+// Requires a non-empty cloud.
+Canopy1d MeasureCanopy1d(const Cloud& cloud);
+
+}  // namespace phenorig::traits
