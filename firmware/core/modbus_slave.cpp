@@ -121,8 +121,12 @@ Status ModbusSlave::CheckHoldingValues(const Request& r, Refusal* why) const {
 
 Status ModbusSlave::Check(const uint8_t* pdu, size_t length) {
   Request r;
-  Status s = Parse(pdu, length, &r);
-  if (s == Status::kOk) s = CheckAddresses(r.read, false);
+  const Status s = Parse(pdu, length, &r);
+  return s == Status::kOk ? Validate(r) : s;
+}
+
+Status ModbusSlave::Validate(const Request& r) {
+  Status s = CheckAddresses(r.read, false);
   if (s == Status::kOk) s = CheckAddresses(r.write, true);
   if (s == Status::kOk && r.write.present && r.write.space == Space::HR) {
     Refusal why = Refusal::kNone;
@@ -182,14 +186,14 @@ size_t ModbusSlave::BuildResponse(const Request& r, uint8_t* out, size_t capacit
 
 size_t ModbusSlave::Handle(const uint8_t* pdu, size_t length, uint8_t* response, size_t capacity) {
   if (length < 1 || capacity < kMaxPdu) return 0;
-  const Status s = Check(pdu, length);
+  Request r;
+  Status s = Parse(pdu, length, &r);
+  if (s == Status::kOk) s = Validate(r);
   if (s != Status::kOk) {
     response[0] = static_cast<uint8_t>(pdu[0] | 0x80);
     response[1] = static_cast<uint8_t>(s);
     return 2;
   }
-  Request r;
-  Parse(pdu, length, &r);
   BeforeReply();
   ApplyWrites(r);  // FC 23 writes before it reads, as the protocol specifies
   const size_t n = BuildResponse(r, response, capacity);

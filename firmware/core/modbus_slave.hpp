@@ -47,6 +47,7 @@ class ModbusSlave {
   };
 
   static Status Parse(const uint8_t* pdu, size_t length, Request* request);
+  Status Validate(const Request& request);
   static Status CheckAddresses(const Range& range, bool write);
   Status CheckHoldingValues(const Request& request, Refusal* why) const;
   uint16_t WrittenWord(const Request& request, uint16_t address) const;

@@ -121,6 +121,4 @@ struct Bench {
   }
 };
 
-inline const std::vector<uint8_t> kOk = {};  // marker: compare responses explicitly
-
 }  // namespace phenorig::fw::testing
