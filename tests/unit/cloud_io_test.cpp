@@ -180,8 +180,33 @@ TEST_F(CloudIo, EmptyMissingAndUnknownFiles) {
                                    "end_header\n1 2\n")),
             ": the points have no x, y and z properties");
   EXPECT_EQ(Error(Path("absent.ply")), ": no such file");
-  EXPECT_EQ(Error(Write("a.obj", "v 1 2 3\n")), ": unknown point cloud format '.obj' (use .ply or .pcd)");
+  EXPECT_EQ(Error(Write("a.obj", "v 1 2 3\n")), ": unknown point cloud format '.obj' (use .ply, .pcd, .xyz, .csv or .txt)");
   EXPECT_NE(Error(Write("bad.pcd", "# .PCD v0.7\nFIELDS x y z\nPOINTS 10\nDATA ascii\n1 2 3\n")), "read");
+}
+
+TEST_F(CloudIo, TextCloudsByCountHeaderOrSpec) {
+  auto plain = ReadCloud(Write("a.xyz", "0 0 0\n1 2 3\n"));
+  ASSERT_TRUE(plain) << plain.error().message;
+  EXPECT_EQ(plain->xyz[1], Eigen::Vector3f(1, 2, 3));
+  auto coloured = ReadCloud(Write("b.csv", "1,2,3,10,20,30\n4,5,6,40,50,60\n"));
+  ASSERT_TRUE(coloured) << coloured.error().message;
+  EXPECT_EQ(coloured->rgb[1], (std::array<uint8_t, 3>{40, 50, 60}));
+  auto header = ReadCloud(Write("c.csv", "x;y;z;intensity\n1;2;3;0.5\n"));
+  ASSERT_TRUE(header) << header.error().message;
+  EXPECT_FLOAT_EQ(header->scalars.at("intensity")[0], 0.5f);
+  auto spec = ReadCloud(Write("d.txt", "7 1 2 3 99\n"), {.columns = "id,x,y,z,_"});
+  ASSERT_TRUE(spec) << spec.error().message;
+  EXPECT_EQ(spec->xyz[0], Eigen::Vector3f(1, 2, 3));
+  EXPECT_FLOAT_EQ(spec->scalars.at("id")[0], 7.0f);
+}
+
+TEST_F(CloudIo, TextCloudErrorsNameLineAndColumn) {
+  EXPECT_EQ(Error(Write("e.csv", "1,2,3\n4,5\n")), ":2: expected 3 values, found 2");
+  EXPECT_EQ(Error(Write("f.csv", "1,2,3\n4,abc,6\n")), ":2: 'abc' in column 2 (y) is not a number");
+  EXPECT_EQ(Error(Write("g.xyz", "1 2 3 4\n")), ":1: 4 columns and no header: give a column spec (e.g. x,y,z,_,intensity)");
+  EXPECT_EQ(Error(Write("h.csv", "a,b,c\n1,2,3\n")),
+            ": the columns (3) need x, y and z; give a column spec such as x,y,z,_,intensity");
+  EXPECT_EQ(Error(Write("i.xyz", "# nothing here\n")), ": the cloud has no points");
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <fstream>
 
 #include "ply_header.hpp"
+#include "text_cloud.hpp"
 
 namespace phenorig::traits {
 
@@ -63,7 +64,7 @@ const pcl::PCLPointField* FindField(const pcl::PCLPointCloud2& c, std::initializ
   return nullptr;
 }
 
-Result<Cloud> Convert(const std::string& path, const pcl::PCLPointCloud2& c, const ReadOptions& opts, ReadReport* report) {
+Result<Cloud> Convert(const std::string& path, const pcl::PCLPointCloud2& c) {
   const size_t n = static_cast<size_t>(c.width) * c.height;
   const auto* fx = FindField(c, {"x"});
   const auto* fy = FindField(c, {"y"});
@@ -113,6 +114,12 @@ Result<Cloud> Convert(const std::string& path, const pcl::PCLPointCloud2& c, con
     for (size_t i = 0; i < n; ++i) values[i] = static_cast<float>(r.At(i));
   }
 
+  return cloud;
+}
+
+// What every reader does last: non-finite coordinates dropped (or refused), emptiness refused.
+Result<Cloud> Finish(const std::string& path, Cloud cloud, const ReadOptions& opts, ReadReport* report) {
+  const size_t n = cloud.size();
   std::vector<bool> keep(n, true);
   size_t bad = 0, first_bad = 0;
   for (size_t i = 0; i < n; ++i)
@@ -151,10 +158,17 @@ Result<Cloud> ReadCloud(const std::string& path, const ReadOptions& options, Rea
     pcl::PCDReader reader;
     if (reader.read(path, blob) < 0)
       return Fail(ErrorCode::kInvalidArgument, path + ": not a readable PCD file (bad header, or data shorter than declared)");
+  } else if (ext == ".xyz" || ext == ".csv" || ext == ".txt") {
+    auto text = ReadTextCloud(path, options.columns);
+    if (!text) return text;
+    return Finish(path, std::move(*text), options, report);
   } else {
-    return Fail(ErrorCode::kInvalidArgument, path + ": unknown point cloud format '" + ext + "' (use .ply or .pcd)");
+    return Fail(ErrorCode::kInvalidArgument,
+                path + ": unknown point cloud format '" + ext + "' (use .ply, .pcd, .xyz, .csv or .txt)");
   }
-  return Convert(path, blob, options, report);
+  auto cloud = Convert(path, blob);
+  if (!cloud) return cloud;
+  return Finish(path, std::move(*cloud), options, report);
 }
 
 Result<void> WritePly(const std::string& path, const Cloud& cloud) {

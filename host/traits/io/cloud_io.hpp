@@ -5,7 +5,8 @@
 // readers, which handle arbitrary fields. A PLY header is checked against the file first, so a
 // truncated file or a header that lies about its count gets a message that says so instead of
 // PCL's generic failure. Writing is our own binary little-endian PLY with standard property
-// names (CloudCompare and Open3D open it), written atomically.
+// names (CloudCompare and Open3D open it), written atomically. Text clouds (.xyz, .csv, .txt)
+// are read by text_cloud.hpp.
 #pragma once
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@ namespace phenorig::traits {
 
 struct ReadOptions {
   bool drop_non_finite = true;  // NaN or infinite coordinates: drop and count (else refuse)
+  std::string columns;          // XYZ/CSV text: column spec, e.g. "x,y,z,r,g,b" (see text_cloud.hpp)
 };
 
 struct ReadReport {
