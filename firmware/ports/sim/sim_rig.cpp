@@ -53,15 +53,23 @@ void SimRig::Tick() {
 
 void SimRig::Run(const std::atomic<bool>& stop) {
   using Clock = std::chrono::steady_clock;
+  // Catching up more than this at once would let virtual time jump past the host's requests (a
+  // descheduled sim would see the watchdog expire in one burst); beyond it, virtual time slows.
+  constexpr int64_t kMaxBurstUs = 100'000;
   const auto real_start = Clock::now();
-  const uint64_t virtual_start = now_us_;
-  const uint32_t period = controller_->period_us();
+  int64_t origin_us = static_cast<int64_t>(now_us_);
+  const auto period = static_cast<int64_t>(controller_->period_us());
   while (!stop.load()) {
     const double real_us = std::chrono::duration<double, std::micro>(Clock::now() - real_start).count();
-    const auto due = virtual_start + static_cast<uint64_t>(real_us * options_.time_scale);
-    while (now_us_ + period <= due) Tick();
+    int64_t due = origin_us + static_cast<int64_t>(real_us * options_.time_scale);
+    const auto now = static_cast<int64_t>(now_us_);
+    if (due - now > kMaxBurstUs) {
+      origin_us -= due - now - kMaxBurstUs;
+      due = now + kMaxBurstUs;
+    }
+    while (static_cast<int64_t>(now_us_) + period <= due) Tick();
     // Sleep in select() until the next tick is due (at most 1 ms), serving requests meanwhile.
-    const double wait_us = (now_us_ + period - due) / options_.time_scale;
+    const double wait_us = static_cast<double>(static_cast<int64_t>(now_us_) + period - due) / options_.time_scale;
     server_->Poll(static_cast<int>(std::clamp(wait_us, 50.0, 1000.0)));
   }
 }

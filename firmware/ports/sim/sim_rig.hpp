@@ -18,7 +18,7 @@ namespace phenorig::fw::sim {
 
 struct SimRigOptions {
   ServerOptions server;
-  double time_scale = 1.0;      // virtual seconds per real second
+  double time_scale = 1.0;      // virtual seconds per real second (slower if the machine cannot keep up)
   double home_at_deg = 37.5;    // where the home flag really is, unknown to the controller
   double home_width_deg = 2.0;
   double lag_tau_s = 0.01;      // how far the table lags its step train
