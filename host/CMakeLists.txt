@@ -8,11 +8,16 @@ target_link_libraries(phenorig_plc PUBLIC phenorig_util phenorig_common PkgConfi
 add_library(phenorig_rig STATIC rig/rig_file.cpp)
 target_link_libraries(phenorig_rig PUBLIC phenorig_plc phenorig_util)
 
-add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp)
-target_link_libraries(phenorig PRIVATE phenorig_rig phenorig_plc CLI11::CLI11 nlohmann_json::nlohmann_json)
+
 
 # The trait engine: depends on no rig code (a user can take it alone).
 add_library(phenorig_traits STATIC traits/cloud.cpp traits/io/cloud_io.cpp traits/io/ply_header.cpp traits/io/text_cloud.cpp
-  traits/measure/canopy_1d.cpp traits/measure/voxel_traits.cpp)
+  traits/measure/canopy_1d.cpp traits/measure/voxel_traits.cpp traits/measure/canopy_parameters.cpp
+  traits/measure/cgal_hulls.cpp traits/measure/cgal_alpha_shapes.cpp traits/measure/cgal_obb.cpp
+  traits/filter/voxel_grid.cpp)
 target_include_directories(phenorig_traits PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PCL_INCLUDE_DIRS})
-target_link_libraries(phenorig_traits PUBLIC phenorig_util Eigen3::Eigen PRIVATE ${PCL_LIBRARIES})
+find_package(Threads REQUIRED)
+target_link_libraries(phenorig_traits PUBLIC phenorig_util Eigen3::Eigen Threads::Threads PRIVATE ${PCL_LIBRARIES} CGAL::CGAL)
+
+add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp app/traits_command.cpp)
+target_link_libraries(phenorig PRIVATE phenorig_rig phenorig_plc phenorig_traits CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -69,7 +69,9 @@ TEST(TurntableTcp, RefusalsComeBackAsTypedErrorsWithTheReason) {
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, ErrorCode::kRefused);
   EXPECT_NE(r.error().message.find("not homed"), std::string::npos) << r.error().message;
-  EXPECT_EQ(c->StartRotation({.rpm = 5.0}).error().code, ErrorCode::kInvalidArgument);
+  RotationPlan too_fast;
+  too_fast.rpm = 5.0;
+  EXPECT_EQ(c->StartRotation(too_fast).error().code, ErrorCode::kInvalidArgument);
 }
 
 TEST(TurntableTcp, ExplicitAnglesAndGoto) {

@@ -40,6 +40,7 @@ Canopy1d MeasureCanopy1d(const Cloud& cloud) {
     b_min = std::min(b_min, q.dot(across));
     b_max = std::max(b_max, q.dot(across));
   }
+  out.principal_axis_xy = axis;
   out.plant_length_m = a_max - a_min;
   out.plant_width_m = b_max - b_min;
   return out;

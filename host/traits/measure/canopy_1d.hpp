@@ -14,6 +14,7 @@ struct Canopy1d {
   Eigen::Vector3d centroid_m{0, 0, 0};
   double centroid_height_m = 0;      // centroid z - z_min
   double centroid_height_ratio = 0;  // centroid height / plant height
+  Eigen::Vector2d principal_axis_xy{1, 0};  // unit vector of the top view's principal axis
 };
 
 // Requires a non-empty cloud.

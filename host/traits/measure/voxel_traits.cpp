@@ -6,17 +6,9 @@
 #include <limits>
 #include <unordered_set>
 
+#include "traits/filter/voxel_grid.hpp"
+
 namespace phenorig::traits {
-
-namespace {
-
-// Cell indices packed into one 64-bit key, 21 bits per axis: 2 million cells a side, 31 km at 15 mm.
-uint64_t Key(int64_t i, int64_t j, int64_t k) {
-  return (static_cast<uint64_t>(i) & 0x1FFFFF) | ((static_cast<uint64_t>(j) & 0x1FFFFF) << 21) |
-         ((static_cast<uint64_t>(k) & 0x1FFFFF) << 42);
-}
-
-}  // namespace
 
 VoxelTraits MeasureVoxels(const Cloud& cloud, double a) {
   VoxelTraits out;
@@ -28,13 +20,11 @@ VoxelTraits MeasureVoxels(const Cloud& cloud, double a) {
     z_max = std::max<double>(z_max, p.z());
   }
   std::unordered_set<uint64_t> cells;
-  std::vector<std::array<int64_t, 3>> list;
+  std::vector<Eigen::Vector3i> list;
   cells.reserve(cloud.size() / 4 + 16);
   for (const Eigen::Vector3f& p : cloud.xyz) {
-    const Eigen::Vector3d q = (p.cast<double>() - lo) / a;
-    const std::array<int64_t, 3> c = {static_cast<int64_t>(std::floor(q.x())), static_cast<int64_t>(std::floor(q.y())),
-                                      static_cast<int64_t>(std::floor(q.z()))};
-    if (cells.insert(Key(c[0], c[1], c[2])).second) list.push_back(c);
+    const Eigen::Vector3i c = CellOf(p.cast<double>(), lo, a);
+    if (cells.insert(CellKey(c)).second) list.push_back(c);
   }
   out.occupied_voxels = list.size();
   out.voxel_volume_m3 = static_cast<double>(list.size()) * a * a * a;
@@ -45,9 +35,9 @@ VoxelTraits MeasureVoxels(const Cloud& cloud, double a) {
   for (const auto& c : list) {
     size_t exposed = 0;
     for (const auto& d : kNeighbours)
-      if (!cells.count(Key(c[0] + d[0], c[1] + d[1], c[2] + d[2]))) ++exposed;
+      if (!cells.count(CellKey(c + Eigen::Vector3i(d[0], d[1], d[2])))) ++exposed;
     faces += exposed;
-    const double centre_z = lo.z() + (static_cast<double>(c[2]) + 0.5) * a;
+    const double centre_z = lo.z() + (static_cast<double>(c.z()) + 0.5) * a;
     (centre_z >= z_half ? faces_upper : faces_lower) += exposed;
   }
   out.voxel_area_m2 = static_cast<double>(faces) * a * a;

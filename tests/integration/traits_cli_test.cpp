@@ -1,0 +1,84 @@
+// `phenorig traits` as a user runs it: JSON with every key and the settings used, CSV, errors.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "traits/io/cloud_io.hpp"
+
+namespace {
+
+struct Output {
+  int status;
+  std::string text;
+};
+
+Output Shell(const std::string& command) {
+  Output r{0, ""};
+  FILE* p = popen((command + " 2>&1").c_str(), "r");
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.text.append(buf.data(), n);
+  r.status = WEXITSTATUS(pclose(p));
+  return r;
+}
+
+const std::string kCli = PHENORIG_BIN_DIR "/phenorig";
+
+class TraitsCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    path_ = std::filesystem::temp_directory_path() / ("phenorig-traits-" + std::to_string(getpid()) + ".ply");
+    phenorig::traits::Cloud c;  // a 0.2 x 0.1 x 0.3 m solid box on a 1 cm grid
+    for (int i = 0; i <= 20; ++i)
+      for (int j = 0; j <= 10; ++j)
+        for (int k = 0; k <= 30; ++k) c.xyz.emplace_back(i * 0.01f, j * 0.01f, k * 0.01f);
+    ASSERT_TRUE(phenorig::traits::WritePly(path_, c));
+  }
+  void TearDown() override { std::filesystem::remove(path_); }
+  std::string path_;
+};
+
+TEST_F(TraitsCli, JsonHasEveryKeyInSiUnitsAndTheSettings) {
+  const Output r = Shell(kCli + " traits " + path_ + " --set voxel_size_m=0.01");
+  ASSERT_EQ(r.status, 0) << r.text;
+  const auto j = nlohmann::json::parse(r.text);
+  for (const char* key : {"plant_height_m", "plant_length_m", "plant_width_m", "centroid_height_m", "centroid_height_ratio",
+                          "obb_length_m", "obb_width_m", "obb_height_m", "top_convex_hull_area_m2",
+                          "side_convex_hull_area_m2", "top_concave_hull_area_m2", "side_concave_hull_area_m2",
+                          "convex_hull_volume_m3", "convex_hull_area_m2", "layered_convex_hull_volume_m3",
+                          "layered_convex_hull_area_m2", "voxel_volume_m3", "voxel_area_m2",
+                          "voxel_area_ratio_top_bottom", "obb_volume_m3", "obb_area_m2", "alpha_shape_volume_m3",
+                          "alpha_shape_area_m2", "upper_lower_volume_ratio"})
+    EXPECT_TRUE(j.contains(key) && j[key].is_number()) << key;
+  EXPECT_NEAR(j["plant_height_m"].get<double>(), 0.30, 1e-6);
+  EXPECT_NEAR(j["convex_hull_volume_m3"].get<double>(), 0.2 * 0.1 * 0.3, 1e-6);
+  EXPECT_EQ(j["parameters"]["voxel_size_m"], 0.01);
+  EXPECT_EQ(j["parameters"]["alpha_m"], 0.02);
+  EXPECT_EQ(j["points"], 21 * 11 * 31);
+}
+
+TEST_F(TraitsCli, CsvIsAHeaderAndARow) {
+  const Output r = Shell(kCli + " traits " + path_ + " --format csv");
+  ASSERT_EQ(r.status, 0) << r.text;
+  ASSERT_EQ(std::count(r.text.begin(), r.text.end(), '\n'), 2) << r.text;
+  EXPECT_EQ(r.text.rfind("input,points,plant_height_m,", 0), 0u) << r.text;
+}
+
+TEST_F(TraitsCli, BadInputIsOneLineWithAnExitCode) {
+  Output r = Shell(kCli + " traits /nonexistent.ply");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.text, "phenorig traits: /nonexistent.ply: no such file\n");
+  r = Shell(kCli + " traits " + path_ + " --set alpha_m=big");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.text.find("expected name=number"), std::string::npos) << r.text;
+  r = Shell(kCli + " traits " + path_ + " --set voxel_size_m=0");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.text.find("voxel_size_m must be a length"), std::string::npos) << r.text;
+  r = Shell(kCli + " traits --help");
+  EXPECT_NE(r.text.find("layered_convex_hull_volume_m3 [m3]: "), std::string::npos) << "definitions in --help";
+}
+
+}  // namespace
