@@ -1,0 +1,107 @@
+#include "clustering.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "traits/filter/kdtree.hpp"
+#include "util/parallel.hpp"
+
+namespace phenorig::traits {
+
+namespace {
+
+// Renumbers clusters by decreasing size (ties by first point), noise stays -1.
+void Renumber(Clustering& c) {
+  std::vector<size_t> sizes(static_cast<size_t>(c.clusters), 0);
+  for (int l : c.labels)
+    if (l >= 0) ++sizes[static_cast<size_t>(l)];
+  std::vector<int> order(static_cast<size_t>(c.clusters));
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return sizes[a] > sizes[b]; });
+  std::vector<int> rank(order.size());
+  for (size_t r = 0; r < order.size(); ++r) rank[static_cast<size_t>(order[r])] = static_cast<int>(r);
+  c.noise = 0;
+  for (int& l : c.labels) {
+    if (l >= 0) l = rank[static_cast<size_t>(l)];
+    else ++c.noise;
+  }
+}
+
+}  // namespace
+
+Clustering Dbscan(const Cloud& cloud, double eps_m, int min_points) {
+  const size_t n = cloud.size();
+  const KdTree tree(cloud.xyz);
+  // Neighbourhoods once, in parallel; the expansion below is then a plain graph walk.
+  std::vector<std::vector<uint32_t>> neighbours(n);
+  ParallelFor(n, [&](size_t i) { tree.Radius(cloud.xyz[i], static_cast<float>(eps_m), neighbours[i]); });
+  Clustering c;
+  c.labels.assign(n, -2);  // -2 unvisited
+  std::vector<uint32_t> queue;
+  for (size_t i = 0; i < n; ++i) {
+    if (c.labels[i] != -2) continue;
+    if (static_cast<int>(neighbours[i].size()) < min_points) {
+      c.labels[i] = -1;
+      continue;
+    }
+    const int id = c.clusters++;
+    c.labels[i] = id;
+    queue.assign(neighbours[i].begin(), neighbours[i].end());
+    while (!queue.empty()) {
+      const uint32_t q = queue.back();
+      queue.pop_back();
+      if (c.labels[q] == -1) c.labels[q] = id;  // a border point
+      if (c.labels[q] != -2) continue;
+      c.labels[q] = id;
+      if (static_cast<int>(neighbours[q].size()) >= min_points)
+        queue.insert(queue.end(), neighbours[q].begin(), neighbours[q].end());
+    }
+  }
+  Renumber(c);
+  return c;
+}
+
+Clustering EuclideanClusters(const Cloud& cloud, double tolerance_m, size_t min_size, size_t max_size) {
+  const size_t n = cloud.size();
+  const KdTree tree(cloud.xyz);
+  Clustering c;
+  c.labels.assign(n, -2);
+  std::vector<uint32_t> queue, found, members;
+  for (size_t i = 0; i < n; ++i) {
+    if (c.labels[i] != -2) continue;
+    const int id = c.clusters;
+    members.clear();
+    queue.assign(1, static_cast<uint32_t>(i));
+    c.labels[i] = id;
+    while (!queue.empty()) {
+      const uint32_t q = queue.back();
+      queue.pop_back();
+      members.push_back(q);
+      tree.Radius(cloud.xyz[q], static_cast<float>(tolerance_m), found);
+      for (uint32_t f : found)
+        if (c.labels[f] == -2) {
+          c.labels[f] = id;
+          queue.push_back(f);
+        }
+    }
+    if (members.size() < min_size || members.size() > max_size)
+      for (uint32_t m : members) c.labels[m] = -1;
+    else
+      ++c.clusters;
+  }
+  Renumber(c);
+  return c;
+}
+
+double DbscanEpsFromData(const Cloud& cloud, int min_points) {
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity()), hi = -lo;
+  for (const auto& p : cloud.xyz) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const double volume = static_cast<double>((hi - lo).prod());
+  const double dims = 3;
+  return std::pow(volume * min_points * std::tgamma(dims / 2 + 1) / (static_cast<double>(cloud.size()) * std::sqrt(std::pow(M_PI, dims))),
+                  1.0 / dims);
+}
+
+}  // namespace phenorig::traits
