@@ -34,7 +34,7 @@ find_package(tomlplusplus REQUIRED)
 pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiodcxx libgpiod)
 find_package(GTest REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(PCL 1.13 REQUIRED COMPONENTS common io surface)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io surface sample_consensus segmentation)
 find_package(CGAL 5.5 REQUIRED)
 
 add_subdirectory(common)

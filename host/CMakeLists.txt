@@ -15,7 +15,8 @@ add_library(phenorig_traits STATIC traits/cloud.cpp traits/io/cloud_io.cpp trait
   traits/measure/canopy_1d.cpp traits/measure/voxel_traits.cpp traits/measure/canopy_parameters.cpp
   traits/measure/cgal_hulls.cpp traits/measure/cgal_alpha_shapes.cpp traits/measure/cgal_obb.cpp
   traits/filter/voxel_grid.cpp traits/filter/kdtree.cpp traits/filter/morton.cpp traits/filter/outliers.cpp
-  traits/segment/clustering.cpp)
+  traits/segment/clustering.cpp traits/filter/colour.cpp traits/filter/transform.cpp traits/filter/level.cpp
+  traits/filter/reference_scale.cpp traits/filter/crop.cpp)
 target_include_directories(phenorig_traits PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PCL_INCLUDE_DIRS})
 find_package(Threads REQUIRED)
 target_link_libraries(phenorig_traits PUBLIC phenorig_util Eigen3::Eigen Threads::Threads PRIVATE ${PCL_LIBRARIES} CGAL::CGAL)

@@ -6,7 +6,7 @@ packages=(
   build-essential cmake ninja-build pkg-config ccache git
   libmodbus-dev libgpiod-dev libexpected-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev
-  libeigen3-dev libpcl-dev                      # the trait engine (PCL's PLY/PCD readers)
+  libeigen3-dev libpcl-dev libcgal-dev libnanoflann-dev  # the trait engine
   python3-open3d                                # peer: Open3D reads what we write
   clang libclang-rt-14-dev                      # libFuzzer and the sanitizers
   gcc-arm-none-eabi libnewlib-arm-none-eabi     # the Cortex-M image
