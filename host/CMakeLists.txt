@@ -21,5 +21,5 @@ target_include_directories(phenorig_traits PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${
 find_package(Threads REQUIRED)
 target_link_libraries(phenorig_traits PUBLIC phenorig_util Eigen3::Eigen Threads::Threads PRIVATE ${PCL_LIBRARIES} CGAL::CGAL)
 
-add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp app/traits_command.cpp)
+add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp app/traits_command.cpp app/cloud_commands.cpp)
 target_link_libraries(phenorig PRIVATE phenorig_rig phenorig_plc phenorig_traits CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -3,6 +3,7 @@
 
 #include <iostream>
 
+#include "cloud_commands.hpp"
 #include "traits_command.hpp"
 #include "turntable_command.hpp"
 #include "util/toml_reader.hpp"
@@ -13,6 +14,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   phenorig::app::AddTurntableCommand(app, &exit_code);
   phenorig::app::AddTraitsCommand(app, &exit_code);
+  phenorig::app::AddCloudCommands(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

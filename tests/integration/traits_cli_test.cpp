@@ -81,4 +81,26 @@ TEST_F(TraitsCli, BadInputIsOneLineWithAnExitCode) {
   EXPECT_NE(r.text.find("layered_convex_hull_volume_m3 [m3]: "), std::string::npos) << "definitions in --help";
 }
 
+TEST_F(TraitsCli, FilterAndClusterCommandsWriteClouds) {
+  const std::string out = path_ + ".out.ply";
+  Output r = Shell(kCli + " filter sor " + path_ + " " + out + " --k 20 --std-ratio 2.0");
+  ASSERT_EQ(r.status, 0) << r.text;
+  EXPECT_NE(r.text.find("sor: kept "), std::string::npos) << r.text;
+  r = Shell(kCli + " cluster dbscan " + path_ + " " + out + " --eps 0.015 --min-points 5");
+  ASSERT_EQ(r.status, 0) << r.text;
+  EXPECT_NE(r.text.find("dbscan (eps 0.015000 m): 1 clusters, 0 noise points"), std::string::npos) << r.text;
+  auto labelled = phenorig::traits::ReadCloud(out);
+  ASSERT_TRUE(labelled);
+  EXPECT_EQ(labelled->scalars.at("label").size(), labelled->size());
+  r = Shell(kCli + " filter voxel " + path_ + " " + out + " --size 0.02");
+  EXPECT_NE(r.text.find("voxel: kept "), std::string::npos) << r.text;
+  r = Shell(kCli + " filter crop " + path_ + " " + out + " --box 0,0,0,1,1");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.text.find("--box takes 6 comma-separated numbers"), std::string::npos) << r.text;
+  r = Shell(kCli + " filter colour " + path_ + " " + out + " --space hsv --min 0,0,0 --max 1,1,1");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.text.find("the cloud has no colour"), std::string::npos) << r.text;
+  std::filesystem::remove(out);
+}
+
 }  // namespace

@@ -34,29 +34,36 @@ void Renumber(Clustering& c) {
 Clustering Dbscan(const Cloud& cloud, double eps_m, int min_points) {
   const size_t n = cloud.size();
   const KdTree tree(cloud.xyz);
-  // Neighbourhoods once, in parallel; the expansion below is then a plain graph walk.
-  std::vector<std::vector<uint32_t>> neighbours(n);
-  ParallelFor(n, [&](size_t i) { tree.Radius(cloud.xyz[i], static_cast<float>(eps_m), neighbours[i]); });
+  // Core points first, in parallel: the min_points-th nearest point (itself included) within eps.
+  // A k-nearest query is much cheaper than listing a dense neighbourhood.
+  std::vector<char> core(n, 0);
+  const float eps2 = static_cast<float>(eps_m * eps_m);
+  const size_t k = static_cast<size_t>(std::max(1, min_points));
+  ParallelFor(n, [&](size_t i) {
+    std::vector<uint32_t> idx(k);
+    std::vector<float> d2(k);
+    const size_t found = tree.Knn(cloud.xyz[i], k, idx.data(), d2.data());
+    core[i] = found == k && d2[k - 1] <= eps2;
+  });
+  // Then grow clusters from core points only; a non-core point reached is a border point of
+  // the first cluster that reaches it.
   Clustering c;
-  c.labels.assign(n, -2);  // -2 unvisited
-  std::vector<uint32_t> queue;
+  c.labels.assign(n, -1);
+  std::vector<uint32_t> queue, found;
   for (size_t i = 0; i < n; ++i) {
-    if (c.labels[i] != -2) continue;
-    if (static_cast<int>(neighbours[i].size()) < min_points) {
-      c.labels[i] = -1;
-      continue;
-    }
+    if (!core[i] || c.labels[i] != -1) continue;
     const int id = c.clusters++;
     c.labels[i] = id;
-    queue.assign(neighbours[i].begin(), neighbours[i].end());
+    queue.assign(1, static_cast<uint32_t>(i));
     while (!queue.empty()) {
       const uint32_t q = queue.back();
       queue.pop_back();
-      if (c.labels[q] == -1) c.labels[q] = id;  // a border point
-      if (c.labels[q] != -2) continue;
-      c.labels[q] = id;
-      if (static_cast<int>(neighbours[q].size()) >= min_points)
-        queue.insert(queue.end(), neighbours[q].begin(), neighbours[q].end());
+      tree.Radius(cloud.xyz[q], static_cast<float>(eps_m), found);
+      for (uint32_t f : found) {
+        if (c.labels[f] != -1) continue;
+        c.labels[f] = id;
+        if (core[f]) queue.push_back(f);
+      }
     }
   }
   Renumber(c);
