@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   phenorig::app::AddTurntableCommand(app, &exit_code);
   phenorig::app::AddTraitsCommand(app, &exit_code);
+  phenorig::app::AddPlatformCommand(app, &exit_code);
   phenorig::app::AddCloudCommands(app, &exit_code);
   try {
     app.parse(argc, argv);

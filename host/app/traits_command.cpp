@@ -8,6 +8,7 @@
 
 #include "traits/io/cloud_io.hpp"
 #include "traits/measure/canopy_parameters.hpp"
+#include "traits/measure/platform_traits.hpp"
 
 namespace phenorig::app {
 
@@ -26,9 +27,10 @@ int Fail(const std::string& message) {
   return 1;
 }
 
-int Run(const TraitsArgs& a) {
-  traits::CanopyOptions options;
-  for (const std::string& s : a.settings) {
+// Applies each --set name=value through options.Set; false (after one message) on a bad one.
+template <class Options>
+bool ApplySettings(const char* command, const std::vector<std::string>& settings, Options& options) {
+  for (const std::string& s : settings) {
     const auto eq = s.find('=');
     double value = 0;
     try {
@@ -37,19 +39,31 @@ int Run(const TraitsArgs& a) {
       value = std::stod(s.substr(eq + 1), &used);
       if (used != s.size() - eq - 1) throw std::invalid_argument(s);
     } catch (const std::exception&) {
-      std::cerr << "phenorig traits: --set '" << s << "': expected name=number, e.g. voxel_size_m=0.01\n";
-      return 2;
+      std::cerr << "phenorig " << command << ": --set '" << s << "': expected name=number, e.g. voxel_size_m=0.01\n";
+      return false;
     }
     if (auto ok = options.Set(s.substr(0, eq), value); !ok) {
-      std::cerr << "phenorig traits: --set: " << ok.error().message << "\n";
-      return 2;
+      std::cerr << "phenorig " << command << ": --set: " << ok.error().message << "\n";
+      return false;
     }
   }
-  traits::ReadReport report;
+  return true;
+}
+
+Result<traits::Cloud> Load(const char* command, const TraitsArgs& a, traits::ReadReport& report) {
   auto cloud = traits::ReadCloud(a.cloud, {.drop_non_finite = !a.refuse_non_finite, .columns = a.columns}, &report);
+  if (cloud && report.non_finite_dropped > 0)
+    std::cerr << "phenorig " << command << ": dropped " << report.non_finite_dropped
+              << " points with NaN or infinite coordinates\n";
+  return cloud;
+}
+
+int Run(const TraitsArgs& a) {
+  traits::CanopyOptions options;
+  if (!ApplySettings("traits", a.settings, options)) return 2;
+  traits::ReadReport report;
+  auto cloud = Load("traits", a, report);
   if (!cloud) return Fail(cloud.error().message);
-  if (report.non_finite_dropped > 0)
-    std::cerr << "phenorig traits: dropped " << report.non_finite_dropped << " points with NaN or infinite coordinates\n";
   auto measured = traits::MeasureCanopy(*cloud, options);
   if (!measured) return Fail(a.cloud + ": " + measured.error().message);
 
@@ -85,7 +99,67 @@ int Run(const TraitsArgs& a) {
   return 0;
 }
 
+int RunPlatform(const TraitsArgs& a) {
+  traits::PlatformOptions options;
+  if (!ApplySettings("platform", a.settings, options)) return 2;
+  traits::ReadReport report;
+  auto cloud = Load("platform", a, report);
+  if (!cloud) {
+    std::cerr << "phenorig platform: " << cloud.error().message << "\n";
+    return 1;
+  }
+  auto plots = traits::MeasurePlatform(*cloud, options);
+  if (!plots) {
+    std::cerr << "phenorig platform: " << a.cloud << ": " << plots.error().message << "\n";
+    return 1;
+  }
+  if (a.format == "csv") {
+    std::printf("subplot,from_m,to_m,points,ground_z_m,plant_height_m,total_leaf_area_m2,sector_area_m2,lai,"
+                "projected_leaf_area_m2,leaf_inclination,note\n");
+    for (const auto& p : *plots)
+      std::printf("%d,%.6g,%.6g,%zu,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s\n", p.index, p.from_m, p.to_m, p.points,
+                  p.ground_z_m, p.plant_height_m, p.total_leaf_area_m2, p.sector_area_m2, p.lai,
+                  p.projected_leaf_area_m2, p.leaf_inclination, p.note.c_str());
+    return 0;
+  }
+  nlohmann::ordered_json j;
+  j["input"] = a.cloud;
+  j["points"] = cloud->size();
+  j["subplots"] = nlohmann::ordered_json::array();
+  for (const auto& p : *plots)
+    j["subplots"].push_back({{"subplot", p.index}, {"from_m", p.from_m}, {"to_m", p.to_m}, {"points", p.points},
+                             {"ground_z_m", p.ground_z_m}, {"plant_height_m", p.plant_height_m},
+                             {"total_leaf_area_m2", p.total_leaf_area_m2}, {"sector_area_m2", p.sector_area_m2},
+                             {"lai", p.lai}, {"projected_leaf_area_m2", p.projected_leaf_area_m2},
+                             {"leaf_inclination", p.leaf_inclination}, {"note", p.note}});
+  nlohmann::ordered_json params;
+  for (const auto& [name, value] : options.Echo()) params[name] = value;
+  j["parameters"] = params;
+  std::cout << j.dump(2) << "\n";
+  return 0;
+}
+
 }  // namespace
+
+void AddPlatformCommand(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<TraitsArgs>();
+  CLI::App* c = app.add_subcommand("platform", "Sensor-platform traits per sub-plot (LeasyScan / PlantEye clouds, seed 003)");
+  c->add_option("cloud", args->cloud, "Point cloud: .ply (PlantEye's x y z intensity xpos profile too), .pcd, .xyz, .csv")->required();
+  c->add_option("--format", args->format, "Output format")->check(CLI::IsMember({"json", "csv"}))->capture_default_str();
+  c->add_option("--set", args->settings,
+                "Change a setting, name=value: axis (0 x, 1 y), box_length_m (0.05), step_m (0.01), split_ratio (0.25), "
+                "ground_distance_m (0.01), top_fraction (0.1), voxel_xy_m (0.005), voxel_z_m (0.005), sector_area_m2 "
+                "(0: each sub-plot's xy extent)");
+  c->add_option("--columns", args->columns, "Column spec of a text cloud");
+  c->add_flag("--refuse-nan", args->refuse_non_finite, "Fail on NaN or infinite coordinates instead of dropping them");
+  c->footer(
+      "Sub-plots: a box of box_length_m slides along the axis in steps of step_m; a sub-plot ends in the valley where "
+      "its point count falls below split_ratio of the maximum before it.\nGround: the lowest horizontal RANSAC plane; "
+      "G = mean z of its points, which are then removed.\nplant_height_m = |H - G|, H the mean of the top_fraction "
+      "highest z.\ntotal_leaf_area_m2 = occupied voxels x voxel_xy_m^2; lai = total / sector area.\n"
+      "projected_leaf_area_m2 = occupied xy cells x voxel_xy_m^2; leaf_inclination = total / projected.");
+  c->callback([args, exit_code] { *exit_code = RunPlatform(*args); });
+}
 
 void AddTraitsCommand(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<TraitsArgs>();

@@ -103,4 +103,29 @@ TEST_F(TraitsCli, FilterAndClusterCommandsWriteClouds) {
   std::filesystem::remove(out);
 }
 
+TEST(PlatformCli, SubPlotsOfAPlantEyeStyleFile) {
+  // Two trays of soil with a leaf layer each, written with PlantEye's extra fields.
+  phenorig::traits::Cloud c;
+  for (int t = 0; t < 2; ++t) {
+    for (int i = 0; i < 50; ++i)
+      for (int j = 0; j < 50; ++j) c.xyz.emplace_back(0.7f * t + i * 0.01f, j * 0.01f, 0.f);
+    for (int i = 0; i < 150; ++i)
+      for (int j = 0; j < 150; ++j) c.xyz.emplace_back(0.7f * t + 0.1f + i * 0.002f, 0.1f + j * 0.002f, 0.15f + 0.1f * t);
+  }
+  c.scalars["intensity"] = std::vector<float>(c.size(), 1000.f);
+  c.scalars["xpos"] = std::vector<float>(c.size(), 0.f);
+  c.scalars["profile"] = std::vector<float>(c.size(), 3.f);
+  const std::string path = std::filesystem::temp_directory_path() / ("phenorig-platform-" + std::to_string(getpid()) + ".ply");
+  ASSERT_TRUE(phenorig::traits::WritePly(path, c));
+  const Output r = Shell(kCli + " platform " + path);
+  std::filesystem::remove(path);
+  ASSERT_EQ(r.status, 0) << r.text;
+  const auto j = nlohmann::json::parse(r.text);
+  ASSERT_EQ(j["subplots"].size(), 2u);
+  EXPECT_NEAR(j["subplots"][0]["plant_height_m"].get<double>(), 0.15, 1e-6);
+  EXPECT_NEAR(j["subplots"][1]["plant_height_m"].get<double>(), 0.25, 1e-6);
+  EXPECT_NEAR(j["subplots"][1]["total_leaf_area_m2"].get<double>(), 0.09, 0.001);
+  EXPECT_EQ(j["parameters"]["top_fraction"], 0.1);
+}
+
 }  // namespace
