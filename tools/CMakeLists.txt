@@ -8,3 +8,11 @@ add_custom_command(
   DEPENDS gen-registers-md ${CMAKE_SOURCE_DIR}/common/register_map.def
   COMMENT "Generating common/REGISTERS.md")
 add_custom_target(registers_md ALL DEPENDS ${CMAKE_BINARY_DIR}/registers_md.stamp)
+
+# plant-synth: synthetic plants with ground truth (a library, for rig-sim and the tests too).
+add_library(phenorig_synth STATIC plant-synth/mesh.cpp plant-synth/shapes.cpp plant-synth/plant.cpp
+  plant-synth/sample.cpp plant-synth/ground_truth.cpp)
+target_include_directories(phenorig_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(phenorig_synth PUBLIC phenorig_traits nlohmann_json::nlohmann_json)
+add_executable(plant-synth plant-synth/plant_synth_main.cpp)
+target_link_libraries(plant-synth PRIVATE phenorig_synth CLI11::CLI11)

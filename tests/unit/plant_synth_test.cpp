@@ -1,0 +1,110 @@
+// Synthetic plants: the trait engine on sampled clouds against the ground truth computed from
+// the mesh, for every species at several stages.
+//
+// Tolerances: clouds are sampled at 2,000,000 points per m^2 (0.7 mm apart). The sampled
+// extremes of a tapering leaf tip fall short of the mesh's: a wheat tip narrows as s^0.6, so the
+// first sample lies about (1.6 L^0.6 / (W density))^(1/1.6) = 1.2 mm from it (L 0.2 m, W 14 mm),
+// twice per extent and more in the tail, hence 5 mm on heights and extents; hull volumes and areas lose the slivers between the sampled and the true
+// extreme points: 3 %, the bound the end-to-end scan is held to. The centroid is a mean of N
+// points: 5 standard errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "plant-synth/ground_truth.hpp"
+#include "plant-synth/plant.hpp"
+#include "plant-synth/sample.hpp"
+#include "traits/measure/canopy_parameters.hpp"
+
+namespace phenorig::synth {
+namespace {
+
+struct Case {
+  const char* species;
+  const char* stage;
+};
+
+class SyntheticPlant : public ::testing::TestWithParam<Case> {};
+
+TEST_P(SyntheticPlant, TraitsMatchTheGroundTruth) {
+  PlantSpec spec;
+  spec.species = GetParam().species;
+  spec.stage = GetParam().stage;
+  spec.seed = 7;
+  auto plant = GeneratePlant(spec);
+  ASSERT_TRUE(plant) << plant.error().message;
+  const auto truth = GroundTruth(*plant);
+  SampleOptions sample;
+  sample.density_per_m2 = 2000000;
+  const traits::Cloud cloud = SampleMesh(plant->plant, sample);
+  auto measured = traits::MeasureCanopy(cloud);
+  ASSERT_TRUE(measured) << measured.error().message;
+  std::map<std::string, double> v;
+  for (const auto& t : *measured) v[t.key] = t.value;
+  const std::string what = std::string(spec.species) + " " + spec.stage;
+  for (const char* key : {"plant_height_m", "plant_length_m", "plant_width_m"})
+    EXPECT_NEAR(v[key], truth[key].get<double>(), 0.005) << what << " " << key;
+  double mean = 0, sq = 0;
+  for (const auto& p : cloud.xyz) mean += p.z();
+  mean /= static_cast<double>(cloud.size());
+  for (const auto& p : cloud.xyz) sq += (p.z() - mean) * (p.z() - mean);
+  const double standard_error = std::sqrt(sq / static_cast<double>(cloud.size())) / std::sqrt(static_cast<double>(cloud.size()));
+  EXPECT_NEAR(v["centroid_height_m"], truth["centroid_height_m"].get<double>(), 5 * standard_error) << what;
+  for (const char* key : {"convex_hull_volume_m3", "convex_hull_area_m2", "top_convex_hull_area_m2", "side_convex_hull_area_m2"})
+    EXPECT_NEAR(v[key], truth[key].get<double>(), truth[key].get<double>() * 0.03) << what << " " << key;
+}
+
+INSTANTIATE_TEST_SUITE_P(EverySpecies, SyntheticPlant,
+                         ::testing::Values(Case{"soybean", "V2"}, Case{"soybean", "V5"}, Case{"soybean", "R4"},
+                                           Case{"cotton", "V2"}, Case{"cotton", "V5"}, Case{"wheat", "V3"},
+                                           Case{"wheat", "V6"}),
+                         [](const auto& info) { return std::string(info.param.species) + "_" + info.param.stage; });
+
+TEST(PlantSynth, SameSeedSamePlantOtherSeedOtherPlant) {
+  PlantSpec spec;
+  spec.stage = "V4";
+  const auto a = GroundTruth(*GeneratePlant(spec));
+  const auto b = GroundTruth(*GeneratePlant(spec));
+  EXPECT_EQ(a["leaves"].dump(), b["leaves"].dump()) << "the same mesh, to the bit";
+  // The hull goes through CGAL, whose randomised insertion order may change the last bits.
+  EXPECT_NEAR(a["convex_hull_volume_m3"].get<double>(), b["convex_hull_volume_m3"].get<double>(), 1e-15);
+  spec.seed = 2;
+  EXPECT_NE(GroundTruth(*GeneratePlant(spec))["leaves"].dump(), a["leaves"].dump());
+}
+
+TEST(PlantSynth, OrganCountsFollowTheStage) {
+  PlantSpec soy;
+  soy.stage = "V5";
+  EXPECT_EQ(GeneratePlant(soy)->leaves.size(), 2u + 3 * 5) << "unifoliate pair and five trifoliates";
+  PlantSpec wheat;
+  wheat.species = "wheat";
+  wheat.stage = "V6";
+  auto w = GeneratePlant(wheat);
+  EXPECT_EQ(w->tiller_count, 4) << "tillers from the fourth leaf on";
+  PlantSpec bad;
+  bad.stage = "R2";
+  bad.species = "cotton";
+  EXPECT_NE(GeneratePlant(bad).error().message.find("use V1 to V12"), std::string::npos);
+}
+
+TEST(PlantSynth, SampledPointsCarryTheirLeafAndAreaShare) {
+  PlantSpec spec;
+  spec.stage = "V3";
+  auto plant = GeneratePlant(spec);
+  SampleOptions sample;
+  sample.density_per_m2 = 500000;
+  const traits::Cloud c = SampleMesh(plant->plant, sample);
+  std::map<int, size_t> per_leaf;
+  for (size_t i = 0; i < c.size(); ++i)
+    if (c.scalars.at("organ")[i] == static_cast<float>(Organ::kLeaf)) ++per_leaf[static_cast<int>(c.scalars.at("instance")[i])];
+  ASSERT_EQ(per_leaf.size(), plant->leaves.size());
+  for (const LeafTruth& l : plant->leaves) {
+    // Poisson counts: the expected count is area x density, within 5 standard deviations.
+    const double expected = l.area_m2 * sample.density_per_m2;
+    EXPECT_NEAR(static_cast<double>(per_leaf[l.instance]), expected, 5 * std::sqrt(expected)) << "leaf " << l.instance;
+  }
+}
+
+}  // namespace
+}  // namespace phenorig::synth

@@ -1,0 +1,207 @@
+#include "plant.hpp"
+
+#include <cmath>
+
+#include "shapes.hpp"
+
+namespace phenorig::synth {
+
+namespace {
+
+struct Builder {
+  Plant& p;
+  std::mt19937_64 rng;
+  int next_leaf = 0;
+
+  double Jitter(double spread) { return std::uniform_real_distribution<double>(-spread, spread)(rng); }
+  std::array<uint8_t, 3> Green() {
+    const int g = 120 + static_cast<int>(Jitter(25)), r = 50 + static_cast<int>(Jitter(15));
+    return {static_cast<uint8_t>(r), static_cast<uint8_t>(g), static_cast<uint8_t>(40 + Jitter(10))};
+  }
+  void AddLeaf(LeafSpec s, int tiller) {
+    s.instance = next_leaf++;
+    s.rgb = Green();
+    Leaf leaf = MakeLeaf(s);
+    LeafTruth t;
+    t.instance = s.instance;
+    t.tiller = tiller;
+    for (size_t i = 1; i < leaf.midrib.size(); ++i) t.length_m += (leaf.midrib[i] - leaf.midrib[i - 1]).norm();
+    t.width_m = 2 * leaf.half_width_max_m;
+    for (size_t f = 0; f < leaf.mesh.faces.size(); ++f) t.area_m2 += leaf.mesh.FaceArea(f);
+    t.base = leaf.midrib.front();
+    t.tip = leaf.midrib.back();
+    // The midrib's midpoint by arc length.
+    double half = t.length_m / 2, walked = 0;
+    Eigen::Vector3d mid = leaf.midrib.back();
+    for (size_t i = 1; i < leaf.midrib.size(); ++i) {
+      const double seg = (leaf.midrib[i] - leaf.midrib[i - 1]).norm();
+      if (walked + seg >= half) {
+        mid = leaf.midrib[i - 1] + (leaf.midrib[i] - leaf.midrib[i - 1]) * ((half - walked) / seg);
+        break;
+      }
+      walked += seg;
+    }
+    const Eigen::Vector3d d = mid - t.base;
+    t.angle_deg = std::atan2(d.z(), d.head<2>().norm()) * 180 / M_PI;
+    p.leaves.push_back(t);
+    p.plant.Append(leaf.mesh);
+  }
+  // A straight-ish stem from `from` to `to` with a slight bow, as a tube.
+  void AddStem(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double r0, double r1, Organ organ, int instance) {
+    std::vector<Eigen::Vector3d> path;
+    std::vector<double> radius;
+    const Eigen::Vector3d bow(Jitter(0.004), Jitter(0.004), 0);
+    for (int i = 0; i <= 12; ++i) {
+      const double t = i / 12.0;
+      path.push_back(from + (to - from) * t + bow * std::sin(M_PI * t));
+      radius.push_back(r0 + (r1 - r0) * t);
+    }
+    p.plant.Append(Tube(path, radius, organ, instance, organ == Organ::kStem ? std::array<uint8_t, 3>{110, 130, 60}
+                                                                             : std::array<uint8_t, 3>{100, 150, 60}));
+  }
+};
+
+Result<int> StageNumber(const PlantSpec& s, bool* reproductive) {
+  const std::string& st = s.stage;
+  *reproductive = false;
+  if (st.size() >= 2 && (st[0] == 'V' || (st[0] == 'R' && s.species == "soybean"))) {
+    try {
+      size_t used = 0;
+      const int n = std::stoi(st.substr(1), &used);
+      if (used == st.size() - 1 && n >= 1 && n <= (st[0] == 'V' ? 12 : 6)) {
+        *reproductive = st[0] == 'R';
+        return n;
+      }
+    } catch (const std::exception&) {
+    }
+  }
+  return Fail(ErrorCode::kInvalidArgument, "stage '" + st + "' for " + s.species +
+                                               ": use V1 to V12" + (s.species == "soybean" ? " or R1 to R6" : ""));
+}
+
+void Soybean(Builder& b, int n_nodes) {
+  const double internode = 0.035;
+  const double height = 0.03 + internode * n_nodes;
+  b.AddStem({0, 0, 0}, {0, 0, height}, 0.0025 + 0.0001 * n_nodes, 0.0015, Organ::kStem, 0);
+  // The unifoliate pair, opposite, at the first node.
+  for (int side = 0; side < 2; ++side) {
+    LeafSpec s;
+    s.base = {0, 0, 0.03};
+    s.azimuth_rad = M_PI / 2 + side * M_PI + b.Jitter(0.2);
+    s.elevation_rad = 0.3;
+    s.droop_rad = 0.5;
+    s.length_m = 0.035;
+    s.width_m = 0.025;
+    b.AddLeaf(s, 0);
+  }
+  // Alternate trifoliates: a petiole rising at about 45 degrees, three leaflets at its tip.
+  for (int k = 1; k <= n_nodes; ++k) {
+    const double z = 0.03 + internode * k;
+    const double azimuth = (k % 2) * M_PI + b.Jitter(0.35);
+    const double petiole = std::min(0.12, 0.04 + 0.01 * k), rise = 0.8 + b.Jitter(0.15);
+    const Eigen::Vector3d dir(std::cos(azimuth) * std::cos(rise), std::sin(azimuth) * std::cos(rise), std::sin(rise));
+    const Eigen::Vector3d start(0, 0, z), tip = start + petiole * dir;
+    b.AddStem(start, tip, 0.0012, 0.0009, Organ::kPetiole, -1);
+    const double leaflet = std::min(0.09, 0.035 + 0.005 * k);
+    for (double offset : {0.0, 1.2, -1.2}) {
+      LeafSpec s;
+      s.base = tip;
+      s.azimuth_rad = azimuth + offset + b.Jitter(0.1);
+      s.elevation_rad = 0.25 + b.Jitter(0.1);
+      s.droop_rad = 0.6 + b.Jitter(0.15);
+      s.twist_rad = b.Jitter(0.2);
+      s.length_m = leaflet * (offset == 0.0 ? 1.0 : 0.85);
+      s.width_m = 0.6 * s.length_m;
+      b.AddLeaf(s, 0);
+    }
+  }
+}
+
+void Cotton(Builder& b, int n_leaves) {
+  const double height = 0.05 + 0.04 * n_leaves;
+  b.AddStem({0, 0, 0}, {0, 0, height}, 0.003, 0.0015, Organ::kStem, 0);
+  for (int side = 0; side < 2; ++side) {  // cotyledons: opposite, kidney-round
+    LeafSpec s;
+    s.base = {0, 0, 0.04};
+    s.azimuth_rad = side * M_PI + b.Jitter(0.2);
+    s.elevation_rad = 0.15;
+    s.droop_rad = 0.3;
+    s.length_m = 0.03;
+    s.width_m = 0.035;
+    b.AddLeaf(s, 0);
+  }
+  for (int k = 1; k <= n_leaves; ++k) {  // true leaves on a 3/8 spiral (135 degrees apart)
+    const double z = 0.05 + 0.04 * k, azimuth = k * 3 * M_PI / 4 + b.Jitter(0.2);
+    const double petiole = std::min(0.1, 0.04 + 0.008 * k), rise = 0.7;
+    const Eigen::Vector3d dir(std::cos(azimuth) * std::cos(rise), std::sin(azimuth) * std::cos(rise), std::sin(rise));
+    const Eigen::Vector3d start(0, 0, z), tip = start + petiole * dir;
+    b.AddStem(start, tip, 0.0013, 0.001, Organ::kPetiole, -1);
+    LeafSpec s;
+    s.base = tip;
+    s.azimuth_rad = azimuth + b.Jitter(0.1);
+    s.elevation_rad = 0.2;
+    s.droop_rad = 0.5;
+    s.length_m = std::min(0.12, 0.05 + 0.008 * k);
+    s.width_m = s.length_m;
+    b.AddLeaf(s, 0);
+  }
+}
+
+void Wheat(Builder& b, int n_leaves) {
+  const int tillers = 1 + std::min(4, std::max(0, n_leaves - 3));
+  b.p.tiller_count = tillers;
+  for (int t = 0; t < tillers; ++t) {
+    const double lean = t == 0 ? 0 : 0.25 + b.Jitter(0.08), heading = 2 * M_PI * t / tillers + b.Jitter(0.3);
+    const double culm = 0.04 + 0.015 * (n_leaves - t);
+    const Eigen::Vector3d dir(std::sin(lean) * std::cos(heading), std::sin(lean) * std::sin(heading), std::cos(lean));
+    b.AddStem({0, 0, 0}, culm * dir, 0.0018, 0.0012, Organ::kStem, t);
+    const int leaves = std::max(1, n_leaves - t);
+    for (int k = 1; k <= leaves; ++k) {
+      LeafSpec s;
+      s.base = culm * dir * (static_cast<double>(k) / (leaves + 1));
+      s.azimuth_rad = heading + (k % 2) * M_PI + b.Jitter(0.3);
+      s.elevation_rad = 1.0 + b.Jitter(0.15);
+      s.droop_rad = 1.5 + b.Jitter(0.3);
+      s.twist_rad = 1.2 + b.Jitter(0.5);
+      s.length_m = std::min(0.25, 0.08 + 0.02 * k);
+      s.width_m = 0.008 + 0.001 * k;
+      s.shape = 0;
+      b.AddLeaf(s, t);
+    }
+  }
+}
+
+}  // namespace
+
+Result<Plant> GeneratePlant(const PlantSpec& spec) {
+  if (spec.species != "soybean" && spec.species != "cotton" && spec.species != "wheat")
+    return Fail(ErrorCode::kInvalidArgument, "species must be soybean, cotton or wheat, not '" + spec.species + "'");
+  if (spec.setting != "table" && spec.setting != "soil")
+    return Fail(ErrorCode::kInvalidArgument, "setting must be table or soil, not '" + spec.setting + "'");
+  bool reproductive = false;
+  auto stage = StageNumber(spec, &reproductive);
+  if (!stage) return tl::unexpected(stage.error());
+  Plant p;
+  p.spec = spec;
+  Builder b{p, std::mt19937_64(spec.seed)};
+  if (spec.species == "soybean") Soybean(b, reproductive ? 6 + *stage + (*stage + 1) / 2 : *stage);
+  else if (spec.species == "cotton") Cotton(b, *stage);
+  else Wheat(b, *stage);
+
+  const double pot_height = 0.15;
+  if (spec.setting == "table") {
+    p.scene.Append(Pot(0.09, 0.07, pot_height));
+    p.scene.Append(Square(0.8, -pot_height, Organ::kTable, {170, 170, 175}));
+  } else {
+    p.scene.Append(Square(0.8, 0, Organ::kSoil, {95, 70, 50}, 16));
+  }
+  if (spec.reference) {
+    const double r = spec.reference_diameter_m / 2;
+    const double floor = spec.setting == "table" ? -pot_height : 0;
+    p.reference_centre = {0.2, -0.15, floor + r};
+    p.scene.Append(Sphere(p.reference_centre, r, Organ::kReference, {230, 40, 40}));
+  }
+  return p;
+}
+
+}  // namespace phenorig::synth

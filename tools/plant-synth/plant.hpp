@@ -1,0 +1,44 @@
+// Deterministic synthetic plants (soybean, cotton, wheat) at a growth stage, in a pot on a table
+// or in soil, with the rig's reference object; a seed fixes every random choice.
+#pragma once
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "mesh.hpp"
+#include "util/result.hpp"
+
+namespace phenorig::synth {
+
+struct PlantSpec {
+  std::string species = "soybean";  // soybean | cotton | wheat
+  std::string stage = "V3";         // V1.. (leaf nodes), and R1..R6 for soybean
+  uint64_t seed = 1;
+  std::string setting = "table";    // table: pot on a table; soil: planted in a soil plane
+  bool reference = true;            // the coloured reference sphere beside the plant
+  double reference_diameter_m = 0.05;
+};
+
+struct LeafTruth {
+  int instance = 0;
+  int tiller = 0;            // 0 main stem
+  double length_m = 0;       // midrib arc length
+  double width_m = 0;        // widest extent across the midrib
+  double area_m2 = 0;        // one side of the blade
+  double angle_deg = 0;      // between the horizontal and base -> midrib midpoint
+  Eigen::Vector3d base{0, 0, 0}, tip{0, 0, 0};
+};
+
+struct Plant {
+  PlantSpec spec;
+  Mesh plant;   // stem, petioles and leaves; base at the origin, z up, z = 0 the soil surface
+  Mesh scene;   // pot, soil or table, reference object
+  std::vector<LeafTruth> leaves;
+  int tiller_count = 1;
+  Eigen::Vector3d reference_centre{0, 0, 0};
+};
+
+Result<Plant> GeneratePlant(const PlantSpec& spec);
+
+}  // namespace phenorig::synth
