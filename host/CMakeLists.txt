@@ -17,7 +17,7 @@ add_library(phenorig_traits STATIC traits/cloud.cpp traits/io/cloud_io.cpp trait
   traits/filter/voxel_grid.cpp traits/filter/kdtree.cpp traits/filter/morton.cpp traits/filter/outliers.cpp
   traits/segment/clustering.cpp traits/filter/colour.cpp traits/filter/transform.cpp traits/filter/level.cpp
   traits/filter/reference_scale.cpp traits/filter/crop.cpp traits/measure/platform_traits.cpp
-  traits/stats/validation.cpp)
+  traits/stats/validation.cpp traits/measure/presets.cpp)
 target_include_directories(phenorig_traits PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PCL_INCLUDE_DIRS})
 find_package(Threads REQUIRED)
 target_link_libraries(phenorig_traits PUBLIC phenorig_util Eigen3::Eigen Threads::Threads PRIVATE ${PCL_LIBRARIES} CGAL::CGAL)

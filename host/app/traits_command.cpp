@@ -9,6 +9,7 @@
 #include "traits/io/cloud_io.hpp"
 #include "traits/measure/canopy_parameters.hpp"
 #include "traits/measure/platform_traits.hpp"
+#include "traits/measure/presets.hpp"
 
 namespace phenorig::app {
 
@@ -20,6 +21,8 @@ struct TraitsArgs {
   std::vector<std::string> settings;
   std::string columns;
   bool refuse_non_finite = false;
+  std::string preset;
+  double reference_size_m = 0;
 };
 
 int Fail(const std::string& message) {
@@ -64,6 +67,14 @@ int Run(const TraitsArgs& a) {
   traits::ReadReport report;
   auto cloud = Load("traits", a, report);
   if (!cloud) return Fail(cloud.error().message);
+  std::vector<traits::PresetStep> steps;
+  if (a.preset == "soybean") {
+    traits::SoybeanPreset preset;
+    if (a.reference_size_m > 0) preset.reference_size_m = a.reference_size_m;
+    auto done = traits::ApplySoybeanPreset(*cloud, preset);
+    if (!done) return Fail(a.cloud + ": --preset soybean: " + done.error().message);
+    steps = *done;
+  }
   auto measured = traits::MeasureCanopy(*cloud, options);
   if (!measured) return Fail(a.cloud + ": " + measured.error().message);
 
@@ -94,7 +105,14 @@ int Run(const TraitsArgs& a) {
   j["units"] = units;
   nlohmann::ordered_json params;
   for (const auto& [name, value] : options.Echo()) params[name] = value;
+  if (!a.preset.empty()) params["preset"] = a.preset;
   j["parameters"] = params;
+  if (!steps.empty()) {
+    j["preprocessing"] = nlohmann::ordered_json::array();
+    for (const auto& s : steps)
+      j["preprocessing"].push_back({{"step", s.step}, {"points_before", s.points_before}, {"points_after", s.points_after},
+                                    {"detail", s.detail}});
+  }
   std::cout << j.dump(2) << "\n";
   return 0;
 }
@@ -171,6 +189,12 @@ void AddTraitsCommand(CLI::App& app, int* exit_code) {
                 "(0.02), layer_thickness_m (0.02), concave_grid_m (0.002), alpha_grid_m (0.004)");
   c->add_option("--columns", args->columns, "Column spec of a text cloud, e.g. x,y,z,r,g,b or x,y,z,_,intensity");
   c->add_flag("--refuse-nan", args->refuse_non_finite, "Fail on NaN or infinite coordinates instead of dropping them");
+  c->add_option("--preset", args->preset,
+                "soybean: the paper's preprocessing first (reference object removed by HSV deviation 0.2, vegetation "
+                "kept by excess green > 0.05, SOR k 20 / 3 sigma, points 1 cm below the pot rim z = 0 dropped)")
+      ->check(CLI::IsMember({"soybean"}));
+  c->add_option("--reference-size", args->reference_size_m,
+                "With --preset soybean: the reference object's size in metres, to scale a cloud that is not metric yet");
   c->footer("Parameters (the soybean rig paper's table; SI units):\n" + traits::CanopyDefinitions() +
             "\nThe side projections are taken along the top view's principal axis (side) and across it (side_yz)."
             "\nConcave hulls and the alpha shape take alpha as a radius in metres.");

@@ -5,7 +5,7 @@ target_link_libraries(integration_tests PRIVATE phenorig_plc phenorig_traits nlo
 target_include_directories(integration_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
 target_compile_definitions(integration_tests PRIVATE PHENORIG_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
                                                      PHENORIG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(integration_tests turntable-sim phenorig)
+add_dependencies(integration_tests turntable-sim phenorig plant-synth)
 gtest_discover_tests(integration_tests TEST_PREFIX "integration." DISCOVERY_TIMEOUT 30
                      PROPERTIES TIMEOUT 120)
 add_test(NAME integration.linux_port_without_gpio

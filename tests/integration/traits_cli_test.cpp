@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "traits/io/cloud_io.hpp"
@@ -101,6 +102,29 @@ TEST_F(TraitsCli, FilterAndClusterCommandsWriteClouds) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.text.find("the cloud has no colour"), std::string::npos) << r.text;
   std::filesystem::remove(out);
+}
+
+TEST(SoybeanPreset, SceneWithPotTableAndReferenceMeasuresLikeThePlant) {
+  // plant-synth's whole scene (pot, table, red reference sphere, 0.5 mm noise) through the preset
+  // must measure like the plant alone. SOR trims real leaf tips too (about 1 % of the points at
+  // this density), which shortens extents by a few millimetres and hull volumes by a few percent:
+  // 8 mm and 8 %. A pot, table or sphere left in would add centimetres and double the hull.
+  const std::string dir = std::filesystem::temp_directory_path() / ("phenorig-preset-" + std::to_string(getpid()));
+  Output r = Shell(std::string(PHENORIG_BIN_DIR) + "/plant-synth --species soybean --stage V5 --seed 3 --noise 0.0005 "
+                   "--density 1000000 --out " + dir);
+  ASSERT_EQ(r.status, 0) << r.text;
+  r = Shell(kCli + " traits " + dir + "/scene.ply --preset soybean 2>/dev/null");
+  ASSERT_EQ(r.status, 0) << r.text;
+  const auto j = nlohmann::json::parse(r.text);
+  std::ifstream truth_file(dir + "/ground_truth.json");
+  const auto truth = nlohmann::json::parse(truth_file);
+  for (const char* key : {"plant_height_m", "plant_length_m", "plant_width_m"})
+    EXPECT_NEAR(j[key].get<double>(), truth[key].get<double>(), 0.008) << key;
+  EXPECT_NEAR(j["convex_hull_volume_m3"].get<double>(), truth["convex_hull_volume_m3"].get<double>(),
+              truth["convex_hull_volume_m3"].get<double>() * 0.08);
+  EXPECT_EQ(j["preprocessing"].size(), 4u);
+  EXPECT_EQ(j["parameters"]["preset"], "soybean");
+  std::filesystem::remove_all(dir);
 }
 
 TEST(PlatformCli, SubPlotsOfAPlantEyeStyleFile) {

@@ -91,4 +91,15 @@ Result<std::vector<bool>> NearColour(const Cloud& cloud, const std::array<uint8_
   return near;
 }
 
+Result<std::vector<bool>> ExcessGreenAbove(const Cloud& cloud, double threshold) {
+  if (auto ok = NeedColour(cloud); !ok) return tl::unexpected(ok.error());
+  std::vector<bool> green(cloud.size());
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const auto& c = cloud.rgb[i];
+    const double sum = c[0] + c[1] + c[2];
+    green[i] = sum > 0 && (2.0 * c[1] - c[0] - c[2]) / sum > threshold;
+  }
+  return green;
+}
+
 }  // namespace phenorig::traits

@@ -32,4 +32,9 @@ Result<std::vector<bool>> InColourRange(const Cloud& cloud, const ColourRange& r
 Result<std::vector<bool>> NearColour(const Cloud& cloud, const std::array<uint8_t, 3>& reference, ColourSpace space,
                                      const std::array<double, 3>& deviation);
 
+// Excess green ExG = 2g - r - b on chromatic coordinates (r = R / (R + G + B), ...), the usual
+// vegetation index (Woebbecke et al. 1995): above about 0 for leaves and stems, below for soil,
+// pots, grey tables and red reference objects.
+Result<std::vector<bool>> ExcessGreenAbove(const Cloud& cloud, double threshold);
+
 }  // namespace phenorig::traits
