@@ -11,7 +11,7 @@ target_link_libraries(phenorig_rig PUBLIC phenorig_plc phenorig_util)
 
 
 # The trait engine: depends on no rig code (a user can take it alone).
-add_library(phenorig_traits STATIC traits/cloud.cpp traits/io/cloud_io.cpp traits/io/ply_header.cpp traits/io/text_cloud.cpp
+add_library(phenorig_traits STATIC traits/cloud.cpp traits/io/cloud_io.cpp traits/io/ply_header.cpp traits/io/ply_binary.cpp traits/io/text_cloud.cpp
   traits/measure/canopy_1d.cpp traits/measure/voxel_traits.cpp traits/measure/canopy_parameters.cpp
   traits/measure/cgal_hulls.cpp traits/measure/cgal_alpha_shapes.cpp traits/measure/cgal_obb.cpp
   traits/filter/voxel_grid.cpp traits/filter/kdtree.cpp traits/filter/morton.cpp traits/filter/outliers.cpp

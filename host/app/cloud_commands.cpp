@@ -85,7 +85,7 @@ Result<std::string> KeepMask(Cloud& c, const std::vector<bool>& keep, const char
   return Kept(what, before, c.size());
 }
 
-int RunStep(const Args& a, const char* name, const Step& step) {
+int RunStep(const Args& a, const char* name, const Step& step, bool neighbours) {
   const auto t0 = std::chrono::steady_clock::now();
   traits::ReadReport report;
   auto cloud = traits::ReadCloud(a.in, {.columns = a.columns}, &report);
@@ -96,8 +96,9 @@ int RunStep(const Args& a, const char* name, const Step& step) {
   const bool big = cloud->size() > 1'000'000;
   if (big) std::fprintf(stderr, "read %zu points in %.2f s\n", cloud->size(), Seconds(t0));
   if (report.non_finite_dropped > 0) std::fprintf(stderr, "dropped %zu points with NaN or infinite coordinates\n", report.non_finite_dropped);
-  // Morton order on load: neighbour searches run 2-4x faster on a spatially coherent cloud.
-  traits::SortMorton(*cloud);
+  // Morton order on load for steps that search neighbours: they run 2-4x faster on a spatially
+  // coherent cloud. The others keep the file's order and skip the sort.
+  if (neighbours) traits::SortMorton(*cloud);
   const auto t1 = std::chrono::steady_clock::now();
   auto done = step(*cloud, a);
   if (!done) {
@@ -219,9 +220,9 @@ Result<std::string> Clusters(Cloud& c, const traits::Clustering& r, const char* 
 
 void AddCloudCommands(CLI::App& app, int* exit_code) {
   auto a = std::make_shared<Args>();
-  auto bind = [a, exit_code](CLI::App* c, const char* name, Step step) {
+  auto bind = [a, exit_code](CLI::App* c, const char* name, Step step, bool neighbours = false) {
     InOut(c, *a);
-    c->callback([a, exit_code, name, step] { *exit_code = RunStep(*a, name, step); });
+    c->callback([a, exit_code, name, step, neighbours] { *exit_code = RunStep(*a, name, step, neighbours); });
   };
   CLI::App* filter = app.add_subcommand("filter", "Preprocess a cloud: outliers, voxels, colour, crops, levelling, scale");
   filter->require_subcommand(1);
@@ -230,12 +231,12 @@ void AddCloudCommands(CLI::App& app, int* exit_code) {
                                                 "neighbours exceeds mu + std_ratio * sigma");
   sor->add_option("--k", a->k, "Neighbours (the point itself not counted)")->capture_default_str();
   sor->add_option("--std-ratio", a->std_ratio, "Threshold in standard deviations")->capture_default_str();
-  bind(sor, "filter sor", [](Cloud& c, const Args& x) { return KeepMask(c, traits::StatisticalOutliers(c, x.k, x.std_ratio), "sor"); });
+  bind(sor, "filter sor", [](Cloud& c, const Args& x) { return KeepMask(c, traits::StatisticalOutliers(c, x.k, x.std_ratio), "sor"); }, true);
 
   CLI::App* radius = filter->add_subcommand("radius", "Radius outlier removal: keep points with enough neighbours within a radius");
   radius->add_option("--radius", a->radius, "Radius in metres")->capture_default_str();
   radius->add_option("--min-neighbours", a->min_neighbours, "Other points needed within it")->capture_default_str();
-  bind(radius, "filter radius", [](Cloud& c, const Args& x) { return KeepMask(c, traits::RadiusOutliers(c, x.radius, x.min_neighbours), "radius"); });
+  bind(radius, "filter radius", [](Cloud& c, const Args& x) { return KeepMask(c, traits::RadiusOutliers(c, x.radius, x.min_neighbours), "radius"); }, true);
 
   CLI::App* plane = filter->add_subcommand("plane-fit", "Plane-fit outlier removal (seed 000): distance to the plane of the k "
                                                         "nearest points beyond mu + std_ratio * sigma");
@@ -243,7 +244,7 @@ void AddCloudCommands(CLI::App& app, int* exit_code) {
   plane->add_option("--std-ratio", a->plane_std_ratio, "Threshold in standard deviations (the paper: 3)")->capture_default_str();
   bind(plane, "filter plane-fit", [](Cloud& c, const Args& x) {
     return KeepMask(c, traits::PlaneFitOutliers(c, x.k, x.plane_std_ratio), "plane-fit");
-  });
+  }, true);
 
   CLI::App* voxel = filter->add_subcommand("voxel", "Voxel downsampling: the centroid of each voxel, or with --max-per-voxel "
                                                     "at most N points per voxel and voxels of <= M points dropped");
@@ -304,7 +305,7 @@ void AddCloudCommands(CLI::App& app, int* exit_code) {
   bind(normals, "filter normals", [](Cloud& c, const Args& x) -> Result<std::string> {
     c.normals = traits::EstimateNormals(c, x.k);
     return "normals: " + std::to_string(c.size()) + " estimated";
-  });
+  }, true);
 
   CLI::App* cluster = app.add_subcommand("cluster", "Label clusters (a 'label' field; -1 is noise)");
   cluster->require_subcommand(1);
@@ -322,14 +323,14 @@ void AddCloudCommands(CLI::App& app, int* exit_code) {
     }
     if (!(eps > 0)) return Fail(ErrorCode::kInvalidArgument, "--eps must be above 0");
     return Clusters(c, traits::Dbscan(c, eps, x.min_points), ("dbscan (eps " + std::to_string(eps) + " m)").c_str());
-  });
+  }, true);
   CLI::App* euclid = cluster->add_subcommand("euclidean", "Euclidean clustering: connected components closer than a tolerance");
   euclid->add_option("--tolerance", a->tolerance, "Joining distance in metres")->capture_default_str();
   euclid->add_option("--min-size", a->min_size, "Smaller clusters become noise")->capture_default_str();
   euclid->add_option("--max-size", a->max_size, "Larger clusters become noise");
   bind(euclid, "cluster euclidean", [](Cloud& c, const Args& x) {
     return Clusters(c, traits::EuclideanClusters(c, x.tolerance, x.min_size, x.max_size), "euclidean");
-  });
+  }, true);
 }
 
 }  // namespace phenorig::app

@@ -44,13 +44,15 @@ Eigen::Matrix3d Covariance(const std::vector<Eigen::Vector3f>& points, const uin
 std::vector<bool> StatisticalOutliers(const Cloud& cloud, int k, double std_ratio) {
   const KdTree tree(cloud.xyz);
   std::vector<double> mean_distance(cloud.size());
-  ParallelFor(cloud.size(), [&](size_t i) {
+  ParallelChunks(cloud.size(), [&](size_t begin, size_t end) {
     std::vector<uint32_t> idx(k + 1);
     std::vector<float> d2(k + 1);
-    const size_t found = tree.Knn(cloud.xyz[i], k + 1, idx.data(), d2.data());
-    double sum = 0;
-    for (size_t j = 1; j < found; ++j) sum += std::sqrt(d2[j]);  // j = 0 is the point itself
-    mean_distance[i] = found > 1 ? sum / static_cast<double>(found - 1) : 0;
+    for (size_t i = begin; i < end; ++i) {
+      const size_t found = tree.Knn(cloud.xyz[i], k + 1, idx.data(), d2.data());
+      double sum = 0;
+      for (size_t j = 1; j < found; ++j) sum += std::sqrt(d2[j]);  // j = 0 is the point itself
+      mean_distance[i] = found > 1 ? sum / static_cast<double>(found - 1) : 0;
+    }
   });
   return KeepBelowThreshold(mean_distance, std_ratio);
 }
@@ -59,10 +61,12 @@ std::vector<bool> RadiusOutliers(const Cloud& cloud, double radius_m, int min_ne
   const KdTree tree(cloud.xyz);
   std::vector<bool> keep(cloud.size());
   std::vector<char> flags(cloud.size());
-  ParallelFor(cloud.size(), [&](size_t i) {
+  ParallelChunks(cloud.size(), [&](size_t begin, size_t end) {
     std::vector<uint32_t> found;
-    tree.Radius(cloud.xyz[i], static_cast<float>(radius_m), found);
-    flags[i] = static_cast<int>(found.size()) - 1 >= min_neighbours;
+    for (size_t i = begin; i < end; ++i) {
+      tree.Radius(cloud.xyz[i], static_cast<float>(radius_m), found);
+      flags[i] = static_cast<int>(found.size()) - 1 >= min_neighbours;
+    }
   });
   for (size_t i = 0; i < keep.size(); ++i) keep[i] = flags[i] != 0;
   return keep;
@@ -71,15 +75,18 @@ std::vector<bool> RadiusOutliers(const Cloud& cloud, double radius_m, int min_ne
 std::vector<bool> PlaneFitOutliers(const Cloud& cloud, int k, double std_ratio) {
   const KdTree tree(cloud.xyz);
   std::vector<double> distance(cloud.size());
-  ParallelFor(cloud.size(), [&](size_t i) {
+  ParallelChunks(cloud.size(), [&](size_t begin, size_t end) {
     std::vector<uint32_t> idx(k);
     std::vector<float> d2(k);
-    const size_t found = tree.Knn(cloud.xyz[i], k, idx.data(), d2.data());
-    if (found < 3) return;
-    Eigen::Vector3d mean;
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Covariance(cloud.xyz, idx.data(), found, &mean));
-    const Eigen::Vector3d normal = eig.eigenvectors().col(0);
-    distance[i] = std::abs((cloud.xyz[i].cast<double>() - mean).dot(normal));
+    for (size_t i = begin; i < end; ++i) {
+      const size_t found = tree.Knn(cloud.xyz[i], k, idx.data(), d2.data());
+      if (found < 3) continue;
+      Eigen::Vector3d mean;
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+      eig.computeDirect(Covariance(cloud.xyz, idx.data(), found, &mean));
+      const Eigen::Vector3d normal = eig.eigenvectors().col(0);
+      distance[i] = std::abs((cloud.xyz[i].cast<double>() - mean).dot(normal));
+    }
   });
   return KeepBelowThreshold(distance, std_ratio);
 }
@@ -87,17 +94,19 @@ std::vector<bool> PlaneFitOutliers(const Cloud& cloud, int k, double std_ratio) 
 std::vector<Eigen::Vector3f> EstimateNormals(const Cloud& cloud, int k) {
   const KdTree tree(cloud.xyz);
   std::vector<Eigen::Vector3f> normals(cloud.size(), Eigen::Vector3f::UnitZ());
-  ParallelFor(cloud.size(), [&](size_t i) {
+  ParallelChunks(cloud.size(), [&](size_t begin, size_t end) {
     std::vector<uint32_t> idx(k);
     std::vector<float> d2(k);
-    const size_t found = tree.Knn(cloud.xyz[i], k, idx.data(), d2.data());
-    if (found < 3) return;
-    Eigen::Vector3d mean;
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-    eig.computeDirect(Covariance(cloud.xyz, idx.data(), found, &mean));
-    Eigen::Vector3f n = eig.eigenvectors().col(0).cast<float>().normalized();
-    if (n.z() < 0) n = -n;
-    normals[i] = n;
+    for (size_t i = begin; i < end; ++i) {
+      const size_t found = tree.Knn(cloud.xyz[i], k, idx.data(), d2.data());
+      if (found < 3) continue;
+      Eigen::Vector3d mean;
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+      eig.computeDirect(Covariance(cloud.xyz, idx.data(), found, &mean));
+      Eigen::Vector3f n = eig.eigenvectors().col(0).cast<float>().normalized();
+      if (n.z() < 0) n = -n;
+      normals[i] = n;
+    }
   });
   return normals;
 }

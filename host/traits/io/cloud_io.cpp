@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "ply_binary.hpp"
 #include "ply_header.hpp"
 #include "text_cloud.hpp"
 
@@ -151,6 +152,11 @@ Result<Cloud> ReadCloud(const std::string& path, const ReadOptions& options, Rea
     for (const PlyElement& e : header->elements) has_vertex = has_vertex || e.name == "vertex";
     if (!has_vertex) return Fail(ErrorCode::kInvalidArgument, path + ": no 'vertex' element in the PLY header");
     if (auto body = CheckPlyBody(path, *header); !body) return tl::unexpected(body.error());
+    if (BinaryPlyFastPath(*header)) {
+      auto cloud = ReadBinaryPly(path, *header);
+      if (!cloud) return cloud;
+      return Finish(path, std::move(*cloud), options, report);
+    }
     pcl::PLYReader reader;
     if (reader.read(path, blob) < 0)
       return Fail(ErrorCode::kInvalidArgument, path + ": PCL could not parse the PLY data (malformed values?)");
@@ -183,17 +189,18 @@ Result<void> WritePly(const std::string& path, const Cloud& cloud) {
     if (cloud.has_rgb()) out << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
     for (const auto& [name, values] : cloud.scalars) out << "property float " << name << "\n";
     out << "end_header\n";
-    // Records are little-endian: this host is (x86-64 and the usual ARM boards).
-    std::vector<char> row;
+    // Records are little-endian: this host is (x86-64 and the usual ARM boards). Built into one
+    // buffer and written at once: a write per point costs more than the data.
+    size_t stride = 12 + (cloud.has_normals() ? 12 : 0) + (cloud.has_rgb() ? 3 : 0) + 4 * cloud.scalars.size();
+    std::vector<char> buffer(stride * cloud.size());
+    char* w = buffer.data();
     for (size_t i = 0; i < cloud.size(); ++i) {
-      row.clear();
-      auto put = [&row](const void* p, size_t n) { row.insert(row.end(), static_cast<const char*>(p), static_cast<const char*>(p) + n); };
-      put(cloud.xyz[i].data(), 12);
-      if (cloud.has_normals()) put(cloud.normals[i].data(), 12);
-      if (cloud.has_rgb()) put(cloud.rgb[i].data(), 3);
-      for (const auto& [name, values] : cloud.scalars) put(&values[i], 4);
-      out.write(row.data(), static_cast<std::streamsize>(row.size()));
+      std::memcpy(w, cloud.xyz[i].data(), 12), w += 12;
+      if (cloud.has_normals()) std::memcpy(w, cloud.normals[i].data(), 12), w += 12;
+      if (cloud.has_rgb()) std::memcpy(w, cloud.rgb[i].data(), 3), w += 3;
+      for (const auto& [name, values] : cloud.scalars) std::memcpy(w, &values[i], 4), w += 4;
     }
+    out.write(buffer.data(), static_cast<std::streamsize>(buffer.size()));
     out.flush();
     if (!out) {
       std::filesystem::remove(tmp);

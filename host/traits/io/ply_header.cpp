@@ -84,6 +84,7 @@ Result<PlyHeader> ReadPlyHeader(const std::string& path) {
         if (p.count_bytes == 0 || p.bytes == 0) return bad("unknown list types '" + count_type + " " + item_type + "'");
       } else {
         words >> p.name;
+        p.type = type;
         p.bytes = TypeBytes(type);
         if (p.bytes == 0) return bad("unknown property type '" + type + "' for '" + p.name + "'");
       }

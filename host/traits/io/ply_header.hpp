@@ -11,6 +11,7 @@ namespace phenorig::traits {
 
 struct PlyProperty {
   std::string name;
+  std::string type;     // char, uchar, short, ushort, int, uint, float, double (or the intN names)
   int bytes = 0;        // size of a scalar property, or of a list's items
   bool list = false;
   int count_bytes = 0;  // size of a list's count

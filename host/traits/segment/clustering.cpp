@@ -39,11 +39,13 @@ Clustering Dbscan(const Cloud& cloud, double eps_m, int min_points) {
   std::vector<char> core(n, 0);
   const float eps2 = static_cast<float>(eps_m * eps_m);
   const size_t k = static_cast<size_t>(std::max(1, min_points));
-  ParallelFor(n, [&](size_t i) {
+  ParallelChunks(n, [&](size_t begin, size_t end) {
     std::vector<uint32_t> idx(k);
     std::vector<float> d2(k);
-    const size_t found = tree.Knn(cloud.xyz[i], k, idx.data(), d2.data());
-    core[i] = found == k && d2[k - 1] <= eps2;
+    for (size_t i = begin; i < end; ++i) {
+      const size_t found = tree.Knn(cloud.xyz[i], k, idx.data(), d2.data());
+      core[i] = found == k && d2[k - 1] <= eps2;
+    }
   });
   // Then grow clusters from core points only; a non-core point reached is a border point of
   // the first cluster that reaches it.
