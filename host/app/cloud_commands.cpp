@@ -107,7 +107,7 @@ int RunStep(const Args& a, const char* name, const Step& step, bool neighbours) 
   }
   const double took = Seconds(t1);
   if (big) std::fprintf(stderr, "writing %s\n", a.out.c_str());
-  if (auto ok = traits::WritePly(a.out, *cloud); !ok) {
+  if (auto ok = traits::WriteCloud(a.out, *cloud); !ok) {
     std::cerr << "phenorig " << name << ": " << ok.error().message << "\n";
     return 1;
   }
@@ -117,7 +117,7 @@ int RunStep(const Args& a, const char* name, const Step& step, bool neighbours) 
 
 void InOut(CLI::App* c, Args& a) {
   c->add_option("in", a.in, "Input cloud (.ply, .pcd, .xyz, .csv, .txt)")->required();
-  c->add_option("out", a.out, "Output cloud (binary PLY)")->required();
+  c->add_option("out", a.out, "Output cloud: binary PLY, or CSV for .csv, .xyz, .txt")->required();
   c->add_option("--columns", a.columns, "Column spec of a text input, e.g. x,y,z,r,g,b");
 }
 

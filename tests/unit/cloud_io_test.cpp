@@ -133,6 +133,22 @@ TEST_F(CloudIo, OurPlyRoundTripsEveryField) {
   EXPECT_FALSE(std::filesystem::exists(Path("out.ply.tmp")));
 }
 
+TEST_F(CloudIo, CsvRoundTripsEveryField) {
+  Cloud c;
+  for (int i = 0; i < 100; ++i) {
+    c.xyz.emplace_back(i * 1e-3f, 0.5f, -0.25f);
+    c.rgb.push_back({static_cast<uint8_t>(i), 2, 3});
+  }
+  c.scalars["label"] = std::vector<float>(100, 4.0f);
+  ASSERT_TRUE(WriteCloud(Path("out.csv"), c));
+  auto back = ReadCloud(Path("out.csv"));
+  ASSERT_TRUE(back) << back.error().message;
+  ASSERT_EQ(back->size(), 100u);
+  EXPECT_EQ(back->xyz[77], c.xyz[77]) << "9 significant digits carry a float exactly";
+  EXPECT_EQ(back->rgb[42], c.rgb[42]);
+  EXPECT_EQ(back->scalars.at("label")[3], 4.0f);
+}
+
 TEST_F(CloudIo, TruncatedBinaryPlyNamesTheElementAndCount) {
   std::string body;
   for (int i = 0; i < 5; ++i) body += Bytes(1.f) + Bytes(2.f) + Bytes(3.f);

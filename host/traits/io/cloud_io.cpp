@@ -177,6 +177,60 @@ Result<Cloud> ReadCloud(const std::string& path, const ReadOptions& options, Rea
   return Finish(path, std::move(*cloud), options, report);
 }
 
+namespace {
+// Makes `tmp` the file at `path`: fsync first, so a crash leaves the old file or the whole new one.
+Result<void> Commit(const std::string& tmp, const std::string& path) {
+  const int fd = open(tmp.c_str(), O_RDONLY);
+  if (fd >= 0) {
+    fsync(fd);
+    close(fd);
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) return Fail(ErrorCode::kIo, path + ": " + ec.message());
+  return {};
+}
+}  // namespace
+
+Result<void> WriteCsv(const std::string& path, const Cloud& cloud) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    if (!out) return Fail(ErrorCode::kIo, path + ": cannot write (" + std::strerror(errno) + ")");
+    out << "x,y,z";
+    if (cloud.has_normals()) out << ",nx,ny,nz";
+    if (cloud.has_rgb()) out << ",r,g,b";
+    for (const auto& [name, values] : cloud.scalars) out << "," << name;
+    out << "\n";
+    char line[64];
+    for (size_t i = 0; i < cloud.size(); ++i) {
+      std::snprintf(line, sizeof line, "%.9g,%.9g,%.9g", cloud.xyz[i].x(), cloud.xyz[i].y(), cloud.xyz[i].z());
+      out << line;
+      if (cloud.has_normals()) {
+        std::snprintf(line, sizeof line, ",%.7g,%.7g,%.7g", cloud.normals[i].x(), cloud.normals[i].y(), cloud.normals[i].z());
+        out << line;
+      }
+      if (cloud.has_rgb()) out << "," << int(cloud.rgb[i][0]) << "," << int(cloud.rgb[i][1]) << "," << int(cloud.rgb[i][2]);
+      for (const auto& [name, values] : cloud.scalars) {
+        std::snprintf(line, sizeof line, ",%.9g", values[i]);
+        out << line;
+      }
+      out << "\n";
+    }
+    out.flush();
+    if (!out) {
+      std::filesystem::remove(tmp);
+      return Fail(ErrorCode::kIo, path + ": write failed (" + std::strerror(errno) + "); nothing was replaced");
+    }
+  }
+  return Commit(tmp, path);
+}
+
+Result<void> WriteCloud(const std::string& path, const Cloud& cloud) {
+  const std::string ext = Extension(path);
+  return ext == ".csv" || ext == ".xyz" || ext == ".txt" ? WriteCsv(path, cloud) : WritePly(path, cloud);
+}
+
 Result<void> WritePly(const std::string& path, const Cloud& cloud) {
   const std::string tmp = path + ".tmp";
   {
@@ -207,16 +261,7 @@ Result<void> WritePly(const std::string& path, const Cloud& cloud) {
       return Fail(ErrorCode::kIo, path + ": write failed (" + std::strerror(errno) + "); nothing was replaced");
     }
   }
-  // fsync before rename, so a crash leaves the old file or the whole new one, never half of it.
-  const int fd = open(tmp.c_str(), O_RDONLY);
-  if (fd >= 0) {
-    fsync(fd);
-    close(fd);
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) return Fail(ErrorCode::kIo, path + ": " + ec.message());
-  return {};
+  return Commit(tmp, path);
 }
 
 }  // namespace phenorig::traits

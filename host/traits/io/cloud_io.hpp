@@ -29,5 +29,9 @@ struct ReadReport {
 Result<Cloud> ReadCloud(const std::string& path, const ReadOptions& options = {}, ReadReport* report = nullptr);
 // Binary little-endian PLY: x y z (float), nx ny nz, red green blue, then each scalar as float.
 Result<void> WritePly(const std::string& path, const Cloud& cloud);
+// CSV with a header line: x,y,z[,nx,ny,nz][,r,g,b][,scalar...]; readable back by ReadCloud.
+Result<void> WriteCsv(const std::string& path, const Cloud& cloud);
+// By extension: .csv, .xyz or .txt as CSV, anything else as binary PLY.
+Result<void> WriteCloud(const std::string& path, const Cloud& cloud);
 
 }  // namespace phenorig::traits
