@@ -5,7 +5,7 @@ namespace phenorig::traits {
 KdTree::KdTree(const std::vector<Eigen::Vector3f>& points) : adaptor_{points} {
   // Leaves of 24 points: measured 5% faster than 16 and 8% faster than 8 for k = 20 queries on a
   // million-point plant scene (a hash grid we tried instead was 40% slower there).
-  tree_ = std::make_unique<Tree>(3, adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(32));
+  tree_ = std::make_unique<Tree>(3, adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(24));
   tree_->buildIndex();
 }
 
