@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libgmock-dev
   libeigen3-dev libpcl-dev libcgal-dev libnanoflann-dev  # the trait engine
   python3-open3d                                # peer: Open3D reads what we write
+  libaravis-dev aravis-tools-cli                # GigE Vision / USB3 Vision cameras, and arv-tool as a peer
   clang libclang-rt-14-dev                      # libFuzzer and the sanitizers
   gcc-arm-none-eabi libnewlib-arm-none-eabi     # the Cortex-M image
   mbpoll python3-pymodbus socat                 # peers and the RTU pty pair

@@ -184,7 +184,7 @@ TEST_F(CloudIo, NonFiniteCoordinatesAreDroppedWithACountOrRefused) {
   ASSERT_TRUE(c) << c.error().message;
   EXPECT_EQ(c->size(), 1u);
   EXPECT_EQ(report.non_finite_dropped, 2u);
-  EXPECT_EQ(Error(path, {.drop_non_finite = false}),
+  EXPECT_EQ(Error(path, {.drop_non_finite = false, .columns = ""}),
             ": 2 points have NaN or infinite coordinates (the first is point 1); allow dropping them to go on");
 }
 

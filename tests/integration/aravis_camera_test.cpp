@@ -1,0 +1,104 @@
+// The Aravis driver against the simulated GigE Vision camera on loopback: discovery, features,
+// software triggers with the frames' content checked, timeouts, and a camera that vanishes.
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "camera/aravis/aravis_camera.hpp"
+#include "camera/sim/sim_gige_camera.hpp"
+
+namespace phenorig::camera {
+namespace {
+
+// Each frame: every pixel of row y is (frame number * 16 + y) mod 256, so a test can tell
+// frames and rows apart.
+struct Pattern {
+  int frames = 0;
+  void operator()(const SimImage& im) {
+    ++frames;
+    for (int y = 0; y < im.height; ++y)
+      for (int x = 0; x < im.width; ++x) im.data[static_cast<size_t>(y) * im.width + x] = static_cast<uint8_t>(frames * 16 + y);
+  }
+};
+
+TEST(AravisCamera, SoftwareTriggeredFramesCarryTheirContent) {
+  auto sim = SimGigECamera::Start("PHENOT1");
+  ASSERT_TRUE(sim) << sim.error().message;
+  auto pattern = std::make_shared<Pattern>();
+  (*sim)->SetFill([pattern](const SimImage& im) { (*pattern)(im); });
+  (*sim)->SetTriggerFrequency(200);
+  auto cam = OpenAravisCamera("PHENOT1");
+  ASSERT_TRUE(cam) << cam.error().message;
+  EXPECT_EQ((*cam)->Info().id, "Aravis-Fake-PHENOT1");
+  ASSERT_TRUE((*cam)->SetTrigger({TriggerMode::kSoftware}));
+  ASSERT_TRUE((*cam)->SetExposureUs(2000));
+  ASSERT_TRUE((*cam)->Start());
+  uint64_t last_id = 0;
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_TRUE((*cam)->SoftwareTrigger());
+    auto f = (*cam)->Grab(std::chrono::milliseconds(3000));
+    ASSERT_TRUE(f) << f.error().message;
+    EXPECT_EQ(f->width, 512);
+    EXPECT_EQ(f->height, 512);
+    EXPECT_EQ(f->source_format, "Mono8");
+    ASSERT_EQ(f->rgb.size(), 512u * 512 * 3);
+    // Row 10 of the frame that was filled: grey (R = G = B), the pattern's value.
+    const uint8_t v = f->rgb[(10 * 512 + 7) * 3];
+    EXPECT_EQ(f->rgb[(10 * 512 + 7) * 3 + 1], v);
+    EXPECT_EQ(static_cast<uint8_t>(v - 10), static_cast<uint8_t>(f->rgb[(0 * 512 + 7) * 3])) << "rows differ by one";
+    // Frame ids start near 65400 and wrap; only their order matters.
+    if (k > 0) EXPECT_NE(f->frame_id, last_id);
+    last_id = f->frame_id;
+  }
+  EXPECT_GE(pattern->frames, 3);
+}
+
+TEST(AravisCamera, NoTriggerMeansATimeoutNotAHang) {
+  auto sim = SimGigECamera::Start("PHENOT2");
+  ASSERT_TRUE(sim);
+  auto cam = OpenAravisCamera("PHENOT2");
+  ASSERT_TRUE(cam);
+  ASSERT_TRUE((*cam)->SetTrigger({TriggerMode::kSoftware}));
+  ASSERT_TRUE((*cam)->Start());
+  const auto t0 = std::chrono::steady_clock::now();
+  auto f = (*cam)->Grab(std::chrono::milliseconds(300));
+  ASSERT_FALSE(f);
+  EXPECT_EQ(f.error().code, ErrorCode::kTimeout);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(3));
+}
+
+TEST(AravisCamera, AVanishedCameraIsNamedAsSuch) {
+  auto sim = SimGigECamera::Start("PHENOT3");
+  ASSERT_TRUE(sim);
+  auto cam = OpenAravisCamera("PHENOT3");
+  ASSERT_TRUE(cam);
+  ASSERT_TRUE((*cam)->SetTrigger({TriggerMode::kSoftware}));
+  ASSERT_TRUE((*cam)->Start());
+  sim->reset();  // unplugged
+  auto f = (*cam)->Grab(std::chrono::milliseconds(300));
+  ASSERT_FALSE(f);
+  EXPECT_EQ(f.error().code, ErrorCode::kConnection) << f.error().message;
+  EXPECT_NE(f.error().message.find("unplugged"), std::string::npos) << f.error().message;
+}
+
+TEST(AravisCamera, DiscoveryFeaturesAndUnknownIds) {
+  auto sim = SimGigECamera::Start("PHENOT4");
+  ASSERT_TRUE(sim);
+  bool listed = false;
+  for (const CameraInfo& c : ListAravisCameras()) listed = listed || (c.serial == "PHENOT4" && c.address == "127.0.0.1");
+  EXPECT_TRUE(listed);
+  auto cam = OpenAravisCamera("PHENOT4");
+  ASSERT_TRUE(cam);
+  auto features = (*cam)->Features();
+  ASSERT_TRUE(features);
+  bool model = false;
+  for (const auto& [name, value] : *features) model = model || (name == "DeviceModelName" && value == "Fake");
+  EXPECT_TRUE(model);
+  EXPECT_FALSE((*cam)->SetPixelFormat("NoSuchFormat"));
+  auto missing = OpenAravisCamera("NOPE-404");
+  ASSERT_FALSE(missing);
+  EXPECT_NE(missing.error().message.find("camera 'NOPE-404' not found"), std::string::npos) << missing.error().message;
+}
+
+}  // namespace
+}  // namespace phenorig::camera
