@@ -22,11 +22,14 @@ target_include_directories(phenorig_traits PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${
 find_package(Threads REQUIRED)
 target_link_libraries(phenorig_traits PUBLIC phenorig_util Eigen3::Eigen Threads::Threads PRIVATE ${PCL_LIBRARIES} CGAL::CGAL)
 
-add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp app/traits_command.cpp app/cloud_commands.cpp)
-target_link_libraries(phenorig PRIVATE phenorig_rig phenorig_plc phenorig_traits CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # Cameras: the Aravis driver (GigE Vision, USB3 Vision) and the simulated GigE camera.
 add_library(phenorig_camera STATIC camera/aravis/aravis_camera.cpp camera/aravis/pixel_convert.cpp
   camera/sim/sim_gige_camera.cpp)
 target_include_directories(phenorig_camera PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(phenorig_camera PUBLIC phenorig_util PkgConfig::ARAVIS)
+
+add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp app/traits_command.cpp app/cloud_commands.cpp
+  app/camera_command.cpp)
+target_link_libraries(phenorig PRIVATE phenorig_rig phenorig_plc phenorig_traits phenorig_camera CLI11::CLI11
+  nlohmann_json::nlohmann_json)

@@ -3,6 +3,7 @@
 
 #include <iostream>
 
+#include "camera_command.hpp"
 #include "cloud_commands.hpp"
 #include "traits_command.hpp"
 #include "turntable_command.hpp"
@@ -16,6 +17,7 @@ int main(int argc, char** argv) {
   phenorig::app::AddTraitsCommand(app, &exit_code);
   phenorig::app::AddPlatformCommand(app, &exit_code);
   phenorig::app::AddCloudCommands(app, &exit_code);
+  phenorig::app::AddCameraCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

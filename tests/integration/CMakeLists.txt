@@ -1,7 +1,7 @@
 # The host's client against the firmware's sim port over loopback Modbus TCP and an RTU pty pair.
 add_executable(integration_tests turntable_link_test.cpp link_fault_test.cpp turntable_cli_test.cpp
-  modbus_wire_test.cpp traits_cli_test.cpp aravis_camera_test.cpp)
-target_link_libraries(integration_tests PRIVATE phenorig_plc phenorig_traits phenorig_camera nlohmann_json::nlohmann_json GTest::gtest_main)
+  modbus_wire_test.cpp traits_cli_test.cpp)
+target_link_libraries(integration_tests PRIVATE phenorig_plc phenorig_traits nlohmann_json::nlohmann_json GTest::gtest_main)
 target_include_directories(integration_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
 target_compile_definitions(integration_tests PRIVATE PHENORIG_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
                                                      PHENORIG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -10,3 +10,12 @@ gtest_discover_tests(integration_tests TEST_PREFIX "integration." DISCOVERY_TIME
                      PROPERTIES TIMEOUT 120)
 add_test(NAME integration.linux_port_without_gpio
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/linux_port_no_gpio_test.sh $<TARGET_FILE:turntable-linux>)
+
+# Camera tests: each starts a simulated GigE camera on the loopback's GVCP port, so they run one
+# at a time (RESOURCE_LOCK), never beside another test that does the same.
+add_executable(camera_tests aravis_camera_test.cpp)
+target_link_libraries(camera_tests PRIVATE phenorig_camera GTest::gtest_main)
+target_compile_definitions(camera_tests PRIVATE PHENORIG_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(camera_tests phenorig)
+gtest_discover_tests(camera_tests TEST_PREFIX "integration." DISCOVERY_TIMEOUT 30
+                     PROPERTIES TIMEOUT 120 RESOURCE_LOCK gige_loopback)

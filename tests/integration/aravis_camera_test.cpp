@@ -2,6 +2,7 @@
 // software triggers with the frames' content checked, timeouts, and a camera that vanishes.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <thread>
 
 #include "camera/aravis/aravis_camera.hpp"
@@ -98,6 +99,28 @@ TEST(AravisCamera, DiscoveryFeaturesAndUnknownIds) {
   auto missing = OpenAravisCamera("NOPE-404");
   ASSERT_FALSE(missing);
   EXPECT_NE(missing.error().message.find("camera 'NOPE-404' not found"), std::string::npos) << missing.error().message;
+}
+
+TEST(CameraCli, GrabWritesAFrameAndUnknownCamerasAreNamed) {
+  const std::string out = "/tmp/phenorig-grab-" + std::to_string(getpid()) + ".ppm";
+  FILE* p = popen((std::string(PHENORIG_BIN_DIR) + "/phenorig camera grab --simulate --out " + out + " 2>&1").c_str(), "r");
+  char line[512] = {0};
+  std::fgets(line, sizeof line, p);
+  EXPECT_EQ(WEXITSTATUS(pclose(p)), 0) << line;
+  FILE* f = std::fopen(out.c_str(), "rb");
+  ASSERT_NE(f, nullptr) << line;
+  char magic[3] = {0};
+  int w = 0, h = 0;
+  EXPECT_EQ(std::fscanf(f, "%2s %d %d", magic, &w, &h), 3);
+  std::fclose(f);
+  std::remove(out.c_str());
+  EXPECT_STREQ(magic, "P6");
+  EXPECT_EQ(w, 512);
+  EXPECT_EQ(h, 512);
+  p = popen((std::string(PHENORIG_BIN_DIR) + "/phenorig camera grab --camera NOPE-1 2>&1").c_str(), "r");
+  std::fgets(line, sizeof line, p);
+  EXPECT_EQ(WEXITSTATUS(pclose(p)), 1);
+  EXPECT_NE(std::string(line).find("camera 'NOPE-1' not found"), std::string::npos) << line;
 }
 
 }  // namespace

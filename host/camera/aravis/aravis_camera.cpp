@@ -87,12 +87,16 @@ class AravisCamera : public Camera {
   Result<void> Start() override {
     GError* e = nullptr;
     if (stream_ == nullptr) {
+      ArvDevice* device = arv_camera_get_device(camera_);
+      // The packet socket needs privileges and does not see loopback streams between processes:
+      // plain UDP sockets work everywhere, at a small cost in CPU.
+      if (ARV_IS_GV_DEVICE(device))
+        arv_gv_device_set_stream_options(ARV_GV_DEVICE(device), ARV_GV_STREAM_OPTION_PACKET_SOCKET_DISABLED);
       stream_ = arv_camera_create_stream(camera_, nullptr, nullptr, &e);
       if (stream_ == nullptr) return Fail(ErrorCode::kConnection, info_.id + ": cannot open the stream: " + Take(e));
-      if (ARV_IS_GV_STREAM(stream_)) {
-        // Loopback and most NICs here: the packet socket needs privileges we do not have.
-        g_object_set(stream_, "packet-socket-enabled", FALSE, "packet-resend", ARV_GV_STREAM_PACKET_RESEND_ALWAYS, nullptr);
-      }
+      if (ARV_IS_GV_STREAM(stream_))
+        g_object_set(stream_, "packet-resend", ARV_GV_STREAM_PACKET_RESEND_ALWAYS, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_AUTO,
+                     "frame-retention", 1000000, nullptr);
     }
     const guint payload = arv_camera_get_payload(camera_, &e);
     if (e) return Fail(ErrorCode::kConnection, info_.id + ": payload size: " + Take(e));
