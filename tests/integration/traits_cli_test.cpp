@@ -7,24 +7,13 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "shell.hpp"
 #include "traits/io/cloud_io.hpp"
 
 namespace {
 
-struct Output {
-  int status;
-  std::string text;
-};
-
-Output Shell(const std::string& command) {
-  Output r{0, ""};
-  FILE* p = popen((command + " 2>&1").c_str(), "r");
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.text.append(buf.data(), n);
-  r.status = WEXITSTATUS(pclose(p));
-  return r;
-}
+using phenorig::testing::Output;
+using phenorig::testing::Shell;
 
 const std::string kCli = PHENORIG_BIN_DIR "/phenorig";
 

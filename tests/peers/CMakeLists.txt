@@ -7,4 +7,5 @@ set_tests_properties(peers.mbpoll peers.pymodbus PROPERTIES SKIP_RETURN_CODE 77 
 # Open3D reads the clouds the trait engine writes.
 add_executable(peer_tests open3d_ply_test.cpp open3d_filters_test.cpp)
 target_link_libraries(peer_tests PRIVATE phenorig_traits GTest::gtest_main)
+target_include_directories(peer_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
 gtest_discover_tests(peer_tests TEST_PREFIX "peers." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)

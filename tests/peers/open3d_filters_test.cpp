@@ -8,21 +8,14 @@
 #include <sstream>
 
 #include "traits/filter/outliers.hpp"
+#include "shell.hpp"
 #include "traits/io/cloud_io.hpp"
 #include "traits/segment/clustering.hpp"
 
 namespace phenorig::traits {
 namespace {
 
-std::string Python(const std::string& code) {
-  std::string out;
-  FILE* p = popen(("/usr/bin/python3 -c \"" + code + "\" 2>&1").c_str(), "r");
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  pclose(p);
-  return out;
-}
+std::string Python(const std::string& code) { return phenorig::testing::Shell("/usr/bin/python3 -c \"" + code + "\"").text; }
 
 class Open3dFilters : public ::testing::Test {
  protected:

@@ -6,20 +6,13 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "shell.hpp"
 #include "traits/io/cloud_io.hpp"
 
 namespace phenorig::traits {
 namespace {
 
-std::string Shell(const std::string& command) {
-  std::string out;
-  FILE* p = popen((command + " 2>&1").c_str(), "r");
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  pclose(p);
-  return out;
-}
+std::string Shell(const std::string& command) { return phenorig::testing::Shell(command).text; }
 
 TEST(Open3dPeer, ReadsOurBinaryPly) {
   if (Shell("/usr/bin/python3 -c 'import open3d'").find("Error") != std::string::npos)

@@ -72,9 +72,11 @@ std::vector<bool> RadiusOutliers(const Cloud& cloud, double radius_m, int min_ne
   return keep;
 }
 
-std::vector<bool> PlaneFitOutliers(const Cloud& cloud, int k, double std_ratio) {
+namespace {
+// For each point, the least-squares plane of its k nearest points: fn(i, centroid, unit normal).
+template <class F>
+void ForEachLocalPlane(const Cloud& cloud, int k, F&& fn) {
   const KdTree tree(cloud.xyz);
-  std::vector<double> distance(cloud.size());
   ParallelChunks(cloud.size(), [&](size_t begin, size_t end) {
     std::vector<uint32_t> idx(k);
     std::vector<float> d2(k);
@@ -84,29 +86,25 @@ std::vector<bool> PlaneFitOutliers(const Cloud& cloud, int k, double std_ratio) 
       Eigen::Vector3d mean;
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
       eig.computeDirect(Covariance(cloud.xyz, idx.data(), found, &mean));
-      const Eigen::Vector3d normal = eig.eigenvectors().col(0);
-      distance[i] = std::abs((cloud.xyz[i].cast<double>() - mean).dot(normal));
+      fn(i, mean, Eigen::Vector3d(eig.eigenvectors().col(0)));
     }
+  });
+}
+}  // namespace
+
+std::vector<bool> PlaneFitOutliers(const Cloud& cloud, int k, double std_ratio) {
+  std::vector<double> distance(cloud.size());
+  ForEachLocalPlane(cloud, k, [&](size_t i, const Eigen::Vector3d& mean, const Eigen::Vector3d& normal) {
+    distance[i] = std::abs((cloud.xyz[i].cast<double>() - mean).dot(normal));
   });
   return KeepBelowThreshold(distance, std_ratio);
 }
 
 std::vector<Eigen::Vector3f> EstimateNormals(const Cloud& cloud, int k) {
-  const KdTree tree(cloud.xyz);
   std::vector<Eigen::Vector3f> normals(cloud.size(), Eigen::Vector3f::UnitZ());
-  ParallelChunks(cloud.size(), [&](size_t begin, size_t end) {
-    std::vector<uint32_t> idx(k);
-    std::vector<float> d2(k);
-    for (size_t i = begin; i < end; ++i) {
-      const size_t found = tree.Knn(cloud.xyz[i], k, idx.data(), d2.data());
-      if (found < 3) continue;
-      Eigen::Vector3d mean;
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-      eig.computeDirect(Covariance(cloud.xyz, idx.data(), found, &mean));
-      Eigen::Vector3f n = eig.eigenvectors().col(0).cast<float>().normalized();
-      if (n.z() < 0) n = -n;
-      normals[i] = n;
-    }
+  ForEachLocalPlane(cloud, k, [&](size_t i, const Eigen::Vector3d&, const Eigen::Vector3d& normal) {
+    Eigen::Vector3f n = normal.cast<float>().normalized();
+    normals[i] = n.z() < 0 ? Eigen::Vector3f(-n) : n;
   });
   return normals;
 }
