@@ -15,7 +15,8 @@ add_test(NAME integration.linux_port_without_gpio
 # at a time (RESOURCE_LOCK), never beside another test that does the same.
 add_executable(camera_tests aravis_camera_test.cpp)
 target_link_libraries(camera_tests PRIVATE phenorig_camera GTest::gtest_main)
-target_compile_definitions(camera_tests PRIVATE PHENORIG_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+target_compile_definitions(camera_tests PRIVATE PHENORIG_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                                                PHENORIG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(camera_tests phenorig)
 gtest_discover_tests(camera_tests TEST_PREFIX "integration." DISCOVERY_TIMEOUT 30
                      PROPERTIES TIMEOUT 120 RESOURCE_LOCK gige_loopback)

@@ -54,6 +54,26 @@ TEST(AravisCamera, SoftwareTriggeredFramesCarryTheirContent) {
   EXPECT_GE(pattern->frames, 3);
 }
 
+TEST(AravisCamera, LineTriggerThroughTheSimCameraXml) {
+  // The host sets up a hardware trigger on Line0, as on the real rig; the simulated line pulses.
+  auto sim = SimGigECamera::Start("PHENOT5", PHENORIG_SOURCE_DIR "/rigs/sim-camera.xml");
+  ASSERT_TRUE(sim) << sim.error().message;
+  (*sim)->SetTriggerFrequency(200);
+  auto cam = OpenAravisCamera("PHENOT5");
+  ASSERT_TRUE(cam) << cam.error().message;
+  // Our XML is the one served: it has no Software trigger source, only the line.
+  EXPECT_FALSE((*cam)->SetTrigger({TriggerMode::kSoftware}));
+  ASSERT_TRUE((*cam)->SetTrigger({TriggerMode::kLine, "Line0", true}));
+  ASSERT_TRUE((*cam)->SetExposureUs(1000));
+  ASSERT_TRUE((*cam)->Start());
+  for (int k = 0; k < 3; ++k) {
+    (*sim)->PulseLine();
+    auto f = (*cam)->Grab(std::chrono::milliseconds(3000));
+    ASSERT_TRUE(f) << "pulse " << k << ": " << f.error().message;
+    EXPECT_EQ(f->width, 512);
+  }
+}
+
 TEST(AravisCamera, NoTriggerMeansATimeoutNotAHang) {
   auto sim = SimGigECamera::Start("PHENOT2");
   ASSERT_TRUE(sim);

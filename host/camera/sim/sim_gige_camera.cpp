@@ -35,6 +35,10 @@ void SimGigECamera::SetFill(Fill fill) {
                                    reinterpret_cast<ArvFakeCameraFillPattern>(&SimGigECamera::FillThunk), this);
 }
 
+void SimGigECamera::PulseLine() {
+  arv_fake_camera_write_register(arv_gv_fake_camera_get_fake_camera(fake_), ARV_FAKE_CAMERA_REGISTER_TRIGGER_SOFTWARE, 1);
+}
+
 void SimGigECamera::SetTriggerFrequency(double hz) {
   arv_fake_camera_set_trigger_frequency(arv_gv_fake_camera_get_fake_camera(fake_), hz);
 }

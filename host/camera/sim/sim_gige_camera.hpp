@@ -34,6 +34,9 @@ class SimGigECamera {
   void SetFill(Fill fill);
   // The fake camera's stream thread wakes this often (Aravis's default is 25 Hz).
   void SetTriggerFrequency(double hz);
+  // The simulated hardware line: with rigs/sim-camera.xml, whose TriggerSource Line0 is the fake
+  // camera's software source, this exposes one frame as a pulse on the camera's input would.
+  void PulseLine();
 
  private:
   SimGigECamera() = default;
