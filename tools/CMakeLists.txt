@@ -16,3 +16,10 @@ target_include_directories(phenorig_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(phenorig_synth PUBLIC phenorig_traits nlohmann_json::nlohmann_json)
 add_executable(plant-synth plant-synth/plant_synth_main.cpp)
 target_link_libraries(plant-synth PRIVATE phenorig_synth CLI11::CLI11)
+
+# rig-sim: the simulated rig (turntable firmware + GigE camera + trigger line) in one process.
+add_library(phenorig_rigsim STATIC rig-sim/rig_sim.cpp)
+target_include_directories(phenorig_rigsim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(phenorig_rigsim PUBLIC fw_sim phenorig_camera)
+add_executable(rig-sim rig-sim/rig_sim_main.cpp)
+target_link_libraries(rig-sim PRIVATE phenorig_rigsim phenorig_rig CLI11::CLI11)

@@ -3,6 +3,7 @@
 #include <arv.h>
 
 #include <cstring>
+#include <thread>
 
 #include "pixel_convert.hpp"
 
@@ -103,6 +104,10 @@ class AravisCamera : public Camera {
     for (int i = 0; i < 8; ++i) arv_stream_push_buffer(stream_, arv_buffer_new(payload, nullptr));
     arv_camera_start_acquisition(camera_, &e);
     if (e) return Fail(ErrorCode::kConnection, info_.id + ": cannot start acquisition: " + Take(e));
+    // Aravis gives no signal that its stream thread is reading yet: a frame triggered at once
+    // can arrive before it does and come back incomplete. A short settle avoids that; a turn
+    // starts long after anyway.
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
     return {};
   }
 

@@ -1,0 +1,56 @@
+// The whole simulated rig in one process: the turntable firmware on its simulated motor
+// (Modbus TCP), and the simulated GigE Vision camera on loopback, joined by the trigger line:
+// when the firmware raises its trigger output, the camera exposes, and the frame shows the
+// table at the angle latched with that pulse.
+#pragma once
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "camera/sim/sim_gige_camera.hpp"
+#include "ports/sim/sim_rig.hpp"
+
+namespace phenorig::rigsim {
+
+struct RigSimOptions {
+  fw::sim::SimRigOptions turntable;
+  std::string camera_serial = "PHENORIG-RIG";
+  std::string genicam_xml;  // rigs/sim-camera.xml: Line0 is the simulated line
+  double camera_wake_hz = 500;  // the fake camera's stream thread polls this often
+};
+
+// What the camera shows for a frame: the renderer's hook. Gets the image and the table angle
+// latched with the trigger pulse that exposed it.
+using SceneRenderer = std::function<void(const camera::SimImage& image, double table_angle_deg, uint32_t pulse)>;
+
+class RigSim {
+ public:
+  static Result<std::unique_ptr<RigSim>> Start(const RigSimOptions& options, SceneRenderer renderer);
+  ~RigSim();
+
+  // Runs the turntable's control loop until Stop() (on this thread) ...
+  void Run();
+  // ... or on a thread of its own.
+  void RunInBackground();
+  void Stop();
+
+  std::string camera_id() const { return camera_->device_id(); }
+  std::string turntable_url() const;
+  uint32_t pulses() const { return pulses_.load(); }
+
+ private:
+  RigSim() = default;
+
+  std::unique_ptr<fw::sim::SimRig> turntable_;
+  std::unique_ptr<camera::SimGigECamera> camera_;
+  SceneRenderer renderer_;
+  std::atomic<double> latched_angle_deg_{0};
+  std::atomic<uint32_t> pulses_{0};
+  std::atomic<uint32_t> rendered_pulse_{0};
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+}  // namespace phenorig::rigsim
