@@ -155,9 +155,11 @@
 		<Address>0x300</Address><Length>4</Length><AccessMode>RW</AccessMode><pPort>Device</pPort>
 		<Sign>Unsigned</Sign><Endianess>BigEndian</Endianess>
 	</IntReg>
-	<!-- Line0 is the simulated hardware line: the value the fake camera takes as software. -->
+	<!-- Line0 is the simulated hardware line: the value the fake camera takes as software.
+	     Line1 is an input with nothing wired to it (and the register's value at power-up). -->
 	<Enumeration Name="TriggerSource" NameSpace="Standard">
 		<EnumEntry Name="Line0" NameSpace="Standard"><Value>1</Value></EnumEntry>
+		<EnumEntry Name="Line1" NameSpace="Standard"><Value>0</Value></EnumEntry>
 		<pValue>TriggerSourceReg</pValue>
 	</Enumeration>
 	<IntReg Name="TriggerSourceReg" NameSpace="Custom">

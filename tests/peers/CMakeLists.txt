@@ -9,3 +9,8 @@ add_executable(peer_tests open3d_ply_test.cpp open3d_filters_test.cpp)
 target_link_libraries(peer_tests PRIVATE phenorig_traits GTest::gtest_main)
 target_include_directories(peer_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
 gtest_discover_tests(peer_tests TEST_PREFIX "peers." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+
+# arv-tool against rig-sim's camera, from another process; one GigE test at a time on loopback.
+add_test(NAME peers.arv_tool COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/arv_tool_test.sh $<TARGET_FILE:rig-sim>
+         ${CMAKE_SOURCE_DIR}/rigs/sim-camera.xml)
+set_tests_properties(peers.arv_tool PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 RESOURCE_LOCK gige_loopback)

@@ -202,13 +202,18 @@ std::vector<CameraInfo> ListAravisCameras() {
 Result<std::unique_ptr<Camera>> OpenAravisCamera(const std::string& id) {
   std::string device_id;
   CameraInfo info;
-  const auto cameras = ListAravisCameras();
-  for (const CameraInfo& c : cameras)
-    if (id.empty() || c.id == id || c.serial == id || c.address == id) {
-      device_id = c.id;
-      info = c;
-      break;
-    }
+  std::vector<CameraInfo> cameras;
+  // Discovery is a UDP broadcast with a short wait: a busy camera (or host) can miss it, so look
+  // three times before calling a camera absent.
+  for (int attempt = 0; attempt < 3 && device_id.empty(); ++attempt) {
+    cameras = ListAravisCameras();
+    for (const CameraInfo& c : cameras)
+      if (id.empty() || c.id == id || c.serial == id || c.address == id) {
+        device_id = c.id;
+        info = c;
+        break;
+      }
+  }
   if (device_id.empty()) {
     std::string seen;
     for (const CameraInfo& c : cameras) seen += (seen.empty() ? "" : ", ") + c.id + " (" + c.address + ")";
