@@ -1,4 +1,4 @@
-// A parallel loop over [0, n) on all cores, in contiguous chunks (clouds are Morton-sorted, so a
+// Parallel work over [0, n) on all cores, in contiguous chunks (clouds are Morton-sorted, so a
 // chunk is a compact region and its neighbour searches share cache lines).
 #pragma once
 #include <algorithm>
@@ -21,23 +21,6 @@ void ParallelChunks(size_t n, F&& fn) {
   const size_t chunk = (n + threads - 1) / threads;
   for (size_t t = 0; t < threads; ++t)
     pool.emplace_back([&, t] { fn(std::min(n, t * chunk), std::min(n, (t + 1) * chunk)); });
-  for (auto& th : pool) th.join();
-}
-
-template <class F>
-void ParallelFor(size_t n, F&& fn) {
-  const size_t threads = std::max<size_t>(1, std::min<size_t>(std::thread::hardware_concurrency(), n / 4096 + 1));
-  if (threads == 1) {
-    for (size_t i = 0; i < n; ++i) fn(i);
-    return;
-  }
-  std::vector<std::thread> pool;
-  const size_t chunk = (n + threads - 1) / threads;
-  for (size_t t = 0; t < threads; ++t)
-    pool.emplace_back([&, t] {
-      const size_t end = std::min(n, (t + 1) * chunk);
-      for (size_t i = t * chunk; i < end; ++i) fn(i);
-    });
   for (auto& th : pool) th.join();
 }
 

@@ -76,6 +76,21 @@ TEST_F(CloudIo, BinaryPlyOfEitherByteOrderWithDoubles) {
   }
 }
 
+TEST_F(CloudIo, PackedRgbReadsAsColourOnEveryPath) {
+  // PCL writes colour as one 4-byte "rgb" field; our binary reader unpacks it as the PCL path does.
+  const uint32_t packed = (200u << 16) | (100u << 8) | 50u;
+  float as_float;
+  std::memcpy(&as_float, &packed, 4);
+  const std::string binary = Write("p.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\n"
+                                            "property float y\nproperty float z\nproperty float rgb\nend_header\n" +
+                                                Bytes(1.f) + Bytes(2.f) + Bytes(3.f) + Bytes(as_float));
+  auto c = ReadCloud(binary);
+  ASSERT_TRUE(c) << c.error().message;
+  ASSERT_TRUE(c->has_rgb());
+  EXPECT_EQ(c->rgb[0], (std::array<uint8_t, 3>{200, 100, 50}));
+  EXPECT_EQ(c->scalars.count("rgb"), 0u) << "colour, not a scalar field";
+}
+
 TEST_F(CloudIo, PlantEyeFieldsBecomeScalars) {
   std::string body;
   for (int i = 0; i < 4; ++i)

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "field_names.hpp"
 #include "ply_binary.hpp"
 #include "ply_header.hpp"
 #include "text_cloud.hpp"
@@ -58,7 +59,8 @@ class FieldReader {
   const pcl::PCLPointField& field_;
 };
 
-const pcl::PCLPointField* FindField(const pcl::PCLPointCloud2& c, std::initializer_list<const char*> names) {
+template <size_t N>
+const pcl::PCLPointField* FindField(const pcl::PCLPointCloud2& c, const std::array<const char*, N>& names) {
   for (const char* n : names)
     for (const auto& f : c.fields)
       if (f.name == n) return &f;
@@ -67,9 +69,9 @@ const pcl::PCLPointField* FindField(const pcl::PCLPointCloud2& c, std::initializ
 
 Result<Cloud> Convert(const std::string& path, const pcl::PCLPointCloud2& c) {
   const size_t n = static_cast<size_t>(c.width) * c.height;
-  const auto* fx = FindField(c, {"x"});
-  const auto* fy = FindField(c, {"y"});
-  const auto* fz = FindField(c, {"z"});
+  const auto* fx = FindField(c, names::kX);
+  const auto* fy = FindField(c, names::kY);
+  const auto* fz = FindField(c, names::kZ);
   if (fx == nullptr || fy == nullptr || fz == nullptr)
     return Fail(ErrorCode::kInvalidArgument, path + ": the points have no x, y and z properties");
   Cloud cloud;
@@ -77,16 +79,16 @@ Result<Cloud> Convert(const std::string& path, const pcl::PCLPointCloud2& c) {
   const FieldReader x(c, *fx), y(c, *fy), z(c, *fz);
   for (size_t i = 0; i < n; ++i) cloud.xyz[i] = Eigen::Vector3d(x.At(i), y.At(i), z.At(i)).cast<float>();
 
-  if (const auto* packed = FindField(c, {"rgb", "rgba"})) {
+  if (const auto* packed = FindField(c, names::kPackedColour)) {
     const FieldReader f(c, *packed);
     cloud.rgb.resize(n);
     for (size_t i = 0; i < n; ++i) {
       const uint32_t v = f.Bits32(i);
       cloud.rgb[i] = {static_cast<uint8_t>(v >> 16), static_cast<uint8_t>(v >> 8), static_cast<uint8_t>(v)};
     }
-  } else if (const auto* r = FindField(c, {"red", "diffuse_red"})) {
-    const auto* g = FindField(c, {"green", "diffuse_green"});
-    const auto* b = FindField(c, {"blue", "diffuse_blue"});
+  } else if (const auto* r = FindField(c, names::kRed)) {
+    const auto* g = FindField(c, names::kGreen);
+    const auto* b = FindField(c, names::kBlue);
     if (g != nullptr && b != nullptr) {
       const FieldReader fr(c, *r), fg(c, *g), fb(c, *b);
       cloud.rgb.resize(n);
@@ -94,20 +96,16 @@ Result<Cloud> Convert(const std::string& path, const pcl::PCLPointCloud2& c) {
         cloud.rgb[i] = {static_cast<uint8_t>(fr.At(i)), static_cast<uint8_t>(fg.At(i)), static_cast<uint8_t>(fb.At(i))};
     }
   }
-  const auto* nx = FindField(c, {"normal_x", "nx"});
-  const auto* ny = FindField(c, {"normal_y", "ny"});
-  const auto* nz = FindField(c, {"normal_z", "nz"});
+  const auto* nx = FindField(c, names::kNormalX);
+  const auto* ny = FindField(c, names::kNormalY);
+  const auto* nz = FindField(c, names::kNormalZ);
   if (nx != nullptr && ny != nullptr && nz != nullptr) {
     const FieldReader a(c, *nx), b(c, *ny), d(c, *nz);
     cloud.normals.resize(n);
     for (size_t i = 0; i < n; ++i) cloud.normals[i] = Eigen::Vector3d(a.At(i), b.At(i), d.At(i)).cast<float>();
   }
-  static const char* kKnown[] = {"x", "y", "z", "rgb", "rgba", "red", "green", "blue", "alpha", "diffuse_red",
-                                 "diffuse_green", "diffuse_blue", "normal_x", "normal_y", "normal_z", "nx", "ny",
-                                 "nz", "_"};
   for (const auto& f : c.fields) {
-    bool known = false;
-    for (const char* k : kKnown) known = known || f.name == k;
+    const bool known = names::IsMapped(f.name);
     if (known || f.count != 1) continue;
     const FieldReader r(c, f);
     std::vector<float>& values = cloud.scalars[f.name];

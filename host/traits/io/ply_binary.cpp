@@ -1,5 +1,7 @@
 #include "ply_binary.hpp"
 
+#include "field_names.hpp"
+
 #include <algorithm>
 #include <cstring>
 #include <fstream>
@@ -81,12 +83,12 @@ Result<Cloud> ReadBinaryPly(const std::string& path, const PlyHeader& h) {
     columns.emplace(p.name, ColumnOf(p, offset));
     offset += static_cast<size_t>(p.bytes);
   }
-  auto find = [&](std::initializer_list<const char*> names) -> const Column* {
-    for (const char* name : names)
+  auto find = [&](const auto& alternatives) -> const Column* {
+    for (const char* name : alternatives)
       if (auto it = columns.find(name); it != columns.end()) return &it->second;
     return nullptr;
   };
-  const Column *x = find({"x"}), *y = find({"y"}), *z = find({"z"});
+  const Column *x = find(names::kX), *y = find(names::kY), *z = find(names::kZ);
   if (x == nullptr || y == nullptr || z == nullptr)
     return Fail(ErrorCode::kInvalidArgument, path + ": the points have no x, y and z properties");
   const bool swap = h.format == PlyHeader::Format::kBinaryBigEndian;
@@ -103,7 +105,7 @@ Result<Cloud> ReadBinaryPly(const std::string& path, const PlyHeader& h) {
       c.xyz[i] = Eigen::Vector3d(Decode(r, *x, swap), Decode(r, *y, swap), Decode(r, *z, swap)).cast<float>();
     }
   }
-  const Column *red = find({"red", "diffuse_red"}), *green = find({"green", "diffuse_green"}), *blue = find({"blue", "diffuse_blue"});
+  const Column *red = find(names::kRed), *green = find(names::kGreen), *blue = find(names::kBlue);
   if (red && green && blue) {
     c.rgb.resize(n);
     const bool bytes = red->bytes == 1 && green->bytes == 1 && blue->bytes == 1;
@@ -117,7 +119,20 @@ Result<Cloud> ReadBinaryPly(const std::string& path, const PlyHeader& h) {
                   static_cast<uint8_t>(Decode(r, *blue, swap))};
     }
   }
-  const Column *nx = find({"nx", "normal_x"}), *ny = find({"ny", "normal_y"}), *nz = find({"nz", "normal_z"});
+  if (!(red && green && blue))
+    if (const Column* packed = find(names::kPackedColour); packed != nullptr && packed->bytes == 4) {
+      // PCL's packed colour (0x00RRGGBB in a 4-byte field), as the PCL path reads it too.
+      c.rgb.resize(n);
+      for (size_t i = 0; i < n; ++i) {
+        uint8_t raw[4];
+        std::memcpy(raw, data.data() + i * stride + packed->offset, 4);
+        if (swap) std::reverse(raw, raw + 4);
+        uint32_t v;
+        std::memcpy(&v, raw, 4);
+        c.rgb[i] = {static_cast<uint8_t>(v >> 16), static_cast<uint8_t>(v >> 8), static_cast<uint8_t>(v)};
+      }
+    }
+  const Column *nx = find(names::kNormalX), *ny = find(names::kNormalY), *nz = find(names::kNormalZ);
   if (nx && ny && nz) {
     c.normals.resize(n);
     for (size_t i = 0; i < n; ++i) {
@@ -125,10 +140,8 @@ Result<Cloud> ReadBinaryPly(const std::string& path, const PlyHeader& h) {
       c.normals[i] = Eigen::Vector3d(Decode(r, *nx, swap), Decode(r, *ny, swap), Decode(r, *nz, swap)).cast<float>();
     }
   }
-  static const char* kKnown[] = {"x", "y", "z", "red", "green", "blue", "alpha", "diffuse_red", "diffuse_green",
-                                 "diffuse_blue", "nx", "ny", "nz", "normal_x", "normal_y", "normal_z"};
   for (const PlyProperty& p : vertex.properties) {
-    if (std::any_of(std::begin(kKnown), std::end(kKnown), [&](const char* k) { return p.name == k; })) continue;
+    if (names::IsMapped(p.name)) continue;
     const Column& col = columns.at(p.name);
     std::vector<float>& v = c.scalars[p.name];
     v.resize(n);

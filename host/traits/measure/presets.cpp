@@ -17,7 +17,7 @@ Result<std::vector<PresetStep>> ApplySoybeanPreset(Cloud& cloud, const SoybeanPr
     cloud.Filter(mask);
     steps.push_back({name, before, cloud.size(), std::move(detail)});
   };
-  SortMorton(cloud);  // neighbour searches below run faster on a coherent order
+  SortMorton(cloud);  // neighbour searches below run faster on a coherent order; Filter keeps it
   if (p.reference_size_m) {
     ReferenceSpec spec;
     spec.size_m = {*p.reference_size_m, *p.reference_size_m, *p.reference_size_m};
@@ -45,7 +45,6 @@ Result<std::vector<PresetStep>> ApplySoybeanPreset(Cloud& cloud, const SoybeanPr
   std::vector<bool> above(cloud.size());
   for (size_t i = 0; i < cloud.size(); ++i) above[i] = cloud.xyz[i].z() >= p.min_z_m;
   keep("remove_below_rim", above, "z >= " + std::to_string(p.min_z_m) + " m");
-  if (cloud.size() >= 4) SortMorton(cloud);
   if (cloud.size() < 4) return Fail(ErrorCode::kInvalidArgument, "the soybean preset left " + std::to_string(cloud.size()) + " points");
   return steps;
 }
