@@ -36,6 +36,8 @@ find_package(GTest REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io surface sample_consensus segmentation)
 find_package(CGAL 5.5 REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
 
 add_subdirectory(common)

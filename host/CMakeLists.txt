@@ -1,12 +1,12 @@
-add_library(phenorig_util STATIC util/result.cpp util/toml_reader.cpp)
+add_library(phenorig_util STATIC util/result.cpp util/toml_reader.cpp util/atomic_file.cpp)
 target_include_directories(phenorig_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(phenorig_util PUBLIC tl::expected PRIVATE tomlplusplus::tomlplusplus)
 
 add_library(phenorig_plc STATIC plc/endpoint.cpp plc/register_profile.cpp plc/turntable_client.cpp)
 target_link_libraries(phenorig_plc PUBLIC phenorig_util phenorig_common PkgConfig::MODBUS)
 
-add_library(phenorig_rig STATIC rig/rig_file.cpp)
-target_link_libraries(phenorig_rig PUBLIC phenorig_plc phenorig_util)
+add_library(phenorig_rig STATIC rig/rig_file.cpp rig/camera_geometry.cpp)
+target_link_libraries(phenorig_rig PUBLIC phenorig_plc phenorig_util Eigen3::Eigen)
 
 
 
@@ -29,7 +29,23 @@ add_library(phenorig_camera STATIC camera/aravis/aravis_camera.cpp camera/aravis
 target_include_directories(phenorig_camera PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(phenorig_camera PUBLIC phenorig_util PkgConfig::ARAVIS)
 
+# The store: scan folders (and, with the daemon, the SQLite database).
+add_library(phenorig_store STATIC store/scan_folder.cpp)
+target_link_libraries(phenorig_store PUBLIC phenorig_rig phenorig_util nlohmann_json::nlohmann_json)
+
+# Acquisition: a turn of the table with the camera on its trigger line, frames paired with pulses,
+# written into a scan folder.
+add_library(phenorig_acquire STATIC acquire/frame_pairing.cpp acquire/turn_acquisition.cpp acquire/scan_writer.cpp
+  acquire/rig_devices.cpp)
+target_link_libraries(phenorig_acquire PUBLIC phenorig_camera phenorig_plc phenorig_rig phenorig_store
+  PRIVATE opencv_imgcodecs opencv_imgproc)
+
+# Reconstruction: a scan folder to a metric plant cloud.
+add_library(phenorig_recon STATIC recon/silhouette.cpp recon/space_carving.cpp recon/recon_pipeline.cpp)
+target_link_libraries(phenorig_recon PUBLIC phenorig_traits phenorig_rig phenorig_store opencv_core
+  PRIVATE opencv_imgproc opencv_imgcodecs)
+
 add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp app/traits_command.cpp app/cloud_commands.cpp
-  app/camera_command.cpp)
-target_link_libraries(phenorig PRIVATE phenorig_rig phenorig_plc phenorig_traits phenorig_camera CLI11::CLI11
+  app/camera_command.cpp app/acquire_command.cpp app/recon_command.cpp)
+target_link_libraries(phenorig PRIVATE phenorig_rig phenorig_plc phenorig_traits phenorig_camera phenorig_acquire phenorig_recon CLI11::CLI11
   nlohmann_json::nlohmann_json)

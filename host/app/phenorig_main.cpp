@@ -3,7 +3,9 @@
 
 #include <iostream>
 
+#include "acquire_command.hpp"
 #include "camera_command.hpp"
+#include "recon_command.hpp"
 #include "cloud_commands.hpp"
 #include "traits_command.hpp"
 #include "turntable_command.hpp"
@@ -18,6 +20,8 @@ int main(int argc, char** argv) {
   phenorig::app::AddPlatformCommand(app, &exit_code);
   phenorig::app::AddCloudCommands(app, &exit_code);
   phenorig::app::AddCameraCommand(app, &exit_code);
+  phenorig::app::AddAcquireCommand(app, &exit_code);
+  phenorig::app::AddReconCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

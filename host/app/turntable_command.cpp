@@ -86,12 +86,9 @@ Result<Session> Open(const TurntableArgs& a) {
   int watchdog_ms = 0;
   if (!a.rig.empty()) {
     rig::RigFile rig = rig::LoadRigFile(a.rig);  // ConfigError is caught in main
-    auto ep = plc::ParseEndpoint(rig.turntable.connect);
-    if (!ep) return tl::unexpected(ep.error());
-    opts.endpoint = *ep;
-    opts.profile = rig.turntable.profile;
-    opts.timeout_ms = rig.turntable.timeout_ms;
-    opts.retries = rig.turntable.retries;
+    auto from_rig = rig::TurntableClientOptions(rig);
+    if (!from_rig) return tl::unexpected(from_rig.error());
+    opts = *from_rig;
     session.rpm = rig.turntable.rpm;
     watchdog_ms = rig.turntable.watchdog_ms;
   }

@@ -1,5 +1,7 @@
 #include "rig_file.hpp"
 
+#include <cmath>
+
 namespace phenorig::rig {
 
 namespace {
@@ -48,6 +50,10 @@ void CameraOptions::Check(const std::string& where) const {
     Bad(where, "camera.driver must be sim, aravis, v4l2 or libcamera, not \"" + driver + "\"");
   if (width < 16 || width > 16384 || height < 16 || height > 16384) Bad(where, "camera.width and height must be 16 to 16384");
   if (!(exposure_us > 0)) Bad(where, "camera.exposure_us must be positive");
+  if (!(focal_px > 10 && focal_px < 1e6)) Bad(where, "camera.focal_px must be 10 to 1e6 pixels");
+  if (cx_px >= width || cy_px >= height) Bad(where, "camera.cx_px and cy_px must lie inside the image");
+  if (!(distance_m > 0.05 && distance_m < 100)) Bad(where, "camera.distance_m must be 0.05 to 100 m");
+  if (!(std::abs(look_at_height_m) < 10)) Bad(where, "camera.look_at_height_m must be within 10 m of the pot rim");
 }
 
 void ReferenceObject::Check(const std::string& where) const {
@@ -85,6 +91,11 @@ RigFile LoadRigFile(const std::string& path) {
     c->Read("exposure_us", rig.camera.exposure_us);
     c->Read("gain_db", rig.camera.gain_db);
     c->Read("pixel_format", rig.camera.pixel_format);
+    c->Read("focal_px", rig.camera.focal_px);
+    c->Read("cx_px", rig.camera.cx_px);
+    c->Read("cy_px", rig.camera.cy_px);
+    c->Read("distance_m", rig.camera.distance_m);
+    c->Read("look_at_height_m", rig.camera.look_at_height_m);
     c->Finish();
   }
   if (auto r = root.Table("reference")) {
@@ -99,6 +110,17 @@ RigFile LoadRigFile(const std::string& path) {
   rig.camera.Check(path);
   rig.reference.Check(path);
   return rig;
+}
+
+Result<plc::ClientOptions> TurntableClientOptions(const RigFile& rig) {
+  auto ep = plc::ParseEndpoint(rig.turntable.connect);
+  if (!ep) return Fail(ep.error().code, rig.path + ": turntable.connect: " + ep.error().message);
+  plc::ClientOptions opts;
+  opts.endpoint = *ep;
+  opts.profile = rig.turntable.profile;
+  opts.timeout_ms = rig.turntable.timeout_ms;
+  opts.retries = rig.turntable.retries;
+  return opts;
 }
 
 }  // namespace phenorig::rig

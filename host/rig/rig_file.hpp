@@ -7,6 +7,7 @@
 
 #include "plc/endpoint.hpp"
 #include "plc/register_profile.hpp"
+#include "plc/turntable_client.hpp"
 #include "util/toml_reader.hpp"
 
 namespace phenorig::rig {
@@ -40,6 +41,14 @@ struct CameraOptions {
   double exposure_us = 10000;
   double gain_db = 0;
   std::string pixel_format = "RGB8";
+  // Intrinsics (until `phenorig calibrate` writes measured ones): focal length and principal
+  // point in pixels at width x height; a negative principal point means the image centre.
+  double focal_px = 1500;
+  double cx_px = -1, cy_px = -1;
+  // Placement: distance from the look-at point on the table axis, and that point's height above
+  // the pot rim (the elevation is acquisition.camera_elevation_deg).
+  double distance_m = 1.4;
+  double look_at_height_m = 0.12;
 
   void Check(const std::string& where) const;
 };
@@ -62,5 +71,8 @@ struct RigFile {
 };
 
 RigFile LoadRigFile(const std::string& path);
+
+// The Modbus client's options from [turntable]: endpoint, register profile, timeout, retries.
+Result<plc::ClientOptions> TurntableClientOptions(const RigFile& rig);
 
 }  // namespace phenorig::rig

@@ -1,8 +1,12 @@
 #include "rig_sim.hpp"
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
 namespace phenorig::rigsim {
 
-Result<std::unique_ptr<RigSim>> RigSim::Start(const RigSimOptions& o, SceneRenderer renderer) {
+Result<std::unique_ptr<RigSim>> RigSim::Start(const RigSimOptions& o, FrameFill renderer) {
   std::unique_ptr<RigSim> r(new RigSim());
   auto table = fw::sim::SimRig::Create(o.turntable);
   if (!table) return Fail(ErrorCode::kConnection, "turntable simulation: " + table.error());
@@ -10,16 +14,31 @@ Result<std::unique_ptr<RigSim>> RigSim::Start(const RigSimOptions& o, SceneRende
   auto cam = camera::SimGigECamera::Start(o.camera_serial, o.genicam_xml);
   if (!cam) return tl::unexpected(cam.error());
   r->camera_ = std::move(*cam);
+  r->camera_id_ = r->camera_->device_id();
   r->camera_->SetTriggerFrequency(o.camera_wake_hz);
   r->renderer_ = std::move(renderer);
+  r->options_ = o;
   RigSim* self = r.get();
-  // The trigger line: latch the table's physical angle with the pulse, then expose.
+  // The trigger line: latch the table's physical angle with the pulse, then expose. The angle is
+  // in the controller's frame (zero where homing set it), as a calibrated rig's table frame is:
+  // the physical angle less the offset between the motor's step count and the controller's.
   r->turntable_->trigger_line().on_rise = [self] {
-    self->latched_angle_deg_ = self->turntable_->motor().PhysicalDeg();
-    self->pulses_.fetch_add(1);
+    auto& motor = self->turntable_->motor();
+    const double zero_offset_deg =
+        360.0 * static_cast<double>(motor.commanded() - self->turntable_->controller().position()) / motor.steps_per_rev();
+    self->latched_angle_deg_ = std::fmod(std::fmod(motor.PhysicalDeg() - zero_offset_deg, 360.0) + 360.0, 360.0);
+    const uint32_t pulse = self->pulses_.fetch_add(1) + 1;
+    const auto& o = self->options_;
+    if (o.disconnect_at_pulse != 0 && pulse >= o.disconnect_at_pulse) {
+      self->camera_.reset();  // gone from the network: no more GVCP answers, no frames
+      return;
+    }
+    if (std::find(o.drop_pulses.begin(), o.drop_pulses.end(), pulse) != o.drop_pulses.end()) return;
     self->camera_->PulseLine();
   };
   r->camera_->SetFill([self](const camera::SimImage& image) {
+    if (self->options_.frame_delay_s > 0)
+      std::this_thread::sleep_for(std::chrono::duration<double>(self->options_.frame_delay_s));
     if (self->renderer_) self->renderer_(image, self->latched_angle_deg_.load(), self->pulses_.load());
   });
   return r;

@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "camera/sim/sim_gige_camera.hpp"
 #include "ports/sim/sim_rig.hpp"
@@ -19,15 +20,20 @@ struct RigSimOptions {
   std::string camera_serial = "PHENORIG-RIG";
   std::string genicam_xml;  // rigs/sim-camera.xml: Line0 is the simulated line
   double camera_wake_hz = 500;  // the fake camera's stream thread polls this often
+  // Camera faults on demand (pulses count from 1): the camera misses these pulses' triggers;
+  // each frame leaves this much later; the camera vanishes from the network at this pulse.
+  std::vector<uint32_t> drop_pulses;
+  double frame_delay_s = 0;
+  uint32_t disconnect_at_pulse = 0;
 };
 
 // What the camera shows for a frame: the renderer's hook. Gets the image and the table angle
 // latched with the trigger pulse that exposed it.
-using SceneRenderer = std::function<void(const camera::SimImage& image, double table_angle_deg, uint32_t pulse)>;
+using FrameFill = std::function<void(const camera::SimImage& image, double table_angle_deg, uint32_t pulse)>;
 
 class RigSim {
  public:
-  static Result<std::unique_ptr<RigSim>> Start(const RigSimOptions& options, SceneRenderer renderer);
+  static Result<std::unique_ptr<RigSim>> Start(const RigSimOptions& options, FrameFill renderer);
   ~RigSim();
 
   // Runs the turntable's control loop until Stop() (on this thread) ...
@@ -36,7 +42,7 @@ class RigSim {
   void RunInBackground();
   void Stop();
 
-  std::string camera_id() const { return camera_->device_id(); }
+  std::string camera_id() const { return camera_id_; }
   std::string turntable_url() const;
   uint32_t pulses() const { return pulses_.load(); }
 
@@ -45,11 +51,13 @@ class RigSim {
 
   std::unique_ptr<fw::sim::SimRig> turntable_;
   std::unique_ptr<camera::SimGigECamera> camera_;
-  SceneRenderer renderer_;
+  FrameFill renderer_;
   std::atomic<double> latched_angle_deg_{0};
   std::atomic<uint32_t> pulses_{0};
   std::atomic<uint32_t> rendered_pulse_{0};
   std::atomic<bool> stop_{false};
+  RigSimOptions options_;
+  std::string camera_id_;
   std::thread thread_;
 };
 

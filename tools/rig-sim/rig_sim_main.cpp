@@ -1,11 +1,16 @@
 // rig-sim: the simulated rig on one machine: turntable firmware (Modbus TCP) and a GigE Vision
-// camera on loopback, joined by the trigger line.
+// camera on loopback, joined by the trigger line; the camera shows a synthetic plant.
 #include <CLI/CLI.hpp>
 
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 
+#include "plant-synth/ground_truth.hpp"
+#include "plant_scene.hpp"
+#include "ports/sim/sim_cli.hpp"
 #include "rig/rig_file.hpp"
 #include "rig_sim.hpp"
 #include "test_pattern.hpp"
@@ -19,18 +24,35 @@ void OnSignal(int) {
 
 int main(int argc, char** argv) {
   using namespace phenorig;
-  std::string rig_path = "rigs/sim.toml", xml = "rigs/sim-camera.xml";
+  std::string rig_path = "rigs/sim.toml", xml = "rigs/sim-camera.xml", truth_path, truth_dir;
   rigsim::RigSimOptions o;
+  synth::PlantSpec spec;
+  rigsim::RenderOptions render;
+  bool test_pattern = false;
   CLI::App app{"The simulated rig: turntable firmware on Modbus TCP and a GigE Vision camera on loopback, joined by the "
-               "trigger line"};
-  app.add_option("--rig", rig_path, "Rig file: the turntable's tcp:// address is where the firmware listens")->capture_default_str();
+               "trigger line; the camera renders a synthetic plant on the turning table"};
+  app.add_option("--rig", rig_path, "Rig file: the turntable's tcp:// address, the camera's intrinsics and placement")
+      ->capture_default_str();
   app.add_option("--genicam", xml, "GenICam XML of the simulated camera")->capture_default_str();
   app.add_option("--camera-serial", o.camera_serial, "Serial of the simulated camera")->capture_default_str();
-  app.add_option("--time-scale", o.turntable.time_scale, "Run the turntable K times faster than real time")->capture_default_str();
-  app.footer("Frames show a test pattern carrying the latched table angle until the scene renderer lands.");
+  app.add_option("--plant", spec.species, "soybean, cotton or wheat")->capture_default_str();
+  app.add_option("--stage", spec.stage, "Growth stage: V1.., or R1..R6 for soybean")->capture_default_str();
+  app.add_option("--seed", spec.seed, "Seed of the plant's random choices")->capture_default_str();
+  app.add_option("--ground-truth", truth_path, "Write the plant's ground_truth.json here");
+  app.add_option("--truth-dir", truth_dir, "Write each frame's label mask and true pose into this folder");
+  app.add_flag("--test-pattern", test_pattern, "Show the angle-carrying test pattern instead of the plant");
+  app.add_option("--noise", render.noise_sigma, "Sensor noise, grey levels (standard deviation)")->capture_default_str();
+  app.add_option("--vignetting", render.vignetting, "Darkening at the image corners, 0-1")->capture_default_str();
+  app.add_option("--exposure-gain", render.exposure_gain, "Image brightness relative to the set exposure")->capture_default_str();
+  app.add_option("--drop-pulse", o.drop_pulses, "Fault: the camera misses this trigger pulse (1 = first; repeatable)");
+  app.add_option("--frame-delay-s", o.frame_delay_s, "Fault: every frame leaves the camera this late");
+  app.add_option("--disconnect-at-pulse", o.disconnect_at_pulse, "Fault: the camera leaves the network at this pulse");
+  fw::sim::AddSimulationOptions(app, o.turntable);
   CLI11_PARSE(app, argc, argv);
+
+  rig::RigFile rig;
   try {
-    const rig::RigFile rig = rig::LoadRigFile(rig_path);
+    rig = rig::LoadRigFile(rig_path);
     auto ep = plc::ParseEndpoint(rig.turntable.connect);
     if (!ep || ep->kind != plc::Endpoint::Kind::kTcp) {
       std::cerr << "rig-sim: " << rig_path << ": turntable.connect must be a tcp:// address for the simulation\n";
@@ -44,16 +66,39 @@ int main(int argc, char** argv) {
     return 2;
   }
   o.genicam_xml = xml;
-  auto rig = rigsim::RigSim::Start(o, rigsim::DrawTestPattern);
-  if (!rig) {
-    std::cerr << "rig-sim: " << rig.error().message << "\n";
+  spec.reference_diameter_m = rig.reference.size_m;
+
+  std::unique_ptr<rigsim::PlantScene> scene;
+  rigsim::FrameFill hook = rigsim::DrawTestPattern;
+  if (!test_pattern) {
+    auto plant = synth::GeneratePlant(spec);
+    if (!plant) {
+      std::cerr << "rig-sim: " << plant.error().message << "\n";
+      return 2;
+    }
+    if (!truth_path.empty()) {
+      std::ofstream out(truth_path);
+      out << synth::GroundTruth(*plant).dump(2) << "\n";
+      if (!out) {
+        std::cerr << "rig-sim: cannot write " << truth_path << "\n";
+        return 1;
+      }
+    }
+    if (!truth_dir.empty()) std::filesystem::create_directories(truth_dir);
+    scene = std::make_unique<rigsim::PlantScene>(*plant, rig::CameraRigFromFile(rig), render, truth_dir);
+    hook = [&scene](const camera::SimImage& im, double angle, uint32_t pulse) { scene->Fill(im, angle, pulse); };
+  }
+  auto sim = rigsim::RigSim::Start(o, hook);
+  if (!sim) {
+    std::cerr << "rig-sim: " << sim.error().message << "\n";
     return 1;
   }
-  g_rig = rig->get();
+  g_rig = sim->get();
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
-  std::printf("rig-sim: turntable on %s, camera %s\n", (*rig)->turntable_url().c_str(), (*rig)->camera_id().c_str());
+  std::printf("rig-sim: turntable on %s, camera %s, %s\n", (*sim)->turntable_url().c_str(), (*sim)->camera_id().c_str(),
+              test_pattern ? "test pattern" : (spec.species + " " + spec.stage + " seed " + std::to_string(spec.seed)).c_str());
   std::fflush(stdout);
-  (*rig)->Run();
+  (*sim)->Run();
   return 0;
 }

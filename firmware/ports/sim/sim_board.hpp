@@ -31,6 +31,7 @@ class SimMotor : public hal::StepperDriver, public hal::PositionFeedback {
   void SetStepsPerRev(int32_t spr) { steps_per_rev_ = spr; }
   double PhysicalDeg() const;
   int64_t commanded() const { return commanded_; }
+  int32_t steps_per_rev() const { return steps_per_rev_; }
   bool enabled() const { return enabled_; }
   bool stalled() const { return stalled_; }
 

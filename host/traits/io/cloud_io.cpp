@@ -17,6 +17,7 @@
 #include "ply_binary.hpp"
 #include "ply_header.hpp"
 #include "text_cloud.hpp"
+#include "util/atomic_file.hpp"
 
 namespace phenorig::traits {
 
@@ -175,20 +176,6 @@ Result<Cloud> ReadCloud(const std::string& path, const ReadOptions& options, Rea
   return Finish(path, std::move(*cloud), options, report);
 }
 
-namespace {
-// Makes `tmp` the file at `path`: fsync first, so a crash leaves the old file or the whole new one.
-Result<void> Commit(const std::string& tmp, const std::string& path) {
-  const int fd = open(tmp.c_str(), O_RDONLY);
-  if (fd >= 0) {
-    fsync(fd);
-    close(fd);
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) return Fail(ErrorCode::kIo, path + ": " + ec.message());
-  return {};
-}
-}  // namespace
 
 Result<void> WriteCsv(const std::string& path, const Cloud& cloud) {
   const std::string tmp = path + ".tmp";
@@ -221,7 +208,7 @@ Result<void> WriteCsv(const std::string& path, const Cloud& cloud) {
       return Fail(ErrorCode::kIo, path + ": write failed (" + std::strerror(errno) + "); nothing was replaced");
     }
   }
-  return Commit(tmp, path);
+  return CommitTempFile(tmp, path);
 }
 
 Result<void> WriteCloud(const std::string& path, const Cloud& cloud) {
@@ -259,7 +246,7 @@ Result<void> WritePly(const std::string& path, const Cloud& cloud) {
       return Fail(ErrorCode::kIo, path + ": write failed (" + std::strerror(errno) + "); nothing was replaced");
     }
   }
-  return Commit(tmp, path);
+  return CommitTempFile(tmp, path);
 }
 
 }  // namespace phenorig::traits

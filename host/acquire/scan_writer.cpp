@@ -1,0 +1,75 @@
+#include "scan_writer.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <filesystem>
+
+#include "util/atomic_file.hpp"
+
+namespace phenorig::acquire {
+namespace fs = std::filesystem;
+
+namespace {
+
+Result<void> WritePng(const std::string& path, const camera::Frame& f) {
+  cv::Mat rgb(f.height, f.width, CV_8UC3, const_cast<uint8_t*>(f.rgb.data()));
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  std::vector<uint8_t> png;
+  if (!cv::imencode(".png", bgr, png, {cv::IMWRITE_PNG_COMPRESSION, 1}))
+    return Fail(ErrorCode::kIo, path + ": cannot encode the frame as PNG");
+  return WriteFileAtomically(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+}
+
+}  // namespace
+
+Result<void> WriteScanFolder(const std::string& dir, const TurnResult& turn, const ScanInfo& info, const rig::RigFile& rig,
+                             int images_planned) {
+  std::error_code ec;
+  fs::create_directories(fs::path(dir) / "images", ec);
+  if (ec) return Fail(ErrorCode::kIo, dir + ": cannot create the scan folder (" + ec.message() + ")");
+  nlohmann::ordered_json j;
+  j["format"] = "phenorig-scan/1";
+  j["plant"] = info.plant_id;
+  j["stage"] = info.stage;
+  j["started_utc"] = info.started_utc;
+  j["rig"] = {{"path", rig.path}, {"name", rig.name}, {"hash", store::FileHash(rig.path)}};
+  int width = rig.camera.width, height = rig.camera.height;
+  if (!turn.frames.empty()) {
+    width = turn.frames.front().frame.width;
+    height = turn.frames.front().frame.height;
+  }
+  const rig::CameraRig geometry = rig::CameraRigFromFile(rig);
+  const rig::Pinhole pin = geometry.intrinsics.Resized(width, height);
+  j["camera"] = {{"id", info.camera.id}, {"vendor", info.camera.vendor}, {"model", info.camera.model},
+                 {"serial", info.camera.serial}, {"driver", info.camera.driver},
+                 {"exposure_us", rig.camera.exposure_us}, {"gain_db", rig.camera.gain_db},
+                 {"pixel_format", rig.camera.pixel_format}, {"width", width}, {"height", height},
+                 {"fx", pin.fx}, {"fy", pin.fy}, {"cx", pin.cx}, {"cy", pin.cy},
+                 {"world_to_camera", store::MatrixJson(geometry.world_to_camera)},
+                 {"table_rotation", "+angle about z: a table point p is at Rz(angle) p in the world"}};
+  j["images_planned"] = images_planned;
+  nlohmann::json frames = nlohmann::json::array();
+  for (const TakenFrame& t : turn.frames) {
+    const std::string file = store::FrameFileName(t.index, t.angle_deg);
+    if (auto ok = WritePng((fs::path(dir) / file).string(), t.frame); !ok) return ok;
+    frames.push_back({{"file", file}, {"index", t.index}, {"angle_deg", t.angle_deg},
+                      {"trigger_time_s", t.trigger_time_s}, {"position_steps", t.position_steps},
+                      {"frame_id", t.frame.frame_id}, {"device_timestamp_ns", t.frame.device_timestamp_ns},
+                      {"source_format", t.frame.source_format}, {"reshot", t.reshot}});
+  }
+  j["frames"] = frames;
+  j["missing"] = turn.missing;
+  nlohmann::json log = nlohmann::json::array();
+  for (const auto& p : turn.log)
+    log.push_back({{"index", p.index}, {"angle_deg", p.angle_deg}, {"position_steps", p.position_steps}, {"time_us", p.time_us}});
+  j["trigger_log"] = log;
+  j["pairing"] = {{"clock_rate", turn.clock_rate}, {"worst_residual_s", turn.worst_residual_s},
+                  {"extra_frames", turn.extra_frames}, {"reshot", turn.reshot}};
+  j["timings_s"] = {{"turn", turn.turn_s}, {"reshoot", turn.reshoot_s}};
+  if (!turn.failure.empty()) j["failure"] = turn.failure;
+  return WriteFileAtomically((fs::path(dir) / "scan.json").string(), j.dump(2) + "\n");
+}
+
+}  // namespace phenorig::acquire

@@ -1,0 +1,201 @@
+#include "turn_acquisition.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "frame_pairing.hpp"
+
+namespace phenorig::acquire {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
+
+// The frame's time on the camera's clock; the host's arrival time when the camera has none.
+double FrameTimeS(const camera::Frame& f) {
+  if (f.device_timestamp_ns != 0) return f.device_timestamp_ns * 1e-9;
+  return std::chrono::duration<double>(f.host_time.time_since_epoch()).count();
+}
+
+// Collects frames on its own thread while the turn runs, so the Modbus client keeps polling
+// (and feeding the controller's watchdog) on the caller's.
+class FrameCollector {
+ public:
+  explicit FrameCollector(camera::Camera& camera) : camera_(camera) {}
+  ~FrameCollector() { Finish(std::chrono::milliseconds(0), 0); }
+
+  void Start() {
+    thread_ = std::thread([this] {
+      while (!stop_) {
+        auto f = camera_.Grab(std::chrono::milliseconds(200));
+        if (f) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          frames_.push_back(std::move(*f));
+          continue;
+        }
+        if (f.error().code == ErrorCode::kConnection) {  // the camera is gone
+          std::lock_guard<std::mutex> lock(mutex_);
+          error_ = f.error().message;
+          return;
+        }
+        // A timeout (nothing triggered) or an incomplete frame (counted as missing): go on.
+      }
+    });
+  }
+  // Waits for `expected` frames or for `grace` to pass, then stops the thread.
+  void Finish(std::chrono::milliseconds grace, size_t expected) {
+    const auto deadline = Clock::now() + grace;
+    while (Clock::now() < deadline && count() < expected && error().empty())
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  size_t count() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return frames_.size();
+  }
+  std::string error() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return error_;
+  }
+  std::vector<camera::Frame> Take() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return std::move(frames_);
+  }
+
+ private:
+  camera::Camera& camera_;
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+  std::mutex mutex_;
+  std::vector<camera::Frame> frames_;
+  std::string error_;
+};
+
+}  // namespace
+
+Result<TurnResult> AcquireTurn(camera::Camera& camera, plc::TurntableClient& table, const TurnOptions& o,
+                               const TurnProgressFn& progress) {
+  if (o.images < 1 || o.images > 360)
+    return Fail(ErrorCode::kInvalidArgument, "images per turn must be 1 to 360, not " + std::to_string(o.images));
+  auto before = table.ReadStatus();
+  if (!before) return tl::unexpected(before.error());
+  if (!before->homed()) return Fail(ErrorCode::kRefused, "the turntable is not homed: run `phenorig turntable home` first");
+
+  TurnResult result;
+  FrameCollector collector(camera);
+  collector.Start();
+  const auto turn_start = Clock::now();
+  plc::RotationPlan plan;
+  plan.rpm = o.rpm;
+  plan.triggers_per_turn = static_cast<uint16_t>(o.images);
+  plan.offset_deg = o.offset_deg;
+  if (auto ok = table.StartRotation(plan); !ok) return tl::unexpected(ok.error());
+
+  const double turn_estimate_s = 60.0 / o.rpm;
+  plc::WaitCallbacks callbacks;
+  // When the host first saw the first pulse: with the first frame's two clocks, an estimate of
+  // that pulse's time on the camera's clock (it settles the pairing when an end frame is lost).
+  std::optional<std::chrono::system_clock::time_point> first_pulse_seen;
+  callbacks.on_pulse = [&](const plc::TriggerPulse& p) {
+    if (!first_pulse_seen) first_pulse_seen = std::chrono::system_clock::now();
+    result.log.push_back(p);
+  };
+  callbacks.on_status = [&](const plc::TurntableStatus& s) {
+    if (!collector.error().empty()) {
+      (void)table.Stop();  // the camera is gone: no point turning on
+      return;
+    }
+    if (progress) progress({"turning", static_cast<int>(collector.count()), o.images, s.angle_deg});
+  };
+  auto idle = table.WaitUntilIdle(std::chrono::milliseconds(static_cast<int>(turn_estimate_s * 2000 + 10000)), callbacks);
+  collector.Finish(o.frame_timeout, static_cast<size_t>(o.images));
+  result.turn_s = Seconds(turn_start);
+  std::vector<camera::Frame> frames = collector.Take();
+  if (!idle) result.failure = idle.error().message;
+  if (result.failure.empty() && !collector.error().empty()) result.failure = collector.error();
+
+  // Pair the frames with the pulses of the rotation.
+  std::vector<double> frame_t, pulse_t;
+  for (const auto& f : frames) frame_t.push_back(FrameTimeS(f));
+  for (const auto& p : result.log) pulse_t.push_back(p.time_us * 1e-6);
+  std::optional<double> hint;
+  if (first_pulse_seen && !frames.empty())
+    hint = frame_t.front() + std::chrono::duration<double>(*first_pulse_seen - frames.front().host_time).count();
+  const Pairing pairing = PairFrames(frame_t, pulse_t, hint);
+  result.clock_rate = pairing.clock_rate;
+  result.worst_residual_s = pairing.worst_residual_s;
+  result.extra_frames = static_cast<int>(pairing.extra_frames.size());
+  std::vector<bool> have(o.images, false);
+  for (size_t j = 0; j < result.log.size(); ++j) {
+    const plc::TriggerPulse& p = result.log[j];
+    const int frame = pairing.frame_of_pulse[j];
+    if (frame < 0 || p.index >= static_cast<uint32_t>(o.images)) continue;
+    result.frames.push_back({std::move(frames[frame]), static_cast<int>(p.index), p.angle_deg, p.time_us * 1e-6,
+                             p.position_steps, false});
+    have[p.index] = true;
+  }
+
+  // Stop-and-shoot the planned angles that have no frame (lost frames, or pulses never fired
+  // because the turn ended early: those only when it ended cleanly).
+  const double step_deg = 360.0 / o.images;
+  std::vector<int> missing;
+  for (int k = 0; k < o.images; ++k)
+    if (!have[k]) missing.push_back(k);
+  // Plan angle k is the rotation's first trigger angle plus k steps.
+  const double base_deg = result.log.empty() ? before->angle_deg + o.offset_deg
+                                             : result.log.front().angle_deg - result.log.front().index * step_deg;
+  if (o.reshoot_missing && result.failure.empty() && !missing.empty()) {
+    const auto reshoot_start = Clock::now();
+    uint32_t next_pulse = before->trigger_count;
+    if (auto s = table.ReadStatus()) next_pulse = s->trigger_count;
+    for (int k : missing) {
+      const double target = std::fmod(base_deg + k * step_deg + 720.0, 360.0);
+      if (progress) progress({"reshooting", static_cast<int>(result.frames.size()), o.images, target});
+      if (auto ok = table.Goto(target, false, o.rpm); !ok) {
+        result.failure = "reshooting " + std::to_string(target) + " deg: " + ok.error().message;
+        break;
+      }
+      if (auto ok = table.WaitUntilIdle(std::chrono::seconds(120), {}); !ok) {
+        result.failure = "reshooting " + std::to_string(target) + " deg: " + ok.error().message;
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::duration<double>(o.settle_s));
+      if (auto ok = table.WriteCoil(reg::CO_TRIGGER_TEST, true); !ok) {
+        result.failure = "reshooting " + std::to_string(target) + " deg: " + ok.error().message;
+        break;
+      }
+      auto frame = camera.Grab(o.frame_timeout);
+      auto status = table.ReadStatus();
+      std::vector<plc::TriggerPulse> pulses;
+      if (status) {
+        auto read = table.ReadTriggers(next_pulse, status->steps_per_rev);
+        if (read) pulses = *read;
+      }
+      if (!frame || pulses.empty()) {
+        result.failure = "reshooting " + std::to_string(target) + " deg: " +
+                         (!frame ? frame.error().message : std::string("the controller logged no pulse"));
+        break;
+      }
+      const plc::TriggerPulse& p = pulses.back();
+      result.log.insert(result.log.end(), pulses.begin(), pulses.end());
+      result.frames.push_back({std::move(*frame), k, p.angle_deg, p.time_us * 1e-6, p.position_steps, true});
+      ++result.reshot;
+    }
+    result.reshoot_s = Seconds(reshoot_start);
+  }
+  std::sort(result.frames.begin(), result.frames.end(), [](const TakenFrame& a, const TakenFrame& b) { return a.index < b.index; });
+  std::vector<bool> done(o.images, false);
+  for (const auto& f : result.frames) done[f.index] = true;
+  for (int k = 0; k < o.images; ++k)
+    if (!done[k]) result.missing.push_back(k);
+  if (progress) progress({"done", static_cast<int>(result.frames.size()), o.images, 0});
+  return result;
+}
+
+}  // namespace phenorig::acquire

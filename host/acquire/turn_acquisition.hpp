@@ -1,0 +1,57 @@
+// One turn of the table with the camera on the trigger line: every frame tagged with its angle.
+// The firmware pulses the line at each planned angle and logs the pulse; frames are paired with
+// log entries (frame_pairing.hpp); angles whose frame went missing are shot again by
+// stop-and-shoot: move there, let the table settle, fire one test pulse.
+#pragma once
+#include <chrono>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "camera/camera.hpp"
+#include "plc/turntable_client.hpp"
+
+namespace phenorig::acquire {
+
+struct TurnOptions {
+  int images = 36;
+  double rpm = 1.2;
+  double offset_deg = 0;
+  double settle_s = 0.5;       // stop-and-shoot: wait after the move before the pulse
+  bool reshoot_missing = true;
+  std::chrono::milliseconds frame_timeout{3000};  // a frame later than this after its pulse is lost
+};
+
+struct TakenFrame {
+  camera::Frame frame;
+  int index = 0;               // position in the plan: 0 .. images-1
+  double angle_deg = 0;        // from the controller's trigger log
+  double trigger_time_s = 0;   // controller clock
+  int32_t position_steps = 0;
+  bool reshot = false;         // taken by stop-and-shoot after the turn
+};
+
+struct TurnProgress {
+  std::string stage;           // "turning", "reshooting"
+  int frames = 0, planned = 0;
+  double angle_deg = 0;
+};
+
+struct TurnResult {
+  std::vector<TakenFrame> frames;          // by plan index; the missing ones absent
+  std::vector<plc::TriggerPulse> log;      // the controller's pulses, reshoots included
+  std::vector<int> missing;                // plan indices without a frame at the end
+  int reshot = 0, extra_frames = 0;
+  double clock_rate = 1, worst_residual_s = 0;
+  double turn_s = 0, reshoot_s = 0;        // wall-clock time of each stage
+  std::string failure;                     // set when the turn ended early; frames taken are kept
+};
+
+using TurnProgressFn = std::function<void(const TurnProgress&)>;
+
+// The camera must be opened, set to the hardware line trigger and started. Errors that prevent
+// the turn from starting are returned; a failure during it comes back in TurnResult::failure.
+Result<TurnResult> AcquireTurn(camera::Camera& camera, plc::TurntableClient& table, const TurnOptions& options,
+                               const TurnProgressFn& progress = {});
+
+}  // namespace phenorig::acquire

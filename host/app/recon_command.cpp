@@ -1,0 +1,57 @@
+#include "recon_command.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "recon/recon_pipeline.hpp"
+
+namespace phenorig::app {
+namespace {
+
+struct ReconArgs {
+  std::string scan, out;
+  recon::ReconOptions options;
+  bool json = false;
+};
+
+int Run(const ReconArgs& a) {
+  const std::string out = a.out.empty() ? (std::filesystem::path(a.scan) / "recon").string() : a.out;
+  std::string last_stage;
+  auto report = recon::ReconstructScan(a.scan, out, a.options, [&](const std::string& stage, double fraction) {
+    std::fprintf(stderr, "  %s %3.0f%%\n", stage.c_str(), 100 * fraction);
+  });
+  if (!report) {
+    std::cerr << "phenorig recon: " << report.error().message << "\n";
+    return 1;
+  }
+  if (a.json) {
+    std::cout << report->dump(2) << "\n";
+  } else {
+    const auto& r = *report;
+    std::printf("%s: %d of %d images registered, %zu plant points\n", r["cloud"].get<std::string>().c_str(),
+                r["images_registered"].get<int>(), r["images_total"].get<int>(), r["points"].get<size_t>());
+    if (r["scale"].contains("reference_factor"))
+      std::printf("scale: calibrated poses; the reference object agrees to %.2f%%\n", 100 * r["scale"]["disagreement"].get<double>());
+    if (r["scale"].contains("warning")) std::printf("warning: %s\n", r["scale"]["warning"].get<std::string>().c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+void AddReconCommand(CLI::App& app, int* exit_code) {
+  auto a = std::make_shared<ReconArgs>();
+  CLI::App* c = app.add_subcommand("recon", "Reconstruct a scan folder into a metric plant cloud (plant.ply, recon.json)");
+  c->add_option("--scan", a->scan, "Scan folder (images/ and scan.json)")->required();
+  c->add_option("--out", a->out, "Output folder (default: SCAN/recon)");
+  c->add_option("--voxel-mm", [a](const CLI::results_t& r) { a->options.carving.voxel_m = std::stod(r[0]) / 1000; return true; },
+                "Final carving resolution in mm (default 2)");
+  c->add_option("--reference-size-m", a->options.reference_size_m, "The reference sphere's diameter")->capture_default_str();
+  c->add_flag("--keep-scene", a->options.keep_scene, "Also write scene.ply: everything carved, before the plant is picked out");
+  c->add_flag("--json", a->json, "Print recon.json");
+  c->callback([a, exit_code] { *exit_code = Run(*a); });
+}
+
+}  // namespace phenorig::app

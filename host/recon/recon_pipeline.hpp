@@ -1,0 +1,34 @@
+// A scan folder to a metric plant cloud: frames -> silhouettes -> space carving with the known
+// turntable poses -> reference-object scale check -> the plant's voxels (by the class the views
+// give them), cropped to the plant's
+// cylinder -> plant.ply and recon.json in the output folder. Each stage reports its time; a
+// failure leaves what was computed before it in the output folder and names the stage.
+#pragma once
+#include <functional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "silhouette.hpp"
+#include "space_carving.hpp"
+#include "util/result.hpp"
+
+namespace phenorig::recon {
+
+struct ReconOptions {
+  SegmentationOptions segmentation;
+  CarveOptions carving;
+  double reference_size_m = 0.05;      // the rig's reference sphere
+  double plant_radius_m = 0.35;        // crop: the plant's cylinder about the table axis ...
+  double plant_z_min_m = -0.005;       // ... from just below the pot rim
+  double scale_warning = 0.01;         // reference vs calibrated scale beyond this: a warning
+  bool keep_scene = false;             // also write scene.ply: everything carved, unfiltered
+};
+
+using ReconProgress = std::function<void(const std::string& stage, double fraction)>;
+
+// Returns recon.json's content (also written to out_dir/recon.json).
+Result<nlohmann::ordered_json> ReconstructScan(const std::string& scan_dir, const std::string& out_dir,
+                                               const ReconOptions& options, const ReconProgress& progress = {});
+
+}  // namespace phenorig::recon

@@ -1,0 +1,261 @@
+#include "space_carving.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <unordered_set>
+
+#include "silhouette.hpp"
+#include "util/parallel.hpp"
+
+namespace phenorig::recon {
+namespace {
+
+// Per view, the distance (pixels, saturated at 255) from each pixel to the nearest pixel that may
+// be occupied, and to the nearest pixel that is empty, under two readings of "unknown" pixels:
+// loose (unknown may hide something: below the pot rim) and strict (unknown is empty: above it).
+struct Distances {
+  cv::Mat to_foreground, to_background;                // loose
+  cv::Mat to_foreground_strict, to_background_strict;  // strict
+};
+
+cv::Mat SaturatedDistance(const cv::Mat& zero_where_target) {
+  cv::Mat d;
+  cv::distanceTransform(zero_where_target, d, cv::DIST_L2, cv::DIST_MASK_5, CV_32F);
+  cv::Mat out;
+  d.convertTo(out, CV_8U);  // saturates at 255
+  return out;
+}
+
+Distances MakeDistances(const cv::Mat& classes) {
+  cv::Mat is_background = classes == kBackground;  // 255 where background
+  cv::Mat not_background = classes != kBackground;
+  cv::Mat object = (classes == kPlant) | (classes == kReference);
+  cv::Mat not_object = ~object;
+  return {SaturatedDistance(is_background), SaturatedDistance(not_background), SaturatedDistance(not_object),
+          SaturatedDistance(object)};
+}
+
+enum class CellTest { kEmpty, kInside, kPartial };
+
+struct Projected {
+  bool in_front = false;
+  int u = 0, v = 0;
+  double depth = 0;
+};
+
+Projected ProjectPoint(const CarveView& view, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d c = view.table_to_camera * p;
+  Projected out;
+  if (c.z() <= 1e-3) return out;
+  const Eigen::Vector2d uv = view.camera.Project(c);
+  out.u = static_cast<int>(std::lround(uv.x()));
+  out.v = static_cast<int>(std::lround(uv.y()));
+  out.depth = c.z();
+  out.in_front = out.u >= 0 && out.v >= 0 && out.u < view.camera.width && out.v < view.camera.height;
+  return out;
+}
+
+struct Cell {
+  int32_t i, j, k;  // at the level's size, from the volume's corner
+  bool inside;      // already known to be inside every silhouette
+};
+
+uint64_t Key(int32_t i, int32_t j, int32_t k) {
+  return (static_cast<uint64_t>(i & 0x1fffff) << 42) | (static_cast<uint64_t>(j & 0x1fffff) << 21) | static_cast<uint64_t>(k & 0x1fffff);
+}
+
+}  // namespace
+
+Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOptions& o, CarveStats* stats,
+                            const CarveProgress& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (views.size() < 3) return Fail(ErrorCode::kInvalidArgument, "space carving needs at least 3 views, got " + std::to_string(views.size()));
+  if (!(o.voxel_m > 0) || o.coarse_voxel_m < o.voxel_m)
+    return Fail(ErrorCode::kInvalidArgument, "carving: voxel sizes must be positive, coarse >= final");
+  int levels = 1;
+  while (o.voxel_m * (1 << (levels - 1)) * 2 <= o.coarse_voxel_m * 1.0001) ++levels;
+  const double coarse = o.voxel_m * (1 << (levels - 1));
+  const Eigen::Vector3d corner(-o.radius_m, -o.radius_m, o.z_min_m);
+
+  std::vector<Distances> dist(views.size());
+  ParallelDynamic(views.size(), 1, [&](size_t b, size_t e) {
+    for (size_t v = b; v < e; ++v) dist[v] = MakeDistances(views[v].classes);
+  });
+
+  auto centre = [&](const Cell& c, double size) {
+    return Eigen::Vector3d(corner.x() + (c.i + 0.5) * size, corner.y() + (c.j + 0.5) * size, corner.z() + (c.k + 0.5) * size);
+  };
+  // The cell's bounding sphere against every view's silhouette. Wholly above the pot rim, nothing
+  // can be hidden behind the pot or soil (the camera looks down on them), so unknown pixels
+  // count as empty there.
+  auto test = [&](const Eigen::Vector3d& p, double half_diagonal) {
+    const bool strict = p.z() - half_diagonal > o.unknown_is_empty_above_z_m;
+    bool partial = false;
+    for (size_t v = 0; v < views.size(); ++v) {
+      const Projected q = ProjectPoint(views[v], p);
+      if (!q.in_front) return CellTest::kEmpty;  // the plant is wholly in every view, so this is not plant
+      const double r_px = views[v].camera.fx * half_diagonal / q.depth;
+      const Distances& d = dist[v];
+      if ((strict ? d.to_foreground_strict : d.to_foreground).at<uint8_t>(q.v, q.u) > r_px + 0.5) return CellTest::kEmpty;
+      if ((strict ? d.to_background_strict : d.to_background).at<uint8_t>(q.v, q.u) <= r_px + 1) partial = true;
+    }
+    // A cell across the rim is inside only by the loose reading: its children above the rim must
+    // still be tested by the strict one.
+    const bool across_rim = !strict && p.z() + half_diagonal > o.unknown_is_empty_above_z_m;
+    return partial || across_rim ? CellTest::kPartial : CellTest::kInside;
+  };
+  std::vector<Cell> cells;
+  const int n_xy = static_cast<int>(std::ceil(2 * o.radius_m / coarse));
+  const int n_z = static_cast<int>(std::ceil((o.z_max_m - o.z_min_m) / coarse));
+  for (int i = 0; i < n_xy; ++i)
+    for (int j = 0; j < n_xy; ++j)
+      for (int k = 0; k < n_z; ++k) {
+        const Cell c{i, j, k, false};
+        const Eigen::Vector3d p = centre(c, coarse);
+        if (std::hypot(p.x(), p.y()) <= o.radius_m + coarse) cells.push_back(c);
+      }
+
+  std::vector<size_t> per_level;
+  double size = coarse;
+  for (int level = 0; level < levels; ++level) {
+    if (progress) progress(level, levels);
+    const bool last = level == levels - 1;
+    const double half_diagonal = size * std::sqrt(3.0) / 2;
+    std::vector<uint8_t> keep(cells.size(), 0);
+    ParallelDynamic(cells.size(), 4096, [&](size_t b, size_t e) {
+      for (size_t n = b; n < e; ++n) {
+        Cell& c = cells[n];
+        if (last) {
+          // The final voxel stays if its footprint (the disc of half its side) touches the
+          // silhouette in every view: a centre-only test would lose the thin edges of a leaf's hull.
+          keep[n] = c.inside || test(centre(c, size), size / 2) != CellTest::kEmpty;
+          continue;
+        }
+        if (c.inside) {
+          keep[n] = 1;
+          continue;
+        }
+        const CellTest t = test(centre(c, size), half_diagonal);
+        keep[n] = t != CellTest::kEmpty;
+        c.inside = t == CellTest::kInside;
+      }
+    });
+    std::vector<Cell> next;
+    size_t kept = 0;
+    for (size_t n = 0; n < cells.size(); ++n) {
+      if (!keep[n]) continue;
+      ++kept;
+      if (last) {
+        next.push_back(cells[n]);
+        continue;
+      }
+      for (int d = 0; d < 8; ++d)
+        next.push_back({2 * cells[n].i + (d & 1), 2 * cells[n].j + ((d >> 1) & 1), 2 * cells[n].k + ((d >> 2) & 1), cells[n].inside});
+    }
+    per_level.push_back(kept);
+    cells = std::move(next);
+    if (!last) size /= 2;
+  }
+
+  // Surface voxels: those with an empty face neighbour.
+  std::unordered_set<uint64_t> occupied;
+  occupied.reserve(cells.size() * 2);
+  for (const Cell& c : cells) occupied.insert(Key(c.i, c.j, c.k));
+  static const int kFaces[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  traits::Cloud cloud;
+  for (const Cell& c : cells) {
+    Eigen::Vector3f normal(0, 0, 0);
+    for (const auto& f : kFaces)
+      if (!occupied.count(Key(c.i + f[0], c.j + f[1], c.k + f[2]))) normal += Eigen::Vector3f(f[0], f[1], f[2]);
+    if (normal.squaredNorm() == 0) {
+      bool open = false;  // all six neighbours occupied, but a face may still be open diagonally
+      for (const auto& f : kFaces) open |= !occupied.count(Key(c.i + f[0], c.j + f[1], c.k + f[2]));
+      if (!open) continue;
+      normal = Eigen::Vector3f::UnitZ();
+    }
+    cloud.xyz.push_back(centre(c, size).cast<float>());
+    cloud.normals.push_back(normal.normalized());
+  }
+
+  // Colour: per view, a depth buffer of the surface voxels; a voxel takes the mean colour of the
+  // views that see it (at its depth, facing it), weighted by how squarely they do.
+  const size_t n = cloud.size();
+  std::vector<Eigen::Vector3f> colour_sum(n, Eigen::Vector3f::Zero());
+  std::vector<float> weight(n, 0.f);
+  std::vector<std::array<float, 4>> votes(n, {0, 0, 0, 0});  // per PixelClass, over every view
+  std::vector<Eigen::Vector3f> any_sum(n, Eigen::Vector3f::Zero());  // colour over every view
+  std::mutex merge;
+  ParallelDynamic(views.size(), 1, [&](size_t b, size_t e) {
+    std::vector<Eigen::Vector3f> local_sum(n, Eigen::Vector3f::Zero());
+    std::vector<float> local_w(n, 0.f);
+    std::vector<std::array<float, 4>> local_votes(n, {0, 0, 0, 0});
+    std::vector<Eigen::Vector3f> local_any(n, Eigen::Vector3f::Zero());
+    for (size_t v = b; v < e; ++v) {
+      const CarveView& view = views[v];
+      cv::Mat zbuf(view.camera.height, view.camera.width, CV_32F, cv::Scalar(1e9));
+      std::vector<Projected> proj(n);
+      for (size_t i = 0; i < n; ++i) {
+        proj[i] = ProjectPoint(view, cloud.xyz[i].cast<double>());
+        if (!proj[i].in_front) continue;
+        const int r = std::max(1, static_cast<int>(view.camera.fx * size * 0.5 / proj[i].depth));
+        for (int dv = -r; dv <= r; ++dv)
+          for (int du = -r; du <= r; ++du) {
+            const int uu = proj[i].u + du, vv = proj[i].v + dv;
+            if (uu < 0 || vv < 0 || uu >= view.camera.width || vv >= view.camera.height) continue;
+            float& z = zbuf.at<float>(vv, uu);
+            z = std::min(z, static_cast<float>(proj[i].depth));
+          }
+      }
+      const Eigen::Vector3d cam_centre = view.table_to_camera.inverse().translation();
+      for (size_t i = 0; i < n; ++i) {
+        if (!proj[i].in_front) continue;
+        // The class vote counts every view: carving left the voxel inside all silhouettes, and
+        // what it is (plant, reference, pot) shows wherever it projects, seen or hidden.
+        const uint8_t* px = view.rgb.ptr<uint8_t>(proj[i].v) + 3 * proj[i].u;
+        local_votes[i][view.classes.at<uint8_t>(proj[i].v, proj[i].u) & 3] += 1;
+        local_any[i] += Eigen::Vector3f(px[0], px[1], px[2]);
+        if (proj[i].depth > zbuf.at<float>(proj[i].v, proj[i].u) + 2 * size) continue;
+        const Eigen::Vector3f to_cam = (cam_centre.cast<float>() - cloud.xyz[i]).normalized();
+        const float w = cloud.normals[i].dot(to_cam);
+        if (w <= 0.05f) continue;
+        local_sum[i] += w * Eigen::Vector3f(px[0], px[1], px[2]);
+        local_w[i] += w;
+      }
+    }
+    std::lock_guard<std::mutex> lock(merge);
+    for (size_t i = 0; i < n; ++i) {
+      colour_sum[i] += local_sum[i];
+      weight[i] += local_w[i];
+      for (int k = 0; k < 4; ++k) votes[i][k] += local_votes[i][k];
+      any_sum[i] += local_any[i];
+    }
+  });
+  cloud.rgb.resize(n);
+  std::vector<float> seen(n), label(n);
+  for (size_t i = 0; i < n; ++i) {
+    // Seen by no view (a leaf's underside): the mean over all views it projects into.
+    const float all = votes[i][0] + votes[i][1] + votes[i][2] + votes[i][3];
+    const Eigen::Vector3f c = weight[i] > 0 ? Eigen::Vector3f(colour_sum[i] / weight[i])
+                              : all > 0     ? Eigen::Vector3f(any_sum[i] / all)
+                                            : Eigen::Vector3f(0, 0, 0);
+    for (int k = 0; k < 3; ++k) cloud.rgb[i][k] = static_cast<uint8_t>(std::clamp(std::lround(c[k]), 0L, 255L));
+    seen[i] = weight[i];
+    label[i] = static_cast<float>(std::max_element(votes[i].begin(), votes[i].end()) - votes[i].begin());
+  }
+  cloud.scalars["view_weight"] = std::move(seen);
+  cloud.scalars["class"] = std::move(label);
+  if (stats != nullptr) {
+    stats->cells_per_level = per_level;
+    stats->final_voxels = cells.size();
+    stats->surface_voxels = n;
+    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return cloud;
+}
+
+}  // namespace phenorig::recon
