@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <fstream>
+
 #include "traits/io/cloud_io.hpp"
 #include "traits/measure/canopy_parameters.hpp"
 #include "traits/measure/platform_traits.hpp"
@@ -23,6 +25,7 @@ struct TraitsArgs {
   bool refuse_non_finite = false;
   std::string preset;
   double reference_size_m = 0;
+  std::string truth;  // ground_truth.json (plant-synth, rig-sim): print it and the error alongside
 };
 
 int Fail(const std::string& message) {
@@ -78,6 +81,30 @@ int Run(const TraitsArgs& a) {
   auto measured = traits::MeasureCanopy(*cloud, options);
   if (!measured) return Fail(a.cloud + ": " + measured.error().message);
 
+  if (a.format == "table") {
+    nlohmann::json truth;
+    if (!a.truth.empty()) {
+      std::ifstream in(a.truth);
+      try {
+        truth = nlohmann::json::parse(in);
+      } catch (const nlohmann::json::exception& e) {
+        return Fail(a.truth + ": not a ground-truth JSON file (" + e.what() + ")");
+      }
+    }
+    std::printf("%s: %zu points\n", a.cloud.c_str(), cloud->size());
+    std::printf("%-28s %12s %-4s", "trait", "measured", "unit");
+    if (!truth.is_null()) std::printf(" %12s %12s %8s", "truth", "error", "error %");
+    std::printf("\n");
+    for (const auto& t : *measured) {
+      std::printf("%-28s %12.6g %-4s", t.key.c_str(), t.value, t.unit.c_str());
+      if (truth.contains(t.key) && truth[t.key].is_number()) {
+        const double g = truth[t.key].get<double>();
+        std::printf(" %12.6g %+12.6g %+7.2f%%", g, t.value - g, g != 0 ? 100 * (t.value - g) / g : 0.0);
+      }
+      std::printf("\n");
+    }
+    return 0;
+  }
   if (a.format == "csv") {
     std::string header = "input,points", row = a.cloud + "," + std::to_string(cloud->size());
     for (const auto& t : *measured) {
@@ -183,7 +210,10 @@ void AddTraitsCommand(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<TraitsArgs>();
   CLI::App* c = app.add_subcommand("traits", "Canopy parameters of one plant cloud (metric, levelled, z up, base at z = 0)");
   c->add_option("cloud", args->cloud, "Point cloud: .ply, .pcd, .xyz, .csv or .txt")->required();
-  c->add_option("--format", args->format, "Output format")->check(CLI::IsMember({"json", "csv"}))->capture_default_str();
+  c->add_option("--format", args->format, "Output format: json, csv, or a table for people")
+      ->check(CLI::IsMember({"json", "csv", "table"}))
+      ->capture_default_str();
+  c->add_option("--truth", args->truth, "With --format table: a ground_truth.json (plant-synth, rig-sim) to compare with");
   c->add_option("--set", args->settings,
                 "Change a setting, name=value in metres: voxel_size_m (0.015), alpha_m (0.02), concave_alpha_m "
                 "(0.02), layer_thickness_m (0.02), concave_grid_m (0.002), alpha_grid_m (0.004)");

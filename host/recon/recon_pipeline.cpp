@@ -3,12 +3,14 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <optional>
 #include <filesystem>
 
 #include "store/scan_folder.hpp"
 #include "traits/filter/crop.hpp"
-#include "traits/filter/reference_scale.hpp"
 #include "traits/io/cloud_io.hpp"
 #include "util/atomic_file.hpp"
 #include "util/parallel.hpp"
@@ -31,6 +33,63 @@ class StageTimer {
   nlohmann::ordered_json& timings_;
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
+
+// Least-squares sphere through points: |p|^2 + D.p + G = 0 is linear in (D, G).
+bool FitSphere(const std::vector<Eigen::Vector3d>& pts, Eigen::Vector3d& centre, double& radius) {
+  if (pts.size() < 10) return false;
+  Eigen::MatrixXd a(pts.size(), 4);
+  Eigen::VectorXd b(pts.size());
+  for (size_t i = 0; i < pts.size(); ++i) {
+    a.row(i) << pts[i].x(), pts[i].y(), pts[i].z(), 1.0;
+    b(i) = -pts[i].squaredNorm();
+  }
+  const Eigen::Vector4d x = a.colPivHouseholderQr().solve(b);
+  centre = -0.5 * x.head<3>();
+  const double r2 = centre.squaredNorm() - x(3);
+  if (!(r2 > 0)) return false;
+  radius = std::sqrt(r2);
+  return true;
+}
+
+// The reference sphere's diameter. Its centre comes from a sphere fit to its carved voxels (the
+// hull is tight around its equator, capped above and below, so the band within half a radius of
+// the centre's height is fitted again). Its size comes from the images, where the carving's
+// voxel quantisation does not reach: in each view the sphere's image is an ellipse of area
+// pi f^2 tan^2(a) / cos^3(t), a the sphere's angular radius (sin a = R / distance) and t the
+// angle off the optical axis. The median over the views skips those where the pot hides it.
+std::optional<double> ReferenceSphereDiameter(const std::vector<Eigen::Vector3d>& pts, const std::vector<CarveView>& views) {
+  Eigen::Vector3d c;
+  double r = 0;
+  if (!FitSphere(pts, c, r)) return std::nullopt;
+  std::vector<Eigen::Vector3d> band;
+  for (const auto& p : pts)
+    if (std::abs(p.z() - c.z()) < 0.5 * r) band.push_back(p);
+  if (!FitSphere(band, c, r)) return std::nullopt;
+  std::vector<double> radii;
+  for (const CarveView& v : views) {
+    const Eigen::Vector3d cc = v.table_to_camera * c;
+    if (cc.z() <= 0) continue;
+    const Eigen::Vector2d uv = v.camera.Project(cc);
+    const double window = 2.0 * v.camera.fx * r / cc.z() + 3;
+    const int u0 = std::max(0, static_cast<int>(uv.x() - window)), u1 = std::min(v.camera.width - 1, static_cast<int>(uv.x() + window));
+    const int v0 = std::max(0, static_cast<int>(uv.y() - window)), v1 = std::min(v.camera.height - 1, static_cast<int>(uv.y() + window));
+    if (u0 >= u1 || v0 >= v1) continue;
+    // Pixels on the sphere's limb mix its colour with what lies behind and mostly fall short of
+    // the reference class: the one-pixel ring outside the blob counts half (a straight edge
+    // crosses its pixels at half coverage on average).
+    const cv::Mat blob = v.classes(cv::Rect(u0, v0, u1 - u0 + 1, v1 - v0 + 1)) == kReference;
+    cv::Mat grown;
+    cv::dilate(blob, grown, cv::Mat());
+    const double area = cv::countNonZero(blob) + 0.5 * (cv::countNonZero(grown) - cv::countNonZero(blob));
+    if (area < 20) continue;
+    const double cos_t = cc.z() / cc.norm();
+    const double tan_a = std::sqrt(area * cos_t * cos_t * cos_t / M_PI) / v.camera.fx;
+    radii.push_back(cc.norm() * std::sin(std::atan(tan_a)));
+  }
+  if (radii.size() < 3) return 2 * r;
+  std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
+  return 2 * radii[radii.size() / 2];
+}
 
 }  // namespace
 
@@ -93,37 +152,29 @@ Result<nlohmann::ordered_json> ReconstructScan(const std::string& scan_dir, cons
   if (o.keep_scene)
     if (auto ok = traits::WritePly((fs::path(out_dir) / "scene.ply").string(), *scene); !ok) return tl::unexpected(ok.error());
 
-  // Scale: the calibrated poses are metric; the reference object checks them. A visual hull
-  // overstates a sphere's height (the views are all at one elevation), so the check uses the
-  // object's two horizontal extents (the two smallest of the three).
+  // Scale: the calibrated poses are metric; the reference object checks them. Its voxels are
+  // those the views call reference.
   if (progress) progress("scaling", 0);
-  traits::ReferenceSpec spec;
-  spec.size_m = {o.reference_size_m, o.reference_size_m, o.reference_size_m};
-  for (int k = 0; k < 3; ++k) spec.colour[k] = static_cast<uint8_t>(o.segmentation.reference_rgb[k]);
-  spec.max_disagreement = 10;  // report, do not refuse: the vertical extent is expected to differ
-  // The object's voxels are those the views call reference; painted its nominal colour, the
-  // trait engine's colour-based measurement finds exactly them.
   const std::vector<float>& cls = scene->scalars.at("class");
-  traits::Cloud reference_cloud;
+  std::vector<Eigen::Vector3d> reference_pts;
   for (size_t i = 0; i < scene->size(); ++i)
-    if (cls[i] == kReference) {
-      reference_cloud.xyz.push_back(scene->xyz[i]);
-      reference_cloud.rgb.push_back(spec.colour);
-    }
-  auto reference = traits::MeasureReference(reference_cloud, spec);
+    if (cls[i] == kReference) reference_pts.push_back(scene->xyz[i].cast<double>());
   nlohmann::ordered_json scale = {{"applied", 1.0}, {"source", "calibrated poses"}};
-  if (reference) {
-    const double horizontal = (reference->factors[0] + reference->factors[1]) / 2;
-    scale["reference_factor"] = horizontal;
-    scale["reference_factors_xyz_sorted"] = reference->factors;
-    scale["reference_points"] = reference->points;
-    scale["disagreement"] = std::abs(horizontal - 1.0);
-    if (std::abs(horizontal - 1.0) > o.scale_warning) {
-      scale["warning"] = "the reference object implies a scale of " + std::to_string(horizontal) +
-                         ", more than " + std::to_string(100 * o.scale_warning) + "% from the calibration's";
-    }
+  const std::optional<double> diameter = o.reference_shape == "sphere" ? ReferenceSphereDiameter(reference_pts, views) : std::nullopt;
+  if (diameter) {
+    const double factor = o.reference_size_m / *diameter;
+    scale["reference_factor"] = factor;
+    scale["reference_diameter_m"] = *diameter;
+    scale["reference_points"] = reference_pts.size();
+    scale["disagreement"] = std::abs(factor - 1.0);
+    if (std::abs(factor - 1.0) > o.scale_warning)
+      scale["warning"] = "the reference object implies a scale of " + std::to_string(factor) + ", more than " +
+                         std::to_string(100 * o.scale_warning) + "% from the calibration's";
   } else {
-    scale["warning"] = "reference object: " + reference.error().message;
+    scale["warning"] = o.reference_shape != "sphere"
+                           ? "reference object: only a sphere is measured after carving, not a " + o.reference_shape
+                           : "reference object not found: " + std::to_string(reference_pts.size()) +
+                                 " reference-coloured points in the reconstruction";
   }
   report["scale"] = scale;
   timer.Done("scaling");

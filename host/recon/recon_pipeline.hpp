@@ -18,10 +18,13 @@ namespace phenorig::recon {
 struct ReconOptions {
   SegmentationOptions segmentation;
   CarveOptions carving;
-  double reference_size_m = 0.05;      // the rig's reference sphere
+  double reference_size_m = 0.05;      // the rig's reference object ...
+  std::string reference_shape = "sphere";  // ... and its shape
   double plant_radius_m = 0.35;        // crop: the plant's cylinder about the table axis ...
   double plant_z_min_m = -0.005;       // ... from just below the pot rim
-  double scale_warning = 0.01;         // reference vs calibrated scale beyond this: a warning
+  // Reference vs calibrated scale beyond this: a warning. The sphere spans some 46 pixels at
+  // 1280x1024, where a quarter pixel of edge bias is 1 % of its size.
+  double scale_warning = 0.02;
   bool keep_scene = false;             // also write scene.ply: everything carved, unfiltered
 };
 

@@ -93,15 +93,23 @@ Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOpti
   // The cell's bounding sphere against every view's silhouette. Wholly above the pot rim, nothing
   // can be hidden behind the pot or soil (the camera looks down on them), so unknown pixels
   // count as empty there.
-  auto test = [&](const Eigen::Vector3d& p, double half_diagonal) {
+  // slack_px: coarse levels add a pixel for the distance transform's rounding, so they never
+  // carve what the final level would keep; the final level adds none, so its surface voxel
+  // centres straddle the true hull instead of sitting outside it.
+  auto test = [&](const Eigen::Vector3d& p, double half_diagonal, double slack_px) {
     const bool strict = p.z() - half_diagonal > o.unknown_is_empty_above_z_m;
     bool partial = false;
+    int empty_views = 0;
     for (size_t v = 0; v < views.size(); ++v) {
       const Projected q = ProjectPoint(views[v], p);
       if (!q.in_front) return CellTest::kEmpty;  // the plant is wholly in every view, so this is not plant
       const double r_px = views[v].camera.fx * half_diagonal / q.depth;
       const Distances& d = dist[v];
-      if ((strict ? d.to_foreground_strict : d.to_foreground).at<uint8_t>(q.v, q.u) > r_px + 0.5) return CellTest::kEmpty;
+      if ((strict ? d.to_foreground_strict : d.to_foreground).at<uint8_t>(q.v, q.u) > r_px + slack_px) {
+        if (++empty_views >= o.min_empty_views) return CellTest::kEmpty;
+        partial = true;
+        continue;
+      }
       if ((strict ? d.to_background_strict : d.to_background).at<uint8_t>(q.v, q.u) <= r_px + 1) partial = true;
     }
     // A cell across the rim is inside only by the loose reading: its children above the rim must
@@ -133,14 +141,14 @@ Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOpti
         if (last) {
           // The final voxel stays if its footprint (the disc of half its side) touches the
           // silhouette in every view: a centre-only test would lose the thin edges of a leaf's hull.
-          keep[n] = c.inside || test(centre(c, size), size / 2) != CellTest::kEmpty;
+          keep[n] = c.inside || test(centre(c, size), size / 2, 0.0) != CellTest::kEmpty;
           continue;
         }
         if (c.inside) {
           keep[n] = 1;
           continue;
         }
-        const CellTest t = test(centre(c, size), half_diagonal);
+        const CellTest t = test(centre(c, size), half_diagonal, 1.0);
         keep[n] = t != CellTest::kEmpty;
         c.inside = t == CellTest::kInside;
       }
@@ -245,7 +253,9 @@ Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOpti
                                             : Eigen::Vector3f(0, 0, 0);
     for (int k = 0; k < 3; ++k) cloud.rgb[i][k] = static_cast<uint8_t>(std::clamp(std::lround(c[k]), 0L, 255L));
     seen[i] = weight[i];
-    label[i] = static_cast<float>(std::max_element(votes[i].begin(), votes[i].end()) - votes[i].begin());
+    // Carving already says the voxel is occupied; background votes (views where a thin blade
+    // narrowed below a pixel) cannot say what occupies it, so the class is the most-voted other.
+    label[i] = static_cast<float>(std::max_element(votes[i].begin() + 1, votes[i].end()) - votes[i].begin());
   }
   cloud.scalars["view_weight"] = std::move(seen);
   cloud.scalars["class"] = std::move(label);

@@ -5,7 +5,8 @@
 // disc of half its side touches the silhouette in every view. The plant must be wholly inside
 // every view: what projects outside one is carved. The surface voxels become points, coloured
 // from the views that see them (a depth buffer per view decides which do), with normals from
-// their empty neighbours and a "class" scalar: the PixelClass most views show there.
+// their empty neighbours and a "class" scalar: the object class (plant, reference, unknown) most
+// views show there.
 //
 // What carving cannot do: concavities that no silhouette shows stay filled, and from one ring of
 // views at one elevation a thin horizontal leaf keeps a lens-shaped bulge above and below it
@@ -38,6 +39,10 @@ struct CarveOptions {
   // Above this height (the pot rim, z = 0) pixels of unknown class (pot, soil) carve like
   // background; below it they may hide the reference object, so they do not.
   double unknown_is_empty_above_z_m = 0.0;
+  // A cell goes only when this many views see nothing there. One view may miss a thin blade seen
+  // edge-on (it narrows below a pixel and its colour mixes with the backdrop); requiring two
+  // keeps it, and fattens the hull only where two views' silhouettes disagree.
+  int min_empty_views = 2;
 };
 
 struct CarveStats {

@@ -13,8 +13,8 @@ add_test(NAME integration.linux_port_without_gpio
 
 # Camera tests: each starts a simulated GigE camera on the loopback's GVCP port, so they run one
 # at a time (RESOURCE_LOCK), never beside another test that does the same.
-add_executable(camera_tests aravis_camera_test.cpp rig_sim_test.cpp)
-target_link_libraries(camera_tests PRIVATE phenorig_camera phenorig_rigsim phenorig_plc GTest::gtest_main)
+add_executable(camera_tests aravis_camera_test.cpp rig_sim_test.cpp scan_acquisition_test.cpp)
+target_link_libraries(camera_tests PRIVATE phenorig_camera phenorig_rigsim phenorig_plc phenorig_acquire GTest::gtest_main)
 target_compile_definitions(camera_tests PRIVATE PHENORIG_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
                                                 PHENORIG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(camera_tests phenorig)

@@ -1,0 +1,114 @@
+// The whole mission on the simulated rig, through the real code paths: rig-sim renders a
+// synthetic soybean on the turning table; the host homes the table over Modbus, turns it once
+// with 36 frames on the trigger line through the Aravis driver, writes the scan folder,
+// reconstructs it by space carving with the turntable's poses, and measures the canopy. Each
+// trait is checked against the plant's ground truth, computed from its mesh.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "acquire/rig_devices.hpp"
+#include "acquire/scan_writer.hpp"
+#include "acquire/turn_acquisition.hpp"
+#include "plant-synth/ground_truth.hpp"
+#include "recon/recon_pipeline.hpp"
+#include "rig-sim/plant_scene.hpp"
+#include "rig-sim/rig_sim.hpp"
+#include "traits/io/cloud_io.hpp"
+#include "traits/measure/canopy_parameters.hpp"
+
+namespace phenorig {
+namespace {
+
+TEST(ScanToTraits, ASoybeanScannedReconstructedAndMeasuredMatchesItsGroundTruth) {
+  rig::RigFile rig = rig::LoadRigFile(PHENORIG_SOURCE_DIR "/rigs/sim.toml");
+  synth::PlantSpec spec;
+  spec.species = "soybean";
+  spec.stage = "V5";
+  spec.seed = 1;
+  auto plant = synth::GeneratePlant(spec);
+  ASSERT_TRUE(plant) << plant.error().message;
+  const nlohmann::ordered_json truth = synth::GroundTruth(*plant);
+
+  rigsim::PlantScene scene(*plant, rig::CameraRigFromFile(rig), {}, "");
+  rigsim::RigSimOptions o;
+  o.turntable.server.tcp_host = "127.0.0.1";
+  o.turntable.server.tcp_port = 0;
+  o.turntable.time_scale = 4;  // a pulse every 347 ms: time for the 1280x1024 render on 2 cores
+  o.turntable.server.unit_id = 1;
+  o.camera_serial = "PHENORIG-E2E";
+  o.genicam_xml = PHENORIG_SOURCE_DIR "/rigs/sim-camera.xml";
+  o.drop_pulses = {20};  // and one frame lost on the way, to be re-shot
+  auto sim = rigsim::RigSim::Start(
+      o, [&scene](const camera::SimImage& im, double angle, uint32_t pulse) { scene.Fill(im, angle, pulse); });
+  ASSERT_TRUE(sim) << sim.error().message;
+  (*sim)->RunInBackground();
+  rig.turntable.connect = (*sim)->turntable_url();
+  rig.turntable.watchdog_ms = 10000;  // virtual time at 4x: the host polls well inside it
+
+  auto table = acquire::ConnectTurntable(rig);
+  ASSERT_TRUE(table) << table.error().message;
+  auto cam = acquire::OpenRigCamera(rig, (*sim)->camera_id(), {camera::TriggerMode::kLine, "Line0", true});
+  ASSERT_TRUE(cam) << cam.error().message;
+  ASSERT_TRUE((*table)->Home());
+  ASSERT_TRUE((*table)->WaitUntilIdle(std::chrono::seconds(120), {}));
+  ASSERT_TRUE((*cam)->Start());
+  acquire::TurnOptions turn_options;
+  turn_options.settle_s = 0.2;
+  auto turn = acquire::AcquireTurn(**cam, **table, turn_options);
+  ASSERT_TRUE(turn) << turn.error().message;
+  ASSERT_TRUE(turn->failure.empty()) << turn->failure;
+  ASSERT_EQ(turn->frames.size(), 36u);
+  // The dropped one was re-shot (and any other lost in transfer on a loaded machine).
+  EXPECT_TRUE(turn->frames[19].reshot);
+  EXPECT_GE(turn->reshot, 1);
+  (*sim)->Stop();
+
+  const std::string scan_dir = testing::TempDir() + "/e2e_scan";
+  std::filesystem::remove_all(scan_dir);
+  ASSERT_TRUE(acquire::WriteScanFolder(scan_dir, *turn, {"soy-1", "V5", "", (*cam)->Info()}, rig, 36));
+  auto report = recon::ReconstructScan(scan_dir, scan_dir + "/recon", {});
+  ASSERT_TRUE(report) << report.error().message;
+  EXPECT_EQ((*report)["images_registered"].get<int>(), 36) << "every frame registered";
+
+  auto cloud = traits::ReadCloud(scan_dir + "/recon/plant.ply");
+  ASSERT_TRUE(cloud) << cloud.error().message;
+  auto measured = traits::MeasureCanopy(*cloud);
+  ASSERT_TRUE(measured) << measured.error().message;
+  auto value = [&](const std::string& key) {
+    for (const auto& t : *measured)
+      if (t.key == key) return t.value;
+    ADD_FAILURE() << "no trait " << key;
+    return 0.0;
+  };
+
+  // Tolerances, and why (1280x1024 at 1.4 m: 0.93 mm per pixel at the axis; 2 mm voxels):
+  // - height: the hull keeps a lens above the topmost leaflets, as thick as tan(30 deg) times
+  //   the part of the blade that no view sees edge-on from above; seen here: +6.5 mm. 8 mm.
+  // - length and width: a voxel centre is within 1 mm of the hull at each end, and a tip that
+  //   narrows below a pixel is lost in the views that see it edge-on; seen: -0.7 and -2 mm. 4 mm.
+  // - convex hull volume and projected areas: those same edge effects over the outline; seen
+  //   within 1.3 %; 3 %.
+  // - scale: the reference sphere's size from its image area in every view, against the
+  //   calibration; it spans 46 px, where the limb pixels' half-counted ring is good to a quarter
+  //   pixel: 1 %, 1.5 % with the centre's error.
+  // (The reconstruction issue asks for 2 mm on height; see its note for what closes the gap.)
+  auto near_m = [&](const char* key, double tol_m) {
+    EXPECT_NEAR(value(key), truth[key].get<double>(), tol_m) << key;
+  };
+  auto near_rel = [&](const char* key, double tol) {
+    const double t = truth[key].get<double>();
+    EXPECT_NEAR(value(key), t, tol * t) << key;
+  };
+  near_m("plant_height_m", 0.008);
+  near_m("plant_length_m", 0.004);
+  near_m("plant_width_m", 0.004);
+  near_rel("convex_hull_volume_m3", 0.03);
+  near_rel("top_convex_hull_area_m2", 0.03);
+  near_rel("side_convex_hull_area_m2", 0.03);
+  ASSERT_TRUE((*report)["scale"].contains("reference_factor"));
+  EXPECT_NEAR((*report)["scale"]["reference_factor"].get<double>(), 1.0, 0.015);
+}
+
+}  // namespace
+}  // namespace phenorig

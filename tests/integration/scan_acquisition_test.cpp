@@ -1,0 +1,131 @@
+// A scan's turn on the simulated rig through the real drivers (Modbus client, Aravis over
+// loopback): frames paired with the firmware's trigger log, a frame the camera missed re-shot by
+// stop-and-shoot, a camera that leaves the network mid-turn ending the turn with the frames kept.
+// The test pattern shows the table angle latched with each pulse, so every frame proves its angle.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "acquire/scan_writer.hpp"
+#include "acquire/turn_acquisition.hpp"
+#include "camera/aravis/aravis_camera.hpp"
+#include "plc/turntable_client.hpp"
+#include "rig-sim/rig_sim.hpp"
+#include "rig-sim/test_pattern.hpp"
+#include "rig/rig_file.hpp"
+
+namespace phenorig {
+namespace {
+
+struct SimScan {
+  std::unique_ptr<rigsim::RigSim> rig;
+  std::unique_ptr<camera::Camera> camera;
+  std::unique_ptr<plc::TurntableClient> table;
+};
+
+SimScan Start(rigsim::RigSimOptions o) {
+  SimScan s;
+  o.turntable.server.tcp_host = "127.0.0.1";
+  o.turntable.server.tcp_port = 0;
+  o.turntable.time_scale = 10;  // a 50 s turn in 5 s: a pulse every 139 ms
+  o.camera_serial = "PHENORIG-SCANT";
+  o.genicam_xml = PHENORIG_SOURCE_DIR "/rigs/sim-camera.xml";
+  auto rig = rigsim::RigSim::Start(o, rigsim::DrawTestPattern);
+  EXPECT_TRUE(rig) << rig.error().message;
+  if (!rig) return s;
+  s.rig = std::move(*rig);
+  s.rig->RunInBackground();
+  auto cam = camera::OpenAravisCamera(s.rig->camera_id());
+  EXPECT_TRUE(cam) << cam.error().message;
+  if (!cam) return s;
+  s.camera = std::move(*cam);
+  EXPECT_TRUE(s.camera->SetRoi({0, 0, 320, 256}));  // small frames: see aravis_camera_test.cpp
+  EXPECT_TRUE(s.camera->SetTrigger({camera::TriggerMode::kLine, "Line0", true}));
+  EXPECT_TRUE(s.camera->Start());
+  plc::ClientOptions co;
+  co.endpoint = *plc::ParseEndpoint(s.rig->turntable_url());
+  auto table = plc::TurntableClient::Connect(co);
+  EXPECT_TRUE(table) << table.error().message;
+  if (!table) return s;
+  s.table = std::move(*table);
+  EXPECT_TRUE(s.table->SetWatchdog(10000));
+  EXPECT_TRUE(s.table->Home());
+  EXPECT_TRUE(s.table->WaitUntilIdle(std::chrono::seconds(60), {}));
+  return s;
+}
+
+double ShownAngle(const camera::Frame& f) {
+  const uint8_t* p = f.rgb.data();  // test pattern header: angle in centidegrees
+  return ((p[0] << 8) | p[3]) / 100.0;
+}
+
+double AngleDiff(double a, double b) {
+  const double d = std::fmod(std::abs(a - b), 360.0);
+  return std::min(d, 360 - d);
+}
+
+TEST(ScanAcquisition, AFrameTheCameraMissedIsReshotAtItsAngle) {
+  rigsim::RigSimOptions o;
+  o.drop_pulses = {5, 36};  // one mid-turn, and the last one
+  SimScan s = Start(o);
+  ASSERT_TRUE(s.table && s.camera);
+  acquire::TurnOptions t;
+  t.images = 36;
+  t.settle_s = 0.2;
+  auto turn = acquire::AcquireTurn(*s.camera, *s.table, t);
+  ASSERT_TRUE(turn) << turn.error().message;
+  EXPECT_TRUE(turn->failure.empty()) << turn->failure;
+  EXPECT_EQ(turn->reshot, 2);
+  EXPECT_TRUE(turn->missing.empty());
+  ASSERT_EQ(turn->frames.size(), 36u);
+  for (size_t k = 0; k < 36; ++k) {
+    const acquire::TakenFrame& f = turn->frames[k];
+    EXPECT_EQ(f.index, static_cast<int>(k));
+    // The plan: every 10 degrees from the rotation's start (homing left the table at 0).
+    EXPECT_LT(AngleDiff(f.angle_deg, 10.0 * k), 0.05) << "frame " << k << " logged at " << f.angle_deg;
+    // What the frame shows is the table where the log says: the table's lag (0.07 deg at
+    // 7.2 deg/s and 10 ms) plus the 0.01 deg encoding, far inside one 10 deg trigger period.
+    EXPECT_LT(AngleDiff(ShownAngle(f.frame), f.angle_deg), 0.2) << "frame " << k;
+    EXPECT_EQ(f.reshot, k == 4 || k == 35) << "frame " << k;
+  }
+
+  // Written as a scan folder and read back: 36 frames at 36 distinct angles.
+  const std::string dir = testing::TempDir() + "/scan_reshot";
+  std::filesystem::remove_all(dir);
+  rig::RigFile rig = rig::LoadRigFile(PHENORIG_SOURCE_DIR "/rigs/sim.toml");
+  ASSERT_TRUE(acquire::WriteScanFolder(dir, *turn, {"p1", "V3", "2026-01-05T09:00:00Z", s.camera->Info()}, rig, 36));
+  auto back = store::ReadScanFolder(dir);
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_EQ(back->frames.size(), 36u);
+  EXPECT_EQ(back->camera.intrinsics.width, 320);  // the frames' size, intrinsics scaled to it
+  EXPECT_DOUBLE_EQ(back->camera.intrinsics.fx, rig.camera.focal_px * 320 / rig.camera.width);
+  EXPECT_EQ(back->meta["trigger_log"].size(), 38u);  // 36 pulses of the turn and 2 test pulses
+}
+
+TEST(ScanAcquisition, ACameraThatLeavesEndsTheTurnAndKeepsItsFrames) {
+  rigsim::RigSimOptions o;
+  o.disconnect_at_pulse = 10;
+  SimScan s = Start(o);
+  ASSERT_TRUE(s.table && s.camera);
+  acquire::TurnOptions t;
+  t.images = 36;
+  auto turn = acquire::AcquireTurn(*s.camera, *s.table, t);
+  ASSERT_TRUE(turn) << turn.error().message;
+  EXPECT_NE(turn->failure.find("stopped answering"), std::string::npos) << turn->failure;
+  EXPECT_EQ(turn->frames.size(), 9u);  // pulses 1-9 were exposed
+  EXPECT_EQ(turn->reshot, 0);         // no re-shooting with the camera gone
+  EXPECT_EQ(turn->missing.size(), 27u);
+  const std::string dir = testing::TempDir() + "/scan_unplugged";
+  std::filesystem::remove_all(dir);
+  rig::RigFile rig = rig::LoadRigFile(PHENORIG_SOURCE_DIR "/rigs/sim.toml");
+  ASSERT_TRUE(acquire::WriteScanFolder(dir, *turn, {"p1", "V3", "", {}}, rig, 36));
+  EXPECT_FALSE(store::ReadScanFolder(dir)) << "a scan with missing frames does not verify";
+  auto partial = store::ReadScanFolder(dir, /*allow_missing=*/true);
+  ASSERT_TRUE(partial) << partial.error().message;
+  EXPECT_EQ(partial->frames.size(), 9u);
+  EXPECT_TRUE(partial->meta.contains("failure"));
+}
+
+}  // namespace
+}  // namespace phenorig
