@@ -8,7 +8,6 @@ packages=(
   libgtest-dev libgmock-dev
   libeigen3-dev libpcl-dev libcgal-dev libnanoflann-dev  # the trait engine
   libembree-dev libopencv-dev                   # rig-sim's renderer; images, silhouettes, calibration
-  colmap                                        # photogrammetry (Debian's CPU build)
   python3-open3d                                # peer: Open3D reads what we write
   libaravis-dev aravis-tools-cli                # GigE Vision / USB3 Vision cameras, and arv-tool as a peer
   clang libclang-rt-14-dev                      # libFuzzer and the sanitizers
