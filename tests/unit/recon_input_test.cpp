@@ -1,0 +1,74 @@
+// Reconstruction's answers to bad scan folders: one message naming what and where, and what was
+// already known kept in recon.json.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "recon/recon_pipeline.hpp"
+
+namespace phenorig::recon {
+namespace {
+namespace fs = std::filesystem;
+
+std::string Folder(const std::string& name) {
+  const std::string dir = testing::TempDir() + "/recon_input_" + name;
+  fs::remove_all(dir);
+  fs::create_directories(dir + "/images");
+  return dir;
+}
+
+void WriteRecord(const std::string& dir, int planned, const std::vector<std::string>& files) {
+  nlohmann::json frames = nlohmann::json::array();
+  for (size_t i = 0; i < files.size(); ++i) frames.push_back({{"file", files[i]}, {"index", i}, {"angle_deg", 10.0 * i}});
+  std::vector<double> m = {1, 0, 0, 0, 0, 0, -1, 0.5, 0, 1, 0, 1.4, 0, 0, 0, 1};
+  nlohmann::json j = {{"camera", {{"width", 64}, {"height", 48}, {"fx", 80}, {"fy", 80}, {"cx", 31.5}, {"cy", 23.5},
+                                  {"world_to_camera", m}}},
+                      {"images_planned", planned}, {"frames", frames}};
+  std::ofstream(dir + "/scan.json") << j.dump();
+}
+
+TEST(ReconInput, AFolderWithoutAScanRecordIsNamed) {
+  const std::string dir = Folder("norecord");
+  auto r = ReconstructScan(dir, dir + "/recon", {});
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find(dir + "/scan.json"), std::string::npos) << r.error().message;
+}
+
+TEST(ReconInput, AListedFrameThatIsNotThereIsNamed) {
+  const std::string dir = Folder("missingframe");
+  WriteRecord(dir, 3, {"images/000_000.00.png"});
+  auto r = ReconstructScan(dir, dir + "/recon", {});
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("images/000_000.00.png is listed but missing"), std::string::npos) << r.error().message;
+}
+
+TEST(ReconInput, TooFewFramesFailsAndSaysSoInRecon_json) {
+  const std::string dir = Folder("toofew");
+  for (const char* f : {"images/000_000.00.png", "images/001_010.00.png"}) std::ofstream(dir + "/" + f) << "x";
+  WriteRecord(dir, 36, {"images/000_000.00.png", "images/001_010.00.png"});
+  auto r = ReconstructScan(dir, dir + "/recon", {});
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("at least 3"), std::string::npos) << r.error().message;
+  std::ifstream in(dir + "/recon/recon.json");
+  ASSERT_TRUE(in) << "recon.json records the failure";
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["images_total"], 36);
+  EXPECT_TRUE(j.contains("failure"));
+}
+
+TEST(ReconInput, AnUnreadableImageIsNamed) {
+  const std::string dir = Folder("badimage");
+  std::vector<std::string> files;
+  for (int i = 0; i < 3; ++i) {
+    files.push_back("images/00" + std::to_string(i) + ".png");
+    std::ofstream(dir + "/" + files.back()) << "not a png";
+  }
+  WriteRecord(dir, 3, files);
+  auto r = ReconstructScan(dir, dir + "/recon", {});
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("cannot read the image"), std::string::npos) << r.error().message;
+}
+
+}  // namespace
+}  // namespace phenorig::recon
