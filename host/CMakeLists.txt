@@ -25,9 +25,10 @@ target_link_libraries(phenorig_traits PUBLIC phenorig_util Eigen3::Eigen Threads
 
 # Cameras: the Aravis driver (GigE Vision, USB3 Vision) and the simulated GigE camera.
 add_library(phenorig_camera STATIC camera/aravis/aravis_camera.cpp camera/aravis/pixel_convert.cpp
-  camera/sim/sim_gige_camera.cpp)
+  camera/sim/sim_gige_camera.cpp camera/v4l2/v4l2_camera.cpp camera/libcamera/libcamera_camera.cpp camera/open_camera.cpp)
 target_include_directories(phenorig_camera PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(phenorig_camera PUBLIC phenorig_util PkgConfig::ARAVIS)
+target_link_libraries(phenorig_camera PUBLIC phenorig_util PkgConfig::ARAVIS PRIVATE PkgConfig::LIBCAMERA opencv_imgproc
+  opencv_imgcodecs)
 
 # The store: scan folders (and, with the daemon, the SQLite database).
 add_library(phenorig_store STATIC store/scan_folder.cpp)
@@ -47,5 +48,5 @@ target_link_libraries(phenorig_recon PUBLIC phenorig_traits phenorig_rig phenori
 
 add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp app/traits_command.cpp app/cloud_commands.cpp
   app/camera_command.cpp app/acquire_command.cpp app/recon_command.cpp)
-target_link_libraries(phenorig PRIVATE phenorig_rig phenorig_plc phenorig_traits phenorig_camera phenorig_acquire phenorig_recon CLI11::CLI11
+target_link_libraries(phenorig PRIVATE phenorig_rig phenorig_plc phenorig_traits phenorig_camera phenorig_acquire phenorig_recon opencv_imgcodecs opencv_imgproc CLI11::CLI11
   nlohmann_json::nlohmann_json)

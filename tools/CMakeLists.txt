@@ -27,3 +27,7 @@ target_include_directories(phenorig_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(phenorig_render PUBLIC phenorig_synth phenorig_rig phenorig_camera embree PRIVATE opencv_imgcodecs nlohmann_json::nlohmann_json)
 add_executable(rig-sim rig-sim/rig_sim_main.cpp)
 target_link_libraries(rig-sim PRIVATE phenorig_rigsim phenorig_render phenorig_rig CLI11::CLI11)
+
+# Benchmarks (not tests): tools/bench/README.md.
+add_executable(bench_camera bench/bench_camera.cpp)
+target_link_libraries(bench_camera PRIVATE phenorig_camera phenorig_render phenorig_synth PkgConfig::ARAVIS)

@@ -10,6 +10,7 @@ packages=(
   libembree-dev libopencv-dev                   # rig-sim's renderer; images, silhouettes, calibration
   python3-open3d                                # peer: Open3D reads what we write
   libaravis-dev aravis-tools-cli                # GigE Vision / USB3 Vision cameras, and arv-tool as a peer
+  libcamera-dev                                 # Raspberry Pi class cameras (V4L2 comes with the kernel headers)
   clang libclang-rt-14-dev                      # libFuzzer and the sanitizers
   gcc-arm-none-eabi libnewlib-arm-none-eabi     # the Cortex-M image
   mbpoll python3-pymodbus socat                 # peers and the RTU pty pair

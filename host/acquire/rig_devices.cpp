@@ -1,6 +1,6 @@
 #include "rig_devices.hpp"
 
-#include "camera/aravis/aravis_camera.hpp"
+#include "camera/open_camera.hpp"
 
 namespace phenorig::acquire {
 
@@ -17,11 +17,8 @@ Result<std::unique_ptr<plc::TurntableClient>> ConnectTurntable(const rig::RigFil
 Result<std::unique_ptr<camera::Camera>> OpenRigCamera(const rig::RigFile& rig, const std::string& id_override,
                                                      const camera::TriggerSettings& trigger) {
   const rig::CameraOptions& o = rig.camera;
-  if (o.driver != "aravis" && o.driver != "sim")
-    return Fail(ErrorCode::kInvalidArgument, rig.path + ": camera driver '" + o.driver +
-                                                 "' has no driver in this build (aravis and sim do)");
   const std::string id = id_override.empty() ? o.id : id_override;
-  auto cam = camera::OpenAravisCamera(id);
+  auto cam = camera::OpenCamera(o.driver, id);
   if (!cam) return cam;
   camera::Camera& c = **cam;
   if (auto ok = c.SetPixelFormat(o.pixel_format); !ok) return tl::unexpected(ok.error());

@@ -5,7 +5,10 @@
 #include <iostream>
 #include <memory>
 
-#include "camera/aravis/aravis_camera.hpp"
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "camera/open_camera.hpp"
 #include "camera/sim/sim_gige_camera.hpp"
 #include "rig/rig_file.hpp"
 
@@ -14,7 +17,7 @@ namespace phenorig::app {
 namespace {
 
 struct CameraArgs {
-  std::string camera, rig, out = "frame.ppm";
+  std::string camera, rig, out = "frame.png", driver = "aravis";
   double exposure_us = 0;
   int timeout_ms = 3000;
   bool simulate = false;
@@ -25,21 +28,29 @@ int Report(const std::string& message) {
   return 1;
 }
 
-// Binary PPM: what every image tool reads, with no image library needed here.
-bool WritePpm(const std::string& path, const camera::Frame& f) {
-  std::ofstream out(path, std::ios::binary);
-  out << "P6\n" << f.width << " " << f.height << "\n255\n";
-  out.write(reinterpret_cast<const char*>(f.rgb.data()), static_cast<std::streamsize>(f.rgb.size()));
-  return static_cast<bool>(out);
+// PNG (or binary PPM when the name ends in .ppm).
+bool WriteImage(const std::string& path, const camera::Frame& f) {
+  if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".ppm") == 0) {
+    std::ofstream out(path, std::ios::binary);
+    out << "P6\n" << f.width << " " << f.height << "\n255\n";
+    out.write(reinterpret_cast<const char*>(f.rgb.data()), static_cast<std::streamsize>(f.rgb.size()));
+    return static_cast<bool>(out);
+  }
+  cv::Mat rgb(f.height, f.width, CV_8UC3, const_cast<uint8_t*>(f.rgb.data())), bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  try {
+    return cv::imwrite(path, bgr);
+  } catch (const cv::Exception&) {
+    return false;
+  }
 }
 
 // Resolves --camera / --rig into an id to open; --simulate starts the simulated camera first.
 Result<std::unique_ptr<camera::Camera>> Open(const CameraArgs& a, std::unique_ptr<camera::SimGigECamera>& sim) {
-  std::string id = a.camera;
+  std::string id = a.camera, driver = a.driver;
   if (!a.rig.empty()) {
     const rig::RigFile rig = rig::LoadRigFile(a.rig);
-    if (rig.camera.driver != "aravis" && rig.camera.driver != "sim")
-      return Fail(ErrorCode::kInvalidArgument, a.rig + ": camera driver '" + rig.camera.driver + "' is not available yet");
+    driver = rig.camera.driver;
     if (id.empty()) id = rig.camera.id;
   }
   if (a.simulate) {
@@ -48,18 +59,19 @@ Result<std::unique_ptr<camera::Camera>> Open(const CameraArgs& a, std::unique_pt
     sim = std::move(*s);
     if (id.empty()) id = sim->device_id();
   }
-  return camera::OpenAravisCamera(id);
+  return camera::OpenCamera(driver, id);
 }
 
 int RunList() {
-  const auto cameras = camera::ListAravisCameras();
+  const auto cameras = camera::ListCameras();
   if (cameras.empty()) {
-    std::printf("no cameras found (GigE Vision on every interface, USB3 Vision on every bus)\n");
+    std::printf("no cameras found (GigE Vision on every interface, USB3 Vision on every bus, /dev/video*, libcamera)\n");
     return 0;
   }
-  std::printf("%-32s %-16s %-20s %-16s %s\n", "id", "vendor", "model", "serial", "address");
+  std::printf("%-10s %-32s %-16s %-20s %-16s %s\n", "driver", "id", "vendor", "model", "serial", "address");
   for (const auto& c : cameras)
-    std::printf("%-32s %-16s %-20s %-16s %s\n", c.id.c_str(), c.vendor.c_str(), c.model.c_str(), c.serial.c_str(), c.address.c_str());
+    std::printf("%-10s %-32s %-16s %-20s %-16s %s\n", c.driver.c_str(), c.id.c_str(), c.vendor.c_str(), c.model.c_str(),
+                c.serial.c_str(), c.address.c_str());
   return 0;
 }
 
@@ -69,18 +81,25 @@ int RunGrab(const CameraArgs& a) {
   if (!cam) return Report(cam.error().message);
   if (a.exposure_us > 0)
     if (auto ok = (*cam)->SetExposureUs(a.exposure_us); !ok) return Report(ok.error().message);
-  for (auto step : {(*cam)->SetTrigger({camera::TriggerMode::kSoftware}), (*cam)->Start()})
-    if (!step) return Report(step.error().message);
+  // Software trigger where the camera has one; free-running cameras (V4L2, libcamera) give the
+  // next frame.
+  bool software = true;
+  if (auto ok = (*cam)->SetTrigger({camera::TriggerMode::kSoftware}); !ok) {
+    software = false;
+    if (auto free = (*cam)->SetTrigger({camera::TriggerMode::kFreeRun}); !free) return Report(free.error().message);
+  }
+  if (auto ok = (*cam)->Start(); !ok) return Report(ok.error().message);
   // An incomplete frame (packets lost on a busy link) is shot again, up to three times.
   Result<camera::Frame> frame = Fail(ErrorCode::kProtocol, "no frame");
   for (int attempt = 0; attempt < 3; ++attempt) {
-    if (auto ok = (*cam)->SoftwareTrigger(); !ok) return Report(ok.error().message);
+    if (software)
+      if (auto ok = (*cam)->SoftwareTrigger(); !ok) return Report(ok.error().message);
     frame = (*cam)->Grab(std::chrono::milliseconds(a.timeout_ms));
     if (frame || frame.error().code != ErrorCode::kProtocol) break;
     std::fprintf(stderr, "phenorig camera: %s; triggering again\n", frame.error().message.c_str());
   }
   if (!frame) return Report(frame.error().message);
-  if (!WritePpm(a.out, *frame)) return Report("cannot write " + a.out);
+  if (!WriteImage(a.out, *frame)) return Report("cannot write " + a.out);
   std::printf("%s: %dx%d %s frame %llu -> %s\n", (*cam)->Info().id.c_str(), frame->width, frame->height,
               frame->source_format.c_str(), static_cast<unsigned long long>(frame->frame_id), a.out.c_str());
   return 0;
@@ -100,17 +119,20 @@ int RunFeatures(const CameraArgs& a) {
 
 void AddCameraCommand(CLI::App& app, int* exit_code) {
   auto a = std::make_shared<CameraArgs>();
-  CLI::App* cam = app.add_subcommand("camera", "GigE Vision and USB3 Vision cameras (Aravis)");
+  CLI::App* cam = app.add_subcommand("camera", "Cameras: GigE Vision and USB3 Vision (Aravis), V4L2, libcamera");
   cam->require_subcommand(1);
   CLI::App* list = cam->add_subcommand("list", "Discover the cameras on every interface");
-  CLI::App* grab = cam->add_subcommand("grab", "Take one software-triggered frame and write it as PPM");
+  CLI::App* grab = cam->add_subcommand("grab", "Take one frame (software-triggered where the camera can) and write it");
   CLI::App* features = cam->add_subcommand("features", "Print the camera's main GenICam features");
   for (CLI::App* c : {grab, features}) {
     c->add_option("--camera", a->camera, "Device id, serial or IP address (default: the rig's, else the first found)");
-    c->add_option("--rig", a->rig, "Rig file: its [camera] section");
+    c->add_option("--rig", a->rig, "Rig file: its [camera] section (driver and id)");
+    c->add_option("--driver", a->driver, "aravis, v4l2 or libcamera, without --rig")
+        ->check(CLI::IsMember({"aravis", "sim", "v4l2", "libcamera"}))
+        ->capture_default_str();
     c->add_flag("--simulate", a->simulate, "Start the simulated GigE camera on loopback first and use it");
   }
-  grab->add_option("--out", a->out, "Output image (binary PPM)")->capture_default_str();
+  grab->add_option("--out", a->out, "Output image: .png, or .ppm for binary PPM")->capture_default_str();
   grab->add_option("--exposure-us", a->exposure_us, "Exposure time in microseconds");
   grab->add_option("--timeout-ms", a->timeout_ms, "How long to wait for the frame")->capture_default_str();
   list->callback([exit_code] { *exit_code = RunList(); });
