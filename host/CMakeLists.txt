@@ -1,4 +1,4 @@
-add_library(phenorig_util STATIC util/result.cpp util/toml_reader.cpp util/atomic_file.cpp)
+add_library(phenorig_util STATIC util/result.cpp util/toml_reader.cpp util/atomic_file.cpp util/subprocess.cpp)
 target_include_directories(phenorig_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(phenorig_util PUBLIC tl::expected PRIVATE tomlplusplus::tomlplusplus)
 
@@ -42,9 +42,10 @@ target_link_libraries(phenorig_acquire PUBLIC phenorig_camera phenorig_plc pheno
   PRIVATE opencv_imgcodecs opencv_imgproc)
 
 # Reconstruction: a scan folder to a metric plant cloud.
-add_library(phenorig_recon STATIC recon/silhouette.cpp recon/space_carving.cpp recon/recon_pipeline.cpp)
+add_library(phenorig_recon STATIC recon/silhouette.cpp recon/space_carving.cpp recon/recon_pipeline.cpp
+  recon/colmap_runner.cpp)
 target_link_libraries(phenorig_recon PUBLIC phenorig_traits phenorig_rig phenorig_store opencv_core
-  PRIVATE opencv_imgproc opencv_imgcodecs)
+  PRIVATE opencv_imgproc opencv_imgcodecs SQLite::SQLite3)
 
 add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp app/traits_command.cpp app/cloud_commands.cpp
   app/camera_command.cpp app/acquire_command.cpp app/recon_command.cpp)

@@ -18,9 +18,15 @@ struct ReconArgs {
 
 int Run(const ReconArgs& a) {
   const std::string out = a.out.empty() ? (std::filesystem::path(a.scan) / "recon").string() : a.out;
+  // One line per stage and per tenth of the way.
   std::string last_stage;
+  int last_tenth = -1;
   auto report = recon::ReconstructScan(a.scan, out, a.options, [&](const std::string& stage, double fraction) {
-    std::fprintf(stderr, "  %s %3.0f%%\n", stage.c_str(), 100 * fraction);
+    const int tenth = static_cast<int>(fraction * 10);
+    if (stage == last_stage && tenth == last_tenth) return;
+    last_stage = stage;
+    last_tenth = tenth;
+    std::fprintf(stderr, "  %s %3d%%\n", stage.c_str(), tenth * 10);
   });
   if (!report) {
     std::cerr << "phenorig recon: " << report.error().message << "\n";
@@ -32,6 +38,12 @@ int Run(const ReconArgs& a) {
     const auto& r = *report;
     std::printf("%s: %d of %d images registered, %zu plant points\n", r["cloud"].get<std::string>().c_str(),
                 r["images_registered"].get<int>(), r["images_total"].get<int>(), r["points"].get<size_t>());
+    if (r.contains("colmap") && r["colmap"].contains("points"))
+      std::printf("COLMAP with the turntable's poses: %d images with points, %zu sparse points, mean reprojection error %.2f px\n",
+                  r["colmap"]["images_registered"].get<int>(), r["colmap"]["points"].get<size_t>(),
+                  r["colmap"]["mean_reprojection_error_px"].get<double>());
+    else if (r.contains("colmap"))
+      std::printf("COLMAP: %s\n", r["colmap"].begin().value().get<std::string>().c_str());
     if (r["scale"].contains("reference_factor"))
       std::printf("scale: calibrated poses; the reference object agrees to %.2f%%\n", 100 * r["scale"]["disagreement"].get<double>());
     if (r["scale"].contains("warning")) std::printf("warning: %s\n", r["scale"]["warning"].get<std::string>().c_str());
@@ -49,6 +61,11 @@ void AddReconCommand(CLI::App& app, int* exit_code) {
   c->add_option("--voxel-mm", [a](const CLI::results_t& r) { a->options.carving.voxel_m = std::stod(r[0]) / 1000; return true; },
                 "Final carving resolution in mm (default 2)");
   c->add_option("--reference-size-m", a->options.reference_size_m, "The reference sphere's diameter")->capture_default_str();
+  c->add_option("--sparse", a->options.sparse,
+                "COLMAP's sparse stage with the known poses: auto (when installed), colmap (required), none")
+      ->check(CLI::IsMember({"auto", "colmap", "none"}))
+      ->capture_default_str();
+  c->add_option("--threads", a->options.colmap.threads, "COLMAP's threads")->capture_default_str();
   c->add_flag("--keep-scene", a->options.keep_scene, "Also write scene.ply: everything carved, before the plant is picked out");
   c->add_flag("--json", a->json, "Print recon.json");
   c->callback([a, exit_code] { *exit_code = Run(*a); });

@@ -140,6 +140,31 @@ Result<nlohmann::ordered_json> ReconstructScan(const std::string& scan_dir, cons
   report["images_registered"] = static_cast<int>(views.size());  // every frame has its calibrated pose
   timer.Done("silhouettes");
 
+  // The sparse stage: COLMAP with the known poses, kept beside the output as colmap/.
+  if (o.sparse != "none") {
+    auto colmap = FindColmap(o.colmap.binary);
+    if (!colmap && o.sparse == "colmap") return write_report(colmap.error().message);
+    if (!colmap) {
+      report["colmap"] = {{"skipped", colmap.error().message}};
+    } else {
+      auto sparse = TriangulateKnownPoses(*scan, (fs::path(out_dir) / "colmap").string(), o.colmap,
+                                          [&](const std::string& stage, double f) {
+                                            if (progress) progress("colmap " + stage, f);
+                                          });
+      if (!sparse) {
+        report["colmap"] = {{"failure", sparse.error().message}};
+        if (o.sparse == "colmap") return write_report(sparse.error().message);
+      } else {
+        report["colmap"] = {{"images_registered", sparse->images_registered}, {"points", sparse->points},
+                            {"mean_track_length", sparse->mean_track_length},
+                            {"mean_reprojection_error_px", sparse->mean_reprojection_px},
+                            {"timings_s", sparse->timings_s}, {"log", sparse->log_path}};
+        timings["colmap"] = sparse->timings_s;
+      }
+    }
+    timer.Done("sparse");
+  }
+
   // Carving.
   CarveStats stats;
   auto scene = Carve(views, o.carving, &stats, [&](int level, int levels) {

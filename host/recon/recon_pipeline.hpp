@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "colmap_runner.hpp"
 #include "silhouette.hpp"
 #include "space_carving.hpp"
 #include "util/result.hpp"
@@ -26,6 +27,11 @@ struct ReconOptions {
   // 1280x1024, where a quarter pixel of edge bias is 1 % of its size.
   double scale_warning = 0.02;
   bool keep_scene = false;             // also write scene.ply: everything carved, unfiltered
+  // The sparse stage (COLMAP features, matches, triangulation with the known poses), which
+  // checks the poses by its reprojection error: "auto" runs it when COLMAP is installed,
+  // "colmap" requires it, "none" skips it.
+  std::string sparse = "auto";
+  ColmapOptions colmap;
 };
 
 using ReconProgress = std::function<void(const std::string& stage, double fraction)>;

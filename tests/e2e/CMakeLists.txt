@@ -5,4 +5,4 @@ target_link_libraries(e2e_tests PRIVATE phenorig_acquire phenorig_recon phenorig
   GTest::gtest_main)
 target_compile_definitions(e2e_tests PRIVATE PHENORIG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(e2e_tests TEST_PREFIX "e2e." DISCOVERY_TIMEOUT 30
-                     PROPERTIES TIMEOUT 300 RESOURCE_LOCK gige_loopback)
+                     PROPERTIES TIMEOUT 600 RESOURCE_LOCK gige_loopback)

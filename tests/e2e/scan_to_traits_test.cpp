@@ -1,7 +1,7 @@
 // The whole mission on the simulated rig, through the real code paths: rig-sim renders a
 // synthetic soybean on the turning table; the host homes the table over Modbus, turns it once
-// with 36 frames on the trigger line through the Aravis driver, writes the scan folder,
-// reconstructs it by space carving with the turntable's poses, and measures the canopy. Each
+// with 36 frames on the trigger line through the Aravis driver, writes the scan folder, runs
+// COLMAP with the turntable's poses, carves the plant's visual hull, and measures the canopy. Each
 // trait is checked against the plant's ground truth, computed from its mesh.
 #include <gtest/gtest.h>
 
@@ -67,9 +67,18 @@ TEST(ScanToTraits, ASoybeanScannedReconstructedAndMeasuredMatchesItsGroundTruth)
   const std::string scan_dir = testing::TempDir() + "/e2e_scan";
   std::filesystem::remove_all(scan_dir);
   ASSERT_TRUE(acquire::WriteScanFolder(scan_dir, *turn, {"soy-1", "V5", "", (*cam)->Info()}, rig, 36));
-  auto report = recon::ReconstructScan(scan_dir, scan_dir + "/recon", {});
+  recon::ReconOptions recon_options;
+  recon_options.sparse = "colmap";  // installed by tools/install-deps.sh: required here
+  auto report = recon::ReconstructScan(scan_dir, scan_dir + "/recon", recon_options);
   ASSERT_TRUE(report) << report.error().message;
   EXPECT_EQ((*report)["images_registered"].get<int>(), 36) << "every frame registered";
+  // COLMAP triangulates SIFT matches with the turntable's poses held fixed: its reprojection
+  // error measures the poses. Exact poses leave SIFT's localisation noise (a few tenths of a
+  // pixel); a 0.1 deg error in the table angle would add some 2.5 px at 1.5 m.
+  ASSERT_TRUE((*report)["colmap"].contains("points")) << (*report)["colmap"].dump();
+  EXPECT_EQ((*report)["colmap"]["images_registered"].get<int>(), 36);
+  EXPECT_GT((*report)["colmap"]["points"].get<size_t>(), 5000u);
+  EXPECT_LT((*report)["colmap"]["mean_reprojection_error_px"].get<double>(), 0.5);
 
   auto cloud = traits::ReadCloud(scan_dir + "/recon/plant.ply");
   ASSERT_TRUE(cloud) << cloud.error().message;

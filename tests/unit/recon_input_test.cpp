@@ -1,6 +1,7 @@
 // Reconstruction's answers to bad scan folders: one message naming what and where, and what was
 // already known kept in recon.json.
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include <filesystem>
 #include <fstream>
@@ -68,6 +69,42 @@ TEST(ReconInput, AnUnreadableImageIsNamed) {
   auto r = ReconstructScan(dir, dir + "/recon", {});
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("cannot read the image"), std::string::npos) << r.error().message;
+}
+
+// Three blank frames: readable, and nothing in them.
+std::string BlankScan(const std::string& name) {
+  const std::string dir = Folder(name);
+  std::vector<std::string> files;
+  for (int i = 0; i < 3; ++i) {
+    files.push_back("images/00" + std::to_string(i) + ".png");
+    cv::imwrite(dir + "/" + files.back(), cv::Mat(48, 64, CV_8UC3, cv::Scalar(120, 80, 70)));
+  }
+  WriteRecord(dir, 3, files);
+  return dir;
+}
+
+TEST(ReconInput, ColmapRequiredButMissingIsNamedAndRecorded) {
+  const std::string dir = BlankScan("nocolmap");
+  ReconOptions o;
+  o.sparse = "colmap";
+  o.colmap.binary = "/nonexistent/colmap";
+  auto r = ReconstructScan(dir, dir + "/recon", o);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("COLMAP not found ('/nonexistent/colmap')"), std::string::npos) << r.error().message;
+  std::ifstream in(dir + "/recon/recon.json");
+  EXPECT_TRUE(nlohmann::json::parse(in).contains("failure"));
+}
+
+TEST(ReconInput, WithoutColmapTheSparseStageIsSkippedAndSaidSo) {
+  const std::string dir = BlankScan("autocolmap");
+  ReconOptions o;
+  o.colmap.binary = "/nonexistent/colmap";  // "auto": go on without it
+  auto r = ReconstructScan(dir, dir + "/recon", o);
+  ASSERT_FALSE(r);  // blank frames: nothing to carve
+  EXPECT_NE(r.error().message.find("no plant-coloured points"), std::string::npos) << r.error().message;
+  std::ifstream in(dir + "/recon/recon.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_NE(j["colmap"]["skipped"].get<std::string>().find("COLMAP not found"), std::string::npos);
 }
 
 }  // namespace
