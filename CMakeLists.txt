@@ -38,6 +38,7 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io surface sample_consensus seg
 find_package(CGAL 5.5 REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(SQLiteCpp REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
 pkg_check_modules(LIBCAMERA REQUIRED IMPORTED_TARGET libcamera)

@@ -31,8 +31,8 @@ target_link_libraries(phenorig_camera PUBLIC phenorig_util PkgConfig::ARAVIS PRI
   opencv_imgcodecs)
 
 # The store: scan folders (and, with the daemon, the SQLite database).
-add_library(phenorig_store STATIC store/scan_folder.cpp)
-target_link_libraries(phenorig_store PUBLIC phenorig_rig phenorig_util nlohmann_json::nlohmann_json)
+add_library(phenorig_store STATIC store/scan_folder.cpp store/database.cpp)
+target_link_libraries(phenorig_store PUBLIC phenorig_rig phenorig_util nlohmann_json::nlohmann_json PRIVATE SQLiteCpp)
 
 # Acquisition: a turn of the table with the camera on its trigger line, frames paired with pulses,
 # written into a scan folder.

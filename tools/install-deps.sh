@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libpcl-dev libcgal-dev libnanoflann-dev  # the trait engine
   libembree-dev libopencv-dev                   # rig-sim's renderer; images, silhouettes, calibration
   colmap                                        # photogrammetry: the sparse stage (Debian's CPU build)
+  libsqlite3-dev libsqlitecpp-dev               # the rig's database
   python3-open3d                                # peer: Open3D reads what we write
   libaravis-dev aravis-tools-cli                # GigE Vision / USB3 Vision cameras, and arv-tool as a peer
   libcamera-dev                                 # Raspberry Pi class cameras (V4L2 comes with the kernel headers)

@@ -1,0 +1,417 @@
+#include "database.hpp"
+
+#include <SQLiteCpp/SQLiteCpp.h>
+
+#include <algorithm>
+#include <array>
+#include <fstream>
+#include <sstream>
+
+#include "scan_folder.hpp"
+
+namespace phenorig::store {
+namespace {
+
+// Migration k takes the schema from version k to k + 1. Append only; never edit a shipped one.
+const std::vector<const char*> kMigrations = {
+    R"sql(
+    CREATE TABLE plants (
+      id TEXT PRIMARY KEY, barcode TEXT UNIQUE, genotype TEXT, treatment TEXT, pot TEXT,
+      sowing_date TEXT, stage TEXT);
+    CREATE TABLE scans (
+      id INTEGER PRIMARY KEY AUTOINCREMENT, plant_id TEXT NOT NULL REFERENCES plants(id),
+      stage TEXT, folder TEXT, state TEXT NOT NULL, reason TEXT,
+      images_planned INTEGER, images_taken INTEGER, created_utc TEXT, updated_utc TEXT);
+    CREATE INDEX scans_plant ON scans(plant_id);
+    CREATE TABLE jobs (
+      id INTEGER PRIMARY KEY AUTOINCREMENT, kind TEXT NOT NULL, scan_id INTEGER REFERENCES scans(id),
+      state TEXT NOT NULL, attempts INTEGER NOT NULL DEFAULT 0, error TEXT,
+      created_utc TEXT, updated_utc TEXT);
+    CREATE TABLE traits (
+      scan_id INTEGER NOT NULL REFERENCES scans(id), name TEXT NOT NULL, value REAL, unit TEXT,
+      PRIMARY KEY (scan_id, name));
+    )sql",
+};
+
+const std::array<const char*, 8> kScanStates = {"queued", "waiting", "homing", "acquiring", "verifying", "stored", "failed", "cancelled"};
+const std::array<const char*, 4> kJobStates = {"queued", "running", "done", "failed"};
+
+template <class F>
+auto Guard(const std::string& what, F&& f) -> Result<decltype(f())> {
+  try {
+    if constexpr (std::is_void_v<decltype(f())>) {
+      f();
+      return {};
+    } else {
+      return f();
+    }
+  } catch (const SQLite::Exception& e) {
+    return Fail(ErrorCode::kIo, what + ": " + e.what());
+  }
+}
+
+std::string Text(const SQLite::Column& c) { return c.isNull() ? "" : c.getString(); }
+
+ScanRecord ReadScan(SQLite::Statement& q) {
+  ScanRecord s;
+  s.id = q.getColumn(0).getInt64();
+  s.plant_id = Text(q.getColumn(1));
+  s.stage = Text(q.getColumn(2));
+  s.folder = Text(q.getColumn(3));
+  s.state = ParseScanState(Text(q.getColumn(4))).value_or(ScanState::kFailed);
+  s.reason = Text(q.getColumn(5));
+  s.images_planned = q.getColumn(6).getInt();
+  s.images_taken = q.getColumn(7).getInt();
+  s.created_utc = Text(q.getColumn(8));
+  s.updated_utc = Text(q.getColumn(9));
+  return s;
+}
+
+Job ReadJob(SQLite::Statement& q) {
+  Job j;
+  j.id = q.getColumn(0).getInt64();
+  j.kind = Text(q.getColumn(1));
+  j.scan_id = q.getColumn(2).getInt64();
+  const std::string state = Text(q.getColumn(3));
+  for (size_t k = 0; k < kJobStates.size(); ++k)
+    if (state == kJobStates[k]) j.state = static_cast<JobState>(k);
+  j.attempts = q.getColumn(4).getInt();
+  j.error = Text(q.getColumn(5));
+  return j;
+}
+
+constexpr const char* kScanColumns =
+    "id, plant_id, stage, folder, state, reason, images_planned, images_taken, created_utc, updated_utc";
+
+// One CSV line into fields: commas separate, double quotes quote ("" is a quote).
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') out.back() += '"', ++i;
+      else if (c == '"') quoted = false;
+      else out.back() += c;
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      out.emplace_back();
+    } else if (c != '\r') {
+      out.back() += c;
+    }
+  }
+  for (auto& f : out) {
+    const size_t b = f.find_first_not_of(" \t"), e = f.find_last_not_of(" \t");
+    f = b == std::string::npos ? "" : f.substr(b, e - b + 1);
+  }
+  return out;
+}
+
+}  // namespace
+
+const char* ScanStateName(ScanState s) { return kScanStates[static_cast<size_t>(s)]; }
+std::optional<ScanState> ParseScanState(const std::string& name) {
+  for (size_t k = 0; k < kScanStates.size(); ++k)
+    if (name == kScanStates[k]) return static_cast<ScanState>(k);
+  return std::nullopt;
+}
+bool IsFinal(ScanState s) { return s == ScanState::kStored || s == ScanState::kFailed || s == ScanState::kCancelled; }
+
+Database::Database(std::unique_ptr<SQLite::Database> db, std::string path) : db_(std::move(db)), path_(std::move(path)) {}
+Database::~Database() = default;
+
+int Database::LatestSchemaVersion() { return static_cast<int>(kMigrations.size()); }
+
+int Database::schema_version() const { return db_->execAndGet("PRAGMA user_version").getInt(); }
+
+Result<std::unique_ptr<Database>> Database::Open(const std::string& path) {
+  auto db = Guard(path, [&] {
+    auto d = std::make_unique<SQLite::Database>(path, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
+    d->exec("PRAGMA journal_mode = WAL");
+    d->exec("PRAGMA foreign_keys = ON");
+    d->exec("PRAGMA synchronous = FULL");  // a stored scan must survive a power cut
+    d->setBusyTimeout(5000);
+    return d;
+  });
+  if (!db) return tl::unexpected(db.error());
+  std::unique_ptr<Database> out(new Database(std::move(*db), path));
+  if (auto ok = out->Migrate(); !ok) return tl::unexpected(ok.error());
+  return out;
+}
+
+Result<void> Database::Migrate() {
+  return Guard(path_, [&]() -> void {
+    const int version = schema_version();
+    if (version > LatestSchemaVersion())
+      throw SQLite::Exception("schema version " + std::to_string(version) + " is newer than this phenorig's " +
+                              std::to_string(LatestSchemaVersion()) + ": upgrade phenorig");
+    for (int v = version; v < LatestSchemaVersion(); ++v) {
+      SQLite::Transaction t(*db_);
+      db_->exec(kMigrations[v]);
+      db_->exec("PRAGMA user_version = " + std::to_string(v + 1));
+      t.commit();
+    }
+  });
+}
+
+Result<void> Database::AddPlant(const Plant& p) {
+  if (p.id.empty()) return Fail(ErrorCode::kInvalidArgument, "a plant needs an id");
+  auto existing = FindPlant(p.id);
+  if (!existing) return tl::unexpected(existing.error());
+  if (*existing) return Fail(ErrorCode::kInvalidArgument, "plant " + p.id + " is already registered");
+  return Guard(path_ + ": adding plant " + p.id, [&] {
+    SQLite::Statement q(*db_, "INSERT INTO plants VALUES (?, ?, ?, ?, ?, ?, ?)");
+    q.bind(1, p.id);
+    q.bind(2, p.barcode.empty() ? p.id : p.barcode);
+    q.bind(3, p.genotype);
+    q.bind(4, p.treatment);
+    q.bind(5, p.pot);
+    q.bind(6, p.sowing_date);
+    q.bind(7, p.stage);
+    q.exec();
+  });
+}
+
+Result<std::optional<Plant>> Database::FindPlant(const std::string& key) {
+  return Guard(path_, [&]() -> std::optional<Plant> {
+    SQLite::Statement q(*db_, "SELECT id, barcode, genotype, treatment, pot, sowing_date, stage FROM plants WHERE id = ? OR barcode = ?");
+    q.bind(1, key);
+    q.bind(2, key);
+    if (!q.executeStep()) return std::nullopt;
+    return Plant{Text(q.getColumn(0)), Text(q.getColumn(1)), Text(q.getColumn(2)), Text(q.getColumn(3)),
+                 Text(q.getColumn(4)), Text(q.getColumn(5)), Text(q.getColumn(6))};
+  });
+}
+
+Result<std::vector<Plant>> Database::ListPlants() {
+  return Guard(path_, [&] {
+    std::vector<Plant> out;
+    SQLite::Statement q(*db_, "SELECT id, barcode, genotype, treatment, pot, sowing_date, stage FROM plants ORDER BY id");
+    while (q.executeStep())
+      out.push_back({Text(q.getColumn(0)), Text(q.getColumn(1)), Text(q.getColumn(2)), Text(q.getColumn(3)),
+                     Text(q.getColumn(4)), Text(q.getColumn(5)), Text(q.getColumn(6))});
+    return out;
+  });
+}
+
+Result<void> Database::SetPlantStage(const std::string& id, const std::string& stage) {
+  return Guard(path_, [&]() -> void {
+    SQLite::Statement q(*db_, "UPDATE plants SET stage = ? WHERE id = ?");
+    q.bind(1, stage);
+    q.bind(2, id);
+    if (q.exec() == 0) throw SQLite::Exception("no plant " + id);
+  });
+}
+
+Result<int> Database::ImportPlantsCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return Fail(ErrorCode::kIo, path + ": cannot read");
+  std::string line;
+  if (!std::getline(in, line)) return Fail(ErrorCode::kInvalidArgument, path + ": empty file (expected a header line)");
+  const std::vector<std::string> header = SplitCsv(line);
+  static const std::vector<std::string> known = {"id", "barcode", "genotype", "treatment", "pot", "sowing_date", "stage"};
+  std::vector<int> column(known.size(), -1);
+  for (size_t c = 0; c < header.size(); ++c) {
+    const auto it = std::find(known.begin(), known.end(), header[c]);
+    if (it == known.end())
+      return Fail(ErrorCode::kInvalidArgument, path + ":1: unknown column '" + header[c] +
+                                                   "' (known: id, barcode, genotype, treatment, pot, sowing_date, stage)");
+    column[it - known.begin()] = static_cast<int>(c);
+  }
+  if (column[0] < 0) return Fail(ErrorCode::kInvalidArgument, path + ":1: no 'id' column");
+  std::vector<Plant> plants;
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::vector<std::string> f = SplitCsv(line);
+    if (f.size() != header.size())
+      return Fail(ErrorCode::kInvalidArgument, path + ":" + std::to_string(n) + ": " + std::to_string(f.size()) +
+                                                   " fields, the header has " + std::to_string(header.size()));
+    auto get = [&](size_t k) { return column[k] >= 0 ? f[column[k]] : std::string(); };
+    Plant p{get(0), get(1), get(2), get(3), get(4), get(5), get(6)};
+    if (p.id.empty()) return Fail(ErrorCode::kInvalidArgument, path + ":" + std::to_string(n) + ": empty id");
+    if (!p.sowing_date.empty() && (p.sowing_date.size() != 10 || p.sowing_date[4] != '-' || p.sowing_date[7] != '-'))
+      return Fail(ErrorCode::kInvalidArgument, path + ":" + std::to_string(n) + ": sowing_date '" + p.sowing_date +
+                                                   "' is not YYYY-MM-DD");
+    plants.push_back(p);
+  }
+  auto done = Guard(path_, [&]() -> void {
+    SQLite::Transaction t(*db_);
+    for (size_t i = 0; i < plants.size(); ++i) {
+      const Plant& p = plants[i];
+      SQLite::Statement q(*db_, "INSERT INTO plants VALUES (?, ?, ?, ?, ?, ?, ?)");
+      q.bind(1, p.id);
+      q.bind(2, p.barcode.empty() ? p.id : p.barcode);
+      q.bind(3, p.genotype);
+      q.bind(4, p.treatment);
+      q.bind(5, p.pot);
+      q.bind(6, p.sowing_date);
+      q.bind(7, p.stage);
+      try {
+        q.exec();
+      } catch (const SQLite::Exception& e) {
+        throw SQLite::Exception(path + ": plant " + p.id + ": already registered (or its barcode is): nothing imported");
+      }
+    }
+    t.commit();
+  });
+  if (!done) return Fail(ErrorCode::kInvalidArgument, done.error().message.substr(path_.size() + 2));
+  return static_cast<int>(plants.size());
+}
+
+Result<int64_t> Database::CreateScan(const std::string& plant_id, const std::string& stage, const std::string& folder,
+                                     int images_planned) {
+  return Guard(path_ + ": creating a scan of " + plant_id, [&] {
+    SQLite::Statement q(*db_, "INSERT INTO scans (plant_id, stage, folder, state, images_planned, images_taken, created_utc, "
+                              "updated_utc) VALUES (?, ?, ?, 'queued', ?, 0, ?, ?)");
+    const std::string now = UtcNowIso();
+    q.bind(1, plant_id);
+    q.bind(2, stage);
+    q.bind(3, folder);
+    q.bind(4, images_planned);
+    q.bind(5, now);
+    q.bind(6, now);
+    q.exec();
+    return db_->getLastInsertRowid();
+  });
+}
+
+Result<void> Database::SetScanState(int64_t id, ScanState state, const std::string& reason, int images_taken) {
+  return Guard(path_ + ": scan " + std::to_string(id), [&]() -> void {
+    SQLite::Statement q(*db_, "UPDATE scans SET state = ?, reason = ?, images_taken = CASE WHEN ? >= 0 THEN ? ELSE images_taken "
+                              "END, updated_utc = ? WHERE id = ?");
+    q.bind(1, ScanStateName(state));
+    q.bind(2, reason);
+    q.bind(3, images_taken);
+    q.bind(4, images_taken);
+    q.bind(5, UtcNowIso());
+    q.bind(6, static_cast<int64_t>(id));
+    if (q.exec() == 0) throw SQLite::Exception("no such scan");
+  });
+}
+
+Result<std::optional<ScanRecord>> Database::GetScan(int64_t id) {
+  return Guard(path_, [&]() -> std::optional<ScanRecord> {
+    SQLite::Statement q(*db_, std::string("SELECT ") + kScanColumns + " FROM scans WHERE id = ?");
+    q.bind(1, static_cast<int64_t>(id));
+    if (!q.executeStep()) return std::nullopt;
+    return ReadScan(q);
+  });
+}
+
+Result<std::vector<ScanRecord>> Database::ListScans(const std::string& plant_id) {
+  return Guard(path_, [&] {
+    SQLite::Statement q(*db_, std::string("SELECT ") + kScanColumns + " FROM scans WHERE ? = '' OR plant_id = ? ORDER BY id");
+    q.bind(1, plant_id);
+    q.bind(2, plant_id);
+    std::vector<ScanRecord> out;
+    while (q.executeStep()) out.push_back(ReadScan(q));
+    return out;
+  });
+}
+
+Result<int> Database::FailInterruptedScans(const std::string& reason) {
+  return Guard(path_, [&] {
+    SQLite::Statement q(*db_, "UPDATE scans SET state = 'failed', reason = ?, updated_utc = ? WHERE state IN "
+                              "('waiting', 'homing', 'acquiring', 'verifying')");
+    q.bind(1, reason);
+    q.bind(2, UtcNowIso());
+    return q.exec();
+  });
+}
+
+Result<int64_t> Database::EnqueueJob(const std::string& kind, int64_t scan_id) {
+  return Guard(path_ + ": queueing a " + kind + " job", [&] {
+    SQLite::Statement q(*db_, "INSERT INTO jobs (kind, scan_id, state, created_utc, updated_utc) VALUES (?, ?, 'queued', ?, ?)");
+    const std::string now = UtcNowIso();
+    q.bind(1, kind);
+    q.bind(2, static_cast<int64_t>(scan_id));
+    q.bind(3, now);
+    q.bind(4, now);
+    q.exec();
+    return db_->getLastInsertRowid();
+  });
+}
+
+Result<std::optional<Job>> Database::ClaimJob() {
+  return Guard(path_, [&]() -> std::optional<Job> {
+    SQLite::Transaction t(*db_, SQLite::TransactionBehavior::IMMEDIATE);
+    SQLite::Statement q(*db_, "SELECT id, kind, scan_id, state, attempts, error FROM jobs WHERE state = 'queued' ORDER BY id LIMIT 1");
+    if (!q.executeStep()) return std::nullopt;
+    Job j = ReadJob(q);
+    q.reset();
+    SQLite::Statement u(*db_, "UPDATE jobs SET state = 'running', attempts = attempts + 1, updated_utc = ? WHERE id = ?");
+    u.bind(1, UtcNowIso());
+    u.bind(2, static_cast<int64_t>(j.id));
+    u.exec();
+    t.commit();
+    j.state = JobState::kRunning;
+    ++j.attempts;
+    return j;
+  });
+}
+
+Result<void> Database::FinishJob(int64_t id, bool ok, const std::string& error) {
+  return Guard(path_ + ": job " + std::to_string(id), [&]() -> void {
+    SQLite::Statement q(*db_, "UPDATE jobs SET state = ?, error = ?, updated_utc = ? WHERE id = ? AND state = 'running'");
+    q.bind(1, ok ? "done" : "failed");
+    q.bind(2, error);
+    q.bind(3, UtcNowIso());
+    q.bind(4, static_cast<int64_t>(id));
+    if (q.exec() == 0) throw SQLite::Exception("not running (finished twice?)");
+  });
+}
+
+Result<std::vector<Job>> Database::ListJobs() {
+  return Guard(path_, [&] {
+    SQLite::Statement q(*db_, "SELECT id, kind, scan_id, state, attempts, error FROM jobs ORDER BY id");
+    std::vector<Job> out;
+    while (q.executeStep()) out.push_back(ReadJob(q));
+    return out;
+  });
+}
+
+Result<int> Database::RequeueInterruptedJobs() {
+  return Guard(path_, [&] { return db_->exec("UPDATE jobs SET state = 'queued' WHERE state = 'running'"); });
+}
+
+Result<void> Database::StoreTraits(int64_t scan_id,
+                                   const std::vector<std::pair<std::string, std::pair<double, std::string>>>& traits) {
+  return Guard(path_ + ": traits of scan " + std::to_string(scan_id), [&]() -> void {
+    SQLite::Transaction t(*db_);
+    SQLite::Statement d(*db_, "DELETE FROM traits WHERE scan_id = ?");
+    d.bind(1, static_cast<int64_t>(scan_id));
+    d.exec();
+    for (const auto& [name, vu] : traits) {
+      SQLite::Statement q(*db_, "INSERT INTO traits VALUES (?, ?, ?, ?)");
+      q.bind(1, static_cast<int64_t>(scan_id));
+      q.bind(2, name);
+      q.bind(3, vu.first);
+      q.bind(4, vu.second);
+      q.exec();
+    }
+    t.commit();
+  });
+}
+
+Result<std::vector<TraitRow>> Database::QueryTraits(const TraitFilter& f) {
+  return Guard(path_, [&] {
+    SQLite::Statement q(*db_,
+                        "SELECT t.scan_id, s.plant_id, p.genotype, s.created_utc, t.name, t.value, t.unit FROM traits t "
+                        "JOIN scans s ON s.id = t.scan_id JOIN plants p ON p.id = s.plant_id "
+                        "WHERE (?1 = '' OR s.plant_id = ?1) AND (?2 = '' OR p.genotype = ?2) "
+                        "AND (?3 = '' OR s.created_utc >= ?3) AND (?4 = '' OR s.created_utc <= ?4) "
+                        "ORDER BY s.plant_id, s.created_utc, t.name");
+    q.bind(1, f.plant_id);
+    q.bind(2, f.genotype);
+    q.bind(3, f.from_utc);
+    q.bind(4, f.to_utc);
+    std::vector<TraitRow> out;
+    while (q.executeStep())
+      out.push_back({q.getColumn(0).getInt64(), Text(q.getColumn(1)), Text(q.getColumn(2)), Text(q.getColumn(3)),
+                     Text(q.getColumn(4)), q.getColumn(5).getDouble(), Text(q.getColumn(6))});
+    return out;
+  });
+}
+
+}  // namespace phenorig::store

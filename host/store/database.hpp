@@ -1,0 +1,117 @@
+// The rig's database (SQLite in WAL mode, through SQLiteCpp): plants, scans, jobs and traits,
+// with numbered schema migrations. Every write is one transaction, so a crash or a full disk
+// leaves the database as it was before the write. Scan folders hold the frames; the database
+// holds what is known about them.
+#pragma once
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "util/result.hpp"
+
+namespace SQLite {
+class Database;
+}
+
+namespace phenorig::store {
+
+struct Plant {
+  std::string id;           // the label on the pot
+  std::string barcode;      // what the reader sends; empty: the id itself
+  std::string genotype;     // genotype or variety
+  std::string treatment;
+  std::string pot;
+  std::string sowing_date;  // YYYY-MM-DD
+  std::string stage;        // current growth stage, e.g. V3, R2
+};
+
+// A scan's life: queued -> waiting (for the plant on the table) -> homing -> acquiring ->
+// verifying -> stored; or failed (with a reason) or cancelled at any point.
+enum class ScanState { kQueued, kWaiting, kHoming, kAcquiring, kVerifying, kStored, kFailed, kCancelled };
+const char* ScanStateName(ScanState state);
+std::optional<ScanState> ParseScanState(const std::string& name);
+bool IsFinal(ScanState state);
+
+struct ScanRecord {
+  int64_t id = 0;
+  std::string plant_id, stage, folder;
+  ScanState state = ScanState::kQueued;
+  std::string reason;  // why it failed or was cancelled
+  int images_planned = 0, images_taken = 0;
+  std::string created_utc, updated_utc;
+};
+
+enum class JobState { kQueued, kRunning, kDone, kFailed };
+struct Job {
+  int64_t id = 0;
+  std::string kind;  // "recon", "traits"
+  int64_t scan_id = 0;
+  JobState state = JobState::kQueued;
+  int attempts = 0;
+  std::string error;
+};
+
+struct TraitRow {
+  int64_t scan_id = 0;
+  std::string plant_id, genotype, date_utc, name;
+  double value = 0;
+  std::string unit;
+};
+
+struct TraitFilter {
+  std::string plant_id, genotype, from_utc, to_utc;  // empty: any
+};
+
+class Database {
+ public:
+  // Creates the file if needed, switches to WAL, and applies the migrations it lacks. A database
+  // written by a newer phenorig is refused, not downgraded.
+  static Result<std::unique_ptr<Database>> Open(const std::string& path);
+  ~Database();
+
+  int schema_version() const;
+  static int LatestSchemaVersion();
+
+  // Plants.
+  Result<void> AddPlant(const Plant& plant);
+  Result<std::optional<Plant>> FindPlant(const std::string& id_or_barcode);
+  Result<std::vector<Plant>> ListPlants();
+  Result<void> SetPlantStage(const std::string& id, const std::string& stage);
+  // CSV with a header naming any of: id, barcode, genotype, treatment, pot, sowing_date, stage
+  // (id required). All rows or none: the first bad one is named by line and nothing is added.
+  Result<int> ImportPlantsCsv(const std::string& path);
+
+  // Scans.
+  Result<int64_t> CreateScan(const std::string& plant_id, const std::string& stage, const std::string& folder,
+                             int images_planned);
+  Result<void> SetScanState(int64_t scan_id, ScanState state, const std::string& reason = "", int images_taken = -1);
+  Result<std::optional<ScanRecord>> GetScan(int64_t scan_id);
+  Result<std::vector<ScanRecord>> ListScans(const std::string& plant_id = "");
+  // After a restart: scans that were between queued and stored when the daemon died are failed
+  // with this reason (their frames stay in their folders). Returns how many.
+  Result<int> FailInterruptedScans(const std::string& reason);
+
+  // Jobs: a persisted queue. Claim marks the oldest queued job running and counts the attempt.
+  Result<int64_t> EnqueueJob(const std::string& kind, int64_t scan_id);
+  Result<std::optional<Job>> ClaimJob();
+  Result<void> FinishJob(int64_t job_id, bool ok, const std::string& error = "");
+  Result<std::vector<Job>> ListJobs();
+  // After a restart: jobs left running go back to the queue. Returns how many.
+  Result<int> RequeueInterruptedJobs();
+
+  // Traits of a scan (replacing any stored before for it), and queries across scans.
+  Result<void> StoreTraits(int64_t scan_id, const std::vector<std::pair<std::string, std::pair<double, std::string>>>& traits);
+  Result<std::vector<TraitRow>> QueryTraits(const TraitFilter& filter);
+
+ private:
+  explicit Database(std::unique_ptr<SQLite::Database> db, std::string path);
+  Result<void> Migrate();
+
+  std::unique_ptr<SQLite::Database> db_;
+  std::string path_;
+};
+
+}  // namespace phenorig::store

@@ -1,0 +1,166 @@
+// The rig's database (host/store/database.hpp): migrations, plants and their CSV import, scans
+// through their states, the persisted job queue across a restart, traits by plant and genotype.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "store/database.hpp"
+
+namespace phenorig::store {
+namespace {
+namespace fs = std::filesystem;
+
+std::string FreshPath(const std::string& name) {
+  const std::string path = testing::TempDir() + "/phenorig_db_" + name + ".sqlite";
+  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path + suffix);
+  return path;
+}
+
+TEST(Database, CreatesTheLatestSchemaAndReopensWithoutMigratingAgain) {
+  const std::string path = FreshPath("schema");
+  {
+    auto db = Database::Open(path);
+    ASSERT_TRUE(db) << db.error().message;
+    EXPECT_EQ((*db)->schema_version(), Database::LatestSchemaVersion());
+    ASSERT_TRUE((*db)->AddPlant({"P1", "", "Williams 82", "control", "A1", "2026-11-02", "V3"}));
+  }
+  auto again = Database::Open(path);
+  ASSERT_TRUE(again) << again.error().message;
+  auto plants = (*again)->ListPlants();
+  ASSERT_TRUE(plants);
+  ASSERT_EQ(plants->size(), 1u);
+  EXPECT_EQ((*plants)[0].barcode, "P1") << "no barcode given: the id is the barcode";
+}
+
+TEST(Database, RefusesADatabaseFromANewerPhenorig) {
+  const std::string path = FreshPath("newer");
+  { ASSERT_TRUE(Database::Open(path)); }
+  {
+    // What a later version would leave behind.
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(raw, "PRAGMA user_version = 99", nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(raw);
+  }
+  auto db = Database::Open(path);
+  ASSERT_FALSE(db);
+  EXPECT_NE(db.error().message.find("schema version 99 is newer"), std::string::npos) << db.error().message;
+}
+
+TEST(Database, PlantsAreFoundByIdOrBarcodeAndNotRegisteredTwice) {
+  auto db = Database::Open(FreshPath("plants"));
+  ASSERT_TRUE(db);
+  ASSERT_TRUE((*db)->AddPlant({"P1", "4006381333931", "Williams 82", "", "", "", "V2"}));
+  auto by_barcode = (*db)->FindPlant("4006381333931");
+  ASSERT_TRUE(by_barcode && *by_barcode);
+  EXPECT_EQ((*by_barcode)->id, "P1");
+  auto twice = (*db)->AddPlant({"P1"});
+  ASSERT_FALSE(twice);
+  EXPECT_EQ(twice.error().message, "plant P1 is already registered");
+  ASSERT_TRUE((*db)->SetPlantStage("P1", "V4"));
+  EXPECT_EQ((*(*db)->FindPlant("P1"))->stage, "V4");
+  EXPECT_FALSE((*db)->SetPlantStage("P9", "V4"));
+}
+
+TEST(Database, CsvImportIsAllOrNothingAndNamesTheBadLine) {
+  auto db = Database::Open(FreshPath("csv"));
+  ASSERT_TRUE(db);
+  const std::string good = testing::TempDir() + "/plants_good.csv";
+  std::ofstream(good) << "id,genotype,treatment,sowing_date,stage\nS1,\"Zhonghuang 13, line 2\",drought,2026-10-01,V1\nS2,Williams 82,control,2026-10-01,V1\n";
+  auto n = (*db)->ImportPlantsCsv(good);
+  ASSERT_TRUE(n) << n.error().message;
+  EXPECT_EQ(*n, 2);
+  EXPECT_EQ((*(*db)->FindPlant("S1"))->genotype, "Zhonghuang 13, line 2") << "quoted commas stay in the field";
+
+  const std::string bad_date = testing::TempDir() + "/plants_bad.csv";
+  std::ofstream(bad_date) << "id,sowing_date\nS3,2026-10-01\nS4,01/10/2026\n";
+  auto bad = (*db)->ImportPlantsCsv(bad_date);
+  ASSERT_FALSE(bad);
+  EXPECT_EQ(bad.error().message, bad_date + ":3: sowing_date '01/10/2026' is not YYYY-MM-DD");
+  EXPECT_FALSE((*(*db)->FindPlant("S3")).has_value()) << "nothing of a bad file is imported";
+
+  const std::string dup = testing::TempDir() + "/plants_dup.csv";
+  std::ofstream(dup) << "id\nS5\nS1\n";
+  auto d = (*db)->ImportPlantsCsv(dup);
+  ASSERT_FALSE(d);
+  EXPECT_NE(d.error().message.find("plant S1: already registered"), std::string::npos) << d.error().message;
+  EXPECT_FALSE((*(*db)->FindPlant("S5")).has_value()) << "the transaction rolled back";
+
+  const std::string typo = testing::TempDir() + "/plants_typo.csv";
+  std::ofstream(typo) << "id,genotpye\nS6,x\n";
+  auto t = (*db)->ImportPlantsCsv(typo);
+  ASSERT_FALSE(t);
+  EXPECT_NE(t.error().message.find(":1: unknown column 'genotpye'"), std::string::npos) << t.error().message;
+}
+
+TEST(Database, AfterARestartInterruptedScansFailAndRunningJobsRunAgainOnce) {
+  const std::string path = FreshPath("restart");
+  int64_t scan = 0, job = 0;
+  {
+    auto db = Database::Open(path);
+    ASSERT_TRUE(db);
+    ASSERT_TRUE((*db)->AddPlant({"P1"}));
+    auto s = (*db)->CreateScan("P1", "V3", "scans/P1/2026-12-14_1", 36);
+    ASSERT_TRUE(s);
+    scan = *s;
+    ASSERT_TRUE((*db)->SetScanState(scan, ScanState::kAcquiring));
+    auto stored = (*db)->CreateScan("P1", "V3", "scans/P1/2026-12-07_1", 36);
+    ASSERT_TRUE((*db)->SetScanState(*stored, ScanState::kStored, "", 36));
+    auto j = (*db)->EnqueueJob("recon", *stored);
+    ASSERT_TRUE(j);
+    job = *j;
+    auto claimed = (*db)->ClaimJob();
+    ASSERT_TRUE(claimed && *claimed);
+    EXPECT_EQ((*claimed)->id, job);
+    // ... and the daemon dies here (the database object goes without finishing anything).
+  }
+  auto db = Database::Open(path);
+  ASSERT_TRUE(db);
+  auto failed = (*db)->FailInterruptedScans("the daemon stopped during the scan");
+  ASSERT_TRUE(failed);
+  EXPECT_EQ(*failed, 1) << "only the scan that was acquiring";
+  auto s = (*db)->GetScan(scan);
+  ASSERT_TRUE(s && *s);
+  EXPECT_EQ((*s)->state, ScanState::kFailed);
+  EXPECT_EQ((*s)->reason, "the daemon stopped during the scan");
+  auto requeued = (*db)->RequeueInterruptedJobs();
+  ASSERT_TRUE(requeued);
+  EXPECT_EQ(*requeued, 1);
+  auto again = (*db)->ClaimJob();
+  ASSERT_TRUE(again && *again);
+  EXPECT_EQ((*again)->id, job);
+  EXPECT_EQ((*again)->attempts, 2);
+  ASSERT_TRUE((*db)->FinishJob(job, true));
+  EXPECT_FALSE((*db)->FinishJob(job, true)) << "a job finishes once";
+  auto none = (*db)->ClaimJob();
+  ASSERT_TRUE(none);
+  EXPECT_FALSE(none->has_value()) << "nothing left to run";
+}
+
+TEST(Database, TraitsAreQueriedByPlantGenotypeAndDate) {
+  auto db = Database::Open(FreshPath("traits"));
+  ASSERT_TRUE(db);
+  ASSERT_TRUE((*db)->AddPlant({"A", "", "G1"}));
+  ASSERT_TRUE((*db)->AddPlant({"B", "", "G2"}));
+  auto sa = (*db)->CreateScan("A", "V3", "a", 36);
+  auto sb = (*db)->CreateScan("B", "V3", "b", 36);
+  ASSERT_TRUE(sa && sb);
+  ASSERT_TRUE((*db)->StoreTraits(*sa, {{"plant_height_m", {0.27, "m"}}, {"convex_hull_volume_m3", {0.0025, "m3"}}}));
+  ASSERT_TRUE((*db)->StoreTraits(*sb, {{"plant_height_m", {0.31, "m"}}}));
+  ASSERT_TRUE((*db)->StoreTraits(*sa, {{"plant_height_m", {0.28, "m"}}})) << "a re-run replaces the scan's traits";
+  auto g1 = (*db)->QueryTraits({"", "G1", "", ""});
+  ASSERT_TRUE(g1);
+  ASSERT_EQ(g1->size(), 1u);
+  EXPECT_DOUBLE_EQ((*g1)[0].value, 0.28);
+  auto all = (*db)->QueryTraits({});
+  ASSERT_TRUE(all);
+  EXPECT_EQ(all->size(), 2u);
+  auto future = (*db)->QueryTraits({"", "", "2999-01-01", ""});
+  ASSERT_TRUE(future);
+  EXPECT_TRUE(future->empty());
+}
+
+}  // namespace
+}  // namespace phenorig::store
