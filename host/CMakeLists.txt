@@ -48,6 +48,14 @@ target_link_libraries(phenorig_recon PUBLIC phenorig_traits phenorig_rig phenori
   PRIVATE opencv_imgproc opencv_imgcodecs SQLite::SQLite3)
 
 add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp app/traits_command.cpp app/cloud_commands.cpp
-  app/camera_command.cpp app/acquire_command.cpp app/recon_command.cpp)
-target_link_libraries(phenorig PRIVATE phenorig_rig phenorig_plc phenorig_traits phenorig_camera phenorig_acquire phenorig_recon opencv_imgcodecs opencv_imgproc CLI11::CLI11
+  app/camera_command.cpp app/acquire_command.cpp app/recon_command.cpp app/client_commands.cpp)
+target_link_libraries(phenorig PRIVATE phenorig_rig phenorig_plc phenorig_traits phenorig_camera phenorig_acquire phenorig_recon opencv_imgcodecs opencv_imgproc PkgConfig::HTTPLIB CLI11::CLI11
   nlohmann_json::nlohmann_json)
+
+# phenorigd: the daemon.
+add_library(phenorig_daemon STATIC app/daemon/rig_service.cpp app/daemon/http_api.cpp)
+target_include_directories(phenorig_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
+target_link_libraries(phenorig_daemon PUBLIC phenorig_acquire phenorig_recon phenorig_store phenorig_traits
+  nlohmann_json::nlohmann_json Threads::Threads PkgConfig::HTTPLIB)
+add_executable(phenorigd app/phenorigd_main.cpp)
+target_link_libraries(phenorigd PRIVATE phenorig_daemon CLI11::CLI11 PkgConfig::SYSTEMD)

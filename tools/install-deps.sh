@@ -10,6 +10,7 @@ packages=(
   libembree-dev libopencv-dev                   # rig-sim's renderer; images, silhouettes, calibration
   colmap                                        # photogrammetry: the sparse stage (Debian's CPU build)
   libsqlite3-dev libsqlitecpp-dev               # the rig's database
+  libcpp-httplib-dev libsystemd-dev             # phenorigd's HTTP API; sd_notify
   python3-open3d                                # peer: Open3D reads what we write
   libaravis-dev aravis-tools-cli                # GigE Vision / USB3 Vision cameras, and arv-tool as a peer
   libcamera-dev                                 # Raspberry Pi class cameras (V4L2 comes with the kernel headers)

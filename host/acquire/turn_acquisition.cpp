@@ -106,7 +106,13 @@ Result<TurnResult> AcquireTurn(camera::Camera& camera, plc::TurntableClient& tab
     if (!first_pulse_seen) first_pulse_seen = std::chrono::system_clock::now();
     result.log.push_back(p);
   };
+  bool cancelled = false;
   callbacks.on_status = [&](const plc::TurntableStatus& s) {
+    if (!cancelled && o.cancelled && o.cancelled()) {
+      cancelled = true;
+      (void)table.Stop();
+      return;
+    }
     if (!collector.error().empty()) {
       (void)table.Stop();  // the camera is gone: no point turning on
       return;
@@ -118,6 +124,7 @@ Result<TurnResult> AcquireTurn(camera::Camera& camera, plc::TurntableClient& tab
   result.turn_s = Seconds(turn_start);
   std::vector<camera::Frame> frames = collector.Take();
   if (!idle) result.failure = idle.error().message;
+  if (cancelled) result.failure = "cancelled";
   if (result.failure.empty() && !collector.error().empty()) result.failure = collector.error();
 
   // Pair the frames with the pulses of the rotation.

@@ -20,6 +20,9 @@ struct TurnOptions {
   double settle_s = 0.5;       // stop-and-shoot: wait after the move before the pulse
   bool reshoot_missing = true;
   std::chrono::milliseconds frame_timeout{3000};  // a frame later than this after its pulse is lost
+  // Polled while the table turns: true stops the table, skips the re-shooting, and ends the
+  // turn with failure "cancelled" (the frames taken are kept).
+  std::function<bool()> cancelled;
 };
 
 struct TakenFrame {

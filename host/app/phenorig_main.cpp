@@ -5,8 +5,9 @@
 
 #include "acquire_command.hpp"
 #include "camera_command.hpp"
-#include "recon_command.hpp"
+#include "client_commands.hpp"
 #include "cloud_commands.hpp"
+#include "recon_command.hpp"
 #include "traits_command.hpp"
 #include "turntable_command.hpp"
 #include "util/toml_reader.hpp"
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   phenorig::app::AddCameraCommand(app, &exit_code);
   phenorig::app::AddAcquireCommand(app, &exit_code);
   phenorig::app::AddReconCommand(app, &exit_code);
+  phenorig::app::AddClientCommands(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

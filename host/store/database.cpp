@@ -290,6 +290,15 @@ Result<void> Database::SetScanState(int64_t id, ScanState state, const std::stri
   });
 }
 
+Result<void> Database::SetScanFolder(int64_t id, const std::string& folder) {
+  return Guard(path_ + ": scan " + std::to_string(id), [&]() -> void {
+    SQLite::Statement q(*db_, "UPDATE scans SET folder = ? WHERE id = ?");
+    q.bind(1, folder);
+    q.bind(2, static_cast<int64_t>(id));
+    q.exec();
+  });
+}
+
 Result<std::optional<ScanRecord>> Database::GetScan(int64_t id) {
   return Guard(path_, [&]() -> std::optional<ScanRecord> {
     SQLite::Statement q(*db_, std::string("SELECT ") + kScanColumns + " FROM scans WHERE id = ?");

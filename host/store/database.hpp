@@ -88,6 +88,7 @@ class Database {
   Result<int64_t> CreateScan(const std::string& plant_id, const std::string& stage, const std::string& folder,
                              int images_planned);
   Result<void> SetScanState(int64_t scan_id, ScanState state, const std::string& reason = "", int images_taken = -1);
+  Result<void> SetScanFolder(int64_t scan_id, const std::string& folder);  // relative to the data folder
   Result<std::optional<ScanRecord>> GetScan(int64_t scan_id);
   Result<std::vector<ScanRecord>> ListScans(const std::string& plant_id = "");
   // After a restart: scans that were between queued and stored when the daemon died are failed

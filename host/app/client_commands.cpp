@@ -1,0 +1,223 @@
+#include "client_commands.hpp"
+
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+namespace phenorig::app {
+namespace {
+using nlohmann::json;
+
+struct ClientArgs {
+  std::string url;
+  std::string id, barcode, genotype, treatment, pot, sowing_date, stage, csv;
+  std::string plant, format = "csv", genotype_filter, from, to, out;
+  bool wait = false, json_out = false;
+  int timeout_s = 1800;
+};
+
+std::string BaseUrl(const ClientArgs& a) {
+  if (!a.url.empty()) return a.url;
+  if (const char* env = std::getenv("PHENORIG_URL"); env != nullptr && *env != '\0') return env;
+  return "http://127.0.0.1:8750";
+}
+
+// One request; a JSON reply or one line saying what went wrong.
+struct Reply {
+  int status = 0;
+  std::string body;
+  std::string error;  // transport or HTTP error, for the user
+};
+
+Reply Call(const ClientArgs& a, const std::string& method, const std::string& path, const std::string& body = "",
+           const std::string& type = "application/json") {
+  const std::string base = BaseUrl(a);
+  httplib::Client cli(base);
+  cli.set_connection_timeout(5);
+  cli.set_read_timeout(60);
+  httplib::Headers headers;
+  if (const char* token = std::getenv("PHENORIG_TOKEN"); token != nullptr && *token != '\0')
+    headers.emplace("Authorization", std::string("Bearer ") + token);
+  httplib::Result r = method == "GET" ? cli.Get(path.c_str(), headers) : cli.Post(path.c_str(), headers, body, type.c_str());
+  Reply out;
+  if (!r) {
+    out.error = "cannot reach phenorigd at " + base + " (" + httplib::to_string(r.error()) +
+                "): is it running? (--url or PHENORIG_URL)";
+    return out;
+  }
+  out.status = r->status;
+  out.body = r->body;
+  if (r->status >= 400) {
+    const json j = json::parse(r->body, nullptr, false);
+    out.error = j.is_object() && j.contains("error") ? j["error"].get<std::string>() : "HTTP " + std::to_string(r->status);
+  }
+  return out;
+}
+
+int Report(const char* command, const std::string& message) {
+  std::cerr << "phenorig " << command << ": " << message << "\n";
+  return 1;
+}
+
+int PlantsAdd(const ClientArgs& a) {
+  const json body = {{"id", a.id}, {"barcode", a.barcode}, {"genotype", a.genotype}, {"treatment", a.treatment},
+                     {"pot", a.pot}, {"sowing_date", a.sowing_date}, {"stage", a.stage}};
+  const Reply r = Call(a, "POST", "/api/plants", body.dump());
+  if (!r.error.empty()) return Report("plants add", r.error);
+  std::printf("registered %s\n", a.id.c_str());
+  return 0;
+}
+
+int PlantsList(const ClientArgs& a) {
+  const Reply r = Call(a, "GET", "/api/plants");
+  if (!r.error.empty()) return Report("plants list", r.error);
+  if (a.json_out) {
+    std::cout << r.body;
+    return 0;
+  }
+  const json plants = json::parse(r.body);
+  std::printf("%-16s %-16s %-20s %-12s %-8s %-12s %s\n", "id", "barcode", "genotype", "treatment", "pot", "sown", "stage");
+  for (const auto& p : plants)
+    std::printf("%-16s %-16s %-20s %-12s %-8s %-12s %s\n", p["id"].get<std::string>().c_str(), p["barcode"].get<std::string>().c_str(),
+                p["genotype"].get<std::string>().c_str(), p["treatment"].get<std::string>().c_str(), p["pot"].get<std::string>().c_str(),
+                p["sowing_date"].get<std::string>().c_str(), p["stage"].get<std::string>().c_str());
+  return 0;
+}
+
+int PlantsImport(const ClientArgs& a) {
+  std::ifstream in(a.csv);
+  if (!in) return Report("plants import", a.csv + ": cannot read");
+  std::stringstream s;
+  s << in.rdbuf();
+  const Reply r = Call(a, "POST", "/api/plants/import", s.str(), "text/csv");
+  if (!r.error.empty()) return Report("plants import", a.csv + ": " + r.error);
+  std::printf("imported %d plants from %s\n", json::parse(r.body)["imported"].get<int>(), a.csv.c_str());
+  return 0;
+}
+
+int Scan(const ClientArgs& a) {
+  json body = {{"plant", a.plant}};
+  if (!a.stage.empty()) body["stage"] = a.stage;
+  const Reply r = Call(a, "POST", "/api/scans", body.dump());
+  if (!r.error.empty()) return Report("scan", r.error);
+  const int64_t id = json::parse(r.body)["id"].get<int64_t>();
+  if (!a.wait) {
+    std::printf("scan %lld of %s queued\n", static_cast<long long>(id), a.plant.c_str());
+    return 0;
+  }
+  // Follow it: the scan's state, then its jobs, until the traits are in or something failed.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(a.timeout_s);
+  std::string last;
+  for (;;) {
+    const Reply s = Call(a, "GET", "/api/scans/" + std::to_string(id));
+    if (!s.error.empty()) return Report("scan", s.error);
+    const json scan = json::parse(s.body);
+    const std::string state = scan["state"];
+    std::string job_state;
+    if (scan.contains("jobs") && !scan["jobs"].empty()) job_state = scan["jobs"].back()["state"];
+    const std::string now = state + (job_state.empty() ? "" : ", reconstruction " + job_state);
+    if (now != last && !a.json_out) std::fprintf(stderr, "scan %lld: %s\n", static_cast<long long>(id), now.c_str());
+    last = now;
+    const bool done = state == "stored" && (job_state == "done" || job_state == "failed");
+    if (state == "failed" || state == "cancelled" || done) {
+      if (a.json_out) {
+        std::cout << scan.dump(2) << "\n";
+      } else {
+        if (!scan["reason"].get<std::string>().empty()) std::printf("reason: %s\n", scan["reason"].get<std::string>().c_str());
+        if (job_state == "failed") std::printf("reconstruction failed: %s\n", scan["jobs"].back()["error"].get<std::string>().c_str());
+        for (const auto& [k, v] : scan["traits"].items()) std::printf("%-32s %.6g\n", k.c_str(), v.get<double>());
+        std::printf("scan folder: %s\n", scan["folder"].get<std::string>().c_str());
+      }
+      return state == "stored" && job_state == "done" ? 0 : 1;
+    }
+    if (std::chrono::steady_clock::now() > deadline) return Report("scan", "still " + now + " after " + std::to_string(a.timeout_s) + " s");
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
+}
+
+int Status(const ClientArgs& a) {
+  const Reply r = Call(a, "GET", "/api/status");
+  if (!r.error.empty()) return Report("status", r.error);
+  std::cout << json::parse(r.body).dump(2) << "\n";
+  return 0;
+}
+
+int ExportTraits(const ClientArgs& a) {
+  httplib::Params params;
+  std::string query = "/api/traits?format=" + a.format;
+  for (const auto& [k, v] : {std::pair{"plant", a.plant}, {"genotype", a.genotype_filter}, {"from", a.from}, {"to", a.to}})
+    if (!v.empty()) query += std::string("&") + k + "=" + httplib::detail::encode_query_param(v);
+  const Reply r = Call(a, "GET", query);
+  if (!r.error.empty()) return Report("export traits", r.error);
+  if (a.out.empty()) {
+    std::cout << r.body;
+    return 0;
+  }
+  std::ofstream out(a.out);
+  out << r.body;
+  if (!out) return Report("export traits", a.out + ": cannot write");
+  return 0;
+}
+
+}  // namespace
+
+void AddClientCommands(CLI::App& app, int* exit_code) {
+  auto a = std::make_shared<ClientArgs>();
+  auto url = [&](CLI::App* c) {
+    c->add_option("--url", a->url, "phenorigd's address (default: PHENORIG_URL, else http://127.0.0.1:8750)");
+  };
+  CLI::App* plants = app.add_subcommand("plants", "The plant registry (through phenorigd)");
+  plants->require_subcommand(1);
+  CLI::App* add = plants->add_subcommand("add", "Register a plant");
+  add->add_option("id", a->id, "Plant id (the label on the pot)")->required();
+  add->add_option("--barcode", a->barcode, "What the barcode reader sends (default: the id)");
+  add->add_option("--genotype", a->genotype, "Genotype or variety");
+  add->add_option("--treatment", a->treatment, "Treatment");
+  add->add_option("--pot", a->pot, "Pot or position");
+  add->add_option("--sown", a->sowing_date, "Sowing date, YYYY-MM-DD");
+  add->add_option("--stage", a->stage, "Current growth stage (V1.., R1..)");
+  url(add);
+  add->callback([a, exit_code] { *exit_code = PlantsAdd(*a); });
+  CLI::App* list = plants->add_subcommand("list", "List the registered plants");
+  list->add_flag("--json", a->json_out, "Print JSON");
+  url(list);
+  list->callback([a, exit_code] { *exit_code = PlantsList(*a); });
+  CLI::App* import = plants->add_subcommand("import", "Register plants from a CSV file (header: id,barcode,genotype,...)");
+  import->add_option("csv", a->csv, "CSV file")->required();
+  url(import);
+  import->callback([a, exit_code] { *exit_code = PlantsImport(*a); });
+
+  CLI::App* scan = app.add_subcommand("scan", "Scan the plant that is on the table now (through phenorigd)");
+  scan->add_option("--plant", a->plant, "Plant id or barcode")->required();
+  scan->add_option("--stage", a->stage, "Growth stage now (default: the registry's)");
+  scan->add_flag("--wait", a->wait, "Wait for the scan, its reconstruction and traits, and print them");
+  scan->add_flag("--json", a->json_out, "With --wait: print the scan as one JSON object (traits under \"traits\")");
+  scan->add_option("--timeout-s", a->timeout_s, "With --wait: give up after this long")->capture_default_str();
+  url(scan);
+  scan->callback([a, exit_code] { *exit_code = Scan(*a); });
+
+  CLI::App* status = app.add_subcommand("status", "phenorigd's status: rig, current scan, jobs");
+  url(status);
+  status->callback([a, exit_code] { *exit_code = Status(*a); });
+
+  CLI::App* exp = app.add_subcommand("export", "Export from phenorigd's database");
+  exp->require_subcommand(1);
+  CLI::App* traits = exp->add_subcommand("traits", "Every stored trait, one row per scan and trait");
+  traits->add_option("--format", a->format, "csv or json")->check(CLI::IsMember({"csv", "json"}))->capture_default_str();
+  traits->add_option("--plant", a->plant, "Only this plant");
+  traits->add_option("--genotype", a->genotype_filter, "Only this genotype");
+  traits->add_option("--from", a->from, "Scans from this UTC date or time (ISO 8601)");
+  traits->add_option("--to", a->to, "... up to this one");
+  traits->add_option("--out", a->out, "Write here instead of standard output");
+  url(traits);
+  traits->callback([a, exit_code] { *exit_code = ExportTraits(*a); });
+}
+
+}  // namespace phenorig::app

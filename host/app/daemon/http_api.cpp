@@ -1,0 +1,248 @@
+#include "http_api.hpp"
+
+// Eigen (through rig_service.hpp) before httplib: httplib pulls in <resolv.h>, whose `_res`
+// macro would rewrite an Eigen parameter name.
+#include "rig_service.hpp"
+
+#include <httplib.h>
+
+#include <condition_variable>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+
+namespace phenorig::daemon {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+void Reply(httplib::Response& res, int status, const json& body) {
+  res.status = status;
+  res.set_content(body.dump(2) + "\n", "application/json");
+}
+
+void SendError(httplib::Response& res, int status, const std::string& message) { Reply(res, status, {{"error", message}}); }
+
+int StatusFor(const Error& e) {
+  switch (e.code) {
+    case ErrorCode::kInvalidArgument: return 400;
+    case ErrorCode::kRefused: return 409;
+    default: return 500;
+  }
+}
+
+json PlantJson(const store::Plant& p) {
+  return {{"id", p.id}, {"barcode", p.barcode}, {"genotype", p.genotype}, {"treatment", p.treatment},
+          {"pot", p.pot}, {"sowing_date", p.sowing_date}, {"stage", p.stage}};
+}
+
+json ScanJson(const store::ScanRecord& s) {
+  return {{"id", s.id}, {"plant", s.plant_id}, {"stage", s.stage}, {"state", store::ScanStateName(s.state)},
+          {"reason", s.reason}, {"folder", s.folder}, {"images_planned", s.images_planned},
+          {"images_taken", s.images_taken}, {"created_utc", s.created_utc}, {"updated_utc", s.updated_utc}};
+}
+
+const char* JobStateName(store::JobState s) {
+  static const char* names[] = {"queued", "running", "done", "failed"};
+  return names[static_cast<int>(s)];
+}
+
+// A JSON body, or a 400 naming what is wrong with it.
+std::optional<json> Body(const httplib::Request& req, httplib::Response& res) {
+  try {
+    json j = json::parse(req.body);
+    if (!j.is_object()) throw json::type_error::create(302, "the body must be a JSON object", nullptr);
+    return j;
+  } catch (const json::exception& e) {
+    SendError(res, 400, std::string("malformed JSON body: ") + e.what());
+    return std::nullopt;
+  }
+}
+
+std::string Field(const json& j, const char* key) {
+  if (!j.contains(key) || j[key].is_null()) return "";
+  if (!j[key].is_string()) throw json::type_error::create(302, std::string("'") + key + "' must be a string", nullptr);
+  return j[key].get<std::string>();
+}
+
+bool IsSafeName(const std::string& name) {
+  return !name.empty() && name.find('/') == std::string::npos && name.find("..") == std::string::npos && name[0] != '.';
+}
+
+}  // namespace
+
+void InstallRoutes(httplib::Server& server, RigService& service, const std::string& token) {
+  server.set_pre_routing_handler([token](const httplib::Request& req, httplib::Response& res) {
+    if (token.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    if (req.get_header_value("Authorization") == "Bearer " + token) return httplib::Server::HandlerResponse::Unhandled;
+    SendError(res, 401, "this phenorigd needs \"Authorization: Bearer <token>\" (phenorig reads PHENORIG_TOKEN)");
+    return httplib::Server::HandlerResponse::Handled;
+  });
+
+  server.Get("/api/status", [&](const httplib::Request&, httplib::Response& res) { Reply(res, 200, service.Status()); });
+
+  server.Get("/api/plants", [&](const httplib::Request&, httplib::Response& res) {
+    auto plants = service.db().ListPlants();
+    if (!plants) return SendError(res, 500, plants.error().message);
+    json out = json::array();
+    for (const auto& p : *plants) out.push_back(PlantJson(p));
+    Reply(res, 200, out);
+  });
+  server.Post("/api/plants", [&](const httplib::Request& req, httplib::Response& res) {
+    auto body = Body(req, res);
+    if (!body) return;
+    store::Plant p;
+    try {
+      p = {Field(*body, "id"), Field(*body, "barcode"), Field(*body, "genotype"), Field(*body, "treatment"),
+           Field(*body, "pot"), Field(*body, "sowing_date"), Field(*body, "stage")};
+    } catch (const json::exception& e) {
+      return SendError(res, 400, e.what());
+    }
+    if (auto ok = service.db().AddPlant(p); !ok) return SendError(res, StatusFor(ok.error()), ok.error().message);
+    Reply(res, 201, PlantJson(p));
+  });
+  server.Post("/api/plants/import", [&](const httplib::Request& req, httplib::Response& res) {
+    // The CSV goes through a file so the importer names lines the same way for files and uploads.
+    const std::string tmp = (fs::path(service.options().data_dir) / ("import-" + std::to_string(::getpid()) + ".csv")).string();
+    std::ofstream(tmp) << req.body;
+    auto n = service.db().ImportPlantsCsv(tmp);
+    fs::remove(tmp);
+    if (!n) return SendError(res, 400, n.error().message.replace(0, tmp.size(), "upload"));
+    Reply(res, 201, {{"imported", *n}});
+  });
+
+  server.Get("/api/scans", [&](const httplib::Request& req, httplib::Response& res) {
+    auto scans = service.db().ListScans(req.get_param_value("plant"));
+    if (!scans) return SendError(res, 500, scans.error().message);
+    json out = json::array();
+    for (const auto& s : *scans) out.push_back(ScanJson(s));
+    Reply(res, 200, out);
+  });
+  server.Get(R"(/api/scans/(\d+))", [&](const httplib::Request& req, httplib::Response& res) {
+    const int64_t id = std::stoll(req.matches[1]);
+    auto scan = service.db().GetScan(id);
+    if (!scan) return SendError(res, 500, scan.error().message);
+    if (!*scan) return SendError(res, 404, "no scan " + std::to_string(id));
+    json out = ScanJson(**scan);
+    if (auto traits = service.db().QueryTraits({(*scan)->plant_id, "", "", ""})) {
+      json t = json::object();
+      for (const auto& row : *traits)
+        if (row.scan_id == id) t[row.name] = row.value;
+      out["traits"] = t;
+    }
+    if (auto jobs = service.db().ListJobs())
+      for (const auto& j : *jobs)
+        if (j.scan_id == id) out["jobs"].push_back({{"id", j.id}, {"kind", j.kind}, {"state", JobStateName(j.state)}, {"error", j.error}});
+    const fs::path recon = fs::path(service.options().data_dir) / (*scan)->folder / "recon" / "recon.json";
+    if (!(*scan)->folder.empty() && fs::exists(recon)) {
+      std::ifstream in(recon);
+      out["recon"] = json::parse(in, nullptr, false);
+    }
+    Reply(res, 200, out);
+  });
+  server.Post("/api/scans", [&](const httplib::Request& req, httplib::Response& res) {
+    auto body = Body(req, res);
+    if (!body) return;
+    std::string plant, stage;
+    try {
+      plant = Field(*body, "plant");
+      stage = Field(*body, "stage");
+    } catch (const json::exception& e) {
+      return SendError(res, 400, e.what());
+    }
+    if (plant.empty()) return SendError(res, 400, "say which plant: {\"plant\": \"ID\"}");
+    auto id = service.StartScan(plant, stage);
+    if (!id) return SendError(res, id.error().message.rfind("unknown plant", 0) == 0 ? 404 : StatusFor(id.error()), id.error().message);
+    Reply(res, 202, {{"id", *id}, {"state", "queued"}});
+  });
+  server.Post(R"(/api/scans/(\d+)/cancel)", [&](const httplib::Request& req, httplib::Response& res) {
+    const int64_t id = std::stoll(req.matches[1]);
+    if (auto ok = service.CancelScan(id); !ok)
+      return SendError(res, ok.error().message.rfind("no scan", 0) == 0 ? 404 : StatusFor(ok.error()), ok.error().message);
+    Reply(res, 202, {{"id", id}, {"cancelling", true}});
+  });
+  server.Get(R"(/api/scans/(\d+)/frames/([^/]*))", [&](const httplib::Request& req, httplib::Response& res) {
+    const int64_t id = std::stoll(req.matches[1]);
+    const std::string name = req.matches[2];
+    if (!IsSafeName(name)) return SendError(res, 400, "frame name '" + name + "' is not a file name in the scan's images/");
+    auto scan = service.db().GetScan(id);
+    if (!scan || !*scan || (*scan)->folder.empty()) return SendError(res, 404, "no frames for scan " + std::to_string(id));
+    const fs::path file = fs::path(service.options().data_dir) / (*scan)->folder / "images" / name;
+    std::ifstream in(file, std::ios::binary);
+    if (!in) return SendError(res, 404, "scan " + std::to_string(id) + " has no frame " + name);
+    std::stringstream data;
+    data << in.rdbuf();
+    res.set_content(data.str(), "image/png");
+  });
+
+  server.Get("/api/jobs", [&](const httplib::Request&, httplib::Response& res) {
+    auto jobs = service.db().ListJobs();
+    if (!jobs) return SendError(res, 500, jobs.error().message);
+    json out = json::array();
+    for (const auto& j : *jobs)
+      out.push_back({{"id", j.id}, {"kind", j.kind}, {"scan", j.scan_id}, {"state", JobStateName(j.state)},
+                     {"attempts", j.attempts}, {"error", j.error}});
+    Reply(res, 200, out);
+  });
+
+  server.Get("/api/traits", [&](const httplib::Request& req, httplib::Response& res) {
+    store::TraitFilter f{req.get_param_value("plant"), req.get_param_value("genotype"), req.get_param_value("from"),
+                         req.get_param_value("to")};
+    auto rows = service.db().QueryTraits(f);
+    if (!rows) return SendError(res, 500, rows.error().message);
+    if (req.get_param_value("format") == "csv") {
+      std::string csv = "scan,plant,genotype,date_utc,trait,value,unit\n";
+      for (const auto& r : *rows) {
+        char v[32];
+        std::snprintf(v, sizeof v, "%.9g", r.value);
+        csv += std::to_string(r.scan_id) + "," + r.plant_id + "," + r.genotype + "," + r.date_utc + "," + r.name + "," + v +
+               "," + r.unit + "\n";
+      }
+      res.set_content(csv, "text/csv");
+      return;
+    }
+    json out = json::array();
+    for (const auto& r : *rows)
+      out.push_back({{"scan", r.scan_id}, {"plant", r.plant_id}, {"genotype", r.genotype}, {"date_utc", r.date_utc},
+                     {"trait", r.name}, {"value", r.value}, {"unit", r.unit}});
+    Reply(res, 200, out);
+  });
+
+  // Server-Sent Events: one "data:" line per progress event, for as long as the client stays.
+  server.Get("/api/events", [&](const httplib::Request&, httplib::Response& res) {
+    struct Queue {
+      std::mutex m;
+      std::condition_variable cv;
+      std::deque<std::string> events;
+    };
+    auto q = std::make_shared<Queue>();
+    const int id = service.Subscribe([q](const json& e) {
+      std::lock_guard<std::mutex> lock(q->m);
+      if (q->events.size() < 1000) q->events.push_back("data: " + e.dump() + "\n\n");
+      q->cv.notify_one();
+    });
+    res.set_chunked_content_provider(
+        "text/event-stream",
+        [q](size_t, httplib::DataSink& sink) {
+          std::unique_lock<std::mutex> lock(q->m);
+          q->cv.wait_for(lock, std::chrono::seconds(15), [&] { return !q->events.empty(); });
+          if (q->events.empty()) return sink.write(": keep-alive\n\n", 14);
+          while (!q->events.empty()) {
+            const std::string e = std::move(q->events.front());
+            q->events.pop_front();
+            if (!sink.write(e.data(), e.size())) return false;
+          }
+          return true;
+        },
+        [&service, id](bool) { service.Unsubscribe(id); });
+  });
+
+  server.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+    if (res.body.empty()) SendError(res, res.status, "no such endpoint: " + req.method + " " + req.path);
+  });
+}
+
+}  // namespace phenorig::daemon

@@ -1,0 +1,284 @@
+#include "rig_service.hpp"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "acquire/rig_devices.hpp"
+#include "acquire/scan_writer.hpp"
+#include "acquire/turn_acquisition.hpp"
+#include "store/scan_folder.hpp"
+#include "traits/io/cloud_io.hpp"
+#include "traits/measure/canopy_parameters.hpp"
+
+namespace phenorig::daemon {
+namespace fs = std::filesystem;
+
+Result<std::unique_ptr<RigService>> RigService::Start(const ServiceOptions& options) {
+  std::error_code ec;
+  fs::create_directories(fs::path(options.data_dir) / "scans", ec);
+  if (ec) return Fail(ErrorCode::kIo, options.data_dir + ": cannot create the data folder (" + ec.message() + ")");
+  std::unique_ptr<RigService> s(new RigService(options));
+  auto db = store::Database::Open((fs::path(options.data_dir) / "database.sqlite").string());
+  if (!db) return tl::unexpected(db.error());
+  s->db_ = std::move(*db);
+  // Where the last run left off: scans it was taking failed; jobs it was running run again.
+  if (auto n = s->db_->FailInterruptedScans("the daemon stopped during the scan (frames taken are in its folder)"); !n)
+    return tl::unexpected(n.error());
+  if (auto n = s->db_->RequeueInterruptedJobs(); !n) return tl::unexpected(n.error());
+  auto queued = s->db_->ListScans();
+  if (!queued) return tl::unexpected(queued.error());
+  for (const auto& scan : *queued)
+    if (scan.state == store::ScanState::kQueued) s->scan_queue_.push_back(scan.id);
+  s->scan_thread_ = std::thread([p = s.get()] { p->ScanLoop(); });
+  s->job_thread_ = std::thread([p = s.get()] { p->JobLoop(); });
+  return s;
+}
+
+RigService::~RigService() { Shutdown(); }
+
+void RigService::Shutdown() {
+  stopping_ = true;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    cancel_scan_ = current_scan_;
+  }
+  wake_.notify_all();
+  if (scan_thread_.joinable()) scan_thread_.join();
+  if (job_thread_.joinable()) job_thread_.join();
+}
+
+Result<int64_t> RigService::StartScan(const std::string& plant_id, const std::string& stage_in) {
+  std::lock_guard<std::mutex> db_lock(db_mutex_);
+  auto plant = db_->FindPlant(plant_id);
+  if (!plant) return tl::unexpected(plant.error());
+  if (!*plant) return Fail(ErrorCode::kInvalidArgument, "unknown plant " + plant_id + " (register it with `phenorig plants add`)");
+  const std::string stage = stage_in.empty() ? ((*plant)->stage.empty() ? "V3" : (*plant)->stage) : stage_in;
+  const bool reproductive = !stage.empty() && (stage[0] == 'R' || stage[0] == 'r');
+  const int images = reproductive ? options_.rig.acquisition.images_reproductive : options_.rig.acquisition.images_vegetative;
+  auto id = db_->CreateScan((*plant)->id, stage, "", images);
+  if (!id) return id;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    scan_queue_.push_back(*id);
+  }
+  wake_.notify_all();
+  Emit({{"event", "scan"}, {"scan", *id}, {"plant", (*plant)->id}, {"state", "queued"}});
+  return *id;
+}
+
+Result<void> RigService::CancelScan(int64_t scan_id) {
+  std::lock_guard<std::mutex> db_lock(db_mutex_);
+  auto scan = db_->GetScan(scan_id);
+  if (!scan) return tl::unexpected(scan.error());
+  if (!*scan) return Fail(ErrorCode::kInvalidArgument, "no scan " + std::to_string(scan_id));
+  if (store::IsFinal((*scan)->state))
+    return Fail(ErrorCode::kRefused, "scan " + std::to_string(scan_id) + " is already " + store::ScanStateName((*scan)->state));
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (current_scan_ == scan_id) {
+    cancel_scan_ = scan_id;  // the scan thread stops the table and records it
+    return {};
+  }
+  scan_queue_.erase(std::remove(scan_queue_.begin(), scan_queue_.end(), scan_id), scan_queue_.end());
+  return db_->SetScanState(scan_id, store::ScanState::kCancelled, "cancelled before it started");
+}
+
+nlohmann::json RigService::Status() {
+  nlohmann::json s;
+  s["rig"] = {{"name", options_.rig.name}, {"file", options_.rig.path}, {"turntable", options_.rig.turntable.connect},
+              {"camera", {{"driver", options_.rig.camera.driver}, {"id", options_.camera_id.empty() ? options_.rig.camera.id : options_.camera_id}}}};
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    s["current_scan"] = current_scan_ != 0 ? current_progress_ : nlohmann::json(nullptr);
+    s["queued_scans"] = scan_queue_.size();
+    s["current_job"] = current_job_.empty() ? nlohmann::json(nullptr) : nlohmann::json(current_job_);
+  }
+  std::lock_guard<std::mutex> db_lock(db_mutex_);
+  if (auto jobs = db_->ListJobs()) {
+    int queued = 0, running = 0, failed = 0;
+    for (const auto& j : *jobs) {
+      queued += j.state == store::JobState::kQueued;
+      running += j.state == store::JobState::kRunning;
+      failed += j.state == store::JobState::kFailed;
+    }
+    s["jobs"] = {{"queued", queued}, {"running", running}, {"failed", failed}};
+  }
+  return s;
+}
+
+int RigService::Subscribe(Listener listener) {
+  std::lock_guard<std::mutex> lock(listeners_mutex_);
+  listeners_[next_listener_] = std::move(listener);
+  return next_listener_++;
+}
+
+void RigService::Unsubscribe(int id) {
+  std::lock_guard<std::mutex> lock(listeners_mutex_);
+  listeners_.erase(id);
+}
+
+void RigService::Emit(nlohmann::json event) {
+  event["time_utc"] = store::UtcNowIso();
+  std::lock_guard<std::mutex> lock(listeners_mutex_);
+  for (auto& [id, l] : listeners_) l(event);
+}
+
+void RigService::ScanLoop() {
+  for (;;) {
+    int64_t id = 0;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [&] { return stopping_ || !scan_queue_.empty(); });
+      if (stopping_) return;
+      id = scan_queue_.front();
+      scan_queue_.pop_front();
+      current_scan_ = id;
+      current_progress_ = {{"id", id}, {"state", "homing"}};
+    }
+    RunScan(id);
+    std::lock_guard<std::mutex> lock(mutex_);
+    current_scan_ = 0;
+  }
+}
+
+void RigService::RunScan(int64_t id) {
+  auto set_state = [&](store::ScanState state, const std::string& reason = "", int taken = -1) {
+    std::lock_guard<std::mutex> db_lock(db_mutex_);
+    if (auto ok = db_->SetScanState(id, state, reason, taken); !ok) return false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      current_progress_["state"] = store::ScanStateName(state);
+    }
+    Emit({{"event", "scan"}, {"scan", id}, {"state", store::ScanStateName(state)}, {"reason", reason}});
+    return true;
+  };
+  store::ScanRecord scan;
+  {
+    std::lock_guard<std::mutex> db_lock(db_mutex_);
+    auto rec = db_->GetScan(id);
+    if (!rec || !*rec) return;
+    scan = **rec;
+  }
+  const std::string folder_rel =
+      (fs::path("scans") / scan.plant_id / (scan.created_utc.substr(0, 10) + "_" + std::to_string(id))).string();
+  const std::string folder = (fs::path(options_.data_dir) / folder_rel).string();
+
+  set_state(store::ScanState::kHoming);
+  auto table = acquire::ConnectTurntable(options_.rig);
+  if (!table) return (void)set_state(store::ScanState::kFailed, "turntable: " + table.error().message);
+  auto cam = acquire::OpenRigCamera(options_.rig, options_.camera_id, {camera::TriggerMode::kLine, "Line0", true});
+  if (!cam) return (void)set_state(store::ScanState::kFailed, "camera: " + cam.error().message);
+  auto status = (*table)->ReadStatus();
+  if (!status) return (void)set_state(store::ScanState::kFailed, "turntable: " + status.error().message);
+  if (!status->homed()) {
+    if (auto ok = (*table)->Home(); !ok) return (void)set_state(store::ScanState::kFailed, "homing: " + ok.error().message);
+    if (auto ok = (*table)->WaitUntilIdle(std::chrono::seconds(300), {}); !ok)
+      return (void)set_state(store::ScanState::kFailed, "homing: " + ok.error().message);
+  }
+  if (auto ok = (*cam)->Start(); !ok) return (void)set_state(store::ScanState::kFailed, "camera: " + ok.error().message);
+
+  set_state(store::ScanState::kAcquiring);
+  acquire::TurnOptions turn;
+  turn.images = scan.images_planned;
+  turn.rpm = options_.rig.turntable.rpm;
+  turn.settle_s = options_.rig.acquisition.settle_s;
+  turn.cancelled = [&] { return cancel_scan_ == id; };
+  const std::string started = store::UtcNowIso();
+  auto result = acquire::AcquireTurn(**cam, **table, turn, [&](const acquire::TurnProgress& p) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      current_progress_ = {{"id", id}, {"plant", scan.plant_id}, {"state", "acquiring"}, {"stage", p.stage},
+                           {"frames", p.frames}, {"planned", p.planned}, {"angle_deg", p.angle_deg}};
+    }
+    Emit({{"event", "progress"}, {"scan", id}, {"stage", p.stage}, {"frames", p.frames}, {"planned", p.planned},
+          {"angle_deg", p.angle_deg}});
+  });
+  (void)(*cam)->Stop();
+  if (!result) return (void)set_state(store::ScanState::kFailed, result.error().message);
+
+  // Whatever was taken is written, also when the turn failed: nothing taken is lost.
+  set_state(store::ScanState::kVerifying, "", static_cast<int>(result->frames.size()));
+  {
+    std::lock_guard<std::mutex> db_lock(db_mutex_);
+    (void)db_->SetScanFolder(id, folder_rel);
+  }
+  auto written = acquire::WriteScanFolder(folder, *result, {scan.plant_id, scan.stage, started, (*cam)->Info()}, options_.rig,
+                                          scan.images_planned);
+  if (!written) return (void)set_state(store::ScanState::kFailed, written.error().message);
+  if (result->failure == "cancelled")
+    return (void)set_state(store::ScanState::kCancelled, "cancelled during the turn (" + std::to_string(result->frames.size()) +
+                                                             " frames kept in " + folder_rel + ")");
+  if (!result->failure.empty())
+    return (void)set_state(store::ScanState::kFailed, result->failure + " (" + std::to_string(result->frames.size()) +
+                                                          " frames kept in " + folder_rel + ")");
+  auto verified = store::ReadScanFolder(folder);
+  if (!verified) return (void)set_state(store::ScanState::kFailed, "verification: " + verified.error().message);
+  set_state(store::ScanState::kStored, "", static_cast<int>(verified->frames.size()));
+  {
+    std::lock_guard<std::mutex> db_lock(db_mutex_);
+    (void)db_->EnqueueJob("recon", id);
+  }
+  wake_.notify_all();
+}
+
+void RigService::JobLoop() {
+  for (;;) {
+    std::optional<store::Job> job;
+    {
+      std::lock_guard<std::mutex> db_lock(db_mutex_);
+      auto claimed = db_->ClaimJob();
+      if (claimed) job = *claimed;
+    }
+    if (!job) {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait_for(lock, std::chrono::milliseconds(500), [&] { return stopping_.load(); });
+      if (stopping_) return;
+      continue;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      current_job_ = job->kind + " of scan " + std::to_string(job->scan_id);
+    }
+    RunJob(*job);
+    std::lock_guard<std::mutex> lock(mutex_);
+    current_job_.clear();
+    if (stopping_) return;
+  }
+}
+
+void RigService::RunJob(const store::Job& job) {
+  auto finish = [&](bool ok, const std::string& error) {
+    std::lock_guard<std::mutex> db_lock(db_mutex_);
+    (void)db_->FinishJob(job.id, ok, error);
+    Emit({{"event", "job"}, {"job", job.id}, {"scan", job.scan_id}, {"kind", job.kind}, {"ok", ok}, {"error", error}});
+  };
+  store::ScanRecord scan;
+  {
+    std::lock_guard<std::mutex> db_lock(db_mutex_);
+    auto rec = db_->GetScan(job.scan_id);
+    if (!rec || !*rec) return finish(false, "no scan " + std::to_string(job.scan_id));
+    scan = **rec;
+  }
+  const std::string folder = (fs::path(options_.data_dir) / scan.folder).string();
+  Emit({{"event", "job"}, {"job", job.id}, {"scan", job.scan_id}, {"kind", job.kind}, {"state", "running"}});
+  auto report = recon::ReconstructScan(folder, (fs::path(folder) / "recon").string(), options_.recon,
+                                       [&](const std::string& stage, double f) {
+                                         Emit({{"event", "job_progress"}, {"job", job.id}, {"stage", stage}, {"fraction", f}});
+                                       });
+  if (!report) return finish(false, "reconstruction: " + report.error().message);
+  auto cloud = traits::ReadCloud((fs::path(folder) / "recon" / "plant.ply").string());
+  if (!cloud) return finish(false, "traits: " + cloud.error().message);
+  auto measured = traits::MeasureCanopy(*cloud);
+  if (!measured) return finish(false, "traits: " + measured.error().message);
+  std::vector<std::pair<std::string, std::pair<double, std::string>>> rows;
+  for (const auto& t : *measured) rows.push_back({t.key, {t.value, t.unit}});
+  {
+    std::lock_guard<std::mutex> db_lock(db_mutex_);
+    if (auto ok = db_->StoreTraits(job.scan_id, rows); !ok) {
+      (void)db_->FinishJob(job.id, false, ok.error().message);
+      return;
+    }
+  }
+  finish(true, "");
+}
+
+}  // namespace phenorig::daemon

@@ -1,0 +1,78 @@
+// What phenorigd does, apart from HTTP: one scan at a time on the rig (its own thread), a
+// worker for the job queue (reconstruction, then traits), and a stream of progress events.
+// Every state change goes to the database first, so a restart knows where things stood.
+#pragma once
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "recon/recon_pipeline.hpp"
+#include "rig/rig_file.hpp"
+#include "store/database.hpp"
+
+namespace phenorig::daemon {
+
+struct ServiceOptions {
+  rig::RigFile rig;
+  std::string data_dir;                  // database.sqlite and scans/ live here
+  recon::ReconOptions recon;             // the job's reconstruction settings
+  std::string camera_id;                 // overrides the rig file's
+};
+
+class RigService {
+ public:
+  static Result<std::unique_ptr<RigService>> Start(const ServiceOptions& options);
+  ~RigService();  // finishes or parks the current step, then stops the threads
+
+  store::Database& db() { return *db_; }
+  const ServiceOptions& options() const { return options_; }
+
+  // Queues a scan of a registered plant (its current stage unless given); the operator has put
+  // it on the table, so it starts at once when the rig is free.
+  Result<int64_t> StartScan(const std::string& plant_id, const std::string& stage);
+  Result<void> CancelScan(int64_t scan_id);
+  nlohmann::json Status();
+
+  // Progress events (JSON objects) to every subscriber, newest first kept for late readers.
+  using Listener = std::function<void(const nlohmann::json&)>;
+  int Subscribe(Listener listener);
+  void Unsubscribe(int id);
+
+  void Shutdown();
+
+ private:
+  explicit RigService(ServiceOptions options) : options_(std::move(options)) {}
+  void ScanLoop();
+  void JobLoop();
+  void RunScan(int64_t scan_id);
+  void RunJob(const store::Job& job);
+  void Emit(nlohmann::json event);
+
+  ServiceOptions options_;
+  std::unique_ptr<store::Database> db_;
+  std::mutex db_mutex_;  // SQLiteCpp connections are not shared across threads unguarded
+
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<int64_t> scan_queue_;
+  int64_t current_scan_ = 0;
+  nlohmann::json current_progress_ = nlohmann::json::object();
+  std::atomic<int64_t> cancel_scan_{0};
+  std::atomic<bool> stopping_{false};
+  std::string current_job_;
+
+  std::mutex listeners_mutex_;
+  std::map<int, Listener> listeners_;
+  int next_listener_ = 1;
+
+  std::thread scan_thread_, job_thread_;
+};
+
+}  // namespace phenorig::daemon

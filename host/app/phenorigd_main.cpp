@@ -1,0 +1,105 @@
+// phenorigd: the rig's daemon. Runs scans on the rig, reconstruction and trait jobs after them,
+// and serves the HTTP API on loopback (a bearer token is required on any other address).
+// Logs one line per event to stderr (journald keeps them under systemd, with "<N>" priorities);
+// tells systemd it is ready (Type=notify); SIGTERM or SIGINT stop it cleanly: the current turn
+// is cancelled with its frames kept, the current job finishes.
+// The daemon's headers (Eigen among them) before httplib's <resolv.h> and its `_res` macro.
+#include "daemon/http_api.hpp"
+#include "daemon/rig_service.hpp"
+
+#include <CLI/CLI.hpp>
+#include <httplib.h>
+#include <systemd/sd-daemon.h>
+
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+int main(int argc, char** argv) {
+  using namespace phenorig;
+  std::string rig_path, data_dir = "phenorig-data", listen = "127.0.0.1:8750", token_file;
+  daemon::ServiceOptions options;
+  CLI::App app{"phenorigd: the rig's daemon (scans, reconstruction and trait jobs, the HTTP API)"};
+  app.add_option("--rig", rig_path, "Rig file")->required();
+  app.add_option("--data", data_dir, "Data folder: database.sqlite and scans/")->capture_default_str();
+  app.add_option("--listen", listen, "HOST:PORT to serve the API on")->capture_default_str();
+  app.add_option("--token-file", token_file, "File holding the bearer token (required unless bound to loopback)");
+  app.add_option("--camera", options.camera_id, "Camera id (default: the rig file's)");
+  app.add_option("--sparse", options.recon.sparse, "COLMAP's sparse stage in jobs: auto, colmap or none")
+      ->check(CLI::IsMember({"auto", "colmap", "none"}))
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  const auto colon = listen.rfind(':');
+  if (colon == std::string::npos) {
+    std::cerr << "phenorigd: --listen must be HOST:PORT, not '" << listen << "'\n";
+    return 2;
+  }
+  const std::string host = listen.substr(0, colon);
+  int port = 0;
+  try {
+    port = std::stoi(listen.substr(colon + 1));
+  } catch (const std::exception&) {
+    std::cerr << "phenorigd: --listen: bad port in '" << listen << "'\n";
+    return 2;
+  }
+  std::string token;
+  if (const char* env = std::getenv("PHENORIG_TOKEN")) token = env;
+  if (!token_file.empty()) {
+    std::ifstream in(token_file);
+    if (!(in >> token)) {
+      std::cerr << "phenorigd: " << token_file << ": cannot read a token\n";
+      return 2;
+    }
+  }
+  const bool loopback = host == "127.0.0.1" || host == "localhost" || host == "::1";
+  if (!loopback && token.empty()) {
+    std::cerr << "phenorigd: listening on " << host << " needs a bearer token (--token-file or PHENORIG_TOKEN)\n";
+    return 2;
+  }
+  try {
+    options.rig = rig::LoadRigFile(rig_path);
+  } catch (const ConfigError& e) {
+    std::cerr << "phenorigd: " << e.what() << "\n";
+    return 2;
+  }
+  options.data_dir = data_dir;
+  options.recon.reference_size_m = options.rig.reference.size_m;
+
+  // Signals are taken by a thread of their own (sigwait), so no handler runs inside a scan.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  auto service = daemon::RigService::Start(options);
+  if (!service) {
+    std::cerr << "<3>phenorigd: " << service.error().message << "\n";
+    return 1;
+  }
+  (*service)->Subscribe([](const nlohmann::json& e) { std::cerr << "<6>" << e.dump() << "\n"; });
+  httplib::Server server;
+  daemon::InstallRoutes(server, **service, token);
+  if (!server.bind_to_port(host, port)) {
+    std::cerr << "<3>phenorigd: cannot listen on " << listen << " (in use, or not this machine's address)\n";
+    return 1;
+  }
+  std::thread signal_thread([&] {
+    int sig = 0;
+    sigwait(&signals, &sig);
+    std::cerr << "<5>phenorigd: " << (sig == SIGTERM ? "SIGTERM" : "SIGINT") << ": stopping\n";
+    sd_notify(0, "STOPPING=1");
+    server.stop();
+  });
+  std::cerr << "<6>phenorigd: serving http://" << listen << "/api/ for rig " << options.rig.name << ", data in " << data_dir
+            << "\n";
+  sd_notify(0, "READY=1");
+  server.listen_after_bind();
+  signal_thread.join();
+  (*service)->Shutdown();
+  std::cerr << "<6>phenorigd: stopped\n";
+  return 0;
+}
