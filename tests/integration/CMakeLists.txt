@@ -20,3 +20,13 @@ target_compile_definitions(camera_tests PRIVATE PHENORIG_BIN_DIR="${CMAKE_BINARY
 add_dependencies(camera_tests phenorig)
 gtest_discover_tests(camera_tests TEST_PREFIX "integration." DISCOVERY_TIMEOUT 30
                      PROPERTIES TIMEOUT 120 RESOURCE_LOCK gige_loopback)
+
+# phenorigd and rig-sim as processes; rig-sim's camera takes the loopback's GVCP port.
+add_executable(daemon_tests daemon_test.cpp)
+target_link_libraries(daemon_tests PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json GTest::gtest_main)
+target_include_directories(daemon_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+target_compile_definitions(daemon_tests PRIVATE PHENORIG_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                                                PHENORIG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(daemon_tests phenorigd phenorig rig-sim)
+gtest_discover_tests(daemon_tests TEST_PREFIX "integration." DISCOVERY_TIMEOUT 30
+                     PROPERTIES TIMEOUT 300 RESOURCE_LOCK gige_loopback)

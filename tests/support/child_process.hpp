@@ -43,6 +43,15 @@ class ChildProcess {
     if (stdout_ == nullptr || std::fgets(buf, sizeof buf, stdout_) == nullptr) return "";
     return buf;
   }
+  // SIGKILL at once, as a crash or a power cut would end it.
+  void KillHard() {
+    if (pid_ <= 0) return;
+    kill(pid_, SIGKILL);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    pid_ = -1;
+    if (stdout_ != nullptr) fclose(stdout_), stdout_ = nullptr;
+  }
   // Sends SIGTERM, then SIGKILL if it lingers; returns the exit status.
   int Kill() {
     if (pid_ <= 0) return -1;

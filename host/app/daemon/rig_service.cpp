@@ -169,6 +169,19 @@ void RigService::RunScan(int64_t id) {
   if (!cam) return (void)set_state(store::ScanState::kFailed, "camera: " + cam.error().message);
   auto status = (*table)->ReadStatus();
   if (!status) return (void)set_state(store::ScanState::kFailed, "turntable: " + status.error().message);
+  // A watchdog fault means a host (this daemon, before a crash or restart) went silent mid-turn:
+  // the table stopped as it should, and clearing it is safe. Any other fault (e-stop, a jam,
+  // homing) needs the operator.
+  if (status->state == State::kFault && status->fault_mask == (1u << (static_cast<int>(Fault::kWatchdog) - 1))) {
+    Emit({{"event", "turntable"}, {"cleared", "watchdog fault left by a host that went silent"}});
+    if (auto ok = (*table)->ClearFaults(); !ok) return (void)set_state(store::ScanState::kFailed, "turntable: " + ok.error().message);
+    status = (*table)->ReadStatus();
+    if (!status) return (void)set_state(store::ScanState::kFailed, "turntable: " + status.error().message);
+  }
+  if (status->state == State::kFault)
+    return (void)set_state(store::ScanState::kFailed, std::string("the turntable has a fault latched: ") +
+                                                          plc::FaultName(status->fault) +
+                                                          " (check the table, then `phenorig turntable clear`)");
   if (!status->homed()) {
     if (auto ok = (*table)->Home(); !ok) return (void)set_state(store::ScanState::kFailed, "homing: " + ok.error().message);
     if (auto ok = (*table)->WaitUntilIdle(std::chrono::seconds(300), {}); !ok)

@@ -1,0 +1,198 @@
+// phenorigd against rig-sim, both as processes, through its HTTP API and the phenorig CLI: bad
+// requests, the token, a whole scan to traits, and a kill -9 in the middle of a scan.
+#include <gtest/gtest.h>
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <regex>
+
+#include "child_process.hpp"
+
+namespace phenorig {
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// A copy of rigs/sim.toml whose turntable listens on `port`.
+std::string RigFile(const std::string& dir, int port) {
+  std::ifstream in(PHENORIG_SOURCE_DIR "/rigs/sim.toml");
+  std::stringstream s;
+  s << in.rdbuf();
+  const std::string rig = std::regex_replace(s.str(), std::regex(R"(tcp://127\.0\.0\.1:1502)"), "tcp://127.0.0.1:" + std::to_string(port));
+  const std::string path = dir + "/rig.toml";
+  std::ofstream(path) << rig;
+  return path;
+}
+
+struct Daemon {
+  std::optional<testing::ChildProcess> process;
+  int port;
+  std::string url() const { return "http://127.0.0.1:" + std::to_string(port); }
+
+  Daemon(const std::string& rig, const std::string& data, int p) : port(p) { Start(rig, data); }
+  void Start(const std::string& rig, const std::string& data) {
+    process.emplace(std::vector<std::string>{PHENORIG_BIN_DIR "/phenorigd", "--rig", rig, "--data", data, "--listen",
+                                             "127.0.0.1:" + std::to_string(port), "--sparse", "none"});
+    httplib::Client c(url());
+    for (int i = 0; i < 100; ++i) {
+      if (auto r = c.Get("/api/status")) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  }
+};
+
+std::string TempDir(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "/daemon_" + name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST(DaemonApi, BadRequestsGet4xxWithAMessageAndNeverACrash) {
+  const std::string dir = TempDir("bad");
+  Daemon d(RigFile(dir, 15631), dir + "/data", 18761);
+  httplib::Client c(d.url());
+  auto error_of = [](const httplib::Result& r) { return json::parse(r->body)["error"].get<std::string>(); };
+
+  auto malformed = c.Post("/api/plants", "{\"id\": ", "application/json");
+  ASSERT_TRUE(malformed);
+  EXPECT_EQ(malformed->status, 400);
+  EXPECT_NE(error_of(malformed).find("malformed JSON body"), std::string::npos);
+
+  auto wrong_type = c.Post("/api/plants", R"({"id": 5})", "application/json");
+  EXPECT_EQ(wrong_type->status, 400);
+  EXPECT_NE(error_of(wrong_type).find("'id' must be a string"), std::string::npos) << error_of(wrong_type);
+
+  auto unknown_plant = c.Post("/api/scans", R"({"plant": "nobody"})", "application/json");
+  EXPECT_EQ(unknown_plant->status, 404);
+  EXPECT_NE(error_of(unknown_plant).find("unknown plant nobody"), std::string::npos);
+
+  auto outside = c.Get("/api/scans/1/frames/..");
+  EXPECT_EQ(outside->status, 400);
+  EXPECT_NE(error_of(outside).find("not a file name"), std::string::npos);
+
+  auto no_scan = c.Get("/api/scans/99");
+  EXPECT_EQ(no_scan->status, 404);
+  auto no_endpoint = c.Get("/api/nothing");
+  EXPECT_EQ(no_endpoint->status, 404);
+  EXPECT_NE(error_of(no_endpoint).find("no such endpoint: GET /api/nothing"), std::string::npos);
+
+  auto csv = c.Post("/api/plants/import", "id,genotpye\nA,x\n", "text/csv");
+  EXPECT_EQ(csv->status, 400);
+  EXPECT_NE(error_of(csv).find("upload:1: unknown column 'genotpye'"), std::string::npos) << error_of(csv);
+
+  // Still serving after all that.
+  auto status = c.Get("/api/status");
+  ASSERT_TRUE(status);
+  EXPECT_EQ(status->status, 200);
+}
+
+TEST(DaemonApi, ATokenIsRequiredWhenOneIsSet) {
+  const std::string dir = TempDir("token");
+  setenv("PHENORIG_TOKEN", "s3cret", 1);
+  Daemon d(RigFile(dir, 15632), dir + "/data", 18762);
+  unsetenv("PHENORIG_TOKEN");
+  httplib::Client c(d.url());
+  auto without = c.Get("/api/status");
+  ASSERT_TRUE(without);
+  EXPECT_EQ(without->status, 401);
+  auto with = c.Get("/api/status", {{"Authorization", "Bearer s3cret"}});
+  ASSERT_TRUE(with);
+  EXPECT_EQ(with->status, 200);
+  auto wrong = c.Get("/api/status", {{"Authorization", "Bearer guess"}});
+  EXPECT_EQ(wrong->status, 401);
+}
+
+// Runs the phenorig CLI against the daemon; its standard output.
+std::string Cli(const Daemon& d, const std::string& args, int* rc = nullptr) {
+  const std::string cmd = "PHENORIG_URL=" + d.url() + " " PHENORIG_BIN_DIR "/phenorig " + args + " 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (p != nullptr && std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
+  const int status = p != nullptr ? pclose(p) : -1;
+  if (rc != nullptr) *rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return out;
+}
+
+struct RigSimProcess {
+  testing::ChildProcess process;
+  explicit RigSimProcess(const std::string& rig, const std::string& truth)
+      : process({PHENORIG_BIN_DIR "/rig-sim", "--rig", rig, "--genicam", PHENORIG_SOURCE_DIR "/rigs/sim-camera.xml",
+                 "--camera-serial", "PHENORIG-DAEMON", "--plant", "soybean", "--stage", "V5", "--time-scale", "4",
+                 "--ground-truth", truth}) {
+    process.ReadLine();  // "rig-sim: turntable on ..., camera ..."
+  }
+};
+
+TEST(DaemonScan, ScansReconstructsAndMeasuresAPlantThroughTheCli) {
+  const std::string dir = TempDir("scan");
+  const std::string rig = RigFile(dir, 15633);
+  RigSimProcess sim(rig, dir + "/truth.json");
+  Daemon d(rig, dir + "/data", 18763);
+  int rc = 0;
+  Cli(d, "plants add soy-1 --genotype W82 --stage V5", &rc);
+  ASSERT_EQ(rc, 0);
+  const std::string out = Cli(d, "scan --plant soy-1 --wait --json", &rc);
+  ASSERT_EQ(rc, 0) << out;
+  const json scan = json::parse(out);
+  EXPECT_EQ(scan["state"], "stored");
+  EXPECT_EQ(scan["images_taken"], 36);
+  std::ifstream in(dir + "/truth.json");
+  const json truth = json::parse(in);
+  // The e2e test's tolerance for height (the hull's lens over the top leaflets): 8 mm.
+  EXPECT_NEAR(scan["traits"]["plant_height_m"].get<double>(), truth["plant_height_m"].get<double>(), 0.008);
+  EXPECT_TRUE(fs::exists(dir + "/data/" + scan["folder"].get<std::string>() + "/scan.json"));
+  const std::string csv = Cli(d, "export traits --plant soy-1", &rc);
+  EXPECT_EQ(rc, 0);
+  EXPECT_NE(csv.find(",soy-1,W82,"), std::string::npos) << csv.substr(0, 200);
+  EXPECT_NE(csv.find("plant_height_m"), std::string::npos);
+}
+
+TEST(DaemonScan, AKilledDaemonFailsItsScanKeepsWhatWasStoredAndScansAgainAfterRestart) {
+  const std::string dir = TempDir("kill");
+  const std::string rig = RigFile(dir, 15634);
+  RigSimProcess sim(rig, dir + "/truth.json");
+  std::optional<Daemon> d;
+  d.emplace(rig, dir + "/data", 18764);
+  int rc = 0;
+  Cli(*d, "plants add soy-2 --stage V5", &rc);
+  ASSERT_EQ(rc, 0);
+  httplib::Client c(d->url());
+  auto started = c.Post("/api/scans", R"({"plant": "soy-2"})", "application/json");
+  ASSERT_TRUE(started);
+  ASSERT_EQ(started->status, 202);
+  const int64_t first = json::parse(started->body)["id"];
+  // Wait until it is turning, then pull the plug.
+  for (int i = 0; i < 200; ++i) {
+    auto s = c.Get("/api/scans/" + std::to_string(first));
+    if (s && json::parse(s->body)["state"] == "acquiring") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  d->process->KillHard();
+  // The firmware's watchdog stops the table (3 s of virtual time: under a second at 4x).
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  d.reset();
+  d.emplace(rig, dir + "/data", 18764);
+  httplib::Client c2(d->url());
+  auto s = c2.Get("/api/scans/" + std::to_string(first));
+  ASSERT_TRUE(s);
+  const json killed = json::parse(s->body);
+  EXPECT_EQ(killed["state"], "failed");
+  EXPECT_NE(killed["reason"].get<std::string>().find("the daemon stopped during the scan"), std::string::npos);
+  // A rescan works and completes.
+  const std::string out = Cli(*d, "scan --plant soy-2 --wait --json", &rc);
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_EQ(json::parse(out)["state"], "stored");
+  auto jobs = c2.Get("/api/jobs");
+  ASSERT_TRUE(jobs);
+  EXPECT_EQ(json::parse(jobs->body).size(), 1u) << "one job, for the scan that was stored, run once";
+}
+
+}  // namespace
+}  // namespace phenorig
