@@ -123,7 +123,7 @@ int Scan(const ClientArgs& a) {
     std::string job_state;
     if (scan.contains("jobs") && !scan["jobs"].empty()) job_state = scan["jobs"].back()["state"];
     const std::string now = state + (job_state.empty() ? "" : ", reconstruction " + job_state);
-    if (now != last && !a.json_out) std::fprintf(stderr, "scan %lld: %s\n", static_cast<long long>(id), now.c_str());
+    if (now != last) std::fprintf(stderr, "scan %lld: %s\n", static_cast<long long>(id), now.c_str());
     last = now;
     const bool done = state == "stored" && (job_state == "done" || job_state == "failed");
     if (state == "failed" || state == "cancelled" || done) {

@@ -1,0 +1,126 @@
+openapi: 3.0.3
+info:
+  title: phenorigd API
+  version: "1"
+  description: >
+    The rig daemon's HTTP JSON API. Bound to 127.0.0.1 by default; bound elsewhere, every
+    request needs "Authorization: Bearer <token>". Errors are {"error": "..."} with a 4xx or
+    5xx status.
+servers:
+  - url: http://127.0.0.1:8750
+components:
+  securitySchemes:
+    bearer: {type: http, scheme: bearer}
+  schemas:
+    Error:
+      type: object
+      properties: {error: {type: string}}
+    Plant:
+      type: object
+      required: [id]
+      properties:
+        id: {type: string}
+        barcode: {type: string}
+        genotype: {type: string}
+        treatment: {type: string}
+        pot: {type: string}
+        sowing_date: {type: string, example: "2026-11-02"}
+        stage: {type: string, example: V3}
+    Scan:
+      type: object
+      properties:
+        id: {type: integer}
+        plant: {type: string}
+        stage: {type: string}
+        state: {type: string, enum: [queued, waiting, homing, acquiring, verifying, stored, failed, cancelled]}
+        reason: {type: string}
+        folder: {type: string, description: relative to the data folder}
+        images_planned: {type: integer}
+        images_taken: {type: integer}
+        created_utc: {type: string}
+        updated_utc: {type: string}
+        traits: {type: object, additionalProperties: {type: number}}
+        jobs: {type: array, items: {$ref: "#/components/schemas/Job"}}
+        recon: {type: object, description: the reconstruction's recon.json}
+    Job:
+      type: object
+      properties:
+        id: {type: integer}
+        kind: {type: string}
+        scan: {type: integer}
+        state: {type: string, enum: [queued, running, done, failed]}
+        attempts: {type: integer}
+        error: {type: string}
+security:
+  - bearer: []
+paths:
+  /api/status:
+    get:
+      summary: The rig, the scan in progress (with its progress), the job queue.
+      responses: {"200": {description: status}}
+  /api/plants:
+    get:
+      summary: Registered plants.
+      responses: {"200": {description: plants, content: {application/json: {schema: {type: array, items: {$ref: "#/components/schemas/Plant"}}}}}}
+    post:
+      summary: Register a plant.
+      requestBody: {content: {application/json: {schema: {$ref: "#/components/schemas/Plant"}}}}
+      responses:
+        "201": {description: registered}
+        "400": {description: malformed, or already registered, content: {application/json: {schema: {$ref: "#/components/schemas/Error"}}}}
+  /api/plants/import:
+    post:
+      summary: Register plants from CSV (header id,barcode,genotype,treatment,pot,sowing_date,stage); all or none.
+      requestBody: {content: {text/csv: {schema: {type: string}}}}
+      responses:
+        "201": {description: "{imported: N}"}
+        "400": {description: the first bad line, named}
+  /api/scans:
+    get:
+      summary: Scans, optionally of one plant.
+      parameters: [{name: plant, in: query, schema: {type: string}}]
+      responses: {"200": {description: scans}}
+    post:
+      summary: Scan the plant that is on the table now.
+      requestBody: {content: {application/json: {schema: {type: object, required: [plant], properties: {plant: {type: string}, stage: {type: string}}}}}}
+      responses:
+        "202": {description: "queued: {id, state}"}
+        "400": {description: malformed}
+        "404": {description: unknown plant}
+  /api/scans/{id}:
+    get:
+      summary: One scan with its jobs, traits and recon.json.
+      parameters: [{name: id, in: path, required: true, schema: {type: integer}}]
+      responses:
+        "200": {description: scan, content: {application/json: {schema: {$ref: "#/components/schemas/Scan"}}}}
+        "404": {description: no such scan}
+  /api/scans/{id}/cancel:
+    post:
+      summary: Cancel a queued scan, or stop the turn of the running one (frames taken are kept).
+      parameters: [{name: id, in: path, required: true, schema: {type: integer}}]
+      responses: {"202": {description: cancelling}, "404": {description: no such scan}, "409": {description: already finished}}
+  /api/scans/{id}/frames/{name}:
+    get:
+      summary: One frame of a scan (PNG); names are file names in its images/ folder.
+      parameters:
+        - {name: id, in: path, required: true, schema: {type: integer}}
+        - {name: name, in: path, required: true, schema: {type: string}}
+      responses: {"200": {description: image/png}, "400": {description: not a file name}, "404": {description: no such frame}}
+  /api/jobs:
+    get:
+      summary: The job queue (reconstruction and traits after each stored scan).
+      responses: {"200": {description: jobs}}
+  /api/traits:
+    get:
+      summary: Stored traits, one row per scan and trait.
+      parameters:
+        - {name: plant, in: query, schema: {type: string}}
+        - {name: genotype, in: query, schema: {type: string}}
+        - {name: from, in: query, schema: {type: string}, description: ISO 8601 UTC}
+        - {name: to, in: query, schema: {type: string}}
+        - {name: format, in: query, schema: {type: string, enum: [json, csv]}}
+      responses: {"200": {description: rows}}
+  /api/events:
+    get:
+      summary: Server-Sent Events, one JSON object per event (scan states, turn progress, jobs).
+      responses: {"200": {description: text/event-stream}}
