@@ -31,7 +31,7 @@ target_link_libraries(phenorig_camera PUBLIC phenorig_util PkgConfig::ARAVIS PRI
   opencv_imgcodecs)
 
 # The store: scan folders (and, with the daemon, the SQLite database).
-add_library(phenorig_store STATIC store/scan_folder.cpp store/database.cpp)
+add_library(phenorig_store STATIC store/scan_folder.cpp store/database.cpp sched/schedule.cpp)
 target_link_libraries(phenorig_store PUBLIC phenorig_rig phenorig_util nlohmann_json::nlohmann_json PRIVATE SQLiteCpp)
 
 # Acquisition: a turn of the table with the camera on its trigger line, frames paired with pulses,

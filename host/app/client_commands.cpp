@@ -19,6 +19,10 @@ struct ClientArgs {
   std::string url;
   std::string id, barcode, genotype, treatment, pot, sowing_date, stage, csv;
   std::string plant, format = "csv", genotype_filter, from, to, out;
+  std::vector<std::string> plants;
+  std::string weekly, at = "09:00", once, name;
+  int64_t schedule_id = 0;
+  std::string code;
   bool wait = false, json_out = false;
   int timeout_s = 1800;
 };
@@ -45,7 +49,9 @@ Reply Call(const ClientArgs& a, const std::string& method, const std::string& pa
   httplib::Headers headers;
   if (const char* token = std::getenv("PHENORIG_TOKEN"); token != nullptr && *token != '\0')
     headers.emplace("Authorization", std::string("Bearer ") + token);
-  httplib::Result r = method == "GET" ? cli.Get(path.c_str(), headers) : cli.Post(path.c_str(), headers, body, type.c_str());
+  httplib::Result r = method == "GET"      ? cli.Get(path.c_str(), headers)
+                      : method == "DELETE" ? cli.Delete(path.c_str(), headers)
+                                           : cli.Post(path.c_str(), headers, body, type.c_str());
   Reply out;
   if (!r) {
     out.error = "cannot reach phenorigd at " + base + " (" + httplib::to_string(r.error()) +
@@ -142,6 +148,44 @@ int Scan(const ClientArgs& a) {
   }
 }
 
+int ScheduleAdd(const ClientArgs& a) {
+  json body = {{"name", a.name}, {"plants", a.plants}};
+  if (!a.weekly.empty()) body["weekly"] = a.weekly, body["at"] = a.at;
+  if (!a.once.empty()) body["once"] = a.once;
+  const Reply r = Call(a, "POST", "/api/schedules", body.dump());
+  if (!r.error.empty()) return Report("schedule add", r.error);
+  std::printf("schedule %lld added\n", static_cast<long long>(json::parse(r.body)["id"].get<int64_t>()));
+  return 0;
+}
+
+int ScheduleList(const ClientArgs& a) {
+  const Reply r = Call(a, "GET", "/api/schedules");
+  if (!r.error.empty()) return Report("schedule list", r.error);
+  for (const auto& s : json::parse(r.body)) {
+    std::string plants;
+    for (const auto& p : s["plants"]) plants += (plants.empty() ? "" : ",") + p.get<std::string>();
+    const std::string when = s.contains("weekly") ? "every " + s["weekly"].get<std::string>() + " " + s["at"].get<std::string>()
+                                                  : "once " + s["once"].get<std::string>();
+    std::printf("%-4lld %-16s %-20s %s\n", static_cast<long long>(s["id"].get<int64_t>()), s["name"].get<std::string>().c_str(),
+                when.c_str(), plants.c_str());
+  }
+  return 0;
+}
+
+int ScheduleRemove(const ClientArgs& a) {
+  const Reply r = Call(a, "DELETE", "/api/schedules/" + std::to_string(a.schedule_id));
+  if (!r.error.empty()) return Report("schedule rm", r.error);
+  std::printf("schedule %lld removed\n", static_cast<long long>(a.schedule_id));
+  return 0;
+}
+
+int Placed(const ClientArgs& a) {
+  const Reply r = Call(a, "POST", "/api/barcode", json{{"code", a.code}}.dump());
+  if (!r.error.empty()) return Report("placed", r.error);
+  std::printf("scan %lld queued\n", static_cast<long long>(json::parse(r.body)["id"].get<int64_t>()));
+  return 0;
+}
+
 int Status(const ClientArgs& a) {
   const Reply r = Call(a, "GET", "/api/status");
   if (!r.error.empty()) return Report("status", r.error);
@@ -206,6 +250,29 @@ void AddClientCommands(CLI::App& app, int* exit_code) {
   CLI::App* status = app.add_subcommand("status", "phenorigd's status: rig, current scan, jobs");
   url(status);
   status->callback([a, exit_code] { *exit_code = Status(*a); });
+
+  CLI::App* schedule = app.add_subcommand("schedule", "Scan schedules (through phenorigd)");
+  schedule->require_subcommand(1);
+  CLI::App* sadd = schedule->add_subcommand("add", "Add a weekly or one-off schedule for some plants");
+  sadd->add_option("--plants", a->plants, "Plant ids")->required()->delimiter(',');
+  sadd->add_option("--weekly", a->weekly, "Weekday of a weekly slot: mon .. sun");
+  sadd->add_option("--at", a->at, "Local time of day of the weekly slot, HH:MM")->capture_default_str();
+  sadd->add_option("--once", a->once, "A one-off slot instead: YYYY-MM-DDTHH:MM, local time");
+  sadd->add_option("--name", a->name, "A name to report it by");
+  url(sadd);
+  sadd->callback([a, exit_code] { *exit_code = ScheduleAdd(*a); });
+  CLI::App* slist = schedule->add_subcommand("list", "List the schedules");
+  url(slist);
+  slist->callback([a, exit_code] { *exit_code = ScheduleList(*a); });
+  CLI::App* srm = schedule->add_subcommand("rm", "Remove a schedule");
+  srm->add_option("id", a->schedule_id, "Schedule id")->required();
+  url(srm);
+  srm->callback([a, exit_code] { *exit_code = ScheduleRemove(*a); });
+
+  CLI::App* placed = app.add_subcommand("placed", "Tell phenorigd this plant is on the table (what a barcode reader sends)");
+  placed->add_option("code", a->code, "Plant id or barcode")->required();
+  url(placed);
+  placed->callback([a, exit_code] { *exit_code = Placed(*a); });
 
   CLI::App* exp = app.add_subcommand("export", "Export from phenorigd's database");
   exp->require_subcommand(1);

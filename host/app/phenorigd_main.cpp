@@ -30,6 +30,11 @@ int main(int argc, char** argv) {
   app.add_option("--sparse", options.recon.sparse, "COLMAP's sparse stage in jobs: auto, colmap or none")
       ->check(CLI::IsMember({"auto", "colmap", "none"}))
       ->capture_default_str();
+  app.add_option("--schedule-tick-s", options.schedule_tick_s, "How often schedules are checked for due slots")
+      ->capture_default_str();
+  app.add_option("--missed-after-s", options.missed_after_s,
+                 "A scheduled scan not started this long after its slot is reported missed")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   const auto colon = listen.rfind(':');

@@ -31,6 +31,11 @@ const std::vector<const char*> kMigrations = {
       scan_id INTEGER NOT NULL REFERENCES scans(id), name TEXT NOT NULL, value REAL, unit TEXT,
       PRIMARY KEY (scan_id, name));
     )sql",
+    R"sql(
+    CREATE TABLE schedules (
+      id INTEGER PRIMARY KEY AUTOINCREMENT, name TEXT, plants TEXT NOT NULL, weekday INTEGER,
+      minute_of_day INTEGER, once_local TEXT, checked_utc TEXT, created_utc TEXT);
+    )sql",
 };
 
 const std::array<const char*, 8> kScanStates = {"queued", "waiting", "homing", "acquiring", "verifying", "stored", "failed", "cancelled"};
@@ -260,17 +265,19 @@ Result<int> Database::ImportPlantsCsv(const std::string& path) {
 }
 
 Result<int64_t> Database::CreateScan(const std::string& plant_id, const std::string& stage, const std::string& folder,
-                                     int images_planned) {
+                                     int images_planned, ScanState initial, const std::string& reason) {
   return Guard(path_ + ": creating a scan of " + plant_id, [&] {
-    SQLite::Statement q(*db_, "INSERT INTO scans (plant_id, stage, folder, state, images_planned, images_taken, created_utc, "
-                              "updated_utc) VALUES (?, ?, ?, 'queued', ?, 0, ?, ?)");
+    SQLite::Statement q(*db_, "INSERT INTO scans (plant_id, stage, folder, state, reason, images_planned, images_taken, "
+                              "created_utc, updated_utc) VALUES (?, ?, ?, ?, ?, ?, 0, ?, ?)");
     const std::string now = UtcNowIso();
     q.bind(1, plant_id);
     q.bind(2, stage);
     q.bind(3, folder);
-    q.bind(4, images_planned);
-    q.bind(5, now);
-    q.bind(6, now);
+    q.bind(4, ScanStateName(initial));
+    q.bind(5, reason);
+    q.bind(6, images_planned);
+    q.bind(7, now);
+    q.bind(8, now);
     q.exec();
     return db_->getLastInsertRowid();
   });
@@ -322,7 +329,7 @@ Result<std::vector<ScanRecord>> Database::ListScans(const std::string& plant_id)
 Result<int> Database::FailInterruptedScans(const std::string& reason) {
   return Guard(path_, [&] {
     SQLite::Statement q(*db_, "UPDATE scans SET state = 'failed', reason = ?, updated_utc = ? WHERE state IN "
-                              "('waiting', 'homing', 'acquiring', 'verifying')");
+                              "('homing', 'acquiring', 'verifying')");
     q.bind(1, reason);
     q.bind(2, UtcNowIso());
     return q.exec();
@@ -420,6 +427,80 @@ Result<std::vector<TraitRow>> Database::QueryTraits(const TraitFilter& f) {
       out.push_back({q.getColumn(0).getInt64(), Text(q.getColumn(1)), Text(q.getColumn(2)), Text(q.getColumn(3)),
                      Text(q.getColumn(4)), q.getColumn(5).getDouble(), Text(q.getColumn(6))});
     return out;
+  });
+}
+
+namespace {
+std::string Join(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& x : v) out += (out.empty() ? "" : ",") + x;
+  return out;
+}
+std::vector<std::string> Split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string x; std::getline(in, x, ',');)
+    if (!x.empty()) out.push_back(x);
+  return out;
+}
+}  // namespace
+
+Result<int64_t> Database::AddSchedule(const sched::Schedule& s) {
+  if (auto ok = sched::Check(s); !ok) return tl::unexpected(ok.error());
+  for (const auto& p : s.plants) {
+    auto plant = FindPlant(p);
+    if (!plant) return tl::unexpected(plant.error());
+    if (!*plant) return Fail(ErrorCode::kInvalidArgument, "unknown plant " + p + " in the schedule");
+  }
+  return Guard(path_ + ": adding a schedule", [&] {
+    SQLite::Statement q(*db_, "INSERT INTO schedules (name, plants, weekday, minute_of_day, once_local, checked_utc, created_utc) "
+                              "VALUES (?, ?, ?, ?, ?, ?, ?)");
+    const std::string now = UtcNowIso();
+    q.bind(1, s.name);
+    q.bind(2, Join(s.plants));
+    q.bind(3, s.weekday);
+    q.bind(4, s.minute_of_day);
+    q.bind(5, s.once_local);
+    q.bind(6, s.checked_utc.empty() ? now : s.checked_utc);
+    q.bind(7, now);
+    q.exec();
+    return db_->getLastInsertRowid();
+  });
+}
+
+Result<std::vector<sched::Schedule>> Database::ListSchedules() {
+  return Guard(path_, [&] {
+    SQLite::Statement q(*db_, "SELECT id, name, plants, weekday, minute_of_day, once_local, checked_utc FROM schedules ORDER BY id");
+    std::vector<sched::Schedule> out;
+    while (q.executeStep()) {
+      sched::Schedule s;
+      s.id = q.getColumn(0).getInt64();
+      s.name = Text(q.getColumn(1));
+      s.plants = Split(Text(q.getColumn(2)));
+      s.weekday = q.getColumn(3).getInt();
+      s.minute_of_day = q.getColumn(4).getInt();
+      s.once_local = Text(q.getColumn(5));
+      s.checked_utc = Text(q.getColumn(6));
+      out.push_back(s);
+    }
+    return out;
+  });
+}
+
+Result<void> Database::DeleteSchedule(int64_t id) {
+  return Guard(path_, [&]() -> void {
+    SQLite::Statement q(*db_, "DELETE FROM schedules WHERE id = ?");
+    q.bind(1, static_cast<int64_t>(id));
+    if (q.exec() == 0) throw SQLite::Exception("no schedule " + std::to_string(id));
+  });
+}
+
+Result<void> Database::SetScheduleChecked(int64_t id, const std::string& utc) {
+  return Guard(path_, [&]() -> void {
+    SQLite::Statement q(*db_, "UPDATE schedules SET checked_utc = ? WHERE id = ?");
+    q.bind(1, utc);
+    q.bind(2, static_cast<int64_t>(id));
+    q.exec();
   });
 }
 

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "sched/schedule.hpp"
 #include "util/result.hpp"
 
 namespace SQLite {
@@ -86,13 +87,14 @@ class Database {
 
   // Scans.
   Result<int64_t> CreateScan(const std::string& plant_id, const std::string& stage, const std::string& folder,
-                             int images_planned);
+                             int images_planned, ScanState initial = ScanState::kQueued, const std::string& reason = "");
   Result<void> SetScanState(int64_t scan_id, ScanState state, const std::string& reason = "", int images_taken = -1);
   Result<void> SetScanFolder(int64_t scan_id, const std::string& folder);  // relative to the data folder
   Result<std::optional<ScanRecord>> GetScan(int64_t scan_id);
   Result<std::vector<ScanRecord>> ListScans(const std::string& plant_id = "");
-  // After a restart: scans that were between queued and stored when the daemon died are failed
-  // with this reason (their frames stay in their folders). Returns how many.
+  // After a restart: scans the rig was working on (homing, acquiring, verifying) when the daemon
+  // died are failed with this reason (their frames stay in their folders); queued and waiting
+  // ones wait on. Returns how many failed.
   Result<int> FailInterruptedScans(const std::string& reason);
 
   // Jobs: a persisted queue. Claim marks the oldest queued job running and counts the attempt.
@@ -102,6 +104,12 @@ class Database {
   Result<std::vector<Job>> ListJobs();
   // After a restart: jobs left running go back to the queue. Returns how many.
   Result<int> RequeueInterruptedJobs();
+
+  // Schedules (see sched/schedule.hpp); their plants must be registered.
+  Result<int64_t> AddSchedule(const sched::Schedule& schedule);
+  Result<std::vector<sched::Schedule>> ListSchedules();
+  Result<void> DeleteSchedule(int64_t id);
+  Result<void> SetScheduleChecked(int64_t id, const std::string& utc);
 
   // Traits of a scan (replacing any stored before for it), and queries across scans.
   Result<void> StoreTraits(int64_t scan_id, const std::vector<std::pair<std::string, std::pair<double, std::string>>>& traits);

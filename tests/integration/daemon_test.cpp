@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -33,10 +34,14 @@ struct Daemon {
   int port;
   std::string url() const { return "http://127.0.0.1:" + std::to_string(port); }
 
-  Daemon(const std::string& rig, const std::string& data, int p) : port(p) { Start(rig, data); }
-  void Start(const std::string& rig, const std::string& data) {
-    process.emplace(std::vector<std::string>{PHENORIG_BIN_DIR "/phenorigd", "--rig", rig, "--data", data, "--listen",
-                                             "127.0.0.1:" + std::to_string(port), "--sparse", "none"});
+  Daemon(const std::string& rig, const std::string& data, int p, std::vector<std::string> extra = {}) : port(p) {
+    Start(rig, data, extra);
+  }
+  void Start(const std::string& rig, const std::string& data, const std::vector<std::string>& extra) {
+    std::vector<std::string> argv = {PHENORIG_BIN_DIR "/phenorigd", "--rig", rig, "--data", data, "--listen",
+                                     "127.0.0.1:" + std::to_string(port), "--sparse", "none"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    process.emplace(argv);
     httplib::Client c(url());
     for (int i = 0; i < 100; ++i) {
       if (auto r = c.Get("/api/status")) return;
@@ -105,6 +110,54 @@ TEST(DaemonApi, ATokenIsRequiredWhenOneIsSet) {
   EXPECT_EQ(with->status, 200);
   auto wrong = c.Get("/api/status", {{"Authorization", "Bearer guess"}});
   EXPECT_EQ(wrong->status, 401);
+}
+
+std::string LocalIn(int seconds) {
+  const std::time_t t = std::time(nullptr) + seconds;
+  std::tm tm{};
+  localtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
+  return buf;
+}
+
+TEST(DaemonApi, ADueSlotWaitsForItsPlantAndAnUnservedOneIsReportedMissed) {
+  const std::string dir = TempDir("schedule");
+  Daemon d(RigFile(dir, 15635), dir + "/data", 18765, {"--schedule-tick-s", "0.2", "--missed-after-s", "3"});
+  httplib::Client c(d.url());
+  for (const char* id : {"A", "B"}) ASSERT_EQ(c.Post("/api/plants", json{{"id", id}}.dump(), "application/json")->status, 201);
+  const json schedule = {{"name", "now"}, {"plants", {"A", "B"}}, {"once", LocalIn(1)}};
+  auto added = c.Post("/api/schedules", schedule.dump(), "application/json");
+  ASSERT_EQ(added->status, 201) << added->body;
+  auto bad = c.Post("/api/schedules", json{{"plants", {"A"}}, {"weekly", "mnday"}}.dump(), "application/json");
+  EXPECT_EQ(bad->status, 400);
+  auto unknown = c.Post("/api/schedules", json{{"plants", {"Z"}}, {"once", LocalIn(60)}}.dump(), "application/json");
+  EXPECT_EQ(unknown->status, 400);
+  EXPECT_NE(json::parse(unknown->body)["error"].get<std::string>().find("unknown plant Z"), std::string::npos);
+
+  // The slot comes due: a waiting scan per plant, in the operator's queue.
+  json status;
+  for (int i = 0; i < 50; ++i) {
+    status = json::parse(c.Get("/api/status")->body);
+    if (status["waiting_scans"].size() == 2) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_EQ(status["waiting_scans"].size(), 2u) << status.dump();
+  // A's barcode is scanned: its scan starts (and fails at once: no rig here, which is fine).
+  auto placed = c.Post("/api/barcode", R"({"code": "A"})", "application/json");
+  ASSERT_EQ(placed->status, 202) << placed->body;
+  // B is never placed: after 3 s it is missed, and said so.
+  for (int i = 0; i < 60; ++i) {
+    status = json::parse(c.Get("/api/status")->body);
+    if (!status["missed_scans"].empty()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_EQ(status["missed_scans"].size(), 1u) << status.dump();
+  EXPECT_EQ(status["missed_scans"][0]["plant"], "B");
+  EXPECT_NE(status["missed_scans"][0]["reason"].get<std::string>().find("not placed on the table"), std::string::npos);
+  auto del = c.Delete("/api/schedules/1");
+  EXPECT_EQ(del->status, 200);
+  EXPECT_EQ(c.Delete("/api/schedules/1")->status, 404);
 }
 
 // Runs the phenorig CLI against the daemon; its standard output.

@@ -3,6 +3,7 @@
 // Eigen (through rig_service.hpp) before httplib: httplib pulls in <resolv.h>, whose `_res`
 // macro would rewrite an Eigen parameter name.
 #include "rig_service.hpp"
+#include "sched/schedule.hpp"
 
 #include <httplib.h>
 
@@ -176,6 +177,66 @@ void InstallRoutes(httplib::Server& server, RigService& service, const std::stri
     std::stringstream data;
     data << in.rdbuf();
     res.set_content(data.str(), "image/png");
+  });
+
+  server.Get("/api/schedules", [&](const httplib::Request&, httplib::Response& res) {
+    auto list = service.db().ListSchedules();
+    if (!list) return SendError(res, 500, list.error().message);
+    json out = json::array();
+    for (const auto& sc : *list) {
+      char at[8];
+      std::snprintf(at, sizeof at, "%02d:%02d", sc.minute_of_day / 60, sc.minute_of_day % 60);
+      static const char* days[] = {"sun", "mon", "tue", "wed", "thu", "fri", "sat"};
+      json j = {{"id", sc.id}, {"name", sc.name}, {"plants", sc.plants}, {"checked_utc", sc.checked_utc}};
+      if (sc.weekday >= 0) j["weekly"] = days[sc.weekday], j["at"] = at;
+      else j["once"] = sc.once_local;
+      out.push_back(j);
+    }
+    Reply(res, 200, out);
+  });
+  server.Post("/api/schedules", [&](const httplib::Request& req, httplib::Response& res) {
+    auto body = Body(req, res);
+    if (!body) return;
+    sched::Schedule sc;
+    try {
+      sc.name = Field(*body, "name");
+      if (!body->contains("plants") || !(*body)["plants"].is_array())
+        return SendError(res, 400, "'plants' must be a list of plant ids");
+      for (const auto& p : (*body)["plants"]) sc.plants.push_back(p.get<std::string>());
+      const std::string weekly = Field(*body, "weekly"), at = Field(*body, "at");
+      sc.once_local = Field(*body, "once");
+      if (!weekly.empty()) {
+        auto d = sched::ParseWeekday(weekly);
+        if (!d) return SendError(res, 400, "'weekly' must be a weekday (mon .. sun), not '" + weekly + "'");
+        sc.weekday = *d;
+        auto m = sched::ParseTimeOfDay(at.empty() ? "09:00" : at);
+        if (!m) return SendError(res, 400, "'at' must be HH:MM, not '" + at + "'");
+        sc.minute_of_day = *m;
+      }
+    } catch (const json::exception& e) {
+      return SendError(res, 400, e.what());
+    }
+    auto id = service.db().AddSchedule(sc);
+    if (!id) return SendError(res, StatusFor(id.error()), id.error().message);
+    Reply(res, 201, {{"id", *id}});
+  });
+  server.Delete(R"(/api/schedules/(\d+))", [&](const httplib::Request& req, httplib::Response& res) {
+    if (auto ok = service.db().DeleteSchedule(std::stoll(req.matches[1])); !ok) return SendError(res, 404, ok.error().message);
+    Reply(res, 200, {{"deleted", std::stoll(req.matches[1])}});
+  });
+  // The barcode reader's message: this plant is on the table now.
+  server.Post("/api/barcode", [&](const httplib::Request& req, httplib::Response& res) {
+    auto body = Body(req, res);
+    if (!body) return;
+    std::string code;
+    try {
+      code = Field(*body, "code");
+    } catch (const json::exception& e) {
+      return SendError(res, 400, e.what());
+    }
+    auto id = service.PlantPlaced(code);
+    if (!id) return SendError(res, id.error().message.rfind("unknown plant", 0) == 0 ? 404 : StatusFor(id.error()), id.error().message);
+    Reply(res, 202, {{"id", *id}, {"state", "queued"}});
   });
 
   server.Get("/api/jobs", [&](const httplib::Request&, httplib::Response& res) {

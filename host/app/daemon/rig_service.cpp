@@ -6,6 +6,7 @@
 #include "acquire/rig_devices.hpp"
 #include "acquire/scan_writer.hpp"
 #include "acquire/turn_acquisition.hpp"
+#include "sched/schedule.hpp"
 #include "store/scan_folder.hpp"
 #include "traits/io/cloud_io.hpp"
 #include "traits/measure/canopy_parameters.hpp"
@@ -31,6 +32,7 @@ Result<std::unique_ptr<RigService>> RigService::Start(const ServiceOptions& opti
     if (scan.state == store::ScanState::kQueued) s->scan_queue_.push_back(scan.id);
   s->scan_thread_ = std::thread([p = s.get()] { p->ScanLoop(); });
   s->job_thread_ = std::thread([p = s.get()] { p->JobLoop(); });
+  s->schedule_thread_ = std::thread([p = s.get()] { p->ScheduleLoop(); });
   return s;
 }
 
@@ -45,6 +47,7 @@ void RigService::Shutdown() {
   wake_.notify_all();
   if (scan_thread_.joinable()) scan_thread_.join();
   if (job_thread_.joinable()) job_thread_.join();
+  if (schedule_thread_.joinable()) schedule_thread_.join();
 }
 
 Result<int64_t> RigService::StartScan(const std::string& plant_id, const std::string& stage_in) {
@@ -82,6 +85,79 @@ Result<void> RigService::CancelScan(int64_t scan_id) {
   return db_->SetScanState(scan_id, store::ScanState::kCancelled, "cancelled before it started");
 }
 
+Result<int64_t> RigService::PlantPlaced(const std::string& code) {
+  std::string plant_id;
+  {
+    std::lock_guard<std::mutex> db_lock(db_mutex_);
+    auto plant = db_->FindPlant(code);
+    if (!plant) return tl::unexpected(plant.error());
+    if (!*plant) return Fail(ErrorCode::kInvalidArgument, "unknown plant " + code + " (no plant has that id or barcode)");
+    plant_id = (*plant)->id;
+    auto scans = db_->ListScans(plant_id);
+    if (!scans) return tl::unexpected(scans.error());
+    for (const auto& scan : *scans)
+      if (scan.state == store::ScanState::kWaiting) {
+        if (auto ok = db_->SetScanState(scan.id, store::ScanState::kQueued, scan.reason); !ok) return tl::unexpected(ok.error());
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          scan_queue_.push_back(scan.id);
+        }
+        wake_.notify_all();
+        Emit({{"event", "scan"}, {"scan", scan.id}, {"plant", plant_id}, {"state", "queued"}, {"reason", "placed on the table"}});
+        return scan.id;
+      }
+  }
+  return StartScan(plant_id, "");
+}
+
+void RigService::CheckSchedules() {
+  std::lock_guard<std::mutex> db_lock(db_mutex_);
+  const std::time_t now = std::time(nullptr);
+  auto schedules = db_->ListSchedules();
+  if (!schedules) return;
+  for (const auto& s : *schedules) {
+    const std::time_t from = sched::ParseUtcIso(s.checked_utc).value_or(now);
+    for (std::time_t slot : sched::SlotsBetween(s, from, now)) {
+      const std::string when = sched::UtcIso(slot);
+      for (const auto& p : s.plants) {
+        auto plant = db_->FindPlant(p);
+        if (!plant || !*plant) continue;
+        const std::string stage = (*plant)->stage.empty() ? "V3" : (*plant)->stage;
+        const bool late = std::difftime(now, slot) > options_.missed_after_s;
+        const int images = (!stage.empty() && (stage[0] == 'R' || stage[0] == 'r')) ? options_.rig.acquisition.images_reproductive
+                                                                                     : options_.rig.acquisition.images_vegetative;
+        const std::string reason = late ? "missed: slot " + when + " of schedule '" + s.name + "' passed while phenorigd was not running"
+                                        : "scheduled: slot " + when + " of schedule '" + s.name + "'";
+        auto id = db_->CreateScan(p, stage, "", images, late ? store::ScanState::kFailed : store::ScanState::kWaiting, reason);
+        if (id) Emit({{"event", "scan"}, {"scan", *id}, {"plant", p}, {"state", late ? "failed" : "waiting"}, {"reason", reason}});
+      }
+    }
+    (void)db_->SetScheduleChecked(s.id, sched::UtcIso(now));
+  }
+  // Scheduled scans nobody served in time are missed.
+  auto scans = db_->ListScans();
+  if (!scans) return;
+  for (const auto& scan : *scans) {
+    if (scan.state != store::ScanState::kWaiting) continue;
+    const auto created = sched::ParseUtcIso(scan.created_utc);
+    if (created && std::difftime(now, *created) > options_.missed_after_s) {
+      const std::string reason = "missed: the plant was not placed on the table within " +
+                                 std::to_string(static_cast<int>(options_.missed_after_s / 3600)) + " h (" + scan.reason + ")";
+      (void)db_->SetScanState(scan.id, store::ScanState::kFailed, reason);
+      Emit({{"event", "scan"}, {"scan", scan.id}, {"plant", scan.plant_id}, {"state", "failed"}, {"reason", reason}});
+    }
+  }
+}
+
+void RigService::ScheduleLoop() {
+  for (;;) {
+    CheckSchedules();
+    std::unique_lock<std::mutex> lock(mutex_);
+    wake_.wait_for(lock, std::chrono::duration<double>(options_.schedule_tick_s), [&] { return stopping_.load(); });
+    if (stopping_) return;
+  }
+}
+
 nlohmann::json RigService::Status() {
   nlohmann::json s;
   s["rig"] = {{"name", options_.rig.name}, {"file", options_.rig.path}, {"turntable", options_.rig.turntable.connect},
@@ -93,6 +169,16 @@ nlohmann::json RigService::Status() {
     s["current_job"] = current_job_.empty() ? nlohmann::json(nullptr) : nlohmann::json(current_job_);
   }
   std::lock_guard<std::mutex> db_lock(db_mutex_);
+  if (auto scans = db_->ListScans()) {
+    nlohmann::json waiting = nlohmann::json::array(), missed = nlohmann::json::array();
+    for (const auto& sc : *scans) {
+      if (sc.state == store::ScanState::kWaiting) waiting.push_back({{"id", sc.id}, {"plant", sc.plant_id}, {"reason", sc.reason}});
+      if (sc.state == store::ScanState::kFailed && sc.reason.rfind("missed", 0) == 0)
+        missed.push_back({{"id", sc.id}, {"plant", sc.plant_id}, {"reason", sc.reason}});
+    }
+    s["waiting_scans"] = waiting;  // the operator's queue: place each plant, scan its barcode
+    s["missed_scans"] = missed;
+  }
   if (auto jobs = db_->ListJobs()) {
     int queued = 0, running = 0, failed = 0;
     for (const auto& j : *jobs) {

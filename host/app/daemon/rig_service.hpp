@@ -24,6 +24,8 @@ struct ServiceOptions {
   std::string data_dir;                  // database.sqlite and scans/ live here
   recon::ReconOptions recon;             // the job's reconstruction settings
   std::string camera_id;                 // overrides the rig file's
+  double schedule_tick_s = 20;           // how often schedules are checked for due slots
+  double missed_after_s = 12 * 3600;     // a scheduled scan not started this long after its slot is missed
 };
 
 class RigService {
@@ -38,6 +40,12 @@ class RigService {
   // it on the table, so it starts at once when the rig is free.
   Result<int64_t> StartScan(const std::string& plant_id, const std::string& stage);
   Result<void> CancelScan(int64_t scan_id);
+  // The barcode reader (or the API) says this plant is on the table: its oldest waiting
+  // scheduled scan starts, or a new scan if none waits. Returns the scan's id.
+  Result<int64_t> PlantPlaced(const std::string& code);
+  // Makes the waiting scans of slots due by now, and marks the missed ones (also run by the
+  // schedule thread every schedule_tick_s).
+  void CheckSchedules();
   nlohmann::json Status();
 
   // Progress events (JSON objects) to every subscriber, newest first kept for late readers.
@@ -50,6 +58,7 @@ class RigService {
  private:
   explicit RigService(ServiceOptions options) : options_(std::move(options)) {}
   void ScanLoop();
+  void ScheduleLoop();
   void JobLoop();
   void RunScan(int64_t scan_id);
   void RunJob(const store::Job& job);
@@ -72,7 +81,7 @@ class RigService {
   std::map<int, Listener> listeners_;
   int next_listener_ = 1;
 
-  std::thread scan_thread_, job_thread_;
+  std::thread scan_thread_, job_thread_, schedule_thread_;
 };
 
 }  // namespace phenorig::daemon
