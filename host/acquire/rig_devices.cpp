@@ -30,4 +30,17 @@ Result<std::unique_ptr<camera::Camera>> OpenRigCamera(const rig::RigFile& rig, c
   return cam;
 }
 
+namespace {
+bool OnTriggerLine(const rig::RigFile& rig) { return rig.camera.driver == "aravis" || rig.camera.driver == "sim"; }
+}  // namespace
+
+camera::TriggerSettings CameraTriggerFor(const rig::RigFile& rig) {
+  if (OnTriggerLine(rig)) return {camera::TriggerMode::kLine, "Line0", true};
+  return {camera::TriggerMode::kFreeRun};
+}
+
+Shot ShotFor(const rig::RigFile& rig) { return OnTriggerLine(rig) ? Shot::kLinePulse : Shot::kNextFrame; }
+
+bool StopAndShoot(const rig::RigFile& rig) { return rig.acquisition.trigger == "stop-and-shoot" || !OnTriggerLine(rig); }
+
 }  // namespace phenorig::acquire

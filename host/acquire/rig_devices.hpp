@@ -6,6 +6,7 @@
 #include "camera/camera.hpp"
 #include "plc/turntable_client.hpp"
 #include "rig/rig_file.hpp"
+#include "turn_acquisition.hpp"
 
 namespace phenorig::acquire {
 
@@ -17,5 +18,12 @@ Result<std::unique_ptr<plc::TurntableClient>> ConnectTurntable(const rig::RigFil
 // size, exposure, gain and the trigger (the hardware line for rotation scans).
 Result<std::unique_ptr<camera::Camera>> OpenRigCamera(const rig::RigFile& rig, const std::string& id_override,
                                                      const camera::TriggerSettings& trigger);
+
+// What [acquisition] trigger and the camera's driver imply: the camera's trigger settings and how
+// stop-and-shoot frames are taken. Cameras on Aravis are wired to the controller's trigger line;
+// V4L2 and libcamera ones free-run (and then only stop-and-shoot scans them).
+camera::TriggerSettings CameraTriggerFor(const rig::RigFile& rig);
+Shot ShotFor(const rig::RigFile& rig);
+bool StopAndShoot(const rig::RigFile& rig);
 
 }  // namespace phenorig::acquire

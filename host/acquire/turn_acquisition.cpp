@@ -79,6 +79,68 @@ class FrameCollector {
 
 }  // namespace
 
+Result<TakenFrame> ShootAt(camera::Camera& camera, plc::TurntableClient& table, double target_deg, int index,
+                           const TurnOptions& o, uint32_t& next_pulse, std::vector<plc::TriggerPulse>& log) {
+  if (auto ok = table.Goto(target_deg, false, o.rpm); !ok) return tl::unexpected(ok.error());
+  auto idle = table.WaitUntilIdle(std::chrono::seconds(120), {});
+  if (!idle) return tl::unexpected(idle.error());
+  std::this_thread::sleep_for(std::chrono::duration<double>(o.settle_s));
+  if (o.shot == Shot::kNextFrame) {
+    // A free-running camera: drop what it took while the table moved, keep the next one.
+    while (camera.Grab(std::chrono::milliseconds(0))) {
+    }
+    auto frame = camera.Grab(o.frame_timeout);
+    if (!frame) return tl::unexpected(frame.error());
+    auto status = table.ReadStatus();
+    if (!status) return tl::unexpected(status.error());
+    return TakenFrame{std::move(*frame), index, status->angle_deg, status->uptime_ms * 1e-3, status->position_steps, false};
+  }
+  if (auto ok = table.WriteCoil(reg::CO_TRIGGER_TEST, true); !ok) return tl::unexpected(ok.error());
+  auto frame = camera.Grab(o.frame_timeout);
+  if (!frame) return tl::unexpected(frame.error());
+  auto status = table.ReadStatus();
+  if (!status) return tl::unexpected(status.error());
+  auto pulses = table.ReadTriggers(next_pulse, status->steps_per_rev);
+  if (!pulses) return tl::unexpected(pulses.error());
+  if (pulses->empty()) return Fail(ErrorCode::kProtocol, "the controller logged no pulse for the shot");
+  const plc::TriggerPulse p = pulses->back();
+  log.insert(log.end(), pulses->begin(), pulses->end());
+  return TakenFrame{std::move(*frame), index, p.angle_deg, p.time_us * 1e-6, p.position_steps, false};
+}
+
+Result<TurnResult> AcquireStopAndShoot(camera::Camera& camera, plc::TurntableClient& table, const TurnOptions& o,
+                                       const TurnProgressFn& progress) {
+  if (o.images < 1 || o.images > 360)
+    return Fail(ErrorCode::kInvalidArgument, "images per turn must be 1 to 360, not " + std::to_string(o.images));
+  auto before = table.ReadStatus();
+  if (!before) return tl::unexpected(before.error());
+  if (!before->homed()) return Fail(ErrorCode::kRefused, "the turntable is not homed: run `phenorig turntable home` first");
+  TurnResult result;
+  const auto start = Clock::now();
+  uint32_t next_pulse = before->trigger_count;
+  for (int k = 0; k < o.images; ++k) {
+    if (o.cancelled && o.cancelled()) {
+      result.failure = "cancelled";
+      break;
+    }
+    const double target = std::fmod(before->angle_deg + o.offset_deg + k * 360.0 / o.images + 720.0, 360.0);
+    if (progress) progress({"stop-and-shoot", static_cast<int>(result.frames.size()), o.images, target});
+    auto shot = ShootAt(camera, table, target, k, o, next_pulse, result.log);
+    if (!shot) {
+      result.failure = "at " + std::to_string(target) + " deg: " + shot.error().message;
+      break;
+    }
+    result.frames.push_back(std::move(*shot));
+  }
+  result.turn_s = Seconds(start);
+  std::vector<bool> done(o.images, false);
+  for (const auto& f : result.frames) done[f.index] = true;
+  for (int k = 0; k < o.images; ++k)
+    if (!done[k]) result.missing.push_back(k);
+  if (progress) progress({"done", static_cast<int>(result.frames.size()), o.images, 0});
+  return result;
+}
+
 Result<TurnResult> AcquireTurn(camera::Camera& camera, plc::TurntableClient& table, const TurnOptions& o,
                                const TurnProgressFn& progress) {
   if (o.images < 1 || o.images > 360)
@@ -164,34 +226,13 @@ Result<TurnResult> AcquireTurn(camera::Camera& camera, plc::TurntableClient& tab
     for (int k : missing) {
       const double target = std::fmod(base_deg + k * step_deg + 720.0, 360.0);
       if (progress) progress({"reshooting", static_cast<int>(result.frames.size()), o.images, target});
-      if (auto ok = table.Goto(target, false, o.rpm); !ok) {
-        result.failure = "reshooting " + std::to_string(target) + " deg: " + ok.error().message;
+      auto shot = ShootAt(camera, table, target, k, o, next_pulse, result.log);
+      if (!shot) {
+        result.failure = "reshooting " + std::to_string(target) + " deg: " + shot.error().message;
         break;
       }
-      if (auto ok = table.WaitUntilIdle(std::chrono::seconds(120), {}); !ok) {
-        result.failure = "reshooting " + std::to_string(target) + " deg: " + ok.error().message;
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::duration<double>(o.settle_s));
-      if (auto ok = table.WriteCoil(reg::CO_TRIGGER_TEST, true); !ok) {
-        result.failure = "reshooting " + std::to_string(target) + " deg: " + ok.error().message;
-        break;
-      }
-      auto frame = camera.Grab(o.frame_timeout);
-      auto status = table.ReadStatus();
-      std::vector<plc::TriggerPulse> pulses;
-      if (status) {
-        auto read = table.ReadTriggers(next_pulse, status->steps_per_rev);
-        if (read) pulses = *read;
-      }
-      if (!frame || pulses.empty()) {
-        result.failure = "reshooting " + std::to_string(target) + " deg: " +
-                         (!frame ? frame.error().message : std::string("the controller logged no pulse"));
-        break;
-      }
-      const plc::TriggerPulse& p = pulses.back();
-      result.log.insert(result.log.end(), pulses.begin(), pulses.end());
-      result.frames.push_back({std::move(*frame), k, p.angle_deg, p.time_us * 1e-6, p.position_steps, true});
+      shot->reshot = true;
+      result.frames.push_back(std::move(*shot));
       ++result.reshot;
     }
     result.reshoot_s = Seconds(reshoot_start);

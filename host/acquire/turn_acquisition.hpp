@@ -13,6 +13,11 @@
 
 namespace phenorig::acquire {
 
+// How a stop-and-shoot frame is taken once the table has settled: a pulse on the trigger line
+// from the controller (TRIGGER_TEST; logged like any pulse), or the next frame of a camera that
+// free-runs (V4L2, libcamera).
+enum class Shot { kLinePulse, kNextFrame };
+
 struct TurnOptions {
   int images = 36;
   double rpm = 1.2;
@@ -23,6 +28,7 @@ struct TurnOptions {
   // Polled while the table turns: true stops the table, skips the re-shooting, and ends the
   // turn with failure "cancelled" (the frames taken are kept).
   std::function<bool()> cancelled;
+  Shot shot = Shot::kLinePulse;  // for stop-and-shoot frames (re-shots, or the whole scan)
 };
 
 struct TakenFrame {
@@ -51,6 +57,17 @@ struct TurnResult {
 };
 
 using TurnProgressFn = std::function<void(const TurnProgress&)>;
+
+// Stop-and-shoot for the whole scan: for each planned angle, move there, settle, shoot. For rigs
+// whose camera cannot be triggered by the controller, or where the speed of a continuous turn
+// blurs the frames.
+Result<TurnResult> AcquireStopAndShoot(camera::Camera& camera, plc::TurntableClient& table, const TurnOptions& options,
+                                       const TurnProgressFn& progress = {});
+
+// One stop-and-shoot frame at an angle (for plan index `index`); pulses it causes are appended
+// to `log` and next_pulse advanced past them.
+Result<TakenFrame> ShootAt(camera::Camera& camera, plc::TurntableClient& table, double target_deg, int index,
+                           const TurnOptions& options, uint32_t& next_pulse, std::vector<plc::TriggerPulse>& log);
 
 // The camera must be opened, set to the hardware line trigger and started. Errors that prevent
 // the turn from starting are returned; a failure during it comes back in TurnResult::failure.

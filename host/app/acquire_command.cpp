@@ -31,10 +31,11 @@ int Run(const AcquireArgs& a) {
   turn.rpm = a.rpm > 0 ? a.rpm : rig.turntable.rpm;
   turn.settle_s = rig.acquisition.settle_s;
   turn.reshoot_missing = !a.no_reshoot;
+  turn.shot = acquire::ShotFor(rig);
 
   auto table = acquire::ConnectTurntable(rig);
   if (!table) return Fail("turntable: " + table.error().message);
-  auto cam = acquire::OpenRigCamera(rig, a.camera, {camera::TriggerMode::kLine, "Line0", true});
+  auto cam = acquire::OpenRigCamera(rig, a.camera, acquire::CameraTriggerFor(rig));
   if (!cam) return Fail("camera: " + cam.error().message);
   auto status = (*table)->ReadStatus();
   if (!status) return Fail("turntable: " + status.error().message);
@@ -47,11 +48,13 @@ int Run(const AcquireArgs& a) {
   acquire::ScanInfo info{a.plant, a.stage, store::UtcNowIso(), (*cam)->Info()};
   std::fprintf(stderr, "scanning %s (%s): %d frames at %.2f rpm\n", a.plant.c_str(), a.stage.c_str(), turn.images, turn.rpm);
   int last_reported = -1;
-  auto result = acquire::AcquireTurn(**cam, **table, turn, [&](const acquire::TurnProgress& p) {
+  auto report = [&](const acquire::TurnProgress& p) {
     if (p.frames == last_reported && p.stage == "turning") return;
     last_reported = p.frames;
     std::fprintf(stderr, "  %s: %d/%d frames, table at %.1f deg\n", p.stage.c_str(), p.frames, p.planned, p.angle_deg);
-  });
+  };
+  auto result = acquire::StopAndShoot(rig) ? acquire::AcquireStopAndShoot(**cam, **table, turn, report)
+                                           : acquire::AcquireTurn(**cam, **table, turn, report);
   (void)(*cam)->Stop();
   if (!result) return Fail(result.error().message);
   if (auto ok = acquire::WriteScanFolder(a.out, *result, info, rig, turn.images); !ok) return Fail(ok.error().message);

@@ -34,7 +34,10 @@ TEST(ScanToTraits, ASoybeanScannedReconstructedAndMeasuredMatchesItsGroundTruth)
   rigsim::RigSimOptions o;
   o.turntable.server.tcp_host = "127.0.0.1";
   o.turntable.server.tcp_port = 0;
-  o.turntable.time_scale = 4;  // a pulse every 347 ms: time for the 1280x1024 render on 2 cores
+  // A pulse every 694 ms: time for the 1280x1024 render (0.2 s on 2 cores) even with other tests
+  // running beside this one. (A pulse that comes while the camera still renders is ignored, as
+  // a real camera would, and re-shot.)
+  o.turntable.time_scale = 2;
   o.turntable.server.unit_id = 1;
   o.camera_serial = "PHENORIG-E2E";
   o.genicam_xml = PHENORIG_SOURCE_DIR "/rigs/sim-camera.xml";

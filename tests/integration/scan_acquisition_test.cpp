@@ -127,5 +127,23 @@ TEST(ScanAcquisition, ACameraThatLeavesEndsTheTurnAndKeepsItsFrames) {
   EXPECT_TRUE(partial->meta.contains("failure"));
 }
 
+TEST(ScanAcquisition, StopAndShootTakesEveryAngleStandingStill) {
+  SimScan s = Start({});
+  ASSERT_TRUE(s.table && s.camera);
+  acquire::TurnOptions t;
+  t.images = 8;
+  t.settle_s = 0.1;
+  auto turn = acquire::AcquireStopAndShoot(*s.camera, *s.table, t);
+  ASSERT_TRUE(turn) << turn.error().message;
+  EXPECT_TRUE(turn->failure.empty()) << turn->failure;
+  ASSERT_EQ(turn->frames.size(), 8u);
+  for (size_t k = 0; k < 8; ++k) {
+    EXPECT_LT(AngleDiff(turn->frames[k].angle_deg, 45.0 * k), 0.05) << "frame " << k;
+    // Standing still, the frame shows exactly the logged angle (to the 0.01 deg encoding).
+    EXPECT_LT(AngleDiff(ShownAngle(turn->frames[k].frame), turn->frames[k].angle_deg), 0.02) << "frame " << k;
+  }
+  EXPECT_EQ(turn->log.size(), 8u) << "one logged pulse per shot";
+}
+
 }  // namespace
 }  // namespace phenorig

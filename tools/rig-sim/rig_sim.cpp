@@ -26,7 +26,7 @@ Result<std::unique_ptr<RigSim>> RigSim::Start(const RigSimOptions& o, FrameFill 
     auto& motor = self->turntable_->motor();
     const double zero_offset_deg =
         360.0 * static_cast<double>(motor.commanded() - self->turntable_->controller().position()) / motor.steps_per_rev();
-    self->latched_angle_deg_ = std::fmod(std::fmod(motor.PhysicalDeg() - zero_offset_deg, 360.0) + 360.0, 360.0);
+    const double angle = std::fmod(std::fmod(motor.PhysicalDeg() - zero_offset_deg, 360.0) + 360.0, 360.0);
     const uint32_t pulse = self->pulses_.fetch_add(1) + 1;
     const auto& o = self->options_;
     if (o.disconnect_at_pulse != 0 && pulse >= o.disconnect_at_pulse) {
@@ -34,12 +34,25 @@ Result<std::unique_ptr<RigSim>> RigSim::Start(const RigSimOptions& o, FrameFill 
       return;
     }
     if (std::find(o.drop_pulses.begin(), o.drop_pulses.end(), pulse) != o.drop_pulses.end()) return;
+    // A camera still busy with the last frame ignores the trigger, as real ones do (trigger
+    // overrun): the frame goes missing and the host must notice and shoot it again. A trigger
+    // nobody streamed (no acquisition running) stops counting as busy after 2 s.
+    const int64_t now_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
+                               std::chrono::steady_clock::now().time_since_epoch()).count();
+    if (now_ms - self->busy_since_ms_.load() < 2000) {
+      self->overruns_.fetch_add(1);
+      return;
+    }
+    self->busy_since_ms_ = now_ms;
+    self->latched_angle_deg_ = angle;
+    self->latched_pulse_ = pulse;
     self->camera_->PulseLine();
   };
   r->camera_->SetFill([self](const camera::SimImage& image) {
     if (self->options_.frame_delay_s > 0)
       std::this_thread::sleep_for(std::chrono::duration<double>(self->options_.frame_delay_s));
-    if (self->renderer_) self->renderer_(image, self->latched_angle_deg_.load(), self->pulses_.load());
+    if (self->renderer_) self->renderer_(image, self->latched_angle_deg_.load(), self->latched_pulse_.load());
+    self->busy_since_ms_ = 0;
   });
   return r;
 }

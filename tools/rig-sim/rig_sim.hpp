@@ -45,6 +45,8 @@ class RigSim {
   std::string camera_id() const { return camera_id_; }
   std::string turntable_url() const;
   uint32_t pulses() const { return pulses_.load(); }
+  // Pulses the camera ignored because it was still rendering the previous frame.
+  uint32_t overruns() const { return overruns_.load(); }
 
  private:
   RigSim() = default;
@@ -54,7 +56,9 @@ class RigSim {
   FrameFill renderer_;
   std::atomic<double> latched_angle_deg_{0};
   std::atomic<uint32_t> pulses_{0};
-  std::atomic<uint32_t> rendered_pulse_{0};
+  std::atomic<uint32_t> latched_pulse_{0};
+  std::atomic<uint32_t> overruns_{0};
+  std::atomic<int64_t> busy_since_ms_{0};  // steady clock, while a triggered frame is being made
   std::atomic<bool> stop_{false};
   RigSimOptions options_;
   std::string camera_id_;

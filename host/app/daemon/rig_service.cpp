@@ -251,7 +251,7 @@ void RigService::RunScan(int64_t id) {
   set_state(store::ScanState::kHoming);
   auto table = acquire::ConnectTurntable(options_.rig);
   if (!table) return (void)set_state(store::ScanState::kFailed, "turntable: " + table.error().message);
-  auto cam = acquire::OpenRigCamera(options_.rig, options_.camera_id, {camera::TriggerMode::kLine, "Line0", true});
+  auto cam = acquire::OpenRigCamera(options_.rig, options_.camera_id, acquire::CameraTriggerFor(options_.rig));
   if (!cam) return (void)set_state(store::ScanState::kFailed, "camera: " + cam.error().message);
   auto status = (*table)->ReadStatus();
   if (!status) return (void)set_state(store::ScanState::kFailed, "turntable: " + status.error().message);
@@ -281,8 +281,10 @@ void RigService::RunScan(int64_t id) {
   turn.rpm = options_.rig.turntable.rpm;
   turn.settle_s = options_.rig.acquisition.settle_s;
   turn.cancelled = [&] { return cancel_scan_ == id; };
+  turn.shot = acquire::ShotFor(options_.rig);
   const std::string started = store::UtcNowIso();
-  auto result = acquire::AcquireTurn(**cam, **table, turn, [&](const acquire::TurnProgress& p) {
+  auto acquire_fn = acquire::StopAndShoot(options_.rig) ? &acquire::AcquireStopAndShoot : &acquire::AcquireTurn;
+  auto result = acquire_fn(**cam, **table, turn, [&](const acquire::TurnProgress& p) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       current_progress_ = {{"id", id}, {"plant", scan.plant_id}, {"state", "acquiring"}, {"stage", p.stage},
