@@ -176,7 +176,7 @@ struct RigSimProcess {
   testing::ChildProcess process;
   explicit RigSimProcess(const std::string& rig, const std::string& truth)
       : process({PHENORIG_BIN_DIR "/rig-sim", "--rig", rig, "--genicam", PHENORIG_SOURCE_DIR "/rigs/sim-camera.xml",
-                 "--camera-serial", "PHENORIG-DAEMON", "--plant", "soybean", "--stage", "V5", "--time-scale", "4",
+                 "--camera-serial", "PHENORIG-DAEMON", "--plant", "soybean", "--stage", "V5", "--time-scale", "2",
                  "--ground-truth", truth}) {
     process.ReadLine();  // "rig-sim: turntable on ..., camera ..."
   }
@@ -228,7 +228,7 @@ TEST(DaemonScan, AKilledDaemonFailsItsScanKeepsWhatWasStoredAndScansAgainAfterRe
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   d->process->KillHard();
-  // The firmware's watchdog stops the table (3 s of virtual time: under a second at 4x).
+  // The firmware's watchdog stops the table (3 s of virtual time: 1.5 s at 2x).
   std::this_thread::sleep_for(std::chrono::seconds(2));
   d.reset();
   d.emplace(rig, dir + "/data", 18764);
