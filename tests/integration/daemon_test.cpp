@@ -228,8 +228,8 @@ TEST(DaemonScan, AKilledDaemonFailsItsScanKeepsWhatWasStoredAndScansAgainAfterRe
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   d->process->KillHard();
-  // The firmware's watchdog stops the table (3 s of virtual time: 1.5 s at 2x).
-  std::this_thread::sleep_for(std::chrono::seconds(2));
+  // The firmware's watchdog stops the table (3 s of virtual time: 1.5 s at 2x, then its ramp).
+  std::this_thread::sleep_for(std::chrono::seconds(3));
   d.reset();
   d.emplace(rig, dir + "/data", 18764);
   httplib::Client c2(d->url());

@@ -1,0 +1,70 @@
+// Writing a scan folder when the disk fills: one clear message, no half-written file, no scan
+// record, and what was written before stays whole. The full disk is injected with RLIMIT_FSIZE
+// in a child process: a write past the limit fails (EFBIG), as one on a full disk does (ENOSPC),
+// through the same error path.
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <filesystem>
+#include <random>
+
+#include "acquire/scan_writer.hpp"
+
+namespace phenorig::acquire {
+namespace {
+namespace fs = std::filesystem;
+
+TurnResult Frames(int n) {
+  TurnResult t;
+  // Frames 0 and 1 flat (a few KB of PNG), the rest noise (PNG cannot shrink it: about 245 KB).
+  std::mt19937 rng(7);
+  for (int k = 0; k < n; ++k) {
+    camera::Frame f;
+    f.width = 320;
+    f.height = 256;
+    f.rgb.resize(320 * 256 * 3);
+    if (k >= 2)
+      for (auto& b : f.rgb) b = static_cast<uint8_t>(rng());
+    t.frames.push_back({f, k, 10.0 * k, 1.0 * k, 444 * k, false});
+  }
+  return t;
+}
+
+TEST(ScanWriter, AFullDiskStopsWithOneMessageAndLeavesNoScanRecord) {
+  const std::string dir = ::testing::TempDir() + "/scan_disk_full";
+  fs::remove_all(dir);
+  const rig::RigFile rig = rig::LoadRigFile(PHENORIG_SOURCE_DIR "/rigs/sim.toml");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::signal(SIGXFSZ, SIG_IGN);
+    rlimit limit{100 * 1024, 100 * 1024};  // files up to 100 KB: the flat frames fit, the third does not
+    setrlimit(RLIMIT_FSIZE, &limit);
+    auto ok = WriteScanFolder(dir, Frames(5), {"P1", "V3", "", {}}, rig, 5);
+    // The message names the file; exit 0 only for the expected failure.
+    _exit(!ok && ok.error().message.find("images/") != std::string::npos &&
+                  ok.error().message.find("cannot write") != std::string::npos
+              ? 0
+              : 1);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "the write must fail, naming the frame";
+  EXPECT_FALSE(fs::exists(dir + "/scan.json")) << "no record for a half-written scan";
+  int whole = 0;
+  for (const auto& e : fs::directory_iterator(dir + "/images")) {
+    EXPECT_EQ(e.path().extension(), ".png") << "no temporary file left: " << e.path();
+    EXPECT_FALSE(cv::imread(e.path().string()).empty()) << "frames already written are whole: " << e.path();
+    ++whole;
+  }
+  EXPECT_EQ(whole, 2) << "the two frames written before the disk filled stay";
+  EXPECT_FALSE(store::ReadScanFolder(dir)) << "the folder does not verify";
+}
+
+}  // namespace
+}  // namespace phenorig::acquire
