@@ -174,11 +174,16 @@ std::string Cli(const Daemon& d, const std::string& args, int* rc = nullptr) {
 
 struct RigSimProcess {
   testing::ChildProcess process;
-  explicit RigSimProcess(const std::string& rig, const std::string& truth)
-      : process({PHENORIG_BIN_DIR "/rig-sim", "--rig", rig, "--genicam", PHENORIG_SOURCE_DIR "/rigs/sim-camera.xml",
-                 "--camera-serial", "PHENORIG-DAEMON", "--plant", "soybean", "--stage", "V5", "--time-scale", "2",
-                 "--ground-truth", truth}) {
+  explicit RigSimProcess(const std::string& rig, const std::string& truth, const std::vector<std::string>& extra = {})
+      : process(Args(rig, truth, extra)) {
     process.ReadLine();  // "rig-sim: turntable on ..., camera ..."
+  }
+  static std::vector<std::string> Args(const std::string& rig, const std::string& truth, const std::vector<std::string>& extra) {
+    std::vector<std::string> a = {PHENORIG_BIN_DIR "/rig-sim", "--rig", rig, "--genicam", PHENORIG_SOURCE_DIR "/rigs/sim-camera.xml",
+                                  "--camera-serial", "PHENORIG-DAEMON", "--plant", "soybean", "--stage", "V5", "--time-scale",
+                                  "2", "--ground-truth", truth};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
   }
 };
 
@@ -245,6 +250,43 @@ TEST(DaemonScan, AKilledDaemonFailsItsScanKeepsWhatWasStoredAndScansAgainAfterRe
   auto jobs = c2.Get("/api/jobs");
   ASSERT_TRUE(jobs);
   EXPECT_EQ(json::parse(jobs->body).size(), 1u) << "one job, for the scan that was stored, run once";
+}
+
+TEST(DaemonScan, AModbusLinkThatDropsMidTurnFailsTheScanKeepsItsFramesAndARescanWorks) {
+  const std::string dir = TempDir("link");
+  const std::string rig = RigFile(dir, 15636);
+  // The link dies 40 s into the simulation's (virtual) time, for 15 s.
+  RigSimProcess sim(rig, dir + "/truth.json", {"--drop-link-at-s", "40", "--drop-link-for-s", "15"});
+  int rc = 0;
+  // Home first and start the turn at 25 s of virtual time, so the drop lands in the turn.
+  const std::string home = std::string(PHENORIG_BIN_DIR "/phenorig turntable home --rig ") + rig + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(home.c_str()), 0);
+  for (int i = 0; i < 300; ++i) {
+    const std::string status = std::string(PHENORIG_BIN_DIR "/phenorig turntable status --json --rig ") + rig;
+    FILE* p = popen(status.c_str(), "r");
+    std::string out;
+    char buf[4096];
+    while (p != nullptr && std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
+    if (p != nullptr) pclose(p);
+    const json j = json::parse(out, nullptr, false);
+    if (j.is_object() && j.value("uptime_s", 0.0) >= 25) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  Daemon d(rig, dir + "/data", 18766);
+  Cli(d, "plants add soy-3 --stage V5", &rc);
+  ASSERT_EQ(rc, 0);
+  const std::string out = Cli(d, "scan --plant soy-3 --wait --json", &rc);
+  EXPECT_NE(rc, 0);
+  const json failed = json::parse(out);
+  EXPECT_EQ(failed["state"], "failed");
+  EXPECT_NE(failed["reason"].get<std::string>().find("frames kept in"), std::string::npos) << failed["reason"];
+  EXPECT_GT(failed["images_taken"].get<int>(), 0) << "the frames taken before the drop are kept";
+  EXPECT_TRUE(fs::exists(dir + "/data/" + failed["folder"].get<std::string>() + "/scan.json"));
+  // Once the link is back (55 s virtual), the table's watchdog fault is cleared and a rescan works.
+  std::this_thread::sleep_for(std::chrono::seconds(8));
+  const std::string again = Cli(d, "scan --plant soy-3 --wait --json", &rc);
+  ASSERT_EQ(rc, 0) << again;
+  EXPECT_EQ(json::parse(again)["state"], "stored");
 }
 
 }  // namespace
