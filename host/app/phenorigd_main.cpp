@@ -4,6 +4,7 @@
 // tells systemd it is ready (Type=notify); SIGTERM or SIGINT stop it cleanly: the current turn
 // is cancelled with its frames kept, the current job finishes.
 // The daemon's headers (Eigen among them) before httplib's <resolv.h> and its `_res` macro.
+#include "daemon/barcode_reader.hpp"
 #include "daemon/http_api.hpp"
 #include "daemon/rig_service.hpp"
 
@@ -30,6 +31,8 @@ int main(int argc, char** argv) {
   app.add_option("--sparse", options.recon.sparse, "COLMAP's sparse stage in jobs: auto, colmap or none")
       ->check(CLI::IsMember({"auto", "colmap", "none"}))
       ->capture_default_str();
+  std::string barcode_device;
+  app.add_option("--barcode-device", barcode_device, "Serial barcode reader (e.g. /dev/ttyACM0): each code read starts that plant's scan");
   app.add_option("--schedule-tick-s", options.schedule_tick_s, "How often schedules are checked for due slots")
       ->capture_default_str();
   app.add_option("--missed-after-s", options.missed_after_s,
@@ -86,6 +89,23 @@ int main(int argc, char** argv) {
     return 1;
   }
   (*service)->Subscribe([](const nlohmann::json& e) { std::cerr << "<6>" << e.dump() << "\n"; });
+  std::unique_ptr<daemon::BarcodeReader> barcode;
+  if (!barcode_device.empty()) {
+    auto* svc = service->get();
+    auto reader = daemon::BarcodeReader::Start(
+        barcode_device,
+        [svc](const std::string& code) {
+          auto id = svc->PlantPlaced(code);
+          if (id) std::cerr << "<6>phenorigd: barcode " << code << ": scan " << *id << " queued\n";
+          else std::cerr << "<4>phenorigd: barcode " << code << ": " << id.error().message << "\n";
+        },
+        [](const std::string& problem) { std::cerr << "<4>phenorigd: " << problem << "\n"; });
+    if (!reader) {
+      std::cerr << "<3>phenorigd: " << reader.error().message << "\n";
+      return 1;
+    }
+    barcode = std::move(*reader);
+  }
   httplib::Server server;
   daemon::InstallRoutes(server, **service, token);
   if (!server.bind_to_port(host, port)) {
@@ -104,6 +124,7 @@ int main(int argc, char** argv) {
   sd_notify(0, "READY=1");
   server.listen_after_bind();
   signal_thread.join();
+  barcode.reset();
   (*service)->Shutdown();
   std::cerr << "<6>phenorigd: stopped\n";
   return 0;

@@ -160,6 +160,40 @@ TEST(DaemonApi, ADueSlotWaitsForItsPlantAndAnUnservedOneIsReportedMissed) {
   EXPECT_EQ(c.Delete("/api/schedules/1")->status, 404);
 }
 
+TEST(DaemonApi, ACodeFromTheSerialBarcodeReaderServesItsPlantsWaitingScan) {
+  const std::string dir = TempDir("barcode");
+  if (std::system("command -v socat > /dev/null") != 0) GTEST_SKIP() << "socat is not installed (tools/install-deps.sh)";
+  // A pty pair stands in for the reader's serial line: the daemon reads one end, we type at the other.
+  const std::string reader = dir + "/reader", keyboard = dir + "/scanner";
+  testing::ChildProcess pty({"/usr/bin/socat", "pty,raw,echo=0,link=" + reader, "pty,raw,echo=0,link=" + keyboard});
+  for (int i = 0; i < 50 && !(fs::exists(reader) && fs::exists(keyboard)); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(fs::exists(reader));
+  Daemon d(RigFile(dir, 15637), dir + "/data", 18768, {"--barcode-device", reader, "--schedule-tick-s", "0.2"});
+  httplib::Client c(d.url());
+  ASSERT_EQ(c.Post("/api/plants", R"({"id": "P7", "barcode": "4006381333931"})", "application/json")->status, 201);
+  ASSERT_EQ(c.Post("/api/schedules", json{{"plants", {"P7"}}, {"once", LocalIn(1)}}.dump(), "application/json")->status, 201);
+  json status;
+  for (int i = 0; i < 50; ++i) {
+    status = json::parse(c.Get("/api/status")->body);
+    if (!status["waiting_scans"].empty()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_EQ(status["waiting_scans"].size(), 1u) << status.dump();
+  const int64_t waiting = status["waiting_scans"][0]["id"];
+  {
+    std::ofstream scanner(keyboard);
+    scanner << "4006381333931\r\n" << std::flush;  // what a reader sends: the code, CR LF
+  }
+  // The waiting scan leaves the queue: it starts (and fails at once here: there is no rig).
+  std::string state = "waiting";
+  for (int i = 0; i < 50 && state == "waiting"; ++i) {
+    state = json::parse(c.Get("/api/scans/" + std::to_string(waiting))->body)["state"];
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_NE(state, "waiting") << "the code was read and served the plant's waiting scan";
+}
+
 // Runs the phenorig CLI against the daemon; its standard output.
 std::string Cli(const Daemon& d, const std::string& args, int* rc = nullptr) {
   const std::string cmd = "PHENORIG_URL=" + d.url() + " " PHENORIG_BIN_DIR "/phenorig " + args + " 2>/dev/null";
