@@ -77,6 +77,26 @@ class FrameCollector {
   std::string error_;
 };
 
+// Both ways of scanning start from a homed table and a sane plan.
+Result<plc::TurntableStatus> ReadyToScan(plc::TurntableClient& table, const TurnOptions& o) {
+  if (o.images < 1 || o.images > 360)
+    return Fail(ErrorCode::kInvalidArgument, "images per turn must be 1 to 360, not " + std::to_string(o.images));
+  auto status = table.ReadStatus();
+  if (!status) return status;
+  if (!status->homed()) return Fail(ErrorCode::kRefused, "the turntable is not homed: run `phenorig turntable home` first");
+  return status;
+}
+
+// The plan indices that have no frame.
+std::vector<int> MissingIndices(const std::vector<TakenFrame>& frames, int images) {
+  std::vector<bool> have(images, false);
+  for (const auto& f : frames) have[f.index] = true;
+  std::vector<int> missing;
+  for (int k = 0; k < images; ++k)
+    if (!have[k]) missing.push_back(k);
+  return missing;
+}
+
 }  // namespace
 
 Result<TakenFrame> ShootAt(camera::Camera& camera, plc::TurntableClient& table, double target_deg, int index,
@@ -110,11 +130,8 @@ Result<TakenFrame> ShootAt(camera::Camera& camera, plc::TurntableClient& table, 
 
 Result<TurnResult> AcquireStopAndShoot(camera::Camera& camera, plc::TurntableClient& table, const TurnOptions& o,
                                        const TurnProgressFn& progress) {
-  if (o.images < 1 || o.images > 360)
-    return Fail(ErrorCode::kInvalidArgument, "images per turn must be 1 to 360, not " + std::to_string(o.images));
-  auto before = table.ReadStatus();
+  auto before = ReadyToScan(table, o);
   if (!before) return tl::unexpected(before.error());
-  if (!before->homed()) return Fail(ErrorCode::kRefused, "the turntable is not homed: run `phenorig turntable home` first");
   TurnResult result;
   const auto start = Clock::now();
   uint32_t next_pulse = before->trigger_count;
@@ -133,21 +150,15 @@ Result<TurnResult> AcquireStopAndShoot(camera::Camera& camera, plc::TurntableCli
     result.frames.push_back(std::move(*shot));
   }
   result.turn_s = Seconds(start);
-  std::vector<bool> done(o.images, false);
-  for (const auto& f : result.frames) done[f.index] = true;
-  for (int k = 0; k < o.images; ++k)
-    if (!done[k]) result.missing.push_back(k);
+  result.missing = MissingIndices(result.frames, o.images);
   if (progress) progress({"done", static_cast<int>(result.frames.size()), o.images, 0});
   return result;
 }
 
 Result<TurnResult> AcquireTurn(camera::Camera& camera, plc::TurntableClient& table, const TurnOptions& o,
                                const TurnProgressFn& progress) {
-  if (o.images < 1 || o.images > 360)
-    return Fail(ErrorCode::kInvalidArgument, "images per turn must be 1 to 360, not " + std::to_string(o.images));
-  auto before = table.ReadStatus();
+  auto before = ReadyToScan(table, o);
   if (!before) return tl::unexpected(before.error());
-  if (!before->homed()) return Fail(ErrorCode::kRefused, "the turntable is not homed: run `phenorig turntable home` first");
 
   TurnResult result;
   FrameCollector collector(camera);
@@ -200,22 +211,18 @@ Result<TurnResult> AcquireTurn(camera::Camera& camera, plc::TurntableClient& tab
   result.clock_rate = pairing.clock_rate;
   result.worst_residual_s = pairing.worst_residual_s;
   result.extra_frames = static_cast<int>(pairing.extra_frames.size());
-  std::vector<bool> have(o.images, false);
   for (size_t j = 0; j < result.log.size(); ++j) {
     const plc::TriggerPulse& p = result.log[j];
     const int frame = pairing.frame_of_pulse[j];
     if (frame < 0 || p.index >= static_cast<uint32_t>(o.images)) continue;
     result.frames.push_back({std::move(frames[frame]), static_cast<int>(p.index), p.angle_deg, p.time_us * 1e-6,
                              p.position_steps, false});
-    have[p.index] = true;
   }
 
   // Stop-and-shoot the planned angles that have no frame (lost frames, or pulses never fired
   // because the turn ended early: those only when it ended cleanly).
   const double step_deg = 360.0 / o.images;
-  std::vector<int> missing;
-  for (int k = 0; k < o.images; ++k)
-    if (!have[k]) missing.push_back(k);
+  const std::vector<int> missing = MissingIndices(result.frames, o.images);
   // Plan angle k is the rotation's first trigger angle plus k steps.
   const double base_deg = result.log.empty() ? before->angle_deg + o.offset_deg
                                              : result.log.front().angle_deg - result.log.front().index * step_deg;
@@ -238,10 +245,7 @@ Result<TurnResult> AcquireTurn(camera::Camera& camera, plc::TurntableClient& tab
     result.reshoot_s = Seconds(reshoot_start);
   }
   std::sort(result.frames.begin(), result.frames.end(), [](const TakenFrame& a, const TakenFrame& b) { return a.index < b.index; });
-  std::vector<bool> done(o.images, false);
-  for (const auto& f : result.frames) done[f.index] = true;
-  for (int k = 0; k < o.images; ++k)
-    if (!done[k]) result.missing.push_back(k);
+  result.missing = MissingIndices(result.frames, o.images);
   if (progress) progress({"done", static_cast<int>(result.frames.size()), o.images, 0});
   return result;
 }

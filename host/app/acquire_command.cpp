@@ -25,9 +25,8 @@ int Fail(const std::string& message) {
 
 int Run(const AcquireArgs& a) {
   const rig::RigFile rig = rig::LoadRigFile(a.rig);
-  const bool reproductive = !a.stage.empty() && (a.stage[0] == 'R' || a.stage[0] == 'r');
   acquire::TurnOptions turn;
-  turn.images = a.images > 0 ? a.images : reproductive ? rig.acquisition.images_reproductive : rig.acquisition.images_vegetative;
+  turn.images = a.images > 0 ? a.images : rig.acquisition.ImagesFor(a.stage);
   turn.rpm = a.rpm > 0 ? a.rpm : rig.turntable.rpm;
   turn.settle_s = rig.acquisition.settle_s;
   turn.reshoot_missing = !a.no_reshoot;

@@ -31,6 +31,11 @@ struct AcquisitionOptions {
   double settle_s = 0.5;             // stop-and-shoot: wait after each move
 
   void Check(const std::string& where) const;
+  // Frames per turn for a growth stage: R stages (reproductive) take more.
+  int ImagesFor(const std::string& stage) const {
+    const bool reproductive = !stage.empty() && (stage[0] == 'R' || stage[0] == 'r');
+    return reproductive ? images_reproductive : images_vegetative;
+  }
 };
 
 struct CameraOptions {

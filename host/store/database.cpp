@@ -85,6 +85,26 @@ Job ReadJob(SQLite::Statement& q) {
   return j;
 }
 
+constexpr const char* kPlantColumns = "id, barcode, genotype, treatment, pot, sowing_date, stage";
+
+Plant ReadPlant(SQLite::Statement& q) {
+  return {Text(q.getColumn(0)), Text(q.getColumn(1)), Text(q.getColumn(2)), Text(q.getColumn(3)),
+          Text(q.getColumn(4)), Text(q.getColumn(5)), Text(q.getColumn(6))};
+}
+
+// A plant without a barcode is found by its id.
+void InsertPlant(SQLite::Database& db, const Plant& p) {
+  SQLite::Statement q(db, "INSERT INTO plants VALUES (?, ?, ?, ?, ?, ?, ?)");
+  q.bind(1, p.id);
+  q.bind(2, p.barcode.empty() ? p.id : p.barcode);
+  q.bind(3, p.genotype);
+  q.bind(4, p.treatment);
+  q.bind(5, p.pot);
+  q.bind(6, p.sowing_date);
+  q.bind(7, p.stage);
+  q.exec();
+}
+
 constexpr const char* kScanColumns =
     "id, plant_id, stage, folder, state, reason, images_planned, images_taken, created_utc, updated_utc";
 
@@ -116,6 +136,7 @@ std::vector<std::string> SplitCsv(const std::string& line) {
 }  // namespace
 
 const char* ScanStateName(ScanState s) { return kScanStates[static_cast<size_t>(s)]; }
+const char* JobStateName(JobState s) { return kJobStates[static_cast<size_t>(s)]; }
 std::optional<ScanState> ParseScanState(const std::string& name) {
   for (size_t k = 0; k < kScanStates.size(); ++k)
     if (name == kScanStates[k]) return static_cast<ScanState>(k);
@@ -166,36 +187,25 @@ Result<void> Database::AddPlant(const Plant& p) {
   if (!existing) return tl::unexpected(existing.error());
   if (*existing) return Fail(ErrorCode::kInvalidArgument, "plant " + p.id + " is already registered");
   return Guard(path_ + ": adding plant " + p.id, [&] {
-    SQLite::Statement q(*db_, "INSERT INTO plants VALUES (?, ?, ?, ?, ?, ?, ?)");
-    q.bind(1, p.id);
-    q.bind(2, p.barcode.empty() ? p.id : p.barcode);
-    q.bind(3, p.genotype);
-    q.bind(4, p.treatment);
-    q.bind(5, p.pot);
-    q.bind(6, p.sowing_date);
-    q.bind(7, p.stage);
-    q.exec();
+    InsertPlant(*db_, p);
   });
 }
 
 Result<std::optional<Plant>> Database::FindPlant(const std::string& key) {
   return Guard(path_, [&]() -> std::optional<Plant> {
-    SQLite::Statement q(*db_, "SELECT id, barcode, genotype, treatment, pot, sowing_date, stage FROM plants WHERE id = ? OR barcode = ?");
+    SQLite::Statement q(*db_, std::string("SELECT ") + kPlantColumns + " FROM plants WHERE id = ? OR barcode = ?");
     q.bind(1, key);
     q.bind(2, key);
     if (!q.executeStep()) return std::nullopt;
-    return Plant{Text(q.getColumn(0)), Text(q.getColumn(1)), Text(q.getColumn(2)), Text(q.getColumn(3)),
-                 Text(q.getColumn(4)), Text(q.getColumn(5)), Text(q.getColumn(6))};
+    return ReadPlant(q);
   });
 }
 
 Result<std::vector<Plant>> Database::ListPlants() {
   return Guard(path_, [&] {
     std::vector<Plant> out;
-    SQLite::Statement q(*db_, "SELECT id, barcode, genotype, treatment, pot, sowing_date, stage FROM plants ORDER BY id");
-    while (q.executeStep())
-      out.push_back({Text(q.getColumn(0)), Text(q.getColumn(1)), Text(q.getColumn(2)), Text(q.getColumn(3)),
-                     Text(q.getColumn(4)), Text(q.getColumn(5)), Text(q.getColumn(6))});
+    SQLite::Statement q(*db_, std::string("SELECT ") + kPlantColumns + " FROM plants ORDER BY id");
+    while (q.executeStep()) out.push_back(ReadPlant(q));
     return out;
   });
 }
@@ -244,16 +254,8 @@ Result<int> Database::ImportPlantsCsv(const std::string& path) {
     SQLite::Transaction t(*db_);
     for (size_t i = 0; i < plants.size(); ++i) {
       const Plant& p = plants[i];
-      SQLite::Statement q(*db_, "INSERT INTO plants VALUES (?, ?, ?, ?, ?, ?, ?)");
-      q.bind(1, p.id);
-      q.bind(2, p.barcode.empty() ? p.id : p.barcode);
-      q.bind(3, p.genotype);
-      q.bind(4, p.treatment);
-      q.bind(5, p.pot);
-      q.bind(6, p.sowing_date);
-      q.bind(7, p.stage);
       try {
-        q.exec();
+        InsertPlant(*db_, p);
       } catch (const SQLite::Exception& e) {
         throw SQLite::Exception(path + ": plant " + p.id + ": already registered (or its barcode is): nothing imported");
       }

@@ -46,6 +46,8 @@ struct ScanRecord {
 };
 
 enum class JobState { kQueued, kRunning, kDone, kFailed };
+const char* JobStateName(JobState state);
+
 struct Job {
   int64_t id = 0;
   std::string kind;  // "recon", "traits"

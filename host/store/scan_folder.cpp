@@ -9,6 +9,8 @@
 #include <iterator>
 #include <set>
 
+#include "sched/schedule.hpp"
+
 
 namespace phenorig::store {
 namespace fs = std::filesystem;
@@ -29,14 +31,7 @@ std::string FileHash(const std::string& path) {
   return hex;
 }
 
-std::string UtcNowIso() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
+std::string UtcNowIso() { return sched::UtcIso(std::time(nullptr)); }
 
 nlohmann::json MatrixJson(const Eigen::Isometry3d& t) {
   nlohmann::json m = nlohmann::json::array();

@@ -46,11 +46,6 @@ json ScanJson(const store::ScanRecord& s) {
           {"images_taken", s.images_taken}, {"created_utc", s.created_utc}, {"updated_utc", s.updated_utc}};
 }
 
-const char* JobStateName(store::JobState s) {
-  static const char* names[] = {"queued", "running", "done", "failed"};
-  return names[static_cast<int>(s)];
-}
-
 // A JSON body, or a 400 naming what is wrong with it.
 std::optional<json> Body(const httplib::Request& req, httplib::Response& res) {
   try {
@@ -136,7 +131,7 @@ void InstallRoutes(httplib::Server& server, RigService& service, const std::stri
     }
     if (auto jobs = service.db().ListJobs())
       for (const auto& j : *jobs)
-        if (j.scan_id == id) out["jobs"].push_back({{"id", j.id}, {"kind", j.kind}, {"state", JobStateName(j.state)}, {"error", j.error}});
+        if (j.scan_id == id) out["jobs"].push_back({{"id", j.id}, {"kind", j.kind}, {"state", store::JobStateName(j.state)}, {"error", j.error}});
     const fs::path recon = fs::path(service.options().data_dir) / (*scan)->folder / "recon" / "recon.json";
     if (!(*scan)->folder.empty() && fs::exists(recon)) {
       std::ifstream in(recon);
@@ -244,7 +239,7 @@ void InstallRoutes(httplib::Server& server, RigService& service, const std::stri
     if (!jobs) return SendError(res, 500, jobs.error().message);
     json out = json::array();
     for (const auto& j : *jobs)
-      out.push_back({{"id", j.id}, {"kind", j.kind}, {"scan", j.scan_id}, {"state", JobStateName(j.state)},
+      out.push_back({{"id", j.id}, {"kind", j.kind}, {"scan", j.scan_id}, {"state", store::JobStateName(j.state)},
                      {"attempts", j.attempts}, {"error", j.error}});
     Reply(res, 200, out);
   });

@@ -56,9 +56,7 @@ Result<int64_t> RigService::StartScan(const std::string& plant_id, const std::st
   if (!plant) return tl::unexpected(plant.error());
   if (!*plant) return Fail(ErrorCode::kInvalidArgument, "unknown plant " + plant_id + " (register it with `phenorig plants add`)");
   const std::string stage = stage_in.empty() ? ((*plant)->stage.empty() ? "V3" : (*plant)->stage) : stage_in;
-  const bool reproductive = !stage.empty() && (stage[0] == 'R' || stage[0] == 'r');
-  const int images = reproductive ? options_.rig.acquisition.images_reproductive : options_.rig.acquisition.images_vegetative;
-  auto id = db_->CreateScan((*plant)->id, stage, "", images);
+  auto id = db_->CreateScan((*plant)->id, stage, "", options_.rig.acquisition.ImagesFor(stage));
   if (!id) return id;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -124,11 +122,9 @@ void RigService::CheckSchedules() {
         if (!plant || !*plant) continue;
         const std::string stage = (*plant)->stage.empty() ? "V3" : (*plant)->stage;
         const bool late = std::difftime(now, slot) > options_.missed_after_s;
-        const int images = (!stage.empty() && (stage[0] == 'R' || stage[0] == 'r')) ? options_.rig.acquisition.images_reproductive
-                                                                                     : options_.rig.acquisition.images_vegetative;
         const std::string reason = late ? "missed: slot " + when + " of schedule '" + s.name + "' passed while phenorigd was not running"
                                         : "scheduled: slot " + when + " of schedule '" + s.name + "'";
-        auto id = db_->CreateScan(p, stage, "", images, late ? store::ScanState::kFailed : store::ScanState::kWaiting, reason);
+        auto id = db_->CreateScan(p, stage, "", options_.rig.acquisition.ImagesFor(stage), late ? store::ScanState::kFailed : store::ScanState::kWaiting, reason);
         if (id) Emit({{"event", "scan"}, {"scan", *id}, {"plant", p}, {"state", late ? "failed" : "waiting"}, {"reason", reason}});
       }
     }
