@@ -17,9 +17,9 @@ using nlohmann::json;
 
 struct ClientArgs {
   std::string url;
-  std::string id, barcode, genotype, treatment, pot, sowing_date, stage, csv;
+  std::string id, barcode, genotype, treatment, pot, sowing_date, stage, group, csv;
   std::string plant, format = "csv", genotype_filter, from, to, out;
-  std::vector<std::string> plants;
+  std::vector<std::string> plants, groups;
   std::string weekly, at = "09:00", once, name;
   int64_t schedule_id = 0;
   std::string code;
@@ -74,7 +74,7 @@ int Report(const char* command, const std::string& message) {
 
 int PlantsAdd(const ClientArgs& a) {
   const json body = {{"id", a.id}, {"barcode", a.barcode}, {"genotype", a.genotype}, {"treatment", a.treatment},
-                     {"pot", a.pot}, {"sowing_date", a.sowing_date}, {"stage", a.stage}};
+                     {"pot", a.pot}, {"sowing_date", a.sowing_date}, {"stage", a.stage}, {"group", a.group}};
   const Reply r = Call(a, "POST", "/api/plants", body.dump());
   if (!r.error.empty()) return Report("plants add", r.error);
   std::printf("registered %s\n", a.id.c_str());
@@ -89,11 +89,11 @@ int PlantsList(const ClientArgs& a) {
     return 0;
   }
   const json plants = json::parse(r.body);
-  std::printf("%-16s %-16s %-20s %-12s %-8s %-12s %s\n", "id", "barcode", "genotype", "treatment", "pot", "sown", "stage");
+  std::printf("%-16s %-16s %-20s %-12s %-8s %-12s %-6s %s\n", "id", "barcode", "genotype", "treatment", "pot", "sown", "stage", "group");
   for (const auto& p : plants)
-    std::printf("%-16s %-16s %-20s %-12s %-8s %-12s %s\n", p["id"].get<std::string>().c_str(), p["barcode"].get<std::string>().c_str(),
+    std::printf("%-16s %-16s %-20s %-12s %-8s %-12s %-6s %s\n", p["id"].get<std::string>().c_str(), p["barcode"].get<std::string>().c_str(),
                 p["genotype"].get<std::string>().c_str(), p["treatment"].get<std::string>().c_str(), p["pot"].get<std::string>().c_str(),
-                p["sowing_date"].get<std::string>().c_str(), p["stage"].get<std::string>().c_str());
+                p["sowing_date"].get<std::string>().c_str(), p["stage"].get<std::string>().c_str(), p["group"].get<std::string>().c_str());
   return 0;
 }
 
@@ -149,7 +149,7 @@ int Scan(const ClientArgs& a) {
 }
 
 int ScheduleAdd(const ClientArgs& a) {
-  json body = {{"name", a.name}, {"plants", a.plants}};
+  json body = {{"name", a.name}, {"plants", a.plants}, {"groups", a.groups}};
   if (!a.weekly.empty()) body["weekly"] = a.weekly, body["at"] = a.at;
   if (!a.once.empty()) body["once"] = a.once;
   const Reply r = Call(a, "POST", "/api/schedules", body.dump());
@@ -164,6 +164,7 @@ int ScheduleList(const ClientArgs& a) {
   for (const auto& s : json::parse(r.body)) {
     std::string plants;
     for (const auto& p : s["plants"]) plants += (plants.empty() ? "" : ",") + p.get<std::string>();
+    for (const auto& g : s["groups"]) plants += (plants.empty() ? "group " : ", group ") + g.get<std::string>();
     const std::string when = s.contains("weekly") ? "every " + s["weekly"].get<std::string>() + " " + s["at"].get<std::string>()
                                                   : "once " + s["once"].get<std::string>();
     std::printf("%-4lld %-16s %-20s %s\n", static_cast<long long>(s["id"].get<int64_t>()), s["name"].get<std::string>().c_str(),
@@ -227,13 +228,14 @@ void AddClientCommands(CLI::App& app, int* exit_code) {
   add->add_option("--pot", a->pot, "Pot or position");
   add->add_option("--sown", a->sowing_date, "Sowing date, YYYY-MM-DD");
   add->add_option("--stage", a->stage, "Current growth stage (V1.., R1..)");
+  add->add_option("--group", a->group, "Trial group, for schedules that scan a whole group");
   url(add);
   add->callback([a, exit_code] { *exit_code = PlantsAdd(*a); });
   CLI::App* list = plants->add_subcommand("list", "List the registered plants");
   list->add_flag("--json", a->json_out, "Print JSON");
   url(list);
   list->callback([a, exit_code] { *exit_code = PlantsList(*a); });
-  CLI::App* import = plants->add_subcommand("import", "Register plants from a CSV file (header: id,barcode,genotype,...)");
+  CLI::App* import = plants->add_subcommand("import", "Register plants from a CSV file (header: id,barcode,genotype,treatment,pot,sowing_date,stage,group; any order, id required)");
   import->add_option("csv", a->csv, "CSV file")->required();
   url(import);
   import->callback([a, exit_code] { *exit_code = PlantsImport(*a); });
@@ -254,7 +256,8 @@ void AddClientCommands(CLI::App& app, int* exit_code) {
   CLI::App* schedule = app.add_subcommand("schedule", "Scan schedules (through phenorigd)");
   schedule->require_subcommand(1);
   CLI::App* sadd = schedule->add_subcommand("add", "Add a weekly or one-off schedule for some plants");
-  sadd->add_option("--plants", a->plants, "Plant ids")->required()->delimiter(',');
+  sadd->add_option("--plants", a->plants, "Plant ids")->delimiter(',');
+  sadd->add_option("--groups", a->groups, "Plant groups: their members when each slot comes due")->delimiter(',');
   sadd->add_option("--weekly", a->weekly, "Weekday of a weekly slot: mon .. sun");
   sadd->add_option("--at", a->at, "Local time of day of the weekly slot, HH:MM")->capture_default_str();
   sadd->add_option("--once", a->once, "A one-off slot instead: YYYY-MM-DDTHH:MM, local time");

@@ -40,7 +40,8 @@ std::optional<std::time_t> LocalTime(const std::string& s) {
 }  // namespace
 
 Result<void> Check(const Schedule& s) {
-  if (s.plants.empty()) return Fail(ErrorCode::kInvalidArgument, "a schedule needs at least one plant");
+  if (s.plants.empty() && s.groups.empty())
+    return Fail(ErrorCode::kInvalidArgument, "a schedule needs at least one plant or plant group");
   if (s.weekday < 0 && s.once_local.empty()) return Fail(ErrorCode::kInvalidArgument, "give a weekday and time, or a one-off time");
   if (s.weekday > 6) return Fail(ErrorCode::kInvalidArgument, "weekday must be 0 (Sunday) to 6");
   if (s.minute_of_day < 0 || s.minute_of_day >= 24 * 60) return Fail(ErrorCode::kInvalidArgument, "time of day must be 00:00 to 23:59");

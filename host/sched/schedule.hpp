@@ -16,6 +16,7 @@ struct Schedule {
   int64_t id = 0;
   std::string name;
   std::vector<std::string> plants;
+  std::vector<std::string> groups;  // plant groups, resolved to their members when a slot comes due
   int weekday = -1;           // 0 Sunday .. 6 Saturday, for weekly slots; -1 for a one-off
   int minute_of_day = 9 * 60; // local time of day of weekly slots
   std::string once_local;     // one-off: "YYYY-MM-DDTHH:MM" local time

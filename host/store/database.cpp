@@ -1,6 +1,7 @@
 #include "database.hpp"
 
 #include <SQLiteCpp/SQLiteCpp.h>
+#include <sqlite3.h>
 
 #include <algorithm>
 #include <array>
@@ -35,6 +36,12 @@ const std::vector<const char*> kMigrations = {
     CREATE TABLE schedules (
       id INTEGER PRIMARY KEY AUTOINCREMENT, name TEXT, plants TEXT NOT NULL, weekday INTEGER,
       minute_of_day INTEGER, once_local TEXT, checked_utc TEXT, created_utc TEXT);
+    )sql",
+    // v3: plant groups; a schedule names plants, groups, or both.
+    R"sql(
+    ALTER TABLE plants ADD COLUMN plant_group TEXT NOT NULL DEFAULT '';
+    ALTER TABLE schedules ADD COLUMN plant_groups TEXT NOT NULL DEFAULT '';
+    CREATE INDEX plants_by_group ON plants(plant_group);
     )sql",
 };
 
@@ -85,16 +92,16 @@ Job ReadJob(SQLite::Statement& q) {
   return j;
 }
 
-constexpr const char* kPlantColumns = "id, barcode, genotype, treatment, pot, sowing_date, stage";
+constexpr const char* kPlantColumns = "id, barcode, genotype, treatment, pot, sowing_date, stage, plant_group";
 
 Plant ReadPlant(SQLite::Statement& q) {
   return {Text(q.getColumn(0)), Text(q.getColumn(1)), Text(q.getColumn(2)), Text(q.getColumn(3)),
-          Text(q.getColumn(4)), Text(q.getColumn(5)), Text(q.getColumn(6))};
+          Text(q.getColumn(4)), Text(q.getColumn(5)), Text(q.getColumn(6)), Text(q.getColumn(7))};
 }
 
 // A plant without a barcode is found by its id.
 void InsertPlant(SQLite::Database& db, const Plant& p) {
-  SQLite::Statement q(db, "INSERT INTO plants VALUES (?, ?, ?, ?, ?, ?, ?)");
+  SQLite::Statement q(db, std::string("INSERT INTO plants (") + kPlantColumns + ") VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
   q.bind(1, p.id);
   q.bind(2, p.barcode.empty() ? p.id : p.barcode);
   q.bind(3, p.genotype);
@@ -102,6 +109,7 @@ void InsertPlant(SQLite::Database& db, const Plant& p) {
   q.bind(5, p.pot);
   q.bind(6, p.sowing_date);
   q.bind(7, p.stage);
+  q.bind(8, p.group);
   q.exec();
 }
 
@@ -225,13 +233,15 @@ Result<int> Database::ImportPlantsCsv(const std::string& path) {
   std::string line;
   if (!std::getline(in, line)) return Fail(ErrorCode::kInvalidArgument, path + ": empty file (expected a header line)");
   const std::vector<std::string> header = SplitCsv(line);
-  static const std::vector<std::string> known = {"id", "barcode", "genotype", "treatment", "pot", "sowing_date", "stage"};
+  static const std::vector<std::string> known = {"id", "barcode", "genotype", "treatment", "pot", "sowing_date", "stage", "group"};
   std::vector<int> column(known.size(), -1);
   for (size_t c = 0; c < header.size(); ++c) {
     const auto it = std::find(known.begin(), known.end(), header[c]);
-    if (it == known.end())
-      return Fail(ErrorCode::kInvalidArgument, path + ":1: unknown column '" + header[c] +
-                                                   "' (known: id, barcode, genotype, treatment, pot, sowing_date, stage)");
+    if (it == known.end()) {
+      std::string names;
+      for (const auto& k : known) names += (names.empty() ? "" : ", ") + k;
+      return Fail(ErrorCode::kInvalidArgument, path + ":1: unknown column '" + header[c] + "' (known: " + names + ")");
+    }
     column[it - known.begin()] = static_cast<int>(c);
   }
   if (column[0] < 0) return Fail(ErrorCode::kInvalidArgument, path + ":1: no 'id' column");
@@ -243,26 +253,27 @@ Result<int> Database::ImportPlantsCsv(const std::string& path) {
       return Fail(ErrorCode::kInvalidArgument, path + ":" + std::to_string(n) + ": " + std::to_string(f.size()) +
                                                    " fields, the header has " + std::to_string(header.size()));
     auto get = [&](size_t k) { return column[k] >= 0 ? f[column[k]] : std::string(); };
-    Plant p{get(0), get(1), get(2), get(3), get(4), get(5), get(6)};
+    Plant p{get(0), get(1), get(2), get(3), get(4), get(5), get(6), get(7)};
     if (p.id.empty()) return Fail(ErrorCode::kInvalidArgument, path + ":" + std::to_string(n) + ": empty id");
     if (!p.sowing_date.empty() && (p.sowing_date.size() != 10 || p.sowing_date[4] != '-' || p.sowing_date[7] != '-'))
       return Fail(ErrorCode::kInvalidArgument, path + ":" + std::to_string(n) + ": sowing_date '" + p.sowing_date +
                                                    "' is not YYYY-MM-DD");
     plants.push_back(p);
   }
-  auto done = Guard(path_, [&]() -> void {
+  // All or nothing: a plant already registered (a constraint) names the plant; anything else is the store's.
+  const Plant* inserting = nullptr;
+  try {
     SQLite::Transaction t(*db_);
-    for (size_t i = 0; i < plants.size(); ++i) {
-      const Plant& p = plants[i];
-      try {
-        InsertPlant(*db_, p);
-      } catch (const SQLite::Exception& e) {
-        throw SQLite::Exception(path + ": plant " + p.id + ": already registered (or its barcode is): nothing imported");
-      }
+    for (const Plant& p : plants) {
+      inserting = &p;
+      InsertPlant(*db_, p);
     }
     t.commit();
-  });
-  if (!done) return Fail(ErrorCode::kInvalidArgument, done.error().message.substr(path_.size() + 2));
+  } catch (const SQLite::Exception& e) {
+    if (inserting && e.getErrorCode() == SQLITE_CONSTRAINT)
+      return Fail(ErrorCode::kInvalidArgument, path + ": plant " + inserting->id + ": already registered (or its barcode is): nothing imported");
+    return Fail(ErrorCode::kIo, path_ + ": importing " + path + ": " + e.what());
+  }
   return static_cast<int>(plants.size());
 }
 
@@ -447,6 +458,27 @@ std::vector<std::string> Split(const std::string& s) {
 }
 }  // namespace
 
+Result<std::vector<std::string>> Database::PlantsInGroup(const std::string& group) {
+  return Guard(path_, [&] {
+    SQLite::Statement q(*db_, "SELECT id FROM plants WHERE plant_group = ? ORDER BY id");
+    q.bind(1, group);
+    std::vector<std::string> out;
+    while (q.executeStep()) out.push_back(q.getColumn(0).getString());
+    return out;
+  });
+}
+
+Result<std::vector<std::string>> Database::ScheduledPlants(const sched::Schedule& s) {
+  std::vector<std::string> out = s.plants;
+  for (const auto& g : s.groups) {
+    auto members = PlantsInGroup(g);
+    if (!members) return tl::unexpected(members.error());
+    for (const auto& m : *members)
+      if (std::find(out.begin(), out.end(), m) == out.end()) out.push_back(m);
+  }
+  return out;
+}
+
 Result<int64_t> Database::AddSchedule(const sched::Schedule& s) {
   if (auto ok = sched::Check(s); !ok) return tl::unexpected(ok.error());
   for (const auto& p : s.plants) {
@@ -454,9 +486,15 @@ Result<int64_t> Database::AddSchedule(const sched::Schedule& s) {
     if (!plant) return tl::unexpected(plant.error());
     if (!*plant) return Fail(ErrorCode::kInvalidArgument, "unknown plant " + p + " in the schedule");
   }
+  // An empty group is almost always a typo; a group may grow after the schedule is made.
+  for (const auto& g : s.groups) {
+    auto members = PlantsInGroup(g);
+    if (!members) return tl::unexpected(members.error());
+    if (members->empty()) return Fail(ErrorCode::kInvalidArgument, "no plant is in group '" + g + "' (set it with `phenorig plants add --group`)");
+  }
   return Guard(path_ + ": adding a schedule", [&] {
-    SQLite::Statement q(*db_, "INSERT INTO schedules (name, plants, weekday, minute_of_day, once_local, checked_utc, created_utc) "
-                              "VALUES (?, ?, ?, ?, ?, ?, ?)");
+    SQLite::Statement q(*db_, "INSERT INTO schedules (name, plants, weekday, minute_of_day, once_local, checked_utc, created_utc, "
+                              "plant_groups) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
     const std::string now = UtcNowIso();
     q.bind(1, s.name);
     q.bind(2, Join(s.plants));
@@ -465,6 +503,7 @@ Result<int64_t> Database::AddSchedule(const sched::Schedule& s) {
     q.bind(5, s.once_local);
     q.bind(6, s.checked_utc.empty() ? now : s.checked_utc);
     q.bind(7, now);
+    q.bind(8, Join(s.groups));
     q.exec();
     return db_->getLastInsertRowid();
   });
@@ -472,7 +511,8 @@ Result<int64_t> Database::AddSchedule(const sched::Schedule& s) {
 
 Result<std::vector<sched::Schedule>> Database::ListSchedules() {
   return Guard(path_, [&] {
-    SQLite::Statement q(*db_, "SELECT id, name, plants, weekday, minute_of_day, once_local, checked_utc FROM schedules ORDER BY id");
+    SQLite::Statement q(*db_, "SELECT id, name, plants, weekday, minute_of_day, once_local, checked_utc, plant_groups FROM schedules "
+                              "ORDER BY id");
     std::vector<sched::Schedule> out;
     while (q.executeStep()) {
       sched::Schedule s;
@@ -483,6 +523,7 @@ Result<std::vector<sched::Schedule>> Database::ListSchedules() {
       s.minute_of_day = q.getColumn(4).getInt();
       s.once_local = Text(q.getColumn(5));
       s.checked_utc = Text(q.getColumn(6));
+      s.groups = Split(Text(q.getColumn(7)));
       out.push_back(s);
     }
     return out;

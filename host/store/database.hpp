@@ -27,6 +27,7 @@ struct Plant {
   std::string pot;
   std::string sowing_date;  // YYYY-MM-DD
   std::string stage;        // current growth stage, e.g. V3, R2
+  std::string group;        // a trial group (e.g. "drought-2027"); schedules can name groups
 };
 
 // A scan's life: queued -> waiting (for the plant on the table) -> homing -> acquiring ->
@@ -109,6 +110,9 @@ class Database {
 
   // Schedules (see sched/schedule.hpp); their plants must be registered.
   Result<int64_t> AddSchedule(const sched::Schedule& schedule);
+  // The plants a slot of the schedule is for now: its plants, then its groups' members, once each.
+  Result<std::vector<std::string>> ScheduledPlants(const sched::Schedule& schedule);
+  Result<std::vector<std::string>> PlantsInGroup(const std::string& group);
   Result<std::vector<sched::Schedule>> ListSchedules();
   Result<void> DeleteSchedule(int64_t id);
   Result<void> SetScheduleChecked(int64_t id, const std::string& utc);

@@ -125,8 +125,10 @@ TEST(DaemonApi, ADueSlotWaitsForItsPlantAndAnUnservedOneIsReportedMissed) {
   const std::string dir = TempDir("schedule");
   Daemon d(RigFile(dir, 15635), dir + "/data", 18765, {"--schedule-tick-s", "0.2", "--missed-after-s", "3"});
   httplib::Client c(d.url());
-  for (const char* id : {"A", "B"}) ASSERT_EQ(c.Post("/api/plants", json{{"id", id}}.dump(), "application/json")->status, 201);
-  const json schedule = {{"name", "now"}, {"plants", {"A", "B"}}, {"once", LocalIn(1)}};
+  ASSERT_EQ(c.Post("/api/plants", json{{"id", "A"}, {"group", "trial-1"}}.dump(), "application/json")->status, 201);
+  ASSERT_EQ(c.Post("/api/plants", json{{"id", "B"}}.dump(), "application/json")->status, 201);
+  // B by name, A as the member of its group.
+  const json schedule = {{"name", "now"}, {"plants", {"B"}}, {"groups", {"trial-1"}}, {"once", LocalIn(1)}};
   auto added = c.Post("/api/schedules", schedule.dump(), "application/json");
   ASSERT_EQ(added->status, 201) << added->body;
   auto bad = c.Post("/api/schedules", json{{"plants", {"A"}}, {"weekly", "mnday"}}.dump(), "application/json");

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "sched/schedule.hpp"
 #include "store/database.hpp"
 
 namespace phenorig::store {
@@ -85,7 +86,8 @@ TEST(Database, CsvImportIsAllOrNothingAndNamesTheBadLine) {
   std::ofstream(dup) << "id\nS5\nS1\n";
   auto d = (*db)->ImportPlantsCsv(dup);
   ASSERT_FALSE(d);
-  EXPECT_NE(d.error().message.find("plant S1: already registered"), std::string::npos) << d.error().message;
+  EXPECT_EQ(d.error().message, dup + ": plant S1: already registered (or its barcode is): nothing imported");
+  EXPECT_EQ(d.error().code, ErrorCode::kInvalidArgument) << "the operator's mistake, not the store's";
   EXPECT_FALSE((*(*db)->FindPlant("S5")).has_value()) << "the transaction rolled back";
 
   const std::string typo = testing::TempDir() + "/plants_typo.csv";
@@ -93,6 +95,59 @@ TEST(Database, CsvImportIsAllOrNothingAndNamesTheBadLine) {
   auto t = (*db)->ImportPlantsCsv(typo);
   ASSERT_FALSE(t);
   EXPECT_NE(t.error().message.find(":1: unknown column 'genotpye'"), std::string::npos) << t.error().message;
+}
+
+TEST(Database, AVersion2DatabaseIsMigratedKeepingItsPlants) {
+  const std::string path = FreshPath("v2");
+  {
+    auto db = Database::Open(path);
+    ASSERT_TRUE(db);
+    ASSERT_TRUE((*db)->AddPlant({"OLD1", "", "Williams 82"}));
+  }
+  {
+    // Undo migration 3 by hand: what a rig that ran the version before groups has on disk.
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(raw, "DROP INDEX plants_by_group; ALTER TABLE plants DROP COLUMN plant_group; "
+                                "ALTER TABLE schedules DROP COLUMN plant_groups; PRAGMA user_version = 2",
+                           nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(raw);
+  }
+  auto db = Database::Open(path);
+  ASSERT_TRUE(db) << db.error().message;
+  EXPECT_EQ((*db)->schema_version(), Database::LatestSchemaVersion());
+  auto old = (*db)->FindPlant("OLD1");
+  ASSERT_TRUE(old && *old);
+  EXPECT_EQ((*old)->genotype, "Williams 82");
+  EXPECT_EQ((*old)->group, "") << "plants from before groups are in none";
+}
+
+TEST(Database, ASchedulesGroupsResolveToTheirMembersWhenTheSlotComes) {
+  auto db = Database::Open(FreshPath("groups"));
+  ASSERT_TRUE(db);
+  const std::string csv = testing::TempDir() + "/plants_groups.csv";
+  std::ofstream(csv) << "id,group\nG1,drought\nG2,drought\nC1,control\n";
+  ASSERT_TRUE((*db)->ImportPlantsCsv(csv));
+  sched::Schedule s;
+  s.name = "monday drought";
+  s.weekday = 1;
+  s.plants = {"C1", "G2"};
+  s.groups = {"drought"};
+  ASSERT_TRUE((*db)->AddSchedule(s));
+  ASSERT_TRUE((*db)->AddPlant({"G3", "", "", "", "", "", "V1", "drought"})) << "a plant joins the group after the schedule";
+  auto stored = (*db)->ListSchedules();
+  ASSERT_TRUE(stored && stored->size() == 1u);
+  EXPECT_EQ((*stored)[0].groups, std::vector<std::string>{"drought"});
+  auto plants = (*db)->ScheduledPlants((*stored)[0]);
+  ASSERT_TRUE(plants);
+  EXPECT_EQ(*plants, (std::vector<std::string>{"C1", "G2", "G1", "G3"})) << "named plants first, then members, each once";
+
+  sched::Schedule typo = s;
+  typo.plants.clear();
+  typo.groups = {"droght"};
+  auto refused = (*db)->AddSchedule(typo);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().message, "no plant is in group 'droght' (set it with `phenorig plants add --group`)");
 }
 
 TEST(Database, AfterARestartInterruptedScansFailAndRunningJobsRunAgainOnce) {

@@ -54,7 +54,7 @@ TEST_F(ScheduleTest, BadSchedulesAreNamed) {
   EXPECT_FALSE(ParseTimeOfDay("9h00"));
   EXPECT_FALSE(ParseTimeOfDay("24:00"));
   Schedule s;
-  EXPECT_EQ(Check(s).error().message, "a schedule needs at least one plant");
+  EXPECT_EQ(Check(s).error().message, "a schedule needs at least one plant or plant group");
   s.plants = {"P1"};
   EXPECT_EQ(Check(s).error().message, "give a weekday and time, or a one-off time");
   s.once_local = "14/12/2026 09:00";

@@ -26,6 +26,19 @@ components:
         pot: {type: string}
         sowing_date: {type: string, example: "2026-11-02"}
         stage: {type: string, example: V3}
+        group: {type: string, example: drought-2027, description: trial group; schedules can name it}
+    Schedule:
+      type: object
+      description: A weekly slot (weekly + at) or a one-off (once), for plants, groups, or both.
+      properties:
+        id: {type: integer, readOnly: true}
+        name: {type: string}
+        plants: {type: array, items: {type: string}}
+        groups: {type: array, items: {type: string}, description: resolved to their members when each slot comes due}
+        weekly: {type: string, enum: [sun, mon, tue, wed, thu, fri, sat]}
+        at: {type: string, example: "09:00", description: local time of day}
+        once: {type: string, example: "2027-01-04T09:00", description: local time}
+        checked_utc: {type: string, readOnly: true}
     Scan:
       type: object
       properties:
@@ -70,7 +83,7 @@ paths:
         "400": {description: malformed, or already registered, content: {application/json: {schema: {$ref: "#/components/schemas/Error"}}}}
   /api/plants/import:
     post:
-      summary: Register plants from CSV (header id,barcode,genotype,treatment,pot,sowing_date,stage); all or none.
+      summary: Register plants from CSV (header id,barcode,genotype,treatment,pot,sowing_date,stage,group); all or none.
       requestBody: {content: {text/csv: {schema: {type: string}}}}
       responses:
         "201": {description: "{imported: N}"}
@@ -120,6 +133,26 @@ paths:
         - {name: to, in: query, schema: {type: string}}
         - {name: format, in: query, schema: {type: string, enum: [json, csv]}}
       responses: {"200": {description: rows}}
+  /api/schedules:
+    get:
+      summary: The schedules.
+      responses: {"200": {description: schedules, content: {application/json: {schema: {type: array, items: {$ref: "#/components/schemas/Schedule"}}}}}}
+    post:
+      summary: Add a schedule; each slot that comes due makes a waiting scan per plant.
+      requestBody: {content: {application/json: {schema: {$ref: "#/components/schemas/Schedule"}}}}
+      responses:
+        "201": {description: "{id}"}
+        "400": {description: "malformed, an unknown plant, an empty group, or a bad time", content: {application/json: {schema: {$ref: "#/components/schemas/Error"}}}}
+  /api/schedules/{id}:
+    delete:
+      summary: Remove a schedule (scans it already made stay).
+      parameters: [{name: id, in: path, required: true, schema: {type: integer}}]
+      responses: {"200": {description: removed}, "404": {description: no such schedule}}
+  /api/barcode:
+    post:
+      summary: A barcode was read (the plant is on the table); serves its waiting scan or starts one.
+      requestBody: {content: {application/json: {schema: {type: object, required: [code], properties: {code: {type: string}}}}}}
+      responses: {"202": {description: "{id, state}"}, "404": {description: unknown barcode}}
   /api/events:
     get:
       summary: Server-Sent Events, one JSON object per event (scan states, turn progress, jobs).

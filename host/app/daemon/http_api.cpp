@@ -37,7 +37,7 @@ int StatusFor(const Error& e) {
 
 json PlantJson(const store::Plant& p) {
   return {{"id", p.id}, {"barcode", p.barcode}, {"genotype", p.genotype}, {"treatment", p.treatment},
-          {"pot", p.pot}, {"sowing_date", p.sowing_date}, {"stage", p.stage}};
+          {"pot", p.pot}, {"sowing_date", p.sowing_date}, {"stage", p.stage}, {"group", p.group}};
 }
 
 json ScanJson(const store::ScanRecord& s) {
@@ -93,7 +93,7 @@ void InstallRoutes(httplib::Server& server, RigService& service, const std::stri
     store::Plant p;
     try {
       p = {Field(*body, "id"), Field(*body, "barcode"), Field(*body, "genotype"), Field(*body, "treatment"),
-           Field(*body, "pot"), Field(*body, "sowing_date"), Field(*body, "stage")};
+           Field(*body, "pot"), Field(*body, "sowing_date"), Field(*body, "stage"), Field(*body, "group")};
     } catch (const json::exception& e) {
       return SendError(res, 400, e.what());
     }
@@ -182,7 +182,7 @@ void InstallRoutes(httplib::Server& server, RigService& service, const std::stri
       char at[8];
       std::snprintf(at, sizeof at, "%02d:%02d", sc.minute_of_day / 60, sc.minute_of_day % 60);
       static const char* days[] = {"sun", "mon", "tue", "wed", "thu", "fri", "sat"};
-      json j = {{"id", sc.id}, {"name", sc.name}, {"plants", sc.plants}, {"checked_utc", sc.checked_utc}};
+      json j = {{"id", sc.id}, {"name", sc.name}, {"plants", sc.plants}, {"groups", sc.groups}, {"checked_utc", sc.checked_utc}};
       if (sc.weekday >= 0) j["weekly"] = days[sc.weekday], j["at"] = at;
       else j["once"] = sc.once_local;
       out.push_back(j);
@@ -195,9 +195,11 @@ void InstallRoutes(httplib::Server& server, RigService& service, const std::stri
     sched::Schedule sc;
     try {
       sc.name = Field(*body, "name");
-      if (!body->contains("plants") || !(*body)["plants"].is_array())
-        return SendError(res, 400, "'plants' must be a list of plant ids");
-      for (const auto& p : (*body)["plants"]) sc.plants.push_back(p.get<std::string>());
+      for (const char* key : {"plants", "groups"}) {
+        if (!body->contains(key)) continue;
+        if (!(*body)[key].is_array()) return SendError(res, 400, std::string("'") + key + "' must be a list of names");
+        for (const auto& name : (*body)[key]) (key[0] == 'p' ? sc.plants : sc.groups).push_back(name.get<std::string>());
+      }
       const std::string weekly = Field(*body, "weekly"), at = Field(*body, "at");
       sc.once_local = Field(*body, "once");
       if (!weekly.empty()) {

@@ -115,9 +115,11 @@ void RigService::CheckSchedules() {
   if (!schedules) return;
   for (const auto& s : *schedules) {
     const std::time_t from = sched::ParseUtcIso(s.checked_utc).value_or(now);
+    auto plants = db_->ScheduledPlants(s);
+    if (!plants) continue;  // the store's error; the slot stays unchecked and is tried again
     for (std::time_t slot : sched::SlotsBetween(s, from, now)) {
       const std::string when = sched::UtcIso(slot);
-      for (const auto& p : s.plants) {
+      for (const auto& p : *plants) {
         auto plant = db_->FindPlant(p);
         if (!plant || !*plant) continue;
         const std::string stage = (*plant)->stage.empty() ? "V3" : (*plant)->stage;
