@@ -53,7 +53,8 @@ target_link_libraries(phenorig PRIVATE phenorig_rig phenorig_plc phenorig_traits
   nlohmann_json::nlohmann_json)
 
 # phenorigd: the daemon.
-add_library(phenorig_daemon STATIC app/daemon/rig_service.cpp app/daemon/http_api.cpp app/daemon/barcode_reader.cpp)
+add_library(phenorig_daemon STATIC app/daemon/rig_service.cpp app/daemon/http_api.cpp app/daemon/barcode_reader.cpp
+            app/daemon/barcode_decoder.cpp)
 target_include_directories(phenorig_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
 target_link_libraries(phenorig_daemon PUBLIC phenorig_acquire phenorig_recon phenorig_store phenorig_traits
   nlohmann_json::nlohmann_json Threads::Threads PkgConfig::HTTPLIB)

@@ -32,7 +32,13 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "colmap", "none"}))
       ->capture_default_str();
   std::string barcode_device;
-  app.add_option("--barcode-device", barcode_device, "Serial barcode reader (e.g. /dev/ttyACM0): each code read starts that plant's scan");
+  app.add_option("--barcode-device", barcode_device,
+                 "Barcode reader: serial (e.g. /dev/ttyACM0) or keyboard wedge (/dev/input/by-id/...-event-kbd); "
+                 "each code read serves that plant's waiting scan, or starts one");
+  std::string barcode_kind = "auto";
+  app.add_option("--barcode-kind", barcode_kind, "auto (keyboard under /dev/input/, else serial), serial, or keyboard")
+      ->check(CLI::IsMember({"auto", "serial", "keyboard"}))
+      ->capture_default_str();
   app.add_option("--schedule-tick-s", options.schedule_tick_s, "How often schedules are checked for due slots")
       ->capture_default_str();
   app.add_option("--missed-after-s", options.missed_after_s,
@@ -93,7 +99,7 @@ int main(int argc, char** argv) {
   if (!barcode_device.empty()) {
     auto* svc = service->get();
     auto reader = daemon::BarcodeReader::Start(
-        barcode_device,
+        barcode_device, *daemon::ParseReaderKind(barcode_kind),
         [svc](const std::string& code) {
           auto id = svc->PlantPlaced(code);
           if (id) std::cerr << "<6>phenorigd: barcode " << code << ": scan " << *id << " queued\n";

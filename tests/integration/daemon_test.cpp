@@ -4,10 +4,14 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include <linux/input.h>
+#include <sys/stat.h>
+
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <optional>
 #include <regex>
 
@@ -162,16 +166,14 @@ TEST(DaemonApi, ADueSlotWaitsForItsPlantAndAnUnservedOneIsReportedMissed) {
   EXPECT_EQ(c.Delete("/api/schedules/1")->status, 404);
 }
 
-TEST(DaemonApi, ACodeFromTheSerialBarcodeReaderServesItsPlantsWaitingScan) {
-  const std::string dir = TempDir("barcode");
-  if (std::system("command -v socat > /dev/null") != 0) GTEST_SKIP() << "socat is not installed (tools/install-deps.sh)";
-  // A pty pair stands in for the reader's serial line: the daemon reads one end, we type at the other.
-  const std::string reader = dir + "/reader", keyboard = dir + "/scanner";
-  testing::ChildProcess pty({"/usr/bin/socat", "pty,raw,echo=0,link=" + reader, "pty,raw,echo=0,link=" + keyboard});
-  for (int i = 0; i < 50 && !(fs::exists(reader) && fs::exists(keyboard)); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  ASSERT_TRUE(fs::exists(reader));
-  Daemon d(RigFile(dir, 15637), dir + "/data", 18768, {"--barcode-device", reader, "--schedule-tick-s", "0.2"});
+// A scheduled scan of P7 waits; `send_code` makes the reader read P7's barcode; the waiting scan
+// must leave the queue (it starts, and fails at once here: there is no rig).
+void ExpectTheReadCodeServesTheWaitingScan(const std::string& dir, int modbus_port, int http_port,
+                                           const std::vector<std::string>& reader_args,
+                                           const std::function<void(const std::string& code)>& send_code) {
+  std::vector<std::string> args = reader_args;
+  args.insert(args.end(), {"--schedule-tick-s", "0.2"});
+  Daemon d(RigFile(dir, modbus_port), dir + "/data", http_port, args);
   httplib::Client c(d.url());
   ASSERT_EQ(c.Post("/api/plants", R"({"id": "P7", "barcode": "4006381333931"})", "application/json")->status, 201);
   ASSERT_EQ(c.Post("/api/schedules", json{{"plants", {"P7"}}, {"once", LocalIn(1)}}.dump(), "application/json")->status, 201);
@@ -183,17 +185,52 @@ TEST(DaemonApi, ACodeFromTheSerialBarcodeReaderServesItsPlantsWaitingScan) {
   }
   ASSERT_EQ(status["waiting_scans"].size(), 1u) << status.dump();
   const int64_t waiting = status["waiting_scans"][0]["id"];
-  {
-    std::ofstream scanner(keyboard);
-    scanner << "4006381333931\r\n" << std::flush;  // what a reader sends: the code, CR LF
-  }
-  // The waiting scan leaves the queue: it starts (and fails at once here: there is no rig).
+  send_code("4006381333931");
   std::string state = "waiting";
   for (int i = 0; i < 50 && state == "waiting"; ++i) {
     state = json::parse(c.Get("/api/scans/" + std::to_string(waiting))->body)["state"];
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   EXPECT_NE(state, "waiting") << "the code was read and served the plant's waiting scan";
+}
+
+TEST(DaemonApi, ACodeFromTheSerialBarcodeReaderServesItsPlantsWaitingScan) {
+  const std::string dir = TempDir("barcode");
+  if (std::system("command -v socat > /dev/null") != 0) GTEST_SKIP() << "socat is not installed (tools/install-deps.sh)";
+  // A pty pair stands in for the reader's serial line: the daemon reads one end, we type at the other.
+  const std::string reader = dir + "/reader", scanner = dir + "/scanner";
+  testing::ChildProcess pty({"/usr/bin/socat", "pty,raw,echo=0,link=" + reader, "pty,raw,echo=0,link=" + scanner});
+  for (int i = 0; i < 50 && !(fs::exists(reader) && fs::exists(scanner)); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(fs::exists(reader));
+  ExpectTheReadCodeServesTheWaitingScan(dir, 15637, 18768, {"--barcode-device", reader}, [&](const std::string& code) {
+    std::ofstream(scanner) << code << "\r\n" << std::flush;  // what a serial reader sends: the code, CR LF
+  });
+}
+
+TEST(DaemonApi, ACodeFromAKeyboardWedgeReaderServesItsPlantsWaitingScan) {
+  const std::string dir = TempDir("barcode_kbd");
+  // A FIFO stands in for /dev/input/eventN: the same input_event records a USB HID reader makes.
+  const std::string reader = dir + "/event-kbd";
+  ASSERT_EQ(mkfifo(reader.c_str(), 0600), 0);
+  ExpectTheReadCodeServesTheWaitingScan(dir, 15638, 18769, {"--barcode-device", reader, "--barcode-kind", "keyboard"},
+                                        [&](const std::string& code) {
+    std::vector<input_event> events;
+    auto key = [&](unsigned k, int value) {
+      input_event e{};
+      e.type = EV_KEY, e.code = static_cast<__u16>(k), e.value = value;
+      input_event syn{};
+      events.push_back(e);
+      events.push_back(syn);
+    };
+    for (char ch : code) {
+      const unsigned k = ch == '0' ? KEY_0 : KEY_1 + (ch - '1');  // the code is digits
+      key(k, 1), key(k, 0);
+    }
+    key(KEY_ENTER, 1), key(KEY_ENTER, 0);
+    std::ofstream fifo(reader, std::ios::binary);
+    fifo.write(reinterpret_cast<const char*>(events.data()), static_cast<std::streamsize>(events.size() * sizeof(input_event)));
+  });
 }
 
 // Runs the phenorig CLI against the daemon; its standard output.
