@@ -1,6 +1,7 @@
 #include "atomic_file.hpp"
 
 #include <fcntl.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -72,6 +73,12 @@ Result<void> WriteFileAtomically(const std::string& path, std::string_view bytes
     return Fail(ErrorCode::kIo, path + ": " + ec.message());
   }
   return SyncFolderOf(path);
+}
+
+Result<unsigned long long> FreeBytes(const std::string& folder) {
+  struct statvfs st {};
+  if (statvfs(folder.c_str(), &st) != 0) return Fail(ErrorCode::kIo, folder + ": " + std::strerror(errno));
+  return static_cast<unsigned long long>(st.f_bavail) * st.f_frsize;
 }
 
 }  // namespace phenorig

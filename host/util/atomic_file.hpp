@@ -16,4 +16,7 @@ Result<void> CommitTempFile(const std::string& tmp, const std::string& path);
 // and the error names the path and the reason.
 Result<void> WriteFileAtomically(const std::string& path, std::string_view bytes);
 
+// Bytes free to an unprivileged writer on the filesystem holding `folder`.
+Result<unsigned long long> FreeBytes(const std::string& folder);
+
 }  // namespace phenorig

@@ -23,7 +23,7 @@ gtest_discover_tests(camera_tests TEST_PREFIX "integration." DISCOVERY_TIMEOUT 3
 
 # phenorigd and rig-sim as processes; rig-sim's camera takes the loopback's GVCP port.
 add_executable(daemon_tests daemon_test.cpp)
-target_link_libraries(daemon_tests PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(daemon_tests PRIVATE SQLite::SQLite3 PkgConfig::HTTPLIB nlohmann_json::nlohmann_json GTest::gtest_main)
 target_include_directories(daemon_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
 target_compile_definitions(daemon_tests PRIVATE PHENORIG_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
                                                 PHENORIG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

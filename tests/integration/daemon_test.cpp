@@ -4,8 +4,12 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
 #include <linux/input.h>
+#include <sqlite3.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <ctime>
@@ -263,7 +267,8 @@ struct RigSimProcess {
 TEST(DaemonScan, ScansReconstructsAndMeasuresAPlantThroughTheCli) {
   const std::string dir = TempDir("scan");
   const std::string rig = RigFile(dir, 15633);
-  RigSimProcess sim(rig, dir + "/truth.json");
+  // The camera misses the 12th trigger: the daemon must re-shoot that angle and still store 36.
+  RigSimProcess sim(rig, dir + "/truth.json", {"--drop-pulse", "12"});
   Daemon d(rig, dir + "/data", 18763);
   int rc = 0;
   Cli(d, "plants add soy-1 --genotype W82 --stage V5", &rc);
@@ -277,7 +282,13 @@ TEST(DaemonScan, ScansReconstructsAndMeasuresAPlantThroughTheCli) {
   const json truth = json::parse(in);
   // The e2e test's tolerance for height (the hull's lens over the top leaflets): 8 mm.
   EXPECT_NEAR(scan["traits"]["plant_height_m"].get<double>(), truth["plant_height_m"].get<double>(), 0.008);
-  EXPECT_TRUE(fs::exists(dir + "/data/" + scan["folder"].get<std::string>() + "/scan.json"));
+  std::ifstream record(dir + "/data/" + scan["folder"].get<std::string>() + "/scan.json");
+  ASSERT_TRUE(record.good());
+  const json recorded = json::parse(record);
+  std::vector<int> reshot;
+  for (const auto& f : recorded["frames"])
+    if (f["reshot"].get<bool>()) reshot.push_back(f["index"].get<int>());
+  EXPECT_EQ(reshot, std::vector<int>{11}) << "the dropped frame (pulse 12, index 11) was re-shot, and only it";
   const std::string csv = Cli(d, "export traits --plant soy-1", &rc);
   EXPECT_EQ(rc, 0);
   EXPECT_NE(csv.find(",soy-1,W82,"), std::string::npos) << csv.substr(0, 200);
@@ -360,6 +371,88 @@ TEST(DaemonScan, AModbusLinkThatDropsMidTurnFailsTheScanKeepsItsFramesAndARescan
   const std::string again = Cli(d, "scan --plant soy-3 --wait --json", &rc);
   ASSERT_EQ(rc, 0) << again;
   EXPECT_EQ(json::parse(again)["state"], "stored");
+}
+
+// A filesystem of its own for the data folder, so filling it fills nothing else; unmounted after.
+struct SmallFilesystem {
+  std::string path;
+  bool mounted = false;
+  SmallFilesystem(const std::string& p, int mib) : path(p) {
+    fs::create_directories(path);
+    const std::string cmd = "mount -t tmpfs -o size=" + std::to_string(mib) + "m tmpfs " + path + " 2>/dev/null";
+    mounted = std::system(cmd.c_str()) == 0;
+  }
+  ~SmallFilesystem() {
+    if (mounted) std::system(("umount -l " + path).c_str());
+  }
+};
+
+std::string WaitForScan(httplib::Client& c, int64_t id, const std::function<bool(const json&)>& done, int timeout_s) {
+  json scan;
+  for (int i = 0; i < timeout_s * 10; ++i) {
+    if (auto r = c.Get("/api/scans/" + std::to_string(id))) {
+      scan = json::parse(r->body);
+      if (done(scan)) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return scan.dump();
+}
+
+TEST(DaemonScan, ADiskThatFillsMidScanFailsItClearlyAndTheDatabaseStaysWhole) {
+  const std::string dir = TempDir("diskfull");
+  // 200 MiB holds a 36-frame turn by the daemon's own estimate (36 x 1280 x 1024 x 3 + 16 MiB).
+  SmallFilesystem data(dir + "/data", 200);
+  if (!data.mounted) GTEST_SKIP() << "cannot mount a tmpfs here (needs root with CAP_SYS_ADMIN)";
+  const std::string rig = RigFile(dir, 15639);
+  RigSimProcess sim(rig, dir + "/truth.json");
+  Daemon d(rig, data.path, 18770);
+  httplib::Client c(d.url());
+  ASSERT_EQ(c.Post("/api/plants", R"({"id": "full-1", "genotype": "W82", "stage": "V5"})", "application/json")->status, 201);
+  auto started = c.Post("/api/scans", R"({"plant": "full-1"})", "application/json");
+  ASSERT_EQ(started->status, 202);
+  const int64_t id = json::parse(started->body)["id"];
+  WaitForScan(c, id, [](const json& s) { return s["state"] == "acquiring"; }, 30);
+  // Something else takes the disk while the table turns: 3 MiB stay free, about two frames.
+  {
+    const int fd = open((data.path + "/filler").c_str(), O_WRONLY | O_CREAT, 0644);
+    ASSERT_GE(fd, 0);
+    struct statvfs st {};
+    ASSERT_EQ(statvfs(data.path.c_str(), &st), 0);
+    ASSERT_EQ(posix_fallocate(fd, 0, static_cast<off_t>(st.f_bavail * st.f_frsize) - (3 << 20)), 0);
+    close(fd);
+  }
+  const json failed = json::parse(WaitForScan(c, id, [](const json& s) { return s["state"] == "failed" || s["state"] == "stored"; }, 120));
+  EXPECT_EQ(failed["state"], "failed") << "a scan whose frames could not all be written is never stored";
+  EXPECT_NE(failed["reason"].get<std::string>().find("No space left on device"), std::string::npos) << failed["reason"];
+  EXPECT_NE(failed["reason"].get<std::string>().find("images/"), std::string::npos) << "the message names the file";
+  // No temporary file is left behind to be mistaken for a frame.
+  for (const auto& e : fs::recursive_directory_iterator(data.path + "/scans"))
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  EXPECT_TRUE(json::parse(c.Get("/api/jobs")->body).empty()) << "no reconstruction is queued for it";
+
+  // The next scan is refused before the table turns, saying how much space it needs.
+  auto next = c.Post("/api/scans", R"({"plant": "full-1"})", "application/json");
+  ASSERT_EQ(next->status, 202);
+  const json refused = json::parse(WaitForScan(c, json::parse(next->body)["id"], [](const json& s) { return s["state"] == "failed"; }, 10));
+  EXPECT_NE(refused["reason"].get<std::string>().find("MiB free; a scan of 36 frames needs up to"), std::string::npos) << refused;
+
+  // The database is whole, and what it held is all there: checked by SQLite itself.
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open_v2((data.path + "/database.sqlite").c_str(), &raw, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  auto one = [&](const char* sql) {
+    sqlite3_stmt* q = nullptr;
+    std::string out;
+    if (sqlite3_prepare_v2(raw, sql, -1, &q, nullptr) == SQLITE_OK && sqlite3_step(q) == SQLITE_ROW)
+      out = reinterpret_cast<const char*>(sqlite3_column_text(q, 0));
+    sqlite3_finalize(q);
+    return out;
+  };
+  EXPECT_EQ(one("PRAGMA integrity_check"), "ok");
+  EXPECT_EQ(one("SELECT genotype FROM plants WHERE id = 'full-1'"), "W82");
+  EXPECT_EQ(one("SELECT count(*) FROM scans WHERE state = 'stored'"), "0");
+  EXPECT_EQ(one("SELECT count(*) FROM scans WHERE state = 'failed'"), "2");
+  sqlite3_close(raw);
 }
 
 }  // namespace

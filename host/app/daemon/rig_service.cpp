@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <iostream>
 
 #include "acquire/rig_devices.hpp"
 #include "acquire/scan_writer.hpp"
@@ -10,6 +11,7 @@
 #include "store/scan_folder.hpp"
 #include "traits/io/cloud_io.hpp"
 #include "traits/measure/canopy_parameters.hpp"
+#include "util/atomic_file.hpp"
 
 namespace phenorig::daemon {
 namespace fs = std::filesystem;
@@ -227,7 +229,13 @@ void RigService::ScanLoop() {
 void RigService::RunScan(int64_t id) {
   auto set_state = [&](store::ScanState state, const std::string& reason = "", int taken = -1) {
     std::lock_guard<std::mutex> db_lock(db_mutex_);
-    if (auto ok = db_->SetScanState(id, state, reason, taken); !ok) return false;
+    if (auto ok = db_->SetScanState(id, state, reason, taken); !ok) {
+      // The store itself failed (a full disk, say): the record keeps its last state, and a restart
+      // marks an unfinished scan failed. Say so where the operator looks.
+      std::cerr << "<3>phenorigd: scan " << id << ": cannot record '" << store::ScanStateName(state)
+                << (reason.empty() ? "" : " (" + reason + ")") << "': " << ok.error().message << "\n";
+      return false;
+    }
     {
       std::lock_guard<std::mutex> lock(mutex_);
       current_progress_["state"] = store::ScanStateName(state);
@@ -245,6 +253,19 @@ void RigService::RunScan(int64_t id) {
   const std::string folder_rel =
       (fs::path("scans") / scan.plant_id / (scan.created_utc.substr(0, 10) + "_" + std::to_string(id))).string();
   const std::string folder = (fs::path(options_.data_dir) / folder_rel).string();
+
+  // Frames that cannot be stored are not worth turning the plant for: refuse before homing when
+  // the data folder cannot hold the turn uncompressed (PNG is smaller; the margin is the store's).
+  {
+    const unsigned long long needed = static_cast<unsigned long long>(scan.images_planned) * options_.rig.camera.width *
+                                          options_.rig.camera.height * 3 + (16ull << 20);
+    auto free_bytes = FreeBytes(options_.data_dir);
+    if (free_bytes && *free_bytes < needed)
+      return (void)set_state(store::ScanState::kFailed,
+                             "the data folder " + options_.data_dir + " has " + std::to_string(*free_bytes >> 20) +
+                                 " MiB free; a scan of " + std::to_string(scan.images_planned) + " frames needs up to " +
+                                 std::to_string(needed >> 20) + " MiB (free some space, then scan again)");
+  }
 
   set_state(store::ScanState::kHoming);
   auto table = acquire::ConnectTurntable(options_.rig);
