@@ -16,7 +16,7 @@ packages=(
   libcamera-dev                                 # Raspberry Pi class cameras (V4L2 comes with the kernel headers)
   clang libclang-rt-14-dev                      # libFuzzer and the sanitizers
   gcc-arm-none-eabi libnewlib-arm-none-eabi     # the Cortex-M image
-  mbpoll python3-pymodbus socat                 # peers and the RTU pty pair
+  mbpoll python3-pymodbus socat wrk             # peers, the RTU pty pair, the API load test
 )
 missing=()
 for p in "${packages[@]}"; do

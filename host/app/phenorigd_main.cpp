@@ -113,6 +113,12 @@ int main(int argc, char** argv) {
     barcode = std::move(*reader);
   }
   httplib::Server server;
+  // Each keep-alive connection and each /api/events subscriber holds a worker while it is open;
+  // httplib's default (8 on a small machine) lets a few dashboards starve the operator's CLI.
+  server.new_task_queue = [] { return new httplib::ThreadPool(32); };
+  // httplib writes a response's headers and body separately; with Nagle's algorithm on, the body
+  // waits for the client's delayed ACK (40 ms on Linux): 90 requests a second per 4 connections.
+  server.set_tcp_nodelay(true);
   daemon::InstallRoutes(server, **service, token);
   if (!server.bind_to_port(host, port)) {
     std::cerr << "<3>phenorigd: cannot listen on " << listen << " (in use, or not this machine's address)\n";
