@@ -36,7 +36,7 @@ target_link_libraries(phenorig_store PUBLIC phenorig_rig phenorig_util nlohmann_
 
 # Acquisition: a turn of the table with the camera on its trigger line, frames paired with pulses,
 # written into a scan folder.
-add_library(phenorig_acquire STATIC acquire/frame_pairing.cpp acquire/turn_acquisition.cpp acquire/scan_writer.cpp
+add_library(phenorig_acquire STATIC acquire/frame_png.cpp acquire/frame_pairing.cpp acquire/turn_acquisition.cpp acquire/scan_writer.cpp
   acquire/rig_devices.cpp)
 target_link_libraries(phenorig_acquire PUBLIC phenorig_camera phenorig_plc phenorig_rig phenorig_store
   PRIVATE opencv_imgcodecs opencv_imgproc)

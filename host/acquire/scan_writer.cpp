@@ -1,10 +1,8 @@
 #include "scan_writer.hpp"
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <filesystem>
 
+#include "frame_png.hpp"
 #include "util/atomic_file.hpp"
 
 namespace phenorig::acquire {
@@ -12,13 +10,15 @@ namespace fs = std::filesystem;
 
 namespace {
 
-Result<void> WritePng(const std::string& path, const camera::Frame& f) {
-  cv::Mat rgb(f.height, f.width, CV_8UC3, const_cast<uint8_t*>(f.rgb.data()));
-  cv::Mat bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  std::vector<uint8_t> png;
-  if (!cv::imencode(".png", bgr, png, {cv::IMWRITE_PNG_COMPRESSION, 1}))
-    return Fail(ErrorCode::kIo, path + ": cannot encode the frame as PNG");
+// The frame's PNG made during the turn where there is one (see FrameCollector), else now.
+Result<void> WritePng(const std::string& path, const TakenFrame& t) {
+  std::vector<uint8_t> encoded;
+  if (t.png.empty()) {
+    auto png = EncodePng(t.frame);
+    if (!png) return Fail(png.error().code, path + ": " + png.error().message);
+    encoded = std::move(*png);
+  }
+  const std::vector<uint8_t>& png = t.png.empty() ? encoded : t.png;
   return WriteFileAtomically(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
 }
 
@@ -53,7 +53,7 @@ Result<void> WriteScanFolder(const std::string& dir, const TurnResult& turn, con
   nlohmann::json frames = nlohmann::json::array();
   for (const TakenFrame& t : turn.frames) {
     const std::string file = store::FrameFileName(t.index, t.angle_deg);
-    if (auto ok = WritePng((fs::path(dir) / file).string(), t.frame); !ok) return ok;
+    if (auto ok = WritePng((fs::path(dir) / file).string(), t); !ok) return ok;
     frames.push_back({{"file", file}, {"index", t.index}, {"angle_deg", t.angle_deg},
                       {"trigger_time_s", t.trigger_time_s}, {"position_steps", t.position_steps},
                       {"frame_id", t.frame.frame_id}, {"device_timestamp_ns", t.frame.device_timestamp_ns},
@@ -66,7 +66,8 @@ Result<void> WriteScanFolder(const std::string& dir, const TurnResult& turn, con
     log.push_back({{"index", p.index}, {"angle_deg", p.angle_deg}, {"position_steps", p.position_steps}, {"time_us", p.time_us}});
   j["trigger_log"] = log;
   j["pairing"] = {{"clock_rate", turn.clock_rate}, {"worst_residual_s", turn.worst_residual_s},
-                  {"extra_frames", turn.extra_frames}, {"reshot", turn.reshot}};
+                  {"extra_frames", turn.extra_frames}, {"incomplete_frames", turn.incomplete_frames},
+                  {"reshot", turn.reshot}};
   j["timings_s"] = {{"turn", turn.turn_s}, {"reshoot", turn.reshoot_s}};
   if (!turn.failure.empty()) j["failure"] = turn.failure;
   return WriteFileAtomically((fs::path(dir) / "scan.json").string(), j.dump(2) + "\n");

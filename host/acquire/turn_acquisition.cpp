@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <condition_variable>
 #include <mutex>
 #include <optional>
 #include <thread>
 
 #include "frame_pairing.hpp"
+#include "frame_png.hpp"
 
 namespace phenorig::acquire {
 namespace {
@@ -23,19 +25,24 @@ double FrameTimeS(const camera::Frame& f) {
 }
 
 // Collects frames on its own thread while the turn runs, so the Modbus client keeps polling
-// (and feeding the controller's watchdog) on the caller's.
+// (and feeding the controller's watchdog) on the caller's. A second thread encodes each frame as
+// PNG as it comes: the CPU is idle between triggers, and the scan folder is then written in
+// moments after the last frame instead of seconds.
 class FrameCollector {
  public:
   explicit FrameCollector(camera::Camera& camera) : camera_(camera) {}
   ~FrameCollector() { Finish(std::chrono::milliseconds(0), 0); }
 
   void Start() {
+    encoder_ = std::thread([this] { EncodeLoop(); });
     thread_ = std::thread([this] {
       while (!stop_) {
         auto f = camera_.Grab(std::chrono::milliseconds(200));
         if (f) {
           std::lock_guard<std::mutex> lock(mutex_);
           frames_.push_back(std::move(*f));
+          pngs_.emplace_back();
+          arrived_.notify_one();
           continue;
         }
         if (f.error().code == ErrorCode::kConnection) {  // the camera is gone
@@ -43,7 +50,8 @@ class FrameCollector {
           error_ = f.error().message;
           return;
         }
-        // A timeout (nothing triggered) or an incomplete frame (counted as missing): go on.
+        // A timeout (nothing triggered) or an incomplete frame (its angle goes missing): go on.
+        if (f.error().code == ErrorCode::kProtocol) ++incomplete_;
       }
     });
   }
@@ -54,6 +62,12 @@ class FrameCollector {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     stop_ = true;
     if (thread_.joinable()) thread_.join();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      encoder_stop_ = true;  // after encoding what has come
+      arrived_.notify_one();
+    }
+    if (encoder_.joinable()) encoder_.join();
   }
   size_t count() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -63,17 +77,43 @@ class FrameCollector {
     std::lock_guard<std::mutex> lock(mutex_);
     return error_;
   }
+  // After Finish(): the frames in arrival order, and their PNGs (empty where encoding failed).
   std::vector<camera::Frame> Take() {
     std::lock_guard<std::mutex> lock(mutex_);
     return std::move(frames_);
   }
+  int incomplete() const { return incomplete_; }
+  std::vector<std::vector<uint8_t>> TakePngs() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return std::move(pngs_);
+  }
 
  private:
+  void EncodeLoop() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      arrived_.wait(lock, [&] { return encoder_stop_ || encoded_ < frames_.size(); });
+      if (encoded_ == frames_.size()) return;  // stopped, and nothing left
+      const size_t k = encoded_++;
+      // Copied under the lock: the grabber's push_back may move the vector's elements.
+      const camera::Frame frame = frames_[k];
+      lock.unlock();
+      auto png = EncodePng(frame);
+      lock.lock();
+      if (png) pngs_[k] = std::move(*png);
+    }
+  }
+
   camera::Camera& camera_;
-  std::thread thread_;
+  std::thread thread_, encoder_;
   std::atomic<bool> stop_{false};
+  std::atomic<int> incomplete_{0};
   std::mutex mutex_;
+  std::condition_variable arrived_;
   std::vector<camera::Frame> frames_;
+  std::vector<std::vector<uint8_t>> pngs_;
+  size_t encoded_ = 0;
+  bool encoder_stop_ = false;
   std::string error_;
 };
 
@@ -196,6 +236,7 @@ Result<TurnResult> AcquireTurn(camera::Camera& camera, plc::TurntableClient& tab
   collector.Finish(o.frame_timeout, static_cast<size_t>(o.images));
   result.turn_s = Seconds(turn_start);
   std::vector<camera::Frame> frames = collector.Take();
+  std::vector<std::vector<uint8_t>> pngs = collector.TakePngs();
   if (!idle) result.failure = idle.error().message;
   if (cancelled) result.failure = "cancelled";
   if (result.failure.empty() && !collector.error().empty()) result.failure = collector.error();
@@ -211,12 +252,13 @@ Result<TurnResult> AcquireTurn(camera::Camera& camera, plc::TurntableClient& tab
   result.clock_rate = pairing.clock_rate;
   result.worst_residual_s = pairing.worst_residual_s;
   result.extra_frames = static_cast<int>(pairing.extra_frames.size());
+  result.incomplete_frames = collector.incomplete();
   for (size_t j = 0; j < result.log.size(); ++j) {
     const plc::TriggerPulse& p = result.log[j];
     const int frame = pairing.frame_of_pulse[j];
     if (frame < 0 || p.index >= static_cast<uint32_t>(o.images)) continue;
     result.frames.push_back({std::move(frames[frame]), static_cast<int>(p.index), p.angle_deg, p.time_us * 1e-6,
-                             p.position_steps, false});
+                             p.position_steps, false, std::move(pngs[frame])});
   }
 
   // Stop-and-shoot the planned angles that have no frame (lost frames, or pulses never fired

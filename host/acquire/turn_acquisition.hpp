@@ -38,6 +38,7 @@ struct TakenFrame {
   double trigger_time_s = 0;   // controller clock
   int32_t position_steps = 0;
   bool reshot = false;         // taken by stop-and-shoot after the turn
+  std::vector<uint8_t> png;    // the frame as PNG, encoded while the table turned; empty: not yet
 };
 
 struct TurnProgress {
@@ -51,6 +52,7 @@ struct TurnResult {
   std::vector<plc::TriggerPulse> log;      // the controller's pulses, reshoots included
   std::vector<int> missing;                // plan indices without a frame at the end
   int reshot = 0, extra_frames = 0;
+  int incomplete_frames = 0;   // frames the camera sent that did not arrive whole
   double clock_rate = 1, worst_residual_s = 0;
   double turn_s = 0, reshoot_s = 0;        // wall-clock time of each stage
   std::string failure;                     // set when the turn ended early; frames taken are kept

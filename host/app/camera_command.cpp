@@ -5,12 +5,11 @@
 #include <iostream>
 #include <memory>
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
+#include "acquire/frame_png.hpp"
 #include "camera/open_camera.hpp"
 #include "camera/sim/sim_gige_camera.hpp"
 #include "rig/rig_file.hpp"
+#include "util/atomic_file.hpp"
 
 namespace phenorig::app {
 
@@ -36,13 +35,8 @@ bool WriteImage(const std::string& path, const camera::Frame& f) {
     out.write(reinterpret_cast<const char*>(f.rgb.data()), static_cast<std::streamsize>(f.rgb.size()));
     return static_cast<bool>(out);
   }
-  cv::Mat rgb(f.height, f.width, CV_8UC3, const_cast<uint8_t*>(f.rgb.data())), bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  try {
-    return cv::imwrite(path, bgr);
-  } catch (const cv::Exception&) {
-    return false;
-  }
+  auto png = acquire::EncodePng(f);
+  return png && WriteFileAtomically(path, std::string_view(reinterpret_cast<const char*>(png->data()), png->size()));
 }
 
 // Resolves --camera / --rig into an id to open; --simulate starts the simulated camera first.

@@ -101,7 +101,15 @@ class AravisCamera : public Camera {
     }
     const guint payload = arv_camera_get_payload(camera_, &e);
     if (e) return Fail(ErrorCode::kConnection, info_.id + ": payload size: " + Take(e));
-    for (int i = 0; i < 8; ++i) arv_stream_push_buffer(stream_, arv_buffer_new(payload, nullptr));
+    for (int i = 0; i < 8; ++i) {
+      ArvBuffer* buffer = arv_buffer_new(payload, nullptr);
+      // Touch every page now: first-touch page faults while a frame streams in slow the receive
+      // thread enough, on a busy 2-core host, for the socket to drop packets (an incomplete
+      // first frame, measured in tools/bench/bench_turn.sh).
+      size_t size = 0;
+      if (void* data = const_cast<void*>(arv_buffer_get_data(buffer, &size))) std::memset(data, 0, size);
+      arv_stream_push_buffer(stream_, buffer);
+    }
     arv_camera_start_acquisition(camera_, &e);
     if (e) return Fail(ErrorCode::kConnection, info_.id + ": cannot start acquisition: " + Take(e));
     // Aravis gives no signal that its stream thread is reading yet: a frame triggered at once
