@@ -31,7 +31,7 @@ double FrameTimeS(const camera::Frame& f) {
 class FrameCollector {
  public:
   explicit FrameCollector(camera::Camera& camera) : camera_(camera) {}
-  ~FrameCollector() { Finish(std::chrono::milliseconds(0), 0); }
+  ~FrameCollector() { Finish(Clock::now(), 0); }
 
   void Start() {
     encoder_ = std::thread([this] { EncodeLoop(); });
@@ -55,10 +55,10 @@ class FrameCollector {
       }
     });
   }
-  // Waits for `expected` frames or for `grace` to pass, then stops the thread.
-  void Finish(std::chrono::milliseconds grace, size_t expected) {
-    const auto deadline = Clock::now() + grace;
-    while (Clock::now() < deadline && count() < expected && error().empty())
+  // Waits until `expected` frames have come (whole or incomplete) or `deadline` passes, then
+  // stops the threads.
+  void Finish(Clock::time_point deadline, size_t expected) {
+    while (Clock::now() < deadline && count() + incomplete_ < expected && error().empty())
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     stop_ = true;
     if (thread_.joinable()) thread_.join();
@@ -215,8 +215,10 @@ Result<TurnResult> AcquireTurn(camera::Camera& camera, plc::TurntableClient& tab
   // When the host first saw the first pulse: with the first frame's two clocks, an estimate of
   // that pulse's time on the camera's clock (it settles the pairing when an end frame is lost).
   std::optional<std::chrono::system_clock::time_point> first_pulse_seen;
+  Clock::time_point last_pulse_seen = Clock::now();
   callbacks.on_pulse = [&](const plc::TriggerPulse& p) {
     if (!first_pulse_seen) first_pulse_seen = std::chrono::system_clock::now();
+    last_pulse_seen = Clock::now();
     result.log.push_back(p);
   };
   bool cancelled = false;
@@ -233,7 +235,12 @@ Result<TurnResult> AcquireTurn(camera::Camera& camera, plc::TurntableClient& tab
     if (progress) progress({"turning", static_cast<int>(collector.count()), o.images, s.angle_deg});
   };
   auto idle = table.WaitUntilIdle(std::chrono::milliseconds(static_cast<int>(turn_estimate_s * 2000 + 10000)), callbacks);
-  collector.Finish(o.frame_timeout, static_cast<size_t>(o.images));
+  // A frame is owed for each pulse of the plan; one not here a frame timeout after the last pulse
+  // was seen is lost (and re-shot below), so the turn does not wait for it any longer.
+  const size_t owed = static_cast<size_t>(std::count_if(result.log.begin(), result.log.end(), [&](const plc::TriggerPulse& p) {
+    return p.index < static_cast<uint32_t>(o.images);
+  }));
+  collector.Finish(last_pulse_seen + o.frame_timeout, owed);
   result.turn_s = Seconds(turn_start);
   std::vector<camera::Frame> frames = collector.Take();
   std::vector<std::vector<uint8_t>> pngs = collector.TakePngs();
