@@ -43,7 +43,7 @@ target_link_libraries(phenorig_acquire PUBLIC phenorig_camera phenorig_plc pheno
 
 # Reconstruction: a scan folder to a metric plant cloud.
 add_library(phenorig_recon STATIC recon/silhouette.cpp recon/space_carving.cpp recon/recon_pipeline.cpp
-  recon/colmap_runner.cpp)
+  recon/colmap_cli.cpp recon/colmap_runner.cpp recon/colmap_sfm.cpp)
 target_link_libraries(phenorig_recon PUBLIC phenorig_traits phenorig_rig phenorig_store opencv_core
   PRIVATE opencv_imgproc opencv_imgcodecs SQLite::SQLite3)
 

@@ -11,23 +11,37 @@ namespace phenorig::app {
 namespace {
 
 struct ReconArgs {
-  std::string scan, out;
+  std::string scan, images, poses, out;
   recon::ReconOptions options;
   bool json = false;
 };
 
 int Run(const ReconArgs& a) {
+  if (a.scan.empty() == a.images.empty()) {
+    std::cerr << "phenorig recon: give --scan DIR (a turntable scan) or --images DIR --out DIR (photographs from elsewhere)\n";
+    return 2;
+  }
+  if (!a.images.empty() && a.out.empty()) {
+    std::cerr << "phenorig recon: --images needs --out (the images' folder is not written to)\n";
+    return 2;
+  }
+  if (!a.poses.empty() && a.images.empty()) {
+    std::cerr << "phenorig recon: --poses goes with --images (a scan's poses come from its turntable record)\n";
+    return 2;
+  }
   const std::string out = a.out.empty() ? (std::filesystem::path(a.scan) / "recon").string() : a.out;
   // One line per stage and per tenth of the way.
   std::string last_stage;
   int last_tenth = -1;
-  auto report = recon::ReconstructScan(a.scan, out, a.options, [&](const std::string& stage, double fraction) {
+  auto progress = [&](const std::string& stage, double fraction) {
     const int tenth = static_cast<int>(fraction * 10);
     if (stage == last_stage && tenth == last_tenth) return;
     last_stage = stage;
     last_tenth = tenth;
     std::fprintf(stderr, "  %s %3d%%\n", stage.c_str(), tenth * 10);
-  });
+  };
+  auto report = a.images.empty() ? recon::ReconstructScan(a.scan, out, a.options, progress)
+                                 : recon::ReconstructImages(a.images, out, a.poses, a.options, progress);
   if (!report) {
     std::cerr << "phenorig recon: " << report.error().message << "\n";
     return 1;
@@ -36,16 +50,21 @@ int Run(const ReconArgs& a) {
     std::cout << report->dump(2) << "\n";
   } else {
     const auto& r = *report;
-    std::printf("%s: %d of %d images registered, %zu plant points\n", r["cloud"].get<std::string>().c_str(),
-                r["images_registered"].get<int>(), r["images_total"].get<int>(), r["points"].get<size_t>());
+    std::printf("%s: %d of %d images registered, %zu %s points\n", r.value("cloud", out + "/colmap").c_str(),
+                r["images_registered"].get<int>(), r["images_total"].get<int>(), r["points"].get<size_t>(),
+                r.contains("cloud") ? "plant" : "sparse");
+    if (r.contains("alignment"))
+      std::printf("aligned to the given positions: %d cameras, %.1f mm RMS from where they were said to be\n",
+                  r["alignment"]["images"].get<int>(), 1000 * r["alignment"]["rms_m"].get<double>());
     if (r.contains("colmap") && r["colmap"].contains("points"))
-      std::printf("COLMAP with the turntable's poses: %d images with points, %zu sparse points, mean reprojection error %.2f px\n",
+      std::printf("COLMAP: %d images with points, %zu sparse points, mean reprojection error %.2f px\n",
                   r["colmap"]["images_registered"].get<int>(), r["colmap"]["points"].get<size_t>(),
                   r["colmap"]["mean_reprojection_error_px"].get<double>());
     else if (r.contains("colmap"))
       std::printf("COLMAP: %s\n", r["colmap"].begin().value().get<std::string>().c_str());
     if (r["scale"].contains("reference_factor"))
-      std::printf("scale: calibrated poses; the reference object agrees to %.2f%%\n", 100 * r["scale"]["disagreement"].get<double>());
+      std::printf("scale: %s; the reference object agrees to %.2f%%\n", r["scale"]["source"].get<std::string>().c_str(),
+                  100 * r["scale"]["disagreement"].get<double>());
     if (r["scale"].contains("warning")) std::printf("warning: %s\n", r["scale"]["warning"].get<std::string>().c_str());
   }
   return 0;
@@ -55,9 +74,14 @@ int Run(const ReconArgs& a) {
 
 void AddReconCommand(CLI::App& app, int* exit_code) {
   auto a = std::make_shared<ReconArgs>();
-  CLI::App* c = app.add_subcommand("recon", "Reconstruct a scan folder into a metric plant cloud (plant.ply, recon.json)");
-  c->add_option("--scan", a->scan, "Scan folder (images/ and scan.json)")->required();
-  c->add_option("--out", a->out, "Output folder (default: SCAN/recon)");
+  CLI::App* c = app.add_subcommand("recon", "Reconstruct a scan folder, or photographs, into a metric plant cloud (plant.ply, recon.json)");
+  c->add_option("--scan", a->scan, "Scan folder (images/ and scan.json): the turntable's poses, COLMAP triangulation, carving");
+  c->add_option("--images", a->images,
+                "A folder of photographs (PNG, JPEG, TIFF) without a turntable record: COLMAP structure from motion");
+  c->add_option("--poses", a->poses,
+                "With --images: camera centres, lines 'NAME X Y Z' in metres in the table frame (z up, z = 0 at the pot "
+                "rim, the plant's axis at x = y = 0); the model is aligned to them and carved. Without: sparse model only");
+  c->add_option("--out", a->out, "Output folder (default for --scan: SCAN/recon)");
   c->add_option("--voxel-mm", [a](const CLI::results_t& r) { a->options.carving.voxel_m = std::stod(r[0]) / 1000; return true; },
                 "Final carving resolution in mm (default 2)");
   c->add_option("--reference-size-m", a->options.reference_size_m, "The reference sphere's diameter")->capture_default_str();
@@ -66,6 +90,8 @@ void AddReconCommand(CLI::App& app, int* exit_code) {
       ->check(CLI::IsMember({"auto", "colmap", "none"}))
       ->capture_default_str();
   c->add_option("--threads", a->options.colmap.threads, "COLMAP's threads")->capture_default_str();
+  c->add_option("--max-features", a->options.colmap.max_features, "SIFT features per image (matching time grows with their square)")
+      ->capture_default_str();
   c->add_flag("--keep-scene", a->options.keep_scene, "Also write scene.ply: everything carved, before the plant is picked out");
   c->add_flag("--json", a->json, "Print recon.json");
   c->callback([a, exit_code] { *exit_code = Run(*a); });

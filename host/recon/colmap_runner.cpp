@@ -1,14 +1,11 @@
 #include "colmap_runner.hpp"
 
-#include <sqlite3.h>
-
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <map>
-#include <regex>
 
+#include "colmap_cli.hpp"
 #include "util/subprocess.hpp"
 
 namespace phenorig::recon {
@@ -25,54 +22,6 @@ Result<std::string> FindColmap(const std::string& hint) {
     return Fail(ErrorCode::kInvalidArgument, "COLMAP not found ('" + name + "'): apt-get install colmap, or set PHENORIG_COLMAP");
   return found;
 }
-
-namespace {
-
-// Runs one COLMAP command; "Processed file [k/N]"-style counters become progress.
-Result<void> Colmap(const std::string& binary, const std::string& command, std::vector<std::string> args,
-                    const std::string& log, const ColmapProgress& progress) {
-  args.insert(args.begin(), {binary, command});
-  static const std::regex counter(R"(\[(\d+)/(\d+)\])");
-  auto run = RunProcess(args, log, [&](const std::string& line) {
-    std::smatch m;
-    if (progress && std::regex_search(line, m, counter)) {
-      const double n = std::stod(m[2]);
-      if (n > 0) progress(command, std::stod(m[1]) / n);
-    }
-  });
-  if (!run) return tl::unexpected(run.error());
-  if (run->exit_code != 0)
-    return Fail(ErrorCode::kInvalidArgument, "COLMAP " + command + " failed (exit " + std::to_string(run->exit_code) +
-                                                 "): " + run->last_lines + " (log: " + log + ")");
-  return {};
-}
-
-// COLMAP numbers the images itself: read name -> id from its database.
-Result<std::map<std::string, int>> ImageIds(const std::string& db_path) {
-  sqlite3* db = nullptr;
-  if (sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-    sqlite3_close(db);
-    return Fail(ErrorCode::kIo, db_path + ": cannot open COLMAP's database");
-  }
-  std::map<std::string, int> ids;
-  sqlite3_stmt* st = nullptr;
-  if (sqlite3_prepare_v2(db, "SELECT image_id, name FROM images", -1, &st, nullptr) == SQLITE_OK) {
-    while (sqlite3_step(st) == SQLITE_ROW)
-      ids[reinterpret_cast<const char*>(sqlite3_column_text(st, 1))] = sqlite3_column_int(st, 0);
-  }
-  sqlite3_finalize(st);
-  sqlite3_close(db);
-  return ids;
-}
-
-double Since(std::chrono::steady_clock::time_point& t) {
-  const auto now = std::chrono::steady_clock::now();
-  const double s = std::chrono::duration<double>(now - t).count();
-  t = now;
-  return s;
-}
-
-}  // namespace
 
 Result<SparseModel> TriangulateKnownPoses(const store::ScanFolder& scan, const std::string& work_dir,
                                           const ColmapOptions& o, const ColmapProgress& progress) {
@@ -99,7 +48,7 @@ Result<SparseModel> TriangulateKnownPoses(const store::ScanFolder& scan, const s
     std::ofstream out(list);
     for (const auto& f : scan.frames) out << fs::path(f.file).filename().string() << "\n";
   }
-  if (auto ok = Colmap(*binary, "feature_extractor",
+  if (auto ok = colmap::Run(*binary, "feature_extractor",
                        {"--database_path", db, "--image_path", images, "--image_list_path", list,
                         "--ImageReader.camera_model", "PINHOLE", "--ImageReader.single_camera", "1",
                         "--ImageReader.camera_params", params, "--SiftExtraction.use_gpu", "0",
@@ -108,9 +57,9 @@ Result<SparseModel> TriangulateKnownPoses(const store::ScanFolder& scan, const s
                        model.log_path, progress);
       !ok)
     return tl::unexpected(ok.error());
-  model.timings_s["features"] = Since(t);
+  model.timings_s["features"] = colmap::Lap(t);
 
-  auto ids = ImageIds(db);
+  auto ids = colmap::ImageIds(db);
   if (!ids) return tl::unexpected(ids.error());
   // Pairs that can overlap: each frame and its neighbours in angle (the frames are in angle order).
   const std::string pairs = (fs::path(work_dir) / "pairs.txt").string();
@@ -125,13 +74,13 @@ Result<SparseModel> TriangulateKnownPoses(const store::ScanFolder& scan, const s
             << "\n";
       }
   }
-  if (auto ok = Colmap(*binary, "matches_importer",
+  if (auto ok = colmap::Run(*binary, "matches_importer",
                        {"--database_path", db, "--match_list_path", pairs, "--match_type", "pairs",
                         "--SiftMatching.use_gpu", "0", "--SiftMatching.num_threads", threads},
                        model.log_path, progress);
       !ok)
     return tl::unexpected(ok.error());
-  model.timings_s["matching"] = Since(t);
+  model.timings_s["matching"] = colmap::Lap(t);
 
   // The known poses as a COLMAP text model: one camera, every image's world-to-camera pose.
   {
@@ -152,30 +101,18 @@ Result<SparseModel> TriangulateKnownPoses(const store::ScanFolder& scan, const s
     }
     std::ofstream(fs::path(work_dir) / "known" / "points3D.txt");
   }
-  if (auto ok = Colmap(*binary, "point_triangulator",
+  if (auto ok = colmap::Run(*binary, "point_triangulator",
                        {"--database_path", db, "--image_path", images, "--input_path",
                         (fs::path(work_dir) / "known").string(), "--output_path", (fs::path(work_dir) / "sparse").string(),
                         "--Mapper.ba_refine_focal_length", "0", "--Mapper.ba_refine_extra_params", "0"},
                        model.log_path, progress);
       !ok)
     return tl::unexpected(ok.error());
-  model.timings_s["triangulation"] = Since(t);
+  model.timings_s["triangulation"] = colmap::Lap(t);
 
   // Its statistics, from model_analyzer's report.
-  std::vector<std::string> report;
-  auto run = RunProcess({*binary, "model_analyzer", "--path", (fs::path(work_dir) / "sparse").string()}, model.log_path,
-                        [&](const std::string& line) { report.push_back(line); });
-  if (!run || run->exit_code != 0) return Fail(ErrorCode::kInvalidArgument, "COLMAP model_analyzer failed (log: " + model.log_path + ")");
-  static const std::regex number(R"(:\s*([0-9.]+))");
-  for (const std::string& line : report) {
-    std::smatch m;
-    if (!std::regex_search(line, m, number)) continue;
-    const double v = std::stod(m[1]);
-    if (line.find("Registered images") != std::string::npos) model.images_registered = static_cast<int>(v);
-    else if (line.find("Points") != std::string::npos) model.points = static_cast<size_t>(v);
-    else if (line.find("Mean track length") != std::string::npos) model.mean_track_length = v;
-    else if (line.find("Mean reprojection error") != std::string::npos) model.mean_reprojection_px = v;
-  }
+  if (auto ok = colmap::Analyze(*binary, (fs::path(work_dir) / "sparse").string(), model.log_path, model); !ok)
+    return tl::unexpected(ok.error());
   return model;
 }
 

@@ -9,6 +9,7 @@
 #include <optional>
 #include <filesystem>
 
+#include "colmap_sfm.hpp"
 #include "store/scan_folder.hpp"
 #include "traits/filter/crop.hpp"
 #include "traits/io/cloud_io.hpp"
@@ -32,6 +33,21 @@ class StageTimer {
  private:
   nlohmann::ordered_json& timings_;
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+// recon.json, written at the end of every run, failed or not, with whatever was computed.
+struct Report {
+  std::string out_dir;
+  nlohmann::ordered_json json, timings;
+  StageTimer timer{timings};
+  Result<nlohmann::ordered_json> Finish(const std::string& failure) {
+    json["timings_s"] = timings;
+    if (!failure.empty()) json["failure"] = failure;
+    if (auto ok = WriteFileAtomically((fs::path(out_dir) / "recon.json").string(), json.dump(2) + "\n"); !ok)
+      return tl::unexpected(ok.error());
+    if (!failure.empty()) return Fail(ErrorCode::kInvalidArgument, failure);
+    return json;
+  }
 };
 
 // Least-squares sphere through points: |p|^2 + D.p + G = 0 is linear in (D, G).
@@ -91,31 +107,84 @@ std::optional<double> ReferenceSphereDiameter(const std::vector<Eigen::Vector3d>
   return 2 * radii[radii.size() / 2];
 }
 
+// The dense part, from views whose poses are metric in the table frame (z up, z = 0 at the pot
+// rim): carve, check the scale by the reference object, pick out the plant into plant.ply.
+Result<nlohmann::ordered_json> CarveScaleAndCrop(const std::vector<CarveView>& views, Report& run, const ReconOptions& o,
+                                                 const ReconProgress& progress, const std::string& pose_source) {
+  nlohmann::ordered_json& report = run.json;
+  const std::string& out_dir = run.out_dir;
+  // Carving.
+  CarveStats stats;
+  auto scene = Carve(views, o.carving, &stats, [&](int level, int levels) {
+    if (progress) progress("carving", static_cast<double>(level) / levels);
+  });
+  run.timer.Done("carving");
+  if (!scene) return run.Finish("carving: " + scene.error().message);
+  report["carving"] = {{"voxel_m", o.carving.voxel_m}, {"cells_per_level", stats.cells_per_level},
+                       {"voxels", stats.final_voxels}, {"surface_points", stats.surface_voxels}};
+  if (o.keep_scene)
+    if (auto ok = traits::WritePly((fs::path(out_dir) / "scene.ply").string(), *scene); !ok) return tl::unexpected(ok.error());
+
+  // Scale: the calibrated poses are metric; the reference object checks them. Its voxels are
+  // those the views call reference.
+  if (progress) progress("scaling", 0);
+  const std::vector<float>& cls = scene->scalars.at("class");
+  std::vector<Eigen::Vector3d> reference_pts;
+  for (size_t i = 0; i < scene->size(); ++i)
+    if (cls[i] == kReference) reference_pts.push_back(scene->xyz[i].cast<double>());
+  nlohmann::ordered_json scale = {{"applied", 1.0}, {"source", pose_source}};
+  const std::optional<double> diameter = o.reference_shape == "sphere" ? ReferenceSphereDiameter(reference_pts, views) : std::nullopt;
+  if (diameter) {
+    const double factor = o.reference_size_m / *diameter;
+    scale["reference_factor"] = factor;
+    scale["reference_diameter_m"] = *diameter;
+    scale["reference_points"] = reference_pts.size();
+    scale["disagreement"] = std::abs(factor - 1.0);
+    if (std::abs(factor - 1.0) > o.scale_warning)
+      scale["warning"] = "the reference object implies a scale of " + std::to_string(factor) + ", more than " +
+                         std::to_string(100 * o.scale_warning) + "% from the calibration's";
+  } else {
+    scale["warning"] = o.reference_shape != "sphere"
+                           ? "reference object: only a sphere is measured after carving, not a " + o.reference_shape
+                           : "reference object not found: " + std::to_string(reference_pts.size()) +
+                                 " reference-coloured points in the reconstruction";
+  }
+  report["scale"] = scale;
+  run.timer.Done("scaling");
+
+  // The plant: what the views call plant, inside its cylinder above the pot rim.
+  traits::Cloud plant = *scene;
+  const std::vector<bool> in_cylinder = traits::InCylinder(plant, {0, 0}, o.plant_radius_m, o.plant_z_min_m, o.carving.z_max_m);
+  std::vector<bool> keep(plant.size());
+  for (size_t i = 0; i < plant.size(); ++i) keep[i] = cls[i] == kPlant && in_cylinder[i];
+  plant.Filter(keep);
+  report["points"] = plant.size();
+  if (plant.empty()) return run.Finish("no plant-coloured points were carved (is the plant in the frames?)");
+  const std::string ply = (fs::path(out_dir) / "plant.ply").string();
+  if (auto ok = traits::WritePly(ply, plant); !ok) return tl::unexpected(ok.error());
+  report["cloud"] = ply;
+  run.timer.Done("plant");
+  if (progress) progress("done", 1);
+  return run.Finish("");
+}
+
 }  // namespace
 
 Result<nlohmann::ordered_json> ReconstructScan(const std::string& scan_dir, const std::string& out_dir,
                                                const ReconOptions& o, const ReconProgress& progress) {
-  nlohmann::ordered_json report;
-  report["scan"] = scan_dir;
-  report["method"] = "space carving (visual hull) with the turntable's calibrated poses";
-  nlohmann::ordered_json timings;
-  StageTimer timer(timings);
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) return Fail(ErrorCode::kIo, out_dir + ": cannot create (" + ec.message() + ")");
-  auto write_report = [&](const std::string& failure) -> Result<nlohmann::ordered_json> {
-    report["timings_s"] = timings;
-    if (!failure.empty()) report["failure"] = failure;
-    if (auto ok = WriteFileAtomically((fs::path(out_dir) / "recon.json").string(), report.dump(2) + "\n"); !ok)
-      return tl::unexpected(ok.error());
-    if (!failure.empty()) return Fail(ErrorCode::kInvalidArgument, failure);
-    return report;
-  };
+  Report run{out_dir};
+  nlohmann::ordered_json& report = run.json;
+  nlohmann::ordered_json& timings = run.timings;
+  report["scan"] = scan_dir;
+  report["method"] = "space carving (visual hull) with the turntable's calibrated poses";
 
   auto scan = store::ReadScanFolder(scan_dir, /*allow_missing=*/true);
   if (!scan) return Fail(scan.error().code, scan.error().message);
   report["images_total"] = scan->images_planned > 0 ? scan->images_planned : static_cast<int>(scan->frames.size());
-  if (scan->frames.size() < 3) return write_report(scan_dir + ": " + std::to_string(scan->frames.size()) + " frames: carving needs at least 3");
+  if (scan->frames.size() < 3) return run.Finish(scan_dir + ": " + std::to_string(scan->frames.size()) + " frames: carving needs at least 3");
 
   // Frames and silhouettes.
   if (progress) progress("silhouettes", 0);
@@ -136,14 +205,14 @@ Result<nlohmann::ordered_json> ReconstructScan(const std::string& scan_dir, cons
     }
   });
   for (const std::string& e : errors)
-    if (!e.empty()) return write_report(e);
+    if (!e.empty()) return run.Finish(e);
   report["images_registered"] = static_cast<int>(views.size());  // every frame has its calibrated pose
-  timer.Done("silhouettes");
+  run.timer.Done("silhouettes");
 
   // The sparse stage: COLMAP with the known poses, kept beside the output as colmap/.
   if (o.sparse != "none") {
     auto colmap = FindColmap(o.colmap.binary);
-    if (!colmap && o.sparse == "colmap") return write_report(colmap.error().message);
+    if (!colmap && o.sparse == "colmap") return run.Finish(colmap.error().message);
     if (!colmap) {
       report["colmap"] = {{"skipped", colmap.error().message}};
     } else {
@@ -153,7 +222,7 @@ Result<nlohmann::ordered_json> ReconstructScan(const std::string& scan_dir, cons
                                           });
       if (!sparse) {
         report["colmap"] = {{"failure", sparse.error().message}};
-        if (o.sparse == "colmap") return write_report(sparse.error().message);
+        if (o.sparse == "colmap") return run.Finish(sparse.error().message);
       } else {
         report["colmap"] = {{"images_registered", sparse->images_registered}, {"points", sparse->points},
                             {"mean_track_length", sparse->mean_track_length},
@@ -162,62 +231,82 @@ Result<nlohmann::ordered_json> ReconstructScan(const std::string& scan_dir, cons
         timings["colmap"] = sparse->timings_s;
       }
     }
-    timer.Done("sparse");
+    run.timer.Done("sparse");
   }
 
-  // Carving.
-  CarveStats stats;
-  auto scene = Carve(views, o.carving, &stats, [&](int level, int levels) {
-    if (progress) progress("carving", static_cast<double>(level) / levels);
+  return CarveScaleAndCrop(views, run, o, progress, "calibrated poses");
+}
+
+Result<nlohmann::ordered_json> ReconstructImages(const std::string& images_dir, const std::string& out_dir,
+                                                 const std::string& positions_file, const ReconOptions& o,
+                                                 const ReconProgress& progress) {
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) return Fail(ErrorCode::kIo, out_dir + ": cannot create (" + ec.message() + ")");
+  Report run{out_dir};
+  nlohmann::ordered_json& report = run.json;
+  report["images"] = images_dir;
+  report["method"] = positions_file.empty()
+                         ? "COLMAP structure from motion (no positions: arbitrary frame and scale, sparse points only)"
+                         : "COLMAP structure from motion aligned to the given camera positions, then space carving";
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(images_dir, ec)) {
+    std::string ext = e.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (e.is_regular_file() && (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".tif" || ext == ".tiff"))
+      names.push_back(e.path().filename().string());
+  }
+  if (ec) return run.Finish(images_dir + ": cannot list (" + ec.message() + ")");
+  std::sort(names.begin(), names.end());
+  report["images_total"] = names.size();
+  if (names.size() < 3) return run.Finish(images_dir + ": " + std::to_string(names.size()) + " images (PNG, JPEG or TIFF); structure from motion needs at least 3");
+
+  auto sfm = ReconstructUnknownPoses(images_dir, names, (fs::path(out_dir) / "colmap").string(), positions_file, o.colmap,
+                                     [&](const std::string& stage, double f) {
+                                       if (progress) progress("colmap " + stage, f);
+                                     });
+  if (!sfm) return run.Finish(sfm.error().message);
+  const SparseModel& m = sfm->model;
+  report["images_registered"] = m.images_registered;
+  report["colmap"] = {{"models", sfm->models}, {"images_registered", m.images_registered}, {"points", m.points},
+                      {"mean_track_length", m.mean_track_length}, {"mean_reprojection_error_px", m.mean_reprojection_px},
+                      {"timings_s", m.timings_s}, {"log", m.log_path}};
+  run.timings["colmap"] = m.timings_s;
+  run.timer.Done("sparse");
+  if (m.images_registered < 3) return run.Finish("only " + std::to_string(m.images_registered) + " of " + std::to_string(names.size()) + " images registered");
+
+  if (!sfm->aligned) {
+    report["points"] = m.points;
+    report["scale"] = {{"applied", 1.0}, {"source", "none"},
+                       {"warning", "no camera positions given (--poses): the model has COLMAP's arbitrary frame and scale, "
+                                   "so no metric plant cloud is made"}};
+    return run.Finish("");
+  }
+  report["alignment"] = {{"images", sfm->alignment_images}, {"rms_m", sfm->alignment_rms_m}};
+
+  // Views from the undistorted frames and their aligned poses.
+  std::vector<CarveView> views(sfm->views.size());
+  std::vector<std::string> errors(views.size());
+  ParallelDynamic(views.size(), 1, [&](size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i) {
+      const auto& v = sfm->views[i];
+      const std::string path = (fs::path(sfm->undistorted_dir) / "images" / v.name).string();
+      cv::Mat bgr = cv::imread(path, cv::IMREAD_COLOR);
+      const auto camera = sfm->cameras.find(v.camera_id);
+      if (bgr.empty() || camera == sfm->cameras.end()) {
+        errors[i] = path + ": cannot read the undistorted image or its camera";
+        continue;
+      }
+      cv::cvtColor(bgr, views[i].rgb, cv::COLOR_BGR2RGB);
+      views[i].camera = camera->second;
+      views[i].table_to_camera = v.world_to_camera;
+      views[i].classes = ClassifyPixels(views[i].rgb, o.segmentation);
+    }
   });
-  timer.Done("carving");
-  if (!scene) return write_report("carving: " + scene.error().message);
-  report["carving"] = {{"voxel_m", o.carving.voxel_m}, {"cells_per_level", stats.cells_per_level},
-                       {"voxels", stats.final_voxels}, {"surface_points", stats.surface_voxels}};
-  if (o.keep_scene)
-    if (auto ok = traits::WritePly((fs::path(out_dir) / "scene.ply").string(), *scene); !ok) return tl::unexpected(ok.error());
-
-  // Scale: the calibrated poses are metric; the reference object checks them. Its voxels are
-  // those the views call reference.
-  if (progress) progress("scaling", 0);
-  const std::vector<float>& cls = scene->scalars.at("class");
-  std::vector<Eigen::Vector3d> reference_pts;
-  for (size_t i = 0; i < scene->size(); ++i)
-    if (cls[i] == kReference) reference_pts.push_back(scene->xyz[i].cast<double>());
-  nlohmann::ordered_json scale = {{"applied", 1.0}, {"source", "calibrated poses"}};
-  const std::optional<double> diameter = o.reference_shape == "sphere" ? ReferenceSphereDiameter(reference_pts, views) : std::nullopt;
-  if (diameter) {
-    const double factor = o.reference_size_m / *diameter;
-    scale["reference_factor"] = factor;
-    scale["reference_diameter_m"] = *diameter;
-    scale["reference_points"] = reference_pts.size();
-    scale["disagreement"] = std::abs(factor - 1.0);
-    if (std::abs(factor - 1.0) > o.scale_warning)
-      scale["warning"] = "the reference object implies a scale of " + std::to_string(factor) + ", more than " +
-                         std::to_string(100 * o.scale_warning) + "% from the calibration's";
-  } else {
-    scale["warning"] = o.reference_shape != "sphere"
-                           ? "reference object: only a sphere is measured after carving, not a " + o.reference_shape
-                           : "reference object not found: " + std::to_string(reference_pts.size()) +
-                                 " reference-coloured points in the reconstruction";
-  }
-  report["scale"] = scale;
-  timer.Done("scaling");
-
-  // The plant: what the views call plant, inside its cylinder above the pot rim.
-  traits::Cloud plant = *scene;
-  const std::vector<bool> in_cylinder = traits::InCylinder(plant, {0, 0}, o.plant_radius_m, o.plant_z_min_m, o.carving.z_max_m);
-  std::vector<bool> keep(plant.size());
-  for (size_t i = 0; i < plant.size(); ++i) keep[i] = cls[i] == kPlant && in_cylinder[i];
-  plant.Filter(keep);
-  report["points"] = plant.size();
-  if (plant.empty()) return write_report("no plant-coloured points were carved (is the plant in the frames?)");
-  const std::string ply = (fs::path(out_dir) / "plant.ply").string();
-  if (auto ok = traits::WritePly(ply, plant); !ok) return tl::unexpected(ok.error());
-  report["cloud"] = ply;
-  timer.Done("plant");
-  if (progress) progress("done", 1);
-  return write_report("");
+  for (const std::string& e : errors)
+    if (!e.empty()) return run.Finish(e);
+  run.timer.Done("silhouettes");
+  return CarveScaleAndCrop(views, run, o, progress, "camera positions (COLMAP model_aligner)");
 }
 
 }  // namespace phenorig::recon

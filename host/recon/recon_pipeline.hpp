@@ -40,4 +40,12 @@ using ReconProgress = std::function<void(const std::string& stage, double fracti
 Result<nlohmann::ordered_json> ReconstructScan(const std::string& scan_dir, const std::string& out_dir,
                                                const ReconOptions& options, const ReconProgress& progress = {});
 
+// Images from elsewhere, without a turntable record: structure from motion, then, where
+// `positions_file` gives the cameras' centres (lines "NAME X Y Z", metres, in the table frame: z
+// up, z = 0 at the pot rim, the plant's axis at x = y = 0), alignment to them and the same
+// carving, scale check and plant crop as a scan. Without positions only the sparse model is made.
+Result<nlohmann::ordered_json> ReconstructImages(const std::string& images_dir, const std::string& out_dir,
+                                                 const std::string& positions_file, const ReconOptions& options,
+                                                 const ReconProgress& progress = {});
+
 }  // namespace phenorig::recon

@@ -14,6 +14,7 @@
 #include "rig/rig_file.hpp"
 #include "rig_sim.hpp"
 #include "test_pattern.hpp"
+#include "view_set.hpp"
 
 namespace {
 phenorig::rigsim::RigSim* g_rig = nullptr;
@@ -44,6 +45,22 @@ int main(int argc, char** argv) {
   app.add_option("--noise", render.noise_sigma, "Sensor noise, grey levels (standard deviation)")->capture_default_str();
   app.add_option("--vignetting", render.vignetting, "Darkening at the image corners, 0-1")->capture_default_str();
   app.add_option("--exposure-gain", render.exposure_gain, "Image brightness relative to the set exposure")->capture_default_str();
+  app.add_option("--exposure-jitter", render.exposure_jitter, "Each frame's brightness varies by up to this fraction")
+      ->capture_default_str();
+  app.add_option("--blur-px", render.blur_px, "Defocus blur, Gaussian sigma in pixels")->capture_default_str();
+  std::vector<int> backdrop;
+  app.add_option("--backdrop-rgb", backdrop, "Backdrop colour R,G,B (default 70,80,120; e.g. 18,18,22 for a dark one)")
+      ->delimiter(',')
+      ->expected(3)
+      ->check(CLI::Range(0, 255));
+  std::string views_dir;
+  rigsim::ViewSetOptions views;
+  app.add_option("--render-views", views_dir,
+                 "Instead of running the rig: photograph the plant from around it into DIR/images/ with the cameras' "
+                 "centres in DIR/positions.txt (for `phenorig recon --images DIR/images --poses DIR/positions.txt`), then exit");
+  app.add_option("--views", views.views, "With --render-views: how many")->capture_default_str()->check(CLI::Range(3, 1000));
+  app.add_option("--view-elevations", views.elevations_deg, "With --render-views: rings at these elevations, degrees (default: the rig's)")
+      ->delimiter(',');
   app.add_option("--drop-pulse", o.drop_pulses, "Fault: the camera misses this trigger pulse (1 = first; repeatable)");
   app.add_option("--frame-delay-s", o.frame_delay_s, "Fault: every frame leaves the camera this late");
   app.add_option("--disconnect-at-pulse", o.disconnect_at_pulse, "Fault: the camera leaves the network at this pulse");
@@ -66,6 +83,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   o.genicam_xml = xml;
+  if (backdrop.size() == 3)
+    render.backdrop_rgb = {static_cast<uint8_t>(backdrop[0]), static_cast<uint8_t>(backdrop[1]), static_cast<uint8_t>(backdrop[2])};
   spec.reference_diameter_m = rig.reference.size_m;
 
   std::unique_ptr<rigsim::PlantScene> scene;
@@ -83,6 +102,15 @@ int main(int argc, char** argv) {
         std::cerr << "rig-sim: cannot write " << truth_path << "\n";
         return 1;
       }
+    }
+    if (!views_dir.empty()) {
+      if (auto ok = rigsim::RenderViewSet(*plant, rig, render, views, views_dir); !ok) {
+        std::cerr << "rig-sim: " << ok.error().message << "\n";
+        return 1;
+      }
+      std::printf("rig-sim: %d views of %s %s in %s/images, positions in %s/positions.txt\n", views.views, spec.species.c_str(),
+                  spec.stage.c_str(), views_dir.c_str(), views_dir.c_str());
+      return 0;
     }
     if (!truth_dir.empty()) std::filesystem::create_directories(truth_dir);
     scene = std::make_unique<rigsim::PlantScene>(*plant, rig::CameraRigFromFile(rig), render, truth_dir);

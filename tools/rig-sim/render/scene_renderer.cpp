@@ -1,5 +1,7 @@
 #include "scene_renderer.hpp"
 
+#include <opencv2/imgproc.hpp>
+
 #include <embree3/rtcore.h>
 
 #include <algorithm>
@@ -86,11 +88,15 @@ void SceneRenderer::Render(const rig::Pinhole& cam, const Eigen::Isometry3d& tab
   const Eigen::Vector3d light = Eigen::AngleAxisd(-angle_deg * M_PI / 180, Eigen::Vector3d::UnitZ()) * light_world;
   if (labels != nullptr) labels->assign(static_cast<size_t>(cam.width) * cam.height, kBackdrop);
   const double half_diag2 = 0.25 * (double(cam.width) * cam.width + double(cam.height) * cam.height);
+  // This frame's exposure: the set one, varied per frame (deterministically) when asked.
+  double exposure = s.options.exposure_gain;
+  if (s.options.exposure_jitter > 0) {
+    std::mt19937 jitter_rng(frame_seed * 2654435761u + 17u);
+    exposure *= 1.0 + s.options.exposure_jitter * std::uniform_real_distribution<double>(-1, 1)(jitter_rng);
+  }
 
   ParallelDynamic(static_cast<size_t>(cam.height), 8, [&](size_t row_begin, size_t row_end) {
     RTCIntersectContext context;
-    std::mt19937 noise_rng(frame_seed * 7919u + static_cast<uint32_t>(row_begin));
-    std::normal_distribution<double> noise(0, 1);
     for (size_t row = row_begin; row < row_end; ++row) {
       for (int col = 0; col < cam.width; ++col) {
         Eigen::Vector3d sum(0, 0, 0);
@@ -137,17 +143,24 @@ void SceneRenderer::Render(const rig::Pinhole& cam, const Eigen::Isometry3d& tab
           }
         }
         const double r2 = (col - cam.cx) * (col - cam.cx) + (row - cam.cy) * (row - cam.cy);
-        const double gain = s.options.exposure_gain * (1.0 - s.options.vignetting * r2 / half_diag2);
+        const double gain = exposure * (1.0 - s.options.vignetting * r2 / half_diag2);
         uint8_t* px = out + 3 * (row * cam.width + col);
-        for (int k = 0; k < 3; ++k) {
-          double value = sum[k] / 4 * gain;
-          if (s.options.noise_sigma > 0) value += s.options.noise_sigma * noise(noise_rng);
-          px[k] = static_cast<uint8_t>(std::clamp(std::lround(value), 0L, 255L));
-        }
+        for (int k = 0; k < 3; ++k) px[k] = static_cast<uint8_t>(std::clamp(std::lround(sum[k] / 4 * gain), 0L, 255L));
         if (labels != nullptr) (*labels)[row * cam.width + col] = plant_hits >= 2 ? plant_label : first_label;
       }
     }
   });
+  // The optics blur the image the sensor then adds its noise to.
+  cv::Mat image(cam.height, cam.width, CV_8UC3, out);
+  if (s.options.blur_px > 0) cv::GaussianBlur(image, image, cv::Size(0, 0), s.options.blur_px);
+  if (s.options.noise_sigma > 0) {
+    ParallelDynamic(static_cast<size_t>(cam.height), 8, [&](size_t row_begin, size_t row_end) {
+      std::mt19937 noise_rng(frame_seed * 7919u + static_cast<uint32_t>(row_begin));
+      std::normal_distribution<double> noise(0, s.options.noise_sigma);
+      for (size_t i = row_begin * cam.width * 3; i < row_end * cam.width * 3; ++i)
+        out[i] = static_cast<uint8_t>(std::clamp(std::lround(out[i] + noise(noise_rng)), 0L, 255L));
+    });
+  }
 }
 
 RenderedFrame SceneRenderer::Render(const rig::CameraRig& rig, double angle_deg, uint32_t frame_seed) const {

@@ -21,6 +21,8 @@ struct RenderOptions {
   double exposure_gain = 1.0;  // image brightness relative to the rig's set exposure
   double noise_sigma = 0;      // sensor noise, grey levels (seeded by the frame number)
   double vignetting = 0;       // relative darkening at the image corners, 0-1
+  double blur_px = 0;          // defocus: Gaussian blur of this sigma in pixels, before the noise
+  double exposure_jitter = 0;  // each frame's brightness varies by up to this fraction (auto exposure)
 };
 
 struct RenderedFrame {
