@@ -1,4 +1,4 @@
-// A frame that says what it shows, for tests and until the scene renderer lands: the first
+// A frame that says what it shows, for tests that check each frame against its pulse: the first
 // row's first pixels carry the latched table angle (centidegrees, 16 bits) and the pulse number
 // (16 bits), big-endian; the rest is a gradient that turns with the table.
 #pragma once

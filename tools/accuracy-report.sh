@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# Accuracy of the whole path on the simulated rig, over plants of different species and stages:
+# each is scanned on rig-sim (36 frames, 2x real time), reconstructed by carving with the
+# turntable's poses, measured, and compared with its ground truth (computed from its mesh).
+# Prints one row per plant, then the mean absolute error of each column.
+#   accuracy-report.sh [BUILD_DIR] [OUT_DIR]      (about 1 min per plant on 2 cores)
+#   PHENORIG_PLANTS  "species:stage:seed ..." (default: five plants, three species)
+#   PHENORIG_SPARSE  recon's --sparse (default none: COLMAP checks the poses, it does not change
+#                    the carved cloud; set auto to include it)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+out=${2:-accuracy-out}
+plants=${PHENORIG_PLANTS:-"soybean:V3:1 soybean:V5:2 soybean:R2:3 cotton:V4:1 wheat:V3:1"}
+PY=/usr/bin/python3
+mkdir -p "$out"
+rows=()
+for p in $plants; do
+  IFS=: read -r species stage seed <<< "$p"
+  dir="$out/$species-$stage-$seed"
+  echo "== $species $stage seed $seed" >&2
+  tools/sim-scan.sh "$build" "$species" "$stage" "$seed" "$dir"
+  "$build/bin/phenorig" recon --scan "$dir/scan" --sparse "${PHENORIG_SPARSE:-none}" > "$dir/recon.log" 2>&1 ||
+    { cat "$dir/recon.log" >&2; exit 1; }
+  "$build/bin/phenorig" traits "$dir/scan/recon/plant.ply" --format json > "$dir/traits.json"
+  rows+=("$dir")
+done
+$PY - "${rows[@]}" <<'PY'
+import json, sys
+cols = [("height mm", "plant_height_m", "mm"), ("length mm", "plant_length_m", "mm"), ("width mm", "plant_width_m", "mm"),
+        ("hull vol %", "convex_hull_volume_m3", "%"), ("top area %", "top_convex_hull_area_m2", "%"),
+        ("side area %", "side_convex_hull_area_m2", "%")]
+print(f"{'plant':<18}" + "".join(f"{c[0]:>12}" for c in cols) + f"{'scale %':>10}{'frames':>8}")
+sums = [0.0] * (len(cols) + 1)
+for d in sys.argv[1:]:
+    truth = json.load(open(d + "/ground_truth.json"))
+    got = json.load(open(d + "/traits.json"))
+    recon = json.load(open(d + "/scan/recon/recon.json"))
+    line = f"{d.split('/')[-1]:<18}"
+    for k, (_, key, unit) in enumerate(cols):
+        err = got[key] - truth[key]
+        v = 1000 * err if unit == "mm" else 100 * err / truth[key]
+        sums[k] += abs(v)
+        line += f"{v:>+12.1f}"
+    scale = 100 * recon["scale"].get("disagreement", float("nan"))
+    sums[-1] += abs(scale)
+    line += f"{scale:>10.2f}{recon['images_registered']:>5}/{recon['images_total']}"
+    print(line)
+n = len(sys.argv) - 1
+print(f"{'mean |error|':<18}" + "".join(f"{s / n:>12.1f}" for s in sums[:-1]) + f"{sums[-1] / n:>10.2f}")
+PY
