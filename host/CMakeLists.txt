@@ -43,12 +43,12 @@ target_link_libraries(phenorig_acquire PUBLIC phenorig_camera phenorig_plc pheno
 
 # Reconstruction: a scan folder to a metric plant cloud.
 add_library(phenorig_recon STATIC recon/silhouette.cpp recon/space_carving.cpp recon/recon_pipeline.cpp
-  recon/colmap_cli.cpp recon/colmap_runner.cpp recon/colmap_sfm.cpp)
+  recon/colmap_cli.cpp recon/colmap_runner.cpp recon/colmap_sfm.cpp recon/calibration.cpp)
 target_link_libraries(phenorig_recon PUBLIC phenorig_traits phenorig_rig phenorig_store opencv_core
-  PRIVATE opencv_imgproc opencv_imgcodecs SQLite::SQLite3)
+  PRIVATE opencv_imgproc opencv_imgcodecs opencv_calib3d SQLite::SQLite3)
 
 add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp app/traits_command.cpp app/cloud_commands.cpp
-  app/camera_command.cpp app/acquire_command.cpp app/recon_command.cpp app/client_commands.cpp)
+  app/camera_command.cpp app/acquire_command.cpp app/recon_command.cpp app/calibrate_command.cpp app/client_commands.cpp)
 target_link_libraries(phenorig PRIVATE phenorig_rig phenorig_plc phenorig_traits phenorig_camera phenorig_acquire phenorig_recon opencv_imgcodecs opencv_imgproc PkgConfig::HTTPLIB CLI11::CLI11
   nlohmann_json::nlohmann_json)
 

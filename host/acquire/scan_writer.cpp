@@ -46,7 +46,8 @@ Result<void> WriteScanFolder(const std::string& dir, const TurnResult& turn, con
                  {"serial", info.camera.serial}, {"driver", info.camera.driver},
                  {"exposure_us", rig.camera.exposure_us}, {"gain_db", rig.camera.gain_db},
                  {"pixel_format", rig.camera.pixel_format}, {"width", width}, {"height", height},
-                 {"fx", pin.fx}, {"fy", pin.fy}, {"cx", pin.cx}, {"cy", pin.cy},
+                 {"fx", pin.fx}, {"fy", pin.fy}, {"cx", pin.cx}, {"cy", pin.cy}, {"distortion", geometry.distortion},
+                 {"calibration", rig.camera.calibrated ? rig.camera.calibrated->path : "none (the rig file's nominal camera)"},
                  {"world_to_camera", store::MatrixJson(geometry.world_to_camera)},
                  {"table_rotation", "+angle about z: a table point p is at Rz(angle) p in the world"}};
   j["images_planned"] = images_planned;

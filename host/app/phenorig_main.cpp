@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "acquire_command.hpp"
+#include "calibrate_command.hpp"
 #include "camera_command.hpp"
 #include "client_commands.hpp"
 #include "cloud_commands.hpp"
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
   phenorig::app::AddCameraCommand(app, &exit_code);
   phenorig::app::AddAcquireCommand(app, &exit_code);
   phenorig::app::AddReconCommand(app, &exit_code);
+  phenorig::app::AddCalibrateCommand(app, &exit_code);
   phenorig::app::AddClientCommands(app, &exit_code);
   try {
     app.parse(argc, argv);

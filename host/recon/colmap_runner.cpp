@@ -1,5 +1,6 @@
 #include "colmap_runner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -37,8 +38,16 @@ Result<SparseModel> TriangulateKnownPoses(const store::ScanFolder& scan, const s
   const std::string images = (fs::path(scan.dir) / "images").string();
   const rig::Pinhole& k = scan.camera.intrinsics;
   // COLMAP puts pixel centres at +0.5 (the image's corner is its origin); OpenCV, and we, at 0.
-  char params[128];
-  std::snprintf(params, sizeof params, "%.6f,%.6f,%.6f,%.6f", k.fx, k.fy, k.cx + 0.5, k.cy + 0.5);
+  // A calibrated lens keeps its distortion in COLMAP's OPENCV model (the same k1, k2, p1, p2).
+  const auto& d = scan.camera.distortion;
+  const bool distorted = d[0] != 0 || d[1] != 0 || d[2] != 0 || d[3] != 0;
+  const std::string camera_model = distorted ? "OPENCV" : "PINHOLE";
+  char params[256];
+  if (distorted)
+    std::snprintf(params, sizeof params, "%.6f,%.6f,%.6f,%.6f,%.9g,%.9g,%.9g,%.9g", k.fx, k.fy, k.cx + 0.5, k.cy + 0.5, d[0], d[1],
+                  d[2], d[3]);
+  else
+    std::snprintf(params, sizeof params, "%.6f,%.6f,%.6f,%.6f", k.fx, k.fy, k.cx + 0.5, k.cy + 0.5);
   const std::string threads = std::to_string(o.threads);
   auto t = std::chrono::steady_clock::now();
 
@@ -50,7 +59,7 @@ Result<SparseModel> TriangulateKnownPoses(const store::ScanFolder& scan, const s
   }
   if (auto ok = colmap::Run(*binary, "feature_extractor",
                        {"--database_path", db, "--image_path", images, "--image_list_path", list,
-                        "--ImageReader.camera_model", "PINHOLE", "--ImageReader.single_camera", "1",
+                        "--ImageReader.camera_model", camera_model, "--ImageReader.single_camera", "1",
                         "--ImageReader.camera_params", params, "--SiftExtraction.use_gpu", "0",
                         "--SiftExtraction.num_threads", threads, "--SiftExtraction.max_num_features",
                         std::to_string(o.max_features)},
@@ -85,8 +94,9 @@ Result<SparseModel> TriangulateKnownPoses(const store::ScanFolder& scan, const s
   // The known poses as a COLMAP text model: one camera, every image's world-to-camera pose.
   {
     std::ofstream cams(fs::path(work_dir) / "known" / "cameras.txt");
-    cams << "1 PINHOLE " << k.width << " " << k.height << " " << k.fx << " " << k.fy << " " << k.cx + 0.5 << " "
-         << k.cy + 0.5 << "\n";
+    std::string spaced = params;
+    std::replace(spaced.begin(), spaced.end(), ',', ' ');
+    cams << "1 " << camera_model << " " << k.width << " " << k.height << " " << spaced << "\n";
     std::ofstream imgs(fs::path(work_dir) / "known" / "images.txt");
     imgs.precision(12);
     for (const auto& f : scan.frames) {

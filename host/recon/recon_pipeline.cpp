@@ -1,5 +1,6 @@
 #include "recon_pipeline.hpp"
 
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -198,8 +199,16 @@ Result<nlohmann::ordered_json> ReconstructScan(const std::string& scan_dir, cons
         errors[i] = (fs::path(scan_dir) / f.file).string() + ": cannot read the image";
         continue;
       }
-      cv::cvtColor(bgr, views[i].rgb, cv::COLOR_BGR2RGB);
       views[i].camera = scan->camera.intrinsics.Resized(bgr.cols, bgr.rows);
+      const auto& d = scan->camera.distortion;
+      if (d[0] != 0 || d[1] != 0 || d[2] != 0 || d[3] != 0) {  // a calibrated lens: carving projects through pinholes
+        const rig::Pinhole& k = views[i].camera;
+        const cv::Matx33d kk(k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
+        cv::Mat undistorted;
+        cv::undistort(bgr, undistorted, kk, cv::Vec4d(d[0], d[1], d[2], d[3]));
+        bgr = undistorted;
+      }
+      cv::cvtColor(bgr, views[i].rgb, cv::COLOR_BGR2RGB);
       views[i].table_to_camera = scan->camera.TableToCamera(f.angle_deg);
       views[i].classes = ClassifyPixels(views[i].rgb, o.segmentation);
     }

@@ -55,6 +55,22 @@ CameraRig CameraRigFromFile(const RigFile& rig) {
   c.intrinsics.cx = o.cx_px >= 0 ? o.cx_px : (o.width - 1) / 2.0;
   c.intrinsics.cy = o.cy_px >= 0 ? o.cy_px : (o.height - 1) / 2.0;
   c.world_to_camera = LookAtAxis(o.distance_m, rig.acquisition.camera_elevation_deg, o.look_at_height_m);
+  if (const auto& k = o.calibrated) {
+    Pinhole measured;
+    measured.width = k->width;
+    measured.height = k->height;
+    measured.fx = k->fx;
+    measured.fy = k->fy;
+    measured.cx = k->cx;
+    measured.cy = k->cy;
+    // Frames read out at another size than the calibration's (binning): the intrinsics scale.
+    c.intrinsics = measured.Resized(o.width, o.height);
+    for (int i = 0; i < 4; ++i) c.distortion[i] = k->distortion[i];
+    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 4; ++j) m(i, j) = k->world_to_camera[i * 4 + j];
+    c.world_to_camera = Eigen::Isometry3d(m);
+  }
   return c;
 }
 

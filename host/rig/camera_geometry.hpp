@@ -8,6 +8,8 @@
 #pragma once
 #include <Eigen/Geometry>
 
+#include <array>
+
 namespace phenorig::rig {
 
 struct RigFile;
@@ -25,6 +27,9 @@ struct Pinhole {
 
 struct CameraRig {
   Pinhole intrinsics;
+  // Lens distortion, OpenCV's k1, k2, p1, p2 at the intrinsics' size: frames are undistorted
+  // before they are projected through the pinhole. Zero for an ideal (or simulated) lens.
+  std::array<double, 4> distortion = {0, 0, 0, 0};
   Eigen::Isometry3d world_to_camera = Eigen::Isometry3d::Identity();
 
   // Table frame -> camera frame for a frame taken at this table angle.

@@ -1,6 +1,12 @@
 #include "rig_file.hpp"
 
+#include <Eigen/Dense>
+
 #include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "util/atomic_file.hpp"
 
 namespace phenorig::rig {
 
@@ -65,6 +71,55 @@ void ReferenceObject::Check(const std::string& where) const {
     if (c < 0 || c > 255) Bad(where, "reference.colour_rgb values must be 0-255");
 }
 
+Calibration LoadCalibrationFile(const std::string& path) {
+  TomlDocument doc(path);
+  TomlReader root = doc.Root();
+  Calibration c;
+  c.path = path;
+  auto intrinsics = root.Table("intrinsics");
+  auto extrinsics = root.Table("extrinsics");
+  if (!intrinsics || !extrinsics) throw ConfigError(path + ": a calibration file needs [intrinsics] and [extrinsics]");
+  intrinsics->Read("width", c.width);
+  intrinsics->Read("height", c.height);
+  intrinsics->Read("fx", c.fx);
+  intrinsics->Read("fy", c.fy);
+  intrinsics->Read("cx", c.cx);
+  intrinsics->Read("cy", c.cy);
+  intrinsics->Read("distortion", c.distortion);
+  intrinsics->Read("rms_px", c.rms_px);
+  intrinsics->Finish();
+  extrinsics->Read("world_to_camera", c.world_to_camera);
+  extrinsics->Read("source", c.source);
+  extrinsics->Finish();
+  root.Finish();
+  if (c.width < 16 || c.height < 16) throw ConfigError(path + ": [intrinsics] width and height must be given (16 or more)");
+  if (!(c.fx > 10 && c.fy > 10)) throw ConfigError(path + ": [intrinsics] fx and fy must be positive focal lengths in pixels");
+  if (c.distortion.size() != 4) throw ConfigError(path + ": [intrinsics] distortion must be [k1, k2, p1, p2]");
+  if (c.world_to_camera.size() != 12)
+    throw ConfigError(path + ": [extrinsics] world_to_camera must be 12 numbers (row-major 3x4 [R | t])");
+  Eigen::Matrix3d r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r(i, j) = c.world_to_camera[i * 4 + j];
+  if (!((r * r.transpose() - Eigen::Matrix3d::Identity()).norm() < 1e-4 && r.determinant() > 0))
+    throw ConfigError(path + ": [extrinsics] world_to_camera's 3x3 part is not a rotation");
+  return c;
+}
+
+Result<void> WriteCalibrationFile(const std::string& path, const Calibration& c) {
+  std::ostringstream s;
+  s.precision(10);
+  s << "# Written by phenorig calibrate from " << c.source << "\n"
+    << "# The rig file names this file as [camera] calibration = \"...\".\n\n"
+    << "[intrinsics]\nwidth = " << c.width << "\nheight = " << c.height << "\nfx = " << c.fx << "\nfy = " << c.fy
+    << "\ncx = " << c.cx << "\ncy = " << c.cy << "\ndistortion = [" << c.distortion[0] << ", " << c.distortion[1] << ", "
+    << c.distortion[2] << ", " << c.distortion[3] << "]  # k1, k2, p1, p2 (OpenCV)\nrms_px = " << c.rms_px << "\n\n"
+    << "[extrinsics]\n# world (the table frame at angle 0: z up the axis, z = 0 at the pot rim) to camera, row-major [R | t]\n"
+    << "world_to_camera = [";
+  for (size_t i = 0; i < c.world_to_camera.size(); ++i) s << (i ? ", " : "") << c.world_to_camera[i];
+  s << "]\nsource = \"" << c.source << "\"\n";
+  return WriteFileAtomically(path, s.str());
+}
+
 RigFile LoadRigFile(const std::string& path) {
   TomlDocument doc(path);
   TomlReader root = doc.Root();
@@ -96,7 +151,14 @@ RigFile LoadRigFile(const std::string& path) {
     c->Read("cy_px", rig.camera.cy_px);
     c->Read("distance_m", rig.camera.distance_m);
     c->Read("look_at_height_m", rig.camera.look_at_height_m);
+    c->Read("calibration", rig.camera.calibration);
     c->Finish();
+    if (!rig.camera.calibration.empty()) {
+      const std::filesystem::path file(rig.camera.calibration);
+      const std::string resolved =
+          file.is_absolute() ? file.string() : (std::filesystem::path(path).parent_path() / file).string();
+      rig.camera.calibrated = LoadCalibrationFile(resolved);
+    }
   }
   if (auto r = root.Table("reference")) {
     r->Read("shape", rig.reference.shape);

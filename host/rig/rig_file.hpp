@@ -2,6 +2,7 @@
 // defaults and a Check() that names the bad value; LoadRigFile() throws ConfigError with the
 // file, line and column of anything wrong, including keys it does not know.
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,24 @@ struct AcquisitionOptions {
   }
 };
 
+// What `phenorig calibrate` measured (a calibration file, named by [camera] calibration):
+// intrinsics at width x height, lens distortion (OpenCV's k1, k2, p1, p2), and the camera's pose
+// relative to the table at angle 0 (row-major 3x4 [R | t], world to camera, metres).
+struct Calibration {
+  std::string path;
+  int width = 0, height = 0;
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+  std::vector<double> distortion = {0, 0, 0, 0};
+  std::vector<double> world_to_camera;  // 12 numbers
+  double rms_px = 0;                    // the calibration's reprojection error
+  std::string source;                   // what it was computed from, for the record
+};
+
+// Reads one (relative paths are the caller's to resolve); ConfigError names the file and key.
+Calibration LoadCalibrationFile(const std::string& path);
+// Writes one atomically, with a comment saying what it came from.
+Result<void> WriteCalibrationFile(const std::string& path, const Calibration& calibration);
+
 struct CameraOptions {
   std::string driver = "sim";  // sim | aravis | v4l2 | libcamera
   std::string id;              // device id, serial or address; empty takes the first found
@@ -54,6 +73,9 @@ struct CameraOptions {
   // the pot rim (the elevation is acquisition.camera_elevation_deg).
   double distance_m = 1.4;
   double look_at_height_m = 0.12;
+  // A calibration file (relative to the rig file) replaces the nominal intrinsics and placement.
+  std::string calibration;
+  std::optional<Calibration> calibrated;
 
   void Check(const std::string& where) const;
 };

@@ -55,6 +55,11 @@ Result<ScanFolder> ReadScanFolder(const std::string& dir, bool allow_missing) {
     s.camera.intrinsics.fy = c.at("fy");
     s.camera.intrinsics.cx = c.at("cx");
     s.camera.intrinsics.cy = c.at("cy");
+    if (c.contains("distortion")) {  // scans from before calibration files have none
+      const auto& d = c.at("distortion");
+      if (d.size() != 4) return Fail(ErrorCode::kInvalidArgument, path + ": camera.distortion must be [k1, k2, p1, p2]");
+      for (int k = 0; k < 4; ++k) s.camera.distortion[k] = d[k].get<double>();
+    }
     const auto& m = c.at("world_to_camera");
     if (m.size() != 16) return Fail(ErrorCode::kInvalidArgument, path + ": camera.world_to_camera must have 16 numbers");
     for (int r = 0; r < 4; ++r)

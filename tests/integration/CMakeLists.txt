@@ -30,3 +30,13 @@ target_compile_definitions(daemon_tests PRIVATE PHENORIG_BIN_DIR="${CMAKE_BINARY
 add_dependencies(daemon_tests phenorigd phenorig rig-sim)
 gtest_discover_tests(daemon_tests TEST_PREFIX "integration." DISCOVERY_TIMEOUT 30
                      PROPERTIES TIMEOUT 300 RESOURCE_LOCK gige_loopback)
+
+# phenorig calibrate on a board that rig-sim shows; rig-sim's camera takes the GVCP port.
+add_executable(calibration_tests calibrate_cli_test.cpp)
+target_link_libraries(calibration_tests PRIVATE phenorig_rig GTest::gtest_main)
+target_include_directories(calibration_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+target_compile_definitions(calibration_tests PRIVATE PHENORIG_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                                                     PHENORIG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(calibration_tests phenorig rig-sim)
+gtest_discover_tests(calibration_tests TEST_PREFIX "integration." DISCOVERY_TIMEOUT 30
+                     PROPERTIES TIMEOUT 300 RESOURCE_LOCK gige_loopback)

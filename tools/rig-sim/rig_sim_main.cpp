@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "plant-synth/ground_truth.hpp"
+#include "board_scene.hpp"
 #include "plant_scene.hpp"
 #include "ports/sim/sim_cli.hpp"
 #include "rig/rig_file.hpp"
@@ -42,6 +43,12 @@ int main(int argc, char** argv) {
   app.add_option("--ground-truth", truth_path, "Write the plant's ground_truth.json here");
   app.add_option("--truth-dir", truth_dir, "Write each frame's label mask and true pose into this folder");
   app.add_flag("--test-pattern", test_pattern, "Show the angle-carrying test pattern instead of the plant");
+  std::string board_text;
+  app.add_option("--board", board_text,
+                 "Show a calibration chessboard lying on the table instead of the plant: COLSxROWS:SQUARE_MM (inner "
+                 "corners), e.g. 9x6:20, for `phenorig calibrate`");
+  rigsim::BoardSpec board;
+  app.add_option("--board-height-m", board.board.height_m, "With --board: its face's height above the pot rim")->capture_default_str();
   app.add_option("--noise", render.noise_sigma, "Sensor noise, grey levels (standard deviation)")->capture_default_str();
   app.add_option("--vignetting", render.vignetting, "Darkening at the image corners, 0-1")->capture_default_str();
   app.add_option("--exposure-gain", render.exposure_gain, "Image brightness relative to the set exposure")->capture_default_str();
@@ -88,8 +95,16 @@ int main(int argc, char** argv) {
   spec.reference_diameter_m = rig.reference.size_m;
 
   std::unique_ptr<rigsim::PlantScene> scene;
+  std::unique_ptr<rigsim::BoardScene> board_scene;
   rigsim::FrameFill hook = rigsim::DrawTestPattern;
-  if (!test_pattern) {
+  if (!board_text.empty()) {
+    if (!rig::ParseChessboard(board_text, board.board)) {
+      std::cerr << "rig-sim: --board '" << board_text << "': expected COLSxROWS:SQUARE_MM, e.g. 9x6:20\n";
+      return 2;
+    }
+    board_scene = std::make_unique<rigsim::BoardScene>(board, rig::CameraRigFromFile(rig));
+    hook = [&board_scene](const camera::SimImage& im, double angle, uint32_t pulse) { board_scene->Fill(im, angle, pulse); };
+  } else if (!test_pattern) {
     auto plant = synth::GeneratePlant(spec);
     if (!plant) {
       std::cerr << "rig-sim: " << plant.error().message << "\n";
@@ -124,8 +139,11 @@ int main(int argc, char** argv) {
   g_rig = sim->get();
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
+  const std::string showing = !board_text.empty() ? "chessboard " + board_text
+                              : test_pattern        ? std::string("test pattern")
+                                                    : spec.species + " " + spec.stage + " seed " + std::to_string(spec.seed);
   std::printf("rig-sim: turntable on %s, camera %s, %s\n", (*sim)->turntable_url().c_str(), (*sim)->camera_id().c_str(),
-              test_pattern ? "test pattern" : (spec.species + " " + spec.stage + " seed " + std::to_string(spec.seed)).c_str());
+              showing.c_str());
   std::fflush(stdout);
   (*sim)->Run();
   return 0;
