@@ -153,7 +153,7 @@ Result<TakenFrame> ShootAt(camera::Camera& camera, plc::TurntableClient& table, 
     if (!frame) return tl::unexpected(frame.error());
     auto status = table.ReadStatus();
     if (!status) return tl::unexpected(status.error());
-    return TakenFrame{std::move(*frame), index, status->angle_deg, status->uptime_ms * 1e-3, status->position_steps, false};
+    return TakenFrame{std::move(*frame), index, status->angle_deg, status->uptime_ms * 1e-3, status->position_steps, false, {}};
   }
   if (auto ok = table.WriteCoil(reg::CO_TRIGGER_TEST, true); !ok) return tl::unexpected(ok.error());
   auto frame = camera.Grab(o.frame_timeout);
@@ -165,7 +165,7 @@ Result<TakenFrame> ShootAt(camera::Camera& camera, plc::TurntableClient& table, 
   if (pulses->empty()) return Fail(ErrorCode::kProtocol, "the controller logged no pulse for the shot");
   const plc::TriggerPulse p = pulses->back();
   log.insert(log.end(), pulses->begin(), pulses->end());
-  return TakenFrame{std::move(*frame), index, p.angle_deg, p.time_us * 1e-6, p.position_steps, false};
+  return TakenFrame{std::move(*frame), index, p.angle_deg, p.time_us * 1e-6, p.position_steps, false, {}};
 }
 
 Result<TurnResult> AcquireStopAndShoot(camera::Camera& camera, plc::TurntableClient& table, const TurnOptions& o,

@@ -18,6 +18,7 @@
 #include <functional>
 #include <optional>
 #include <regex>
+#include <set>
 
 #include "child_process.hpp"
 
@@ -264,6 +265,23 @@ struct RigSimProcess {
   }
 };
 
+std::string WaitForScan(httplib::Client& c, int64_t id, const std::function<bool(const json&)>& done, int timeout_s) {
+  json scan;
+  for (int i = 0; i < timeout_s * 10; ++i) {
+    if (auto r = c.Get("/api/scans/" + std::to_string(id))) {
+      scan = json::parse(r->body);
+      if (done(scan)) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return scan.dump();
+}
+
+int64_t StartScanOf(httplib::Client& c, const std::string& plant) {
+  auto started = c.Post("/api/scans", json{{"plant", plant}}.dump(), "application/json");
+  return started && started->status == 202 ? json::parse(started->body)["id"].get<int64_t>() : -1;
+}
+
 TEST(DaemonScan, ScansReconstructsAndMeasuresAPlantThroughTheCli) {
   const std::string dir = TempDir("scan");
   const std::string rig = RigFile(dir, 15633);
@@ -327,13 +345,45 @@ TEST(DaemonScan, AKilledDaemonFailsItsScanKeepsWhatWasStoredAndScansAgainAfterRe
   const json killed = json::parse(s->body);
   EXPECT_EQ(killed["state"], "failed");
   EXPECT_NE(killed["reason"].get<std::string>().find("the daemon stopped during the scan"), std::string::npos);
-  // A rescan works and completes.
-  const std::string out = Cli(*d, "scan --plant soy-2 --wait --json", &rc);
-  ASSERT_EQ(rc, 0) << out;
-  EXPECT_EQ(json::parse(out)["state"], "stored");
-  auto jobs = c2.Get("/api/jobs");
-  ASSERT_TRUE(jobs);
-  EXPECT_EQ(json::parse(jobs->body).size(), 1u) << "one job, for the scan that was stored, run once";
+  // A rescan is stored; the daemon is killed again while that scan's job runs.
+  const int64_t second = StartScanOf(c2, "soy-2");
+  ASSERT_GT(second, 0);
+  const json stored = json::parse(WaitForScan(c2, second, [](const json& s) { return s["state"] != "queued" && s["state"] != "homing" &&
+                                                                                      s["state"] != "acquiring" && s["state"] != "verifying"; }, 120));
+  ASSERT_EQ(stored["state"], "stored") << stored;
+  auto job_of_second = [&](httplib::Client& c) {
+    auto r = c.Get("/api/jobs");
+    for (const auto& j : json::parse(r ? r->body : "[]"))
+      if (j["scan"] == second) return j;
+    return json();
+  };
+  for (int i = 0; i < 200 && job_of_second(c2).value("state", "") != "running"; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_EQ(job_of_second(c2).value("state", ""), "running");
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));  // into its silhouettes and carving
+  d->process->KillHard();
+  d.reset();
+  d.emplace(rig, dir + "/data", 18764);
+  httplib::Client c3(d->url());
+  json job;
+  for (int i = 0; i < 1200; ++i) {
+    job = job_of_second(c3);
+    if (job.value("state", "") == "done" || job.value("state", "") == "failed") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_EQ(job.value("state", ""), "done") << job;
+  EXPECT_EQ(job.value("attempts", 0), 2) << "run again after the restart, once";
+  const json jobs = json::parse(c3.Get("/api/jobs")->body);
+  EXPECT_EQ(jobs.size(), 1u) << "one job, for the one stored scan";
+  // Its traits are stored once: one row per trait name.
+  const json rows = json::parse(c3.Get("/api/traits?plant=soy-2")->body);
+  std::set<std::string> names;
+  size_t of_second = 0;
+  for (const auto& r : rows)
+    if (r["scan"] == second) ++of_second, names.insert(r["trait"].get<std::string>());
+  EXPECT_GT(of_second, 20u);
+  EXPECT_EQ(of_second, names.size());
+  EXPECT_TRUE(fs::exists(dir + "/data/" + stored["folder"].get<std::string>() + "/scan.json")) << "the stored scan is whole";
 }
 
 TEST(DaemonScan, AModbusLinkThatDropsMidTurnFailsTheScanKeepsItsFramesAndARescanWorks) {
@@ -386,18 +436,6 @@ struct SmallFilesystem {
     if (mounted) std::system(("umount -l " + path).c_str());
   }
 };
-
-std::string WaitForScan(httplib::Client& c, int64_t id, const std::function<bool(const json&)>& done, int timeout_s) {
-  json scan;
-  for (int i = 0; i < timeout_s * 10; ++i) {
-    if (auto r = c.Get("/api/scans/" + std::to_string(id))) {
-      scan = json::parse(r->body);
-      if (done(scan)) break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  return scan.dump();
-}
 
 TEST(DaemonScan, ADiskThatFillsMidScanFailsItClearlyAndTheDatabaseStaysWhole) {
   const std::string dir = TempDir("diskfull");
@@ -460,11 +498,6 @@ double TurnSeconds(const std::string& data, const json& scan) {
   std::ifstream in(data + "/" + scan["folder"].get<std::string>() + "/scan.json");
   const json record = json::parse(in);
   return record["timings_s"]["turn"].get<double>() + record["timings_s"]["reshoot"].get<double>();
-}
-
-int64_t StartScanOf(httplib::Client& c, const std::string& plant) {
-  auto started = c.Post("/api/scans", json{{"plant", plant}}.dump(), "application/json");
-  return started && started->status == 202 ? json::parse(started->body)["id"].get<int64_t>() : -1;
 }
 
 TEST(DaemonScan, TwoHundredRequestsASecondDuringAScanGetNoErrorsAndLeaveItsTimingAlone) {

@@ -40,6 +40,11 @@ json PlantJson(const store::Plant& p) {
           {"pot", p.pot}, {"sowing_date", p.sowing_date}, {"stage", p.stage}, {"group", p.group}};
 }
 
+json JobJson(const store::Job& j) {
+  return {{"id", j.id},           {"kind", j.kind},         {"scan", j.scan_id},
+          {"state", store::JobStateName(j.state)}, {"attempts", j.attempts}, {"error", j.error}};
+}
+
 json ScanJson(const store::ScanRecord& s) {
   return {{"id", s.id}, {"plant", s.plant_id}, {"stage", s.stage}, {"state", store::ScanStateName(s.state)},
           {"reason", s.reason}, {"folder", s.folder}, {"images_planned", s.images_planned},
@@ -131,7 +136,7 @@ void InstallRoutes(httplib::Server& server, RigService& service, const std::stri
     }
     if (auto jobs = service.db().ListJobs())
       for (const auto& j : *jobs)
-        if (j.scan_id == id) out["jobs"].push_back({{"id", j.id}, {"kind", j.kind}, {"state", store::JobStateName(j.state)}, {"error", j.error}});
+        if (j.scan_id == id) out["jobs"].push_back(JobJson(j));
     const fs::path recon = fs::path(service.options().data_dir) / (*scan)->folder / "recon" / "recon.json";
     if (!(*scan)->folder.empty() && fs::exists(recon)) {
       std::ifstream in(recon);
@@ -179,7 +184,7 @@ void InstallRoutes(httplib::Server& server, RigService& service, const std::stri
     if (!list) return SendError(res, 500, list.error().message);
     json out = json::array();
     for (const auto& sc : *list) {
-      char at[8];
+      char at[16];
       std::snprintf(at, sizeof at, "%02d:%02d", sc.minute_of_day / 60, sc.minute_of_day % 60);
       static const char* days[] = {"sun", "mon", "tue", "wed", "thu", "fri", "sat"};
       json j = {{"id", sc.id}, {"name", sc.name}, {"plants", sc.plants}, {"groups", sc.groups}, {"checked_utc", sc.checked_utc}};
@@ -240,9 +245,7 @@ void InstallRoutes(httplib::Server& server, RigService& service, const std::stri
     auto jobs = service.db().ListJobs();
     if (!jobs) return SendError(res, 500, jobs.error().message);
     json out = json::array();
-    for (const auto& j : *jobs)
-      out.push_back({{"id", j.id}, {"kind", j.kind}, {"scan", j.scan_id}, {"state", store::JobStateName(j.state)},
-                     {"attempts", j.attempts}, {"error", j.error}});
+    for (const auto& j : *jobs) out.push_back(JobJson(j));
     Reply(res, 200, out);
   });
 
