@@ -1,5 +1,7 @@
 // phenorigd against rig-sim, both as processes, through its HTTP API and the phenorig CLI: bad
-// requests, the token, a whole scan to traits, and a kill -9 in the middle of a scan.
+// requests, the token, schedules, barcode readers, a whole scan to traits, and faults: kill -9
+// mid-scan and mid-job, a Modbus link that drops, a disk that fills. The load test is in
+// daemon_load_test.cpp, run alone.
 #include <gtest/gtest.h>
 #include <httplib.h>
 #include <nlohmann/json.hpp>
@@ -20,51 +22,14 @@
 #include <regex>
 #include <set>
 
-#include "child_process.hpp"
+#include "daemon_harness.hpp"
 
 namespace phenorig {
 namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
+using namespace daemon_harness;
 
-// A copy of rigs/sim.toml whose turntable listens on `port`.
-std::string RigFile(const std::string& dir, int port) {
-  std::ifstream in(PHENORIG_SOURCE_DIR "/rigs/sim.toml");
-  std::stringstream s;
-  s << in.rdbuf();
-  const std::string rig = std::regex_replace(s.str(), std::regex(R"(tcp://127\.0\.0\.1:1502)"), "tcp://127.0.0.1:" + std::to_string(port));
-  const std::string path = dir + "/rig.toml";
-  std::ofstream(path) << rig;
-  return path;
-}
-
-struct Daemon {
-  std::optional<testing::ChildProcess> process;
-  int port;
-  std::string url() const { return "http://127.0.0.1:" + std::to_string(port); }
-
-  Daemon(const std::string& rig, const std::string& data, int p, std::vector<std::string> extra = {}) : port(p) {
-    Start(rig, data, extra);
-  }
-  void Start(const std::string& rig, const std::string& data, const std::vector<std::string>& extra) {
-    std::vector<std::string> argv = {PHENORIG_BIN_DIR "/phenorigd", "--rig", rig, "--data", data, "--listen",
-                                     "127.0.0.1:" + std::to_string(port), "--sparse", "none"};
-    argv.insert(argv.end(), extra.begin(), extra.end());
-    process.emplace(argv);
-    httplib::Client c(url());
-    for (int i = 0; i < 100; ++i) {
-      if (auto r = c.Get("/api/status")) return;
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-  }
-};
-
-std::string TempDir(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "/daemon_" + name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 TEST(DaemonApi, BadRequestsGet4xxWithAMessageAndNeverACrash) {
   const std::string dir = TempDir("bad");
@@ -238,49 +203,6 @@ TEST(DaemonApi, ACodeFromAKeyboardWedgeReaderServesItsPlantsWaitingScan) {
   });
 }
 
-// Runs the phenorig CLI against the daemon; its standard output.
-std::string Cli(const Daemon& d, const std::string& args, int* rc = nullptr) {
-  const std::string cmd = "PHENORIG_URL=" + d.url() + " " PHENORIG_BIN_DIR "/phenorig " + args + " 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (p != nullptr && std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
-  const int status = p != nullptr ? pclose(p) : -1;
-  if (rc != nullptr) *rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return out;
-}
-
-struct RigSimProcess {
-  testing::ChildProcess process;
-  explicit RigSimProcess(const std::string& rig, const std::string& truth, const std::vector<std::string>& extra = {})
-      : process(Args(rig, truth, extra)) {
-    process.ReadLine();  // "rig-sim: turntable on ..., camera ..."
-  }
-  static std::vector<std::string> Args(const std::string& rig, const std::string& truth, const std::vector<std::string>& extra) {
-    std::vector<std::string> a = {PHENORIG_BIN_DIR "/rig-sim", "--rig", rig, "--genicam", PHENORIG_SOURCE_DIR "/rigs/sim-camera.xml",
-                                  "--camera-serial", "PHENORIG-DAEMON", "--plant", "soybean", "--stage", "V5", "--time-scale",
-                                  "2", "--ground-truth", truth};
-    a.insert(a.end(), extra.begin(), extra.end());
-    return a;
-  }
-};
-
-std::string WaitForScan(httplib::Client& c, int64_t id, const std::function<bool(const json&)>& done, int timeout_s) {
-  json scan;
-  for (int i = 0; i < timeout_s * 10; ++i) {
-    if (auto r = c.Get("/api/scans/" + std::to_string(id))) {
-      scan = json::parse(r->body);
-      if (done(scan)) break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  return scan.dump();
-}
-
-int64_t StartScanOf(httplib::Client& c, const std::string& plant) {
-  auto started = c.Post("/api/scans", json{{"plant", plant}}.dump(), "application/json");
-  return started && started->status == 202 ? json::parse(started->body)["id"].get<int64_t>() : -1;
-}
 
 TEST(DaemonScan, ScansReconstructsAndMeasuresAPlantThroughTheCli) {
   const std::string dir = TempDir("scan");
@@ -493,56 +415,6 @@ TEST(DaemonScan, ADiskThatFillsMidScanFailsItClearlyAndTheDatabaseStaysWhole) {
   sqlite3_close(raw);
 }
 
-// Seconds the table turned for a stored scan (scan.json: rotation start to the last frame).
-double TurnSeconds(const std::string& data, const json& scan) {
-  std::ifstream in(data + "/" + scan["folder"].get<std::string>() + "/scan.json");
-  const json record = json::parse(in);
-  return record["timings_s"]["turn"].get<double>() + record["timings_s"]["reshoot"].get<double>();
-}
-
-TEST(DaemonScan, TwoHundredRequestsASecondDuringAScanGetNoErrorsAndLeaveItsTimingAlone) {
-  if (!fs::exists("/usr/bin/wrk")) GTEST_SKIP() << "wrk is not installed (tools/install-deps.sh)";
-  const std::string dir = TempDir("load");
-  const std::string rig = RigFile(dir, 15640);
-  RigSimProcess sim(rig, dir + "/truth.json");
-  Daemon d(rig, dir + "/data", 18771);
-  httplib::Client c(d.url());
-  ASSERT_EQ(c.Post("/api/plants", R"({"id": "load-1", "stage": "V5"})", "application/json")->status, 201);
-  auto finished = [](const json& s) { return s["state"] == "stored" || s["state"] == "failed"; };
-  // The unloaded scan; its reconstruction job is let finish, so the loaded one competes with the
-  // requests alone.
-  const json quiet = json::parse(WaitForScan(c, StartScanOf(c, "load-1"), finished, 120));
-  ASSERT_EQ(quiet["state"], "stored") << quiet;
-  for (int i = 0; i < 600; ++i) {
-    const json jobs = json::parse(c.Get("/api/jobs")->body);
-    if (!jobs.empty() && jobs.back()["state"] != "queued" && jobs.back()["state"] != "running") break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  // 30 s of requests (5 connections, 20 ms apart each: data/api_load.lua), the scan in the middle.
-  testing::ChildProcess wrk({"/usr/bin/wrk", "-t1", "-c5", "-d30s", "--latency", "-s",
-                             PHENORIG_SOURCE_DIR "/tests/integration/data/api_load.lua", d.url()});
-  std::this_thread::sleep_for(std::chrono::seconds(1));
-  const json loaded = json::parse(WaitForScan(c, StartScanOf(c, "load-1"), finished, 120));
-  std::string summary;
-  for (std::string line = wrk.ReadLine(); !line.empty(); line = wrk.ReadLine())  // to wrk's end
-    if (line.rfind("load: ", 0) == 0) summary = line;
-  ASSERT_FALSE(summary.empty()) << "wrk printed no summary";
-  long long requests = 0, duration_us = 0, status_errors = -1, socket_errors = -1, p99_us = 0;
-  ASSERT_EQ(std::sscanf(summary.c_str(), "load: requests=%lld duration_us=%lld status_errors=%lld socket_errors=%lld p99_latency_us=%lld",
-                        &requests, &duration_us, &status_errors, &socket_errors, &p99_us), 5) << summary;
-  const double rate = requests / (duration_us * 1e-6);
-  std::cout << summary << " rate=" << rate << "/s\n";
-  EXPECT_EQ(status_errors, 0) << "no 4xx or 5xx to well-formed requests";
-  EXPECT_EQ(socket_errors, 0);
-  EXPECT_GE(rate, 200.0) << "the load the issue asks for";
-
-  ASSERT_EQ(loaded["state"], "stored") << loaded;
-  const double t_quiet = TurnSeconds(dir + "/data", quiet), t_loaded = TurnSeconds(dir + "/data", loaded);
-  std::cout << "turn: unloaded " << t_quiet << " s, under load " << t_loaded << " s\n";
-  // The table's motion sets a turn's time; requests must not delay triggers, frames or re-shots
-  // beyond the issue's 2 %.
-  EXPECT_NEAR(t_loaded, t_quiet, 0.02 * t_quiet);
-}
 
 }  // namespace
 }  // namespace phenorig
