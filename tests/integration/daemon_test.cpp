@@ -345,6 +345,40 @@ TEST(DaemonScan, AModbusLinkThatDropsMidTurnFailsTheScanKeepsItsFramesAndARescan
   EXPECT_EQ(json::parse(again)["state"], "stored");
 }
 
+TEST(DaemonScan, AScanIsCancelledInTheQueueOrMidTurnAndKeepsTheFramesItTook) {
+  const std::string dir = TempDir("cancel");
+  const std::string rig = RigFile(dir, 15641);
+  RigSimProcess sim(rig, dir + "/truth.json");
+  Daemon d(rig, dir + "/data", 18772);
+  httplib::Client c(d.url());
+  ASSERT_EQ(c.Post("/api/plants", R"({"id": "can-1", "stage": "V5"})", "application/json")->status, 201);
+  const int64_t first = StartScanOf(c, "can-1"), second = StartScanOf(c, "can-1");
+  ASSERT_GT(first, 0);
+  ASSERT_GT(second, 0);
+  // The second waits behind the first: cancelled there, it never turns.
+  EXPECT_EQ(c.Post("/api/scans/" + std::to_string(second) + "/cancel", "", "application/json")->status, 202);
+  WaitForScan(c, first, [](const json& s) { return s["state"] == "acquiring"; }, 60);
+  std::this_thread::sleep_for(std::chrono::seconds(4));  // some frames into the turn
+  EXPECT_EQ(c.Post("/api/scans/" + std::to_string(first) + "/cancel", "", "application/json")->status, 202);
+  auto final_state = [](const json& s) { return s["state"] == "cancelled" || s["state"] == "stored" || s["state"] == "failed"; };
+  const json cancelled = json::parse(WaitForScan(c, first, final_state, 60));
+  EXPECT_EQ(cancelled["state"], "cancelled") << cancelled;
+  EXPECT_NE(cancelled["reason"].get<std::string>().find("frames kept in"), std::string::npos) << cancelled["reason"];
+  EXPECT_GT(cancelled["images_taken"].get<int>(), 0);
+  EXPECT_LT(cancelled["images_taken"].get<int>(), 36) << "the table stopped when told";
+  EXPECT_TRUE(fs::exists(dir + "/data/" + cancelled["folder"].get<std::string>() + "/scan.json")) << "its frames are kept";
+  const json never = json::parse(c.Get("/api/scans/" + std::to_string(second))->body);
+  EXPECT_EQ(never["state"], "cancelled");
+  EXPECT_EQ(never["reason"], "cancelled before it started");
+  EXPECT_EQ(never["images_taken"], 0);
+  // A finished scan cannot be cancelled; an unknown one is not found.
+  auto again = c.Post("/api/scans/" + std::to_string(first) + "/cancel", "", "application/json");
+  EXPECT_EQ(again->status, 409);
+  EXPECT_NE(json::parse(again->body)["error"].get<std::string>().find("is already cancelled"), std::string::npos);
+  EXPECT_EQ(c.Post("/api/scans/999/cancel", "", "application/json")->status, 404);
+  EXPECT_TRUE(json::parse(c.Get("/api/jobs")->body).empty()) << "nothing cancelled is reconstructed";
+}
+
 // A filesystem of its own for the data folder, so filling it fills nothing else; unmounted after.
 struct SmallFilesystem {
   std::string path;

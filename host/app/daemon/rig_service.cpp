@@ -292,6 +292,7 @@ void RigService::RunScan(int64_t id) {
     if (auto ok = (*table)->WaitUntilIdle(std::chrono::seconds(300), {}); !ok)
       return (void)set_state(store::ScanState::kFailed, "homing: " + ok.error().message);
   }
+  if (cancel_scan_ == id) return (void)set_state(store::ScanState::kCancelled, "cancelled before the turn (no frames taken)");
   if (auto ok = (*cam)->Start(); !ok) return (void)set_state(store::ScanState::kFailed, "camera: " + ok.error().message);
 
   set_state(store::ScanState::kAcquiring);
