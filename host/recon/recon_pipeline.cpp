@@ -74,7 +74,13 @@ bool FitSphere(const std::vector<Eigen::Vector3d>& pts, Eigen::Vector3d& centre,
 // voxel quantisation does not reach: in each view the sphere's image is an ellipse of area
 // pi f^2 tan^2(a) / cos^3(t), a the sphere's angular radius (sin a = R / distance) and t the
 // angle off the optical axis. The median over the views skips those where the pot hides it.
-std::optional<double> ReferenceSphereDiameter(const std::vector<Eigen::Vector3d>& pts, const std::vector<CarveView>& views) {
+std::optional<double> ReferenceSphereDiameter(const std::vector<Eigen::Vector3d>& pts, const std::vector<CarveView>& views,
+                                              const std::array<double, 3>& reference_rgb) {
+  // The reference's colour less its grey, as a unit direction.
+  const double ref_grey = (reference_rgb[0] + reference_rgb[1] + reference_rgb[2]) / 3;
+  Eigen::Vector3d ref_dir(reference_rgb[0] - ref_grey, reference_rgb[1] - ref_grey, reference_rgb[2] - ref_grey);
+  if (ref_dir.norm() < 1e-6) return std::nullopt;  // a grey reference has no colour to follow
+  ref_dir.normalize();
   Eigen::Vector3d c;
   double r = 0;
   if (!FitSphere(pts, c, r)) return std::nullopt;
@@ -91,14 +97,52 @@ std::optional<double> ReferenceSphereDiameter(const std::vector<Eigen::Vector3d>
     const int u0 = std::max(0, static_cast<int>(uv.x() - window)), u1 = std::min(v.camera.width - 1, static_cast<int>(uv.x() + window));
     const int v0 = std::max(0, static_cast<int>(uv.y() - window)), v1 = std::min(v.camera.height - 1, static_cast<int>(uv.y() + window));
     if (u0 >= u1 || v0 >= v1) continue;
-    // Pixels on the sphere's limb mix its colour with what lies behind and mostly fall short of
-    // the reference class: the one-pixel ring outside the blob counts half (a straight edge
-    // crosses its pixels at half coverage on average).
+    // The blob of reference-class pixels gives a first radius; the limb is then found to a
+    // fraction of a pixel along rays from the centre, where a chromatic score (the pixel's
+    // colour less its grey, along the reference's) crosses halfway between just inside and just
+    // outside. Counting the blob alone misses the shaded limb pixels, whose colour mixes with
+    // what lies behind: 0.2 px of radius, 1 % of scale.
     const cv::Mat blob = v.classes(cv::Rect(u0, v0, u1 - u0 + 1, v1 - v0 + 1)) == kReference;
-    cv::Mat grown;
-    cv::dilate(blob, grown, cv::Mat());
-    const double area = cv::countNonZero(blob) + 0.5 * (cv::countNonZero(grown) - cv::countNonZero(blob));
-    if (area < 20) continue;
+    const int blob_area = cv::countNonZero(blob);
+    if (blob_area < 20) continue;
+    const double r0 = std::sqrt(blob_area / M_PI);
+    const cv::Mat patch = v.rgb(cv::Rect(u0, v0, u1 - u0 + 1, v1 - v0 + 1));
+    auto score = [&](double x, double y) {  // bilinear, in patch coordinates
+      const int xi = static_cast<int>(std::floor(x)), yi = static_cast<int>(std::floor(y));
+      if (xi < 0 || yi < 0 || xi + 1 >= patch.cols || yi + 1 >= patch.rows) return std::nan("");
+      const double fx = x - xi, fy = y - yi;
+      double total = 0;
+      for (int dy = 0; dy < 2; ++dy)
+        for (int dx = 0; dx < 2; ++dx) {
+          const cv::Vec3b p = patch.at<cv::Vec3b>(yi + dy, xi + dx);
+          const double grey = (p[0] + p[1] + p[2]) / 3.0;
+          const double s = (p[0] - grey) * ref_dir[0] + (p[1] - grey) * ref_dir[1] + (p[2] - grey) * ref_dir[2];
+          total += s * (dx ? fx : 1 - fx) * (dy ? fy : 1 - fy);
+        }
+      return total;
+    };
+    const double cu = uv.x() - u0, cv_ = uv.y() - v0;
+    std::vector<double> edge;
+    for (int k = 0; k < 72; ++k) {
+      const double th = 2 * M_PI * k / 72, dx = std::cos(th), dy = std::sin(th);
+      const double inside = score(cu + (r0 - 1.5) * dx, cv_ + (r0 - 1.5) * dy);
+      const double outside = score(cu + (r0 + 2.5) * dx, cv_ + (r0 + 2.5) * dy);
+      if (!(inside - outside > 30)) continue;  // hidden there (pot, leaf) or too dark to tell
+      // The limb is where the score falls fastest: the centroid of its squared fall along the
+      // ray (a blurred step's centre, whatever the levels either side; the squares keep the
+      // shading's slow fall inside from pulling it in).
+      double weight = 0, moment = 0;
+      for (double t = r0 - 1.5; t < r0 + 2.5; t += 0.1) {
+        const double fall = score(cu + t * dx, cv_ + t * dy) - score(cu + (t + 0.1) * dx, cv_ + (t + 0.1) * dy);
+        if (!(fall > 0)) continue;
+        weight += fall * fall;
+        moment += (t + 0.05) * fall * fall;
+      }
+      if (weight > 0) edge.push_back(moment / weight);
+    }
+    if (edge.size() < 24) continue;  // most of the limb hidden: this view cannot measure it
+    std::nth_element(edge.begin(), edge.begin() + edge.size() / 2, edge.end());
+    const double area = M_PI * std::pow(edge[edge.size() / 2], 2);
     const double cos_t = cc.z() / cc.norm();
     const double tan_a = std::sqrt(area * cos_t * cos_t * cos_t / M_PI) / v.camera.fx;
     radii.push_back(cc.norm() * std::sin(std::atan(tan_a)));
@@ -134,7 +178,7 @@ Result<nlohmann::ordered_json> CarveScaleAndCrop(const std::vector<CarveView>& v
   for (size_t i = 0; i < scene->size(); ++i)
     if (cls[i] == kReference) reference_pts.push_back(scene->xyz[i].cast<double>());
   nlohmann::ordered_json scale = {{"applied", 1.0}, {"source", pose_source}};
-  const std::optional<double> diameter = o.reference_shape == "sphere" ? ReferenceSphereDiameter(reference_pts, views) : std::nullopt;
+  const std::optional<double> diameter = o.reference_shape == "sphere" ? ReferenceSphereDiameter(reference_pts, views, o.segmentation.reference_rgb) : std::nullopt;
   if (diameter) {
     const double factor = o.reference_size_m / *diameter;
     scale["reference_factor"] = factor;

@@ -23,9 +23,10 @@ struct ReconOptions {
   std::string reference_shape = "sphere";  // ... and its shape
   double plant_radius_m = 0.35;        // crop: the plant's cylinder about the table axis ...
   double plant_z_min_m = -0.005;       // ... from just below the pot rim
-  // Reference vs calibrated scale beyond this: a warning. The sphere spans some 46 pixels at
-  // 1280x1024, where a quarter pixel of edge bias is 1 % of its size.
-  double scale_warning = 0.02;
+  // Reference vs calibrated scale beyond this: a warning (the 1 %). The sphere spans
+  // some 46 pixels at 1280x1024; its limb, fitted to a few hundredths of a pixel along rays,
+  // gives its size to about 0.2 %.
+  double scale_warning = 0.01;
   bool keep_scene = false;             // also write scene.ply: everything carved, unfiltered
   // The sparse stage (COLMAP features, matches, triangulation with the known poses), which
   // checks the poses by its reprojection error: "auto" runs it when COLMAP is installed,

@@ -65,7 +65,8 @@ TEST(PhotosToTraits, HarderPhotographsWithApproximatePositionsGiveAMetricPlant) 
   // The given positions are exact here: the aligned cameras must sit within 2 mm of them (COLMAP
   // reaches well under 1 mm; 2 mm is 0.15 % of the 1.4 m camera distance).
   EXPECT_LT(r["alignment"]["rms_m"].get<double>(), 0.002);
-  // The reference sphere checks the aligned scale: within the 2 % the rig's scans are held to.
+  // The reference sphere checks the aligned scale. COLMAP's own estimate of the focal length and
+  // distortion (not a calibration) sets these cameras, so 2 %, not the scans' 0.5 %.
   EXPECT_LT(r["scale"]["disagreement"].get<double>(), 0.02) << r["scale"].dump();
 
   auto cloud = traits::ReadCloud(out + "/plant.ply");

@@ -101,9 +101,9 @@ TEST(ScanToTraits, ASoybeanScannedReconstructedAndMeasuredMatchesItsGroundTruth)
   //   narrows below a pixel is lost in the views that see it edge-on; seen: -0.7 and -2 mm. 4 mm.
   // - convex hull volume and projected areas: those same edge effects over the outline; seen
   //   within 1.3 %; 3 %.
-  // - scale: the reference sphere's size from its image area in every view, against the
-  //   calibration; it spans 46 px, where the limb pixels' half-counted ring is good to a quarter
-  //   pixel: 1 %, 1.5 % with the centre's error.
+  // - scale: the reference sphere's size from its limb in every view (a sub-pixel edge along
+  //   72 rays), against the calibration; it spans 46 px and its limb is found to about 0.05 px:
+  //   seen 0.22 %; the issue's 0.5 %.
   // (The reconstruction issue asks for 2 mm on height; see its note for what closes the gap.)
   auto near_m = [&](const char* key, double tol_m) {
     EXPECT_NEAR(value(key), truth[key].get<double>(), tol_m) << key;
@@ -119,7 +119,7 @@ TEST(ScanToTraits, ASoybeanScannedReconstructedAndMeasuredMatchesItsGroundTruth)
   near_rel("top_convex_hull_area_m2", 0.03);
   near_rel("side_convex_hull_area_m2", 0.03);
   ASSERT_TRUE((*report)["scale"].contains("reference_factor"));
-  EXPECT_NEAR((*report)["scale"]["reference_factor"].get<double>(), 1.0, 0.015);
+  EXPECT_NEAR((*report)["scale"]["reference_factor"].get<double>(), 1.0, 0.005);
 }
 
 }  // namespace
