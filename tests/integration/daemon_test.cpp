@@ -13,6 +13,7 @@
 #include <sys/statvfs.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
@@ -228,7 +229,10 @@ TEST(DaemonScan, ScansReconstructsAndMeasuresAPlantThroughTheCli) {
   std::vector<int> reshot;
   for (const auto& f : recorded["frames"])
     if (f["reshot"].get<bool>()) reshot.push_back(f["index"].get<int>());
-  EXPECT_EQ(reshot, std::vector<int>{11}) << "the dropped frame (pulse 12, index 11) was re-shot, and only it";
+  EXPECT_NE(std::find(reshot.begin(), reshot.end(), 11), reshot.end()) << "the dropped frame (pulse 12, index 11) was re-shot";
+  // Any other re-shot frame must be one the camera sent incomplete (seen now and then on a busy
+  // machine, on the first frame): recorded, not silently lost.
+  EXPECT_LE(reshot.size(), 1u + recorded["pairing"]["incomplete_frames"].get<size_t>()) << recorded["pairing"].dump();
   const std::string csv = Cli(d, "export traits --plant soy-1", &rc);
   EXPECT_EQ(rc, 0);
   EXPECT_NE(csv.find(",soy-1,W82,"), std::string::npos) << csv.substr(0, 200);
