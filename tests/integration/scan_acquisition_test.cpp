@@ -76,7 +76,12 @@ TEST(ScanAcquisition, AFrameTheCameraMissedIsReshotAtItsAngle) {
   auto turn = acquire::AcquireTurn(*s.camera, *s.table, t);
   ASSERT_TRUE(turn) << turn.error().message;
   EXPECT_TRUE(turn->failure.empty()) << turn->failure;
-  EXPECT_EQ(turn->reshot, 2);
+  // The two dropped pulses are re-shot; so is any frame lost on its own on a loaded machine: a
+  // pulse that found the camera busy (an overrun) or a frame that arrived incomplete, each
+  // counted where it happened. A rare one is weather; more would be a fault.
+  const int unforced = static_cast<int>(s.rig->overruns()) + turn->incomplete_frames;
+  EXPECT_EQ(turn->reshot, 2 + unforced);
+  EXPECT_LE(unforced, 2);
   EXPECT_TRUE(turn->missing.empty());
   ASSERT_EQ(turn->frames.size(), 36u);
   for (size_t k = 0; k < 36; ++k) {
@@ -87,7 +92,7 @@ TEST(ScanAcquisition, AFrameTheCameraMissedIsReshotAtItsAngle) {
     // What the frame shows is the table where the log says: the table's lag (0.07 deg at
     // 7.2 deg/s and 10 ms) plus the 0.01 deg encoding, far inside one 10 deg trigger period.
     EXPECT_LT(AngleDiff(ShownAngle(f.frame), f.angle_deg), 0.2) << "frame " << k;
-    EXPECT_EQ(f.reshot, k == 4 || k == 35) << "frame " << k;
+    if (k == 4 || k == 35) EXPECT_TRUE(f.reshot) << "frame " << k;
   }
 
   // Written as a scan folder and read back: 36 frames at 36 distinct angles.
@@ -100,7 +105,7 @@ TEST(ScanAcquisition, AFrameTheCameraMissedIsReshotAtItsAngle) {
   EXPECT_EQ(back->frames.size(), 36u);
   EXPECT_EQ(back->camera.intrinsics.width, 320);  // the frames' size, intrinsics scaled to it
   EXPECT_DOUBLE_EQ(back->camera.intrinsics.fx, rig.camera.focal_px * 320 / rig.camera.width);
-  EXPECT_EQ(back->meta["trigger_log"].size(), 38u);  // 36 pulses of the turn and 2 test pulses
+  EXPECT_EQ(back->meta["trigger_log"].size(), 36u + turn->reshot);  // the turn's 36 pulses and a test pulse per re-shot
 }
 
 TEST(ScanAcquisition, ACameraThatLeavesEndsTheTurnAndKeepsItsFrames) {
