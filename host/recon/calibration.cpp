@@ -65,7 +65,7 @@ Result<CameraCalibration> CalibrateFromScan(const store::ScanFolder& scan, const
   CameraCalibration out;
   std::vector<Detected> found(scan.frames.size());
   std::vector<std::string> why(scan.frames.size());
-  cv::Size size;
+  std::vector<cv::Size> sizes(scan.frames.size());
   ParallelDynamic(scan.frames.size(), 1, [&](size_t begin, size_t end) {
     for (size_t k = begin; k < end; ++k) {
       const std::string path = (fs::path(scan.dir) / scan.frames[k].file).string();
@@ -82,15 +82,19 @@ Result<CameraCalibration> CalibrateFromScan(const store::ScanFolder& scan, const
       cv::cornerSubPix(gray, corners, cv::Size(7, 7), cv::Size(-1, -1),
                        cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 0.001));
       found[k] = {scan.frames[k].file, scan.frames[k].angle_deg, corners};
-      if (k == 0 || size.width == 0) size = gray.size();
+      sizes[k] = gray.size();  // per frame: the threads share nothing they write
     }
   });
   std::vector<Detected> views;
+  cv::Size size;
   for (size_t k = 0; k < found.size(); ++k) {
-    if (!found[k].corners.empty()) views.push_back(found[k]);
-    else out.views_rejected.push_back(why[k]);
+    if (found[k].corners.empty()) {
+      out.views_rejected.push_back(why[k]);
+      continue;
+    }
+    views.push_back(found[k]);
+    if (size.width == 0) size = sizes[k];
   }
-  if (size.width == 0 && !views.empty()) size = cv::imread((fs::path(scan.dir) / views[0].file).string()).size();
   if (views.size() < 4)
     return Fail(ErrorCode::kInvalidArgument, scan.dir + ": the board was found in " + std::to_string(views.size()) + " of " +
                                                  std::to_string(scan.frames.size()) +
