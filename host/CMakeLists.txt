@@ -20,7 +20,8 @@ add_library(phenorig_traits STATIC traits/cloud.cpp traits/io/cloud_io.cpp trait
   traits/stats/validation.cpp traits/measure/presets.cpp)
 target_include_directories(phenorig_traits PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PCL_INCLUDE_DIRS})
 find_package(Threads REQUIRED)
-target_link_libraries(phenorig_traits PUBLIC phenorig_util Eigen3::Eigen Threads::Threads PRIVATE ${PCL_LIBRARIES} CGAL::CGAL)
+target_link_libraries(phenorig_traits PUBLIC phenorig_util Eigen3::Eigen Threads::Threads
+  PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES} CGAL::CGAL)
 
 
 # Cameras: the Aravis driver (GigE Vision, USB3 Vision) and the simulated GigE camera.
@@ -47,10 +48,22 @@ add_library(phenorig_recon STATIC recon/silhouette.cpp recon/space_carving.cpp r
 target_link_libraries(phenorig_recon PUBLIC phenorig_traits phenorig_rig phenorig_store opencv_core
   PRIVATE opencv_imgproc opencv_imgcodecs opencv_calib3d SQLite::SQLite3)
 
+# phenorig (the trait engine, the turntable, the daemon client) and phenorig-imaging (the image
+# commands, which phenorig execs): apart, so that a trait command does not pay for loading the
+# image libraries (app/imaging_commands.hpp).
+# Every program links jemalloc with its configuration (an object, so the linker keeps it).
+add_library(phenorig_allocator OBJECT util/jemalloc_config.cpp)
+target_link_libraries(phenorig_allocator PUBLIC PkgConfig::JEMALLOC)
+
 add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp app/traits_command.cpp app/cloud_commands.cpp
-  app/camera_command.cpp app/acquire_command.cpp app/recon_command.cpp app/calibrate_command.cpp app/client_commands.cpp)
-target_link_libraries(phenorig PRIVATE phenorig_rig phenorig_plc phenorig_traits phenorig_camera phenorig_acquire phenorig_recon opencv_imgcodecs opencv_imgproc PkgConfig::HTTPLIB CLI11::CLI11
+  app/client_commands.cpp)
+target_link_libraries(phenorig PRIVATE phenorig_allocator phenorig_rig phenorig_plc phenorig_traits PkgConfig::HTTPLIB CLI11::CLI11
   nlohmann_json::nlohmann_json)
+add_executable(phenorig-imaging app/phenorig_imaging_main.cpp app/camera_command.cpp app/acquire_command.cpp
+  app/recon_command.cpp app/calibrate_command.cpp)
+target_link_libraries(phenorig-imaging PRIVATE phenorig_allocator phenorig_rig phenorig_camera phenorig_acquire phenorig_recon opencv_imgcodecs
+  opencv_imgproc CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_dependencies(phenorig phenorig-imaging)
 
 # phenorigd: the daemon.
 add_library(phenorig_daemon STATIC app/daemon/rig_service.cpp app/daemon/http_api.cpp app/daemon/barcode_reader.cpp
@@ -59,4 +72,4 @@ target_include_directories(phenorig_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/ap
 target_link_libraries(phenorig_daemon PUBLIC phenorig_acquire phenorig_recon phenorig_store phenorig_traits
   nlohmann_json::nlohmann_json Threads::Threads PkgConfig::HTTPLIB)
 add_executable(phenorigd app/phenorigd_main.cpp)
-target_link_libraries(phenorigd PRIVATE phenorig_daemon CLI11::CLI11 PkgConfig::SYSTEMD)
+target_link_libraries(phenorigd PRIVATE phenorig_allocator phenorig_daemon CLI11::CLI11 PkgConfig::SYSTEMD)

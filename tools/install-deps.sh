@@ -7,6 +7,7 @@ packages=(
   libmodbus-dev libgpiod-dev libexpected-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev
   libeigen3-dev libpcl-dev libcgal-dev libnanoflann-dev  # the trait engine
+  libjemalloc-dev                               # the allocator: large blocks on huge pages
   libembree-dev libopencv-dev                   # rig-sim's renderer; images, silhouettes, calibration
   colmap                                        # photogrammetry: the sparse stage (Debian's CPU build)
   libsqlite3-dev libsqlitecpp-dev               # the rig's database

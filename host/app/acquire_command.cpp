@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "imaging_commands.hpp"
 #include "acquire/rig_devices.hpp"
 #include "acquire/scan_writer.hpp"
 #include "acquire/turn_acquisition.hpp"
@@ -69,7 +70,7 @@ int Run(const AcquireArgs& a) {
 
 void AddAcquireCommand(CLI::App& app, int* exit_code) {
   auto a = std::make_shared<AcquireArgs>();
-  CLI::App* c = app.add_subcommand("acquire", "Scan the plant on the table now: one turn, a frame at every planned angle");
+  CLI::App* c = app.add_subcommand("acquire", std::string(ImagingCommandDescription("acquire")));
   c->add_option("--rig", a->rig, "Rig file")->required();
   c->add_option("--out", a->out, "Scan folder to write (images/ and scan.json)")->required();
   c->add_option("--plant", a->plant, "Plant id recorded with the scan")->capture_default_str();

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "imaging_commands.hpp"
 #include "recon/calibration.hpp"
 
 namespace phenorig::app {
@@ -62,7 +63,7 @@ int Run(const CalibrateArgs& a) {
 
 void AddCalibrateCommand(CLI::App& app, int* exit_code) {
   auto a = std::make_shared<CalibrateArgs>();
-  CLI::App* c = app.add_subcommand("calibrate", "Calibrate the camera and the table axis from a scan of a chessboard on the turntable");
+  CLI::App* c = app.add_subcommand("calibrate", std::string(ImagingCommandDescription("calibrate")));
   c->add_option("--scan", a->scan, "Scan folder of the board (phenorig acquire with the board where the plant goes)")->required();
   c->add_option("--board", a->board, "The board: inner corners and square size, COLSxROWS:SQUARE_MM")->capture_default_str();
   c->add_option("--board-height-m", a->board_height_m, "The board's face above the pot rim (negative below it)")->capture_default_str();

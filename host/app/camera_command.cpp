@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 
+#include "imaging_commands.hpp"
 #include "acquire/frame_png.hpp"
 #include "camera/open_camera.hpp"
 #include "camera/sim/sim_gige_camera.hpp"
@@ -113,7 +114,7 @@ int RunFeatures(const CameraArgs& a) {
 
 void AddCameraCommand(CLI::App& app, int* exit_code) {
   auto a = std::make_shared<CameraArgs>();
-  CLI::App* cam = app.add_subcommand("camera", "Cameras: GigE Vision and USB3 Vision (Aravis), V4L2, libcamera");
+  CLI::App* cam = app.add_subcommand("camera", std::string(ImagingCommandDescription("camera")));
   cam->require_subcommand(1);
   CLI::App* list = cam->add_subcommand("list", "Discover the cameras on every interface");
   CLI::App* grab = cam->add_subcommand("grab", "Take one frame (software-triggered where the camera can) and write it");

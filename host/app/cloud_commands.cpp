@@ -98,7 +98,11 @@ int RunStep(const Args& a, const char* name, const Step& step, bool neighbours) 
   if (report.non_finite_dropped > 0) std::fprintf(stderr, "dropped %zu points with NaN or infinite coordinates\n", report.non_finite_dropped);
   // Morton order on load for steps that search neighbours: they run 2-4x faster on a spatially
   // coherent cloud. The others keep the file's order and skip the sort.
-  if (neighbours) traits::SortMorton(*cloud);
+  if (neighbours) {
+    const auto sort_start = std::chrono::steady_clock::now();
+    traits::SortMorton(*cloud);
+    if (big) std::fprintf(stderr, "sorted into Morton order in %.2f s\n", Seconds(sort_start));
+  }
   const auto t1 = std::chrono::steady_clock::now();
   auto done = step(*cloud, a);
   if (!done) {
@@ -107,10 +111,12 @@ int RunStep(const Args& a, const char* name, const Step& step, bool neighbours) 
   }
   const double took = Seconds(t1);
   if (big) std::fprintf(stderr, "writing %s\n", a.out.c_str());
+  const auto write_start = std::chrono::steady_clock::now();
   if (auto ok = traits::WriteCloud(a.out, *cloud); !ok) {
     std::cerr << "phenorig " << name << ": " << ok.error().message << "\n";
     return 1;
   }
+  if (big) std::fprintf(stderr, "wrote %zu points in %.2f s\n", cloud->size(), Seconds(write_start));
   std::printf("%s in %.2f s; wrote %s\n", done->c_str(), took, a.out.c_str());
   return 0;
 }

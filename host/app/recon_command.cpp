@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 
+#include "imaging_commands.hpp"
 #include "recon/recon_pipeline.hpp"
 
 namespace phenorig::app {
@@ -74,7 +75,7 @@ int Run(const ReconArgs& a) {
 
 void AddReconCommand(CLI::App& app, int* exit_code) {
   auto a = std::make_shared<ReconArgs>();
-  CLI::App* c = app.add_subcommand("recon", "Reconstruct a scan folder, or photographs, into a metric plant cloud (plant.ply, recon.json)");
+  CLI::App* c = app.add_subcommand("recon", std::string(ImagingCommandDescription("recon")));
   c->add_option("--scan", a->scan, "Scan folder (images/ and scan.json): the turntable's poses, COLMAP triangulation, carving");
   c->add_option("--images", a->images,
                 "A folder of photographs (PNG, JPEG, TIFF) without a turntable record: COLMAP structure from motion");

@@ -1,10 +1,10 @@
 #include "level.hpp"
 
-#include <pcl/ModelCoefficients.h>
+// PCL's sample-consensus library directly, not its segmentation wrapper: libpcl_segmentation
+// alone costs every phenorig process 0.1 s of dynamic linking (measured on the build machine).
 #include <pcl/point_types.h>
-#include <pcl/sample_consensus/method_types.h>
-#include <pcl/sample_consensus/model_types.h>
-#include <pcl/segmentation/sac_segmentation.h>
+#include <pcl/sample_consensus/ransac.h>
+#include <pcl/sample_consensus/sac_model_perpendicular_plane.h>
 
 #include <cmath>
 
@@ -20,22 +20,26 @@ Result<Level> FindLevel(const Cloud& cloud, const LevelOptions& o) {
   auto pc = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   pc->reserve(cloud.size());
   for (const auto& p : cloud.xyz) pc->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
-  pcl::SACSegmentation<pcl::PointXYZ> seg;
-  seg.setOptimizeCoefficients(true);  // least-squares refit on the inliers
-  seg.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
-  seg.setAxis(Eigen::Vector3f::UnitZ());
-  seg.setEpsAngle(o.max_tilt_deg * M_PI / 180);
-  seg.setMethodType(pcl::SAC_RANSAC);
-  seg.setMaxIterations(o.Iterations());
-  seg.setDistanceThreshold(o.distance_m);
-  seg.setInputCloud(pc);
-  pcl::PointIndices inliers;
-  pcl::ModelCoefficients coefficients;
-  seg.segment(inliers, coefficients);
-  if (inliers.indices.size() < 3 || coefficients.values.size() != 4)
+  auto model = std::make_shared<pcl::SampleConsensusModelPerpendicularPlane<pcl::PointXYZ>>(pc);
+  model->setAxis(Eigen::Vector3f::UnitZ());
+  model->setEpsAngle(o.max_tilt_deg * M_PI / 180);
+  pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, o.distance_m);
+  ransac.setMaxIterations(o.Iterations());
+  pcl::Indices inliers;
+  Eigen::VectorXf coefficients;
+  if (ransac.computeModel()) {
+    ransac.getInliers(inliers);
+    ransac.getModelCoefficients(coefficients);
+    // A least-squares refit on the inliers, then the inliers of the refitted plane.
+    Eigen::VectorXf refined;
+    model->optimizeModelCoefficients(inliers, coefficients, refined);
+    if (refined.size() == 4) coefficients = refined;
+    model->selectWithinDistance(coefficients, o.distance_m, inliers);
+  }
+  if (inliers.size() < 3 || coefficients.size() != 4)
     return Fail(ErrorCode::kInvalidArgument, "no plane within " + std::to_string(o.max_tilt_deg) +
                                                  " degrees of horizontal found (is there ground or a table in the cloud?)");
-  Eigen::Vector4d plane(coefficients.values[0], coefficients.values[1], coefficients.values[2], coefficients.values[3]);
+  Eigen::Vector4d plane = coefficients.cast<double>();
   plane /= plane.head<3>().norm();
   // Orient the normal towards the majority of the points off the plane.
   long above = 0;
@@ -47,7 +51,7 @@ Result<Level> FindLevel(const Cloud& cloud, const LevelOptions& o) {
 
   Level out;
   out.plane = plane;
-  out.inliers = inliers.indices.size();
+  out.inliers = inliers.size();
   const Eigen::Vector3d n = plane.head<3>();
   out.tilt_deg = std::acos(std::clamp(n.z(), -1.0, 1.0)) * 180 / M_PI;
   const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(n, Eigen::Vector3d::UnitZ());

@@ -7,6 +7,7 @@
 #include <pcl/io/ply_io.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -228,18 +229,25 @@ Result<void> WritePly(const std::string& path, const Cloud& cloud) {
     if (cloud.has_rgb()) out << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
     for (const auto& [name, values] : cloud.scalars) out << "property float " << name << "\n";
     out << "end_header\n";
-    // Records are little-endian: this host is (x86-64 and the usual ARM boards). Built into one
-    // buffer and written at once: a write per point costs more than the data.
-    size_t stride = 12 + (cloud.has_normals() ? 12 : 0) + (cloud.has_rgb() ? 3 : 0) + 4 * cloud.scalars.size();
-    std::vector<char> buffer(stride * cloud.size());
-    char* w = buffer.data();
-    for (size_t i = 0; i < cloud.size(); ++i) {
-      std::memcpy(w, cloud.xyz[i].data(), 12), w += 12;
-      if (cloud.has_normals()) std::memcpy(w, cloud.normals[i].data(), 12), w += 12;
-      if (cloud.has_rgb()) std::memcpy(w, cloud.rgb[i].data(), 3), w += 3;
-      for (const auto& [name, values] : cloud.scalars) std::memcpy(w, &values[i], 4), w += 4;
+    // Records are little-endian: this host is (x86-64 and the usual ARM boards). Packed a block
+    // of records at a time into one reused buffer: a write per point costs more than the data,
+    // and a buffer for the whole cloud costs its page faults (0.2 s for 48 MB here).
+    const size_t stride = 12 + (cloud.has_normals() ? 12 : 0) + (cloud.has_rgb() ? 3 : 0) + 4 * cloud.scalars.size();
+    const size_t block = std::max<size_t>(1, (1u << 20) / stride);
+    std::vector<const std::vector<float>*> scalars;
+    for (const auto& [name, values] : cloud.scalars) scalars.push_back(&values);
+    std::vector<char> buffer(stride * block);
+    for (size_t begin = 0; begin < cloud.size() && out; begin += block) {
+      const size_t end = std::min(cloud.size(), begin + block);
+      char* w = buffer.data();
+      for (size_t i = begin; i < end; ++i) {
+        std::memcpy(w, cloud.xyz[i].data(), 12), w += 12;
+        if (cloud.has_normals()) std::memcpy(w, cloud.normals[i].data(), 12), w += 12;
+        if (cloud.has_rgb()) std::memcpy(w, cloud.rgb[i].data(), 3), w += 3;
+        for (const std::vector<float>* values : scalars) std::memcpy(w, &(*values)[i], 4), w += 4;
+      }
+      out.write(buffer.data(), static_cast<std::streamsize>(w - buffer.data()));
     }
-    out.write(buffer.data(), static_cast<std::streamsize>(buffer.size()));
     out.flush();
     if (!out) {
       std::filesystem::remove(tmp);
