@@ -142,3 +142,26 @@ TEST(PlatformCli, SubPlotsOfAPlantEyeStyleFile) {
 }
 
 }  // namespace
+
+// The image commands run in phenorig-imaging, exec'd from phenorig's folder with the arguments
+// and exit status unchanged; without it, one line says which program is missing and where.
+TEST(PhenorigDispatch, ImageCommandsRunInTheImagingProgramAndItsAbsenceIsNamed) {
+  const Output help = Shell(kCli + " recon --help");
+  ASSERT_EQ(help.status, 0) << help.text;
+  EXPECT_NE(help.text.find("Usage: phenorig recon"), std::string::npos) << help.text;
+  EXPECT_NE(help.text.find("--scan"), std::string::npos) << help.text;
+  const Output bad = Shell(kCli + " recon --scan /nonexistent-scan-folder");
+  EXPECT_NE(bad.status, 0) << bad.text;
+  EXPECT_NE(bad.text.find("/nonexistent-scan-folder"), std::string::npos) << bad.text;
+
+  const auto alone = std::filesystem::temp_directory_path() / ("phenorig-alone-" + std::to_string(getpid()));
+  std::filesystem::create_directories(alone);
+  std::filesystem::copy_file(kCli, alone / "phenorig", std::filesystem::copy_options::overwrite_existing);
+  const Output missing = Shell((alone / "phenorig").string() + " calibrate --help");
+  EXPECT_EQ(missing.status, 127) << missing.text;
+  EXPECT_NE(missing.text.find((alone / "phenorig-imaging").string()), std::string::npos) << missing.text;
+  EXPECT_EQ(std::count(missing.text.begin(), missing.text.end(), '\n'), 1) << missing.text;
+  // The trait commands need nothing beside the program.
+  EXPECT_EQ(Shell((alone / "phenorig").string() + " traits --help").status, 0);
+  std::filesystem::remove_all(alone);
+}

@@ -1,5 +1,5 @@
 // Our own reader for binary PLY whose first element is a fixed-size vertex record, the layout
-// of nearly every scanner and reconstruction file: one read, then a memcpy per field. We wrote
+// of nearly every scanner and reconstruction file: the file mapped (no copy), then a memcpy per field. We wrote
 // it because PCL's callback-driven PLY parser takes 2-3x longer on a million points (measured
 // by tools/bench/bench_filters.sh); every other PLY still goes through PCL.
 #pragma once
