@@ -85,6 +85,20 @@ void AddReconCommand(CLI::App& app, int* exit_code) {
   c->add_option("--out", a->out, "Output folder (default for --scan: SCAN/recon)");
   c->add_option("--voxel-mm", [a](const CLI::results_t& r) { a->options.carving.voxel_m = std::stod(r[0]) / 1000; return true; },
                 "Final carving resolution in mm (default 2)");
+  c->add_option("--photo-consistency",
+                [a](const CLI::results_t& r) { a->options.carving.photo.enabled = r[0] == "on"; return true; },
+                "Carve the hull's surface further where the views disagree on its texture: on (default) or off "
+                "(the silhouettes' visual hull alone)")
+      ->check(CLI::IsMember({"on", "off"}));
+  c->add_option("--min-empty-views", a->options.carving.min_empty_views,
+                "Silhouette carving: views that must see nothing at a voxel for it to go. 2 by default; narrow, "
+                "twisted blades (wheat, grasses) are edge-on to two opposite views at once, and keep their tips "
+                "with 4")
+      ->check(CLI::Range(1, 36))
+      ->capture_default_str();
+  c->add_option("--photo-ncc-min", a->options.carving.photo.ncc_min,
+                "Photo-consistency: a surface voxel whose views correlate (NCC) less than this goes")
+      ->capture_default_str();
   c->add_option("--reference-size-m", a->options.reference_size_m, "The reference sphere's diameter")->capture_default_str();
   c->add_option("--sparse", a->options.sparse,
                 "COLMAP's sparse stage with the known poses: auto (when installed), colmap (required), none")

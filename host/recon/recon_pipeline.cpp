@@ -167,6 +167,13 @@ Result<nlohmann::ordered_json> CarveScaleAndCrop(const std::vector<CarveView>& v
   if (!scene) return run.Finish("carving: " + scene.error().message);
   report["carving"] = {{"voxel_m", o.carving.voxel_m}, {"cells_per_level", stats.cells_per_level},
                        {"voxels", stats.final_voxels}, {"surface_points", stats.surface_voxels}};
+  if (o.carving.photo.enabled && !stats.photo.skipped.empty())
+    report["carving"]["photo_consistency"] = {{"skipped", stats.photo.skipped}};
+  else if (o.carving.photo.enabled)
+    report["carving"]["photo_consistency"] = {{"ncc_min", o.carving.photo.ncc_min}, {"passes", stats.photo.passes},
+                                              {"rays", stats.photo.rays}, {"rays_seeing_through", stats.photo.rays_carving},
+                                              {"voxels_removed", stats.photo.removed}, {"crumbs_removed", stats.photo.crumbs_removed},
+                                              {"seconds", stats.photo.seconds}};
   if (o.keep_scene)
     if (auto ok = traits::WritePly((fs::path(out_dir) / "scene.ply").string(), *scene); !ok) return tl::unexpected(ok.error());
 

@@ -7,17 +7,22 @@
 #include <chrono>
 #include <cmath>
 #include <mutex>
-#include <unordered_set>
 
+#include "photo_consistency.hpp"
 #include "silhouette.hpp"
+#include "voxel_surface.hpp"
 #include "util/parallel.hpp"
 
 namespace phenorig::recon {
 namespace {
 
-// Per view, the distance (pixels, saturated at 255) from each pixel to the nearest pixel that may
-// be occupied, and to the nearest pixel that is empty, under two readings of "unknown" pixels:
-// loose (unknown may hide something: below the pot rim) and strict (unknown is empty: above it).
+// Per view, the distance from each pixel to the nearest pixel that may be occupied, and to the
+// nearest pixel that is empty, under two readings of "unknown" pixels: loose (unknown may hide
+// something: below the pot rim) and strict (unknown is empty: above it). Stored in quarter
+// pixels, saturated at 63.75 px: whole pixels would put the hull's edge half a pixel out either
+// way, a voxel's worth on a thin leaf tip; a saturated distance only ever keeps a coarse cell
+// for splitting, never carves one.
+constexpr double kDistanceUnitsPerPx = 4;
 struct Distances {
   cv::Mat to_foreground, to_background;                // loose
   cv::Mat to_foreground_strict, to_background_strict;  // strict
@@ -27,7 +32,7 @@ cv::Mat SaturatedDistance(const cv::Mat& zero_where_target) {
   cv::Mat d;
   cv::distanceTransform(zero_where_target, d, cv::DIST_L2, cv::DIST_MASK_5, CV_32F);
   cv::Mat out;
-  d.convertTo(out, CV_8U);  // saturates at 255
+  d.convertTo(out, CV_8U, kDistanceUnitsPerPx);  // saturates at 255 units
   return out;
 }
 
@@ -42,32 +47,10 @@ Distances MakeDistances(const cv::Mat& classes) {
 
 enum class CellTest { kEmpty, kInside, kPartial };
 
-struct Projected {
-  bool in_front = false;
-  int u = 0, v = 0;
-  double depth = 0;
-};
-
-Projected ProjectPoint(const CarveView& view, const Eigen::Vector3d& p) {
-  const Eigen::Vector3d c = view.table_to_camera * p;
-  Projected out;
-  if (c.z() <= 1e-3) return out;
-  const Eigen::Vector2d uv = view.camera.Project(c);
-  out.u = static_cast<int>(std::lround(uv.x()));
-  out.v = static_cast<int>(std::lround(uv.y()));
-  out.depth = c.z();
-  out.in_front = out.u >= 0 && out.v >= 0 && out.u < view.camera.width && out.v < view.camera.height;
-  return out;
-}
-
 struct Cell {
   int32_t i, j, k;  // at the level's size, from the volume's corner
   bool inside;      // already known to be inside every silhouette
 };
-
-uint64_t Key(int32_t i, int32_t j, int32_t k) {
-  return (static_cast<uint64_t>(i & 0x1fffff) << 42) | (static_cast<uint64_t>(j & 0x1fffff) << 21) | static_cast<uint64_t>(k & 0x1fffff);
-}
 
 }  // namespace
 
@@ -93,24 +76,23 @@ Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOpti
   // The cell's bounding sphere against every view's silhouette. Wholly above the pot rim, nothing
   // can be hidden behind the pot or soil (the camera looks down on them), so unknown pixels
   // count as empty there.
-  // slack_px: coarse levels add a pixel for the distance transform's rounding, so they never
-  // carve what the final level would keep; the final level adds none, so its surface voxel
-  // centres straddle the true hull instead of sitting outside it.
+  // slack_px: coarse levels add a pixel, so they never carve what the final level would keep;
+  // the final level adds the options' edge slack (see there).
   auto test = [&](const Eigen::Vector3d& p, double half_diagonal, double slack_px) {
     const bool strict = p.z() - half_diagonal > o.unknown_is_empty_above_z_m;
     bool partial = false;
     int empty_views = 0;
     for (size_t v = 0; v < views.size(); ++v) {
       const Projected q = ProjectPoint(views[v], p);
-      if (!q.in_front) return CellTest::kEmpty;  // the plant is wholly in every view, so this is not plant
+      if (!q.in_view) return CellTest::kEmpty;  // the plant is wholly in every view, so this is not plant
       const double r_px = views[v].camera.fx * half_diagonal / q.depth;
       const Distances& d = dist[v];
-      if ((strict ? d.to_foreground_strict : d.to_foreground).at<uint8_t>(q.v, q.u) > r_px + slack_px) {
+      if ((strict ? d.to_foreground_strict : d.to_foreground).at<uint8_t>(q.v, q.u) > (r_px + slack_px) * kDistanceUnitsPerPx) {
         if (++empty_views >= o.min_empty_views) return CellTest::kEmpty;
         partial = true;
         continue;
       }
-      if ((strict ? d.to_background_strict : d.to_background).at<uint8_t>(q.v, q.u) <= r_px + 1) partial = true;
+      if ((strict ? d.to_background_strict : d.to_background).at<uint8_t>(q.v, q.u) <= (r_px + 1) * kDistanceUnitsPerPx) partial = true;
     }
     // A cell across the rim is inside only by the loose reading: its children above the rim must
     // still be tested by the strict one.
@@ -131,7 +113,7 @@ Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOpti
   std::vector<size_t> per_level;
   double size = coarse;
   for (int level = 0; level < levels; ++level) {
-    if (progress) progress(level, levels);
+    if (progress) progress(level, levels + (o.photo.enabled ? 1 : 0));
     const bool last = level == levels - 1;
     const double half_diagonal = size * std::sqrt(3.0) / 2;
     std::vector<uint8_t> keep(cells.size(), 0);
@@ -141,7 +123,7 @@ Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOpti
         if (last) {
           // The final voxel stays if its footprint (the disc of half its side) touches the
           // silhouette in every view: a centre-only test would lose the thin edges of a leaf's hull.
-          keep[n] = c.inside || test(centre(c, size), size / 2, 0.0) != CellTest::kEmpty;
+          keep[n] = c.inside || test(centre(c, size), size / 2, o.edge_slack_px) != CellTest::kEmpty;
           continue;
         }
         if (c.inside) {
@@ -170,29 +152,31 @@ Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOpti
     if (!last) size /= 2;
   }
 
-  // Surface voxels: those with an empty face neighbour.
-  std::unordered_set<uint64_t> occupied;
-  occupied.reserve(cells.size() * 2);
-  for (const Cell& c : cells) occupied.insert(Key(c.i, c.j, c.k));
-  static const int kFaces[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  VoxelSet voxels;
+  voxels.corner = corner;
+  voxels.size = size;
+  voxels.cells.reserve(cells.size());
+  for (const Cell& c : cells) voxels.cells.emplace_back(c.i, c.j, c.k);
+  cells = {};
+  if (o.photo.enabled) {
+    if (progress) progress(levels, levels + 1);
+    PhotoConsistencyStats photo_stats;
+    RefineByPhotoConsistency(views, o.photo, o.unknown_is_empty_above_z_m, voxels, &photo_stats);
+    if (stats != nullptr) stats->photo = photo_stats;
+  }
+
+  // The surface voxels become the points.
   traits::Cloud cloud;
-  for (const Cell& c : cells) {
-    Eigen::Vector3f normal(0, 0, 0);
-    for (const auto& f : kFaces)
-      if (!occupied.count(Key(c.i + f[0], c.j + f[1], c.k + f[2]))) normal += Eigen::Vector3f(f[0], f[1], f[2]);
-    if (normal.squaredNorm() == 0) {
-      bool open = false;  // all six neighbours occupied, but a face may still be open diagonally
-      for (const auto& f : kFaces) open |= !occupied.count(Key(c.i + f[0], c.j + f[1], c.k + f[2]));
-      if (!open) continue;
-      normal = Eigen::Vector3f::UnitZ();
-    }
-    cloud.xyz.push_back(centre(c, size).cast<float>());
-    cloud.normals.push_back(normal.normalized());
+  for (const SurfaceCell& s : FindSurface(voxels)) {
+    cloud.xyz.push_back(voxels.Centre(voxels.cells[s.index]).cast<float>());
+    cloud.normals.push_back(s.normal);
   }
 
   // Colour: per view, a depth buffer of the surface voxels; a voxel takes the mean colour of the
   // views that see it (at its depth, facing it), weighted by how squarely they do.
   const size_t n = cloud.size();
+  std::vector<Eigen::Vector3d> centres(n);
+  for (size_t i = 0; i < n; ++i) centres[i] = cloud.xyz[i].cast<double>();
   std::vector<Eigen::Vector3f> colour_sum(n, Eigen::Vector3f::Zero());
   std::vector<float> weight(n, 0.f);
   std::vector<std::array<float, 4>> votes(n, {0, 0, 0, 0});  // per PixelClass, over every view
@@ -205,23 +189,11 @@ Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOpti
     std::vector<Eigen::Vector3f> local_any(n, Eigen::Vector3f::Zero());
     for (size_t v = b; v < e; ++v) {
       const CarveView& view = views[v];
-      cv::Mat zbuf(view.camera.height, view.camera.width, CV_32F, cv::Scalar(1e9));
-      std::vector<Projected> proj(n);
+      std::vector<Projected> proj;
+      const cv::Mat zbuf = DepthBuffer(view, centres, size, &proj);
+  const Eigen::Vector3d cam_centre = view.table_to_camera.inverse().translation();
       for (size_t i = 0; i < n; ++i) {
-        proj[i] = ProjectPoint(view, cloud.xyz[i].cast<double>());
-        if (!proj[i].in_front) continue;
-        const int r = std::max(1, static_cast<int>(view.camera.fx * size * 0.5 / proj[i].depth));
-        for (int dv = -r; dv <= r; ++dv)
-          for (int du = -r; du <= r; ++du) {
-            const int uu = proj[i].u + du, vv = proj[i].v + dv;
-            if (uu < 0 || vv < 0 || uu >= view.camera.width || vv >= view.camera.height) continue;
-            float& z = zbuf.at<float>(vv, uu);
-            z = std::min(z, static_cast<float>(proj[i].depth));
-          }
-      }
-      const Eigen::Vector3d cam_centre = view.table_to_camera.inverse().translation();
-      for (size_t i = 0; i < n; ++i) {
-        if (!proj[i].in_front) continue;
+        if (!proj[i].in_view) continue;
         // The class vote counts every view: carving left the voxel inside all silhouettes, and
         // what it is (plant, reference, pot) shows wherever it projects, seen or hidden.
         const uint8_t* px = view.rgb.ptr<uint8_t>(proj[i].v) + 3 * proj[i].u;
@@ -261,7 +233,7 @@ Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOpti
   cloud.scalars["class"] = std::move(label);
   if (stats != nullptr) {
     stats->cells_per_level = per_level;
-    stats->final_voxels = cells.size();
+    stats->final_voxels = voxels.cells.size();
     stats->surface_voxels = n;
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }

@@ -8,9 +8,10 @@
 // their empty neighbours and a "class" scalar: the object class (plant, reference, unknown) most
 // views show there.
 //
-// What carving cannot do: concavities that no silhouette shows stay filled, and from one ring of
-// views at one elevation a thin horizontal leaf keeps a lens-shaped bulge above and below it
-// (about tan(elevation) x its half-width). recon.json reports the carving as such.
+// What silhouettes cannot do: concavities that no silhouette shows stay filled, and from one ring
+// of views at one elevation a thin horizontal leaf keeps a lens-shaped bulge above and below it
+// (about tan(elevation) x its half-width). Photo-consistency carving (photo_consistency.hpp) then
+// removes what the views see and disagree on: the upper lens; the lower one no view sees.
 #pragma once
 #include <opencv2/core.hpp>
 
@@ -18,18 +19,12 @@
 #include <string>
 #include <vector>
 
-#include "rig/camera_geometry.hpp"
+#include "carve_view.hpp"
+#include "photo_consistency.hpp"
 #include "traits/cloud.hpp"
 #include "util/result.hpp"
 
 namespace phenorig::recon {
-
-struct CarveView {
-  rig::Pinhole camera;
-  Eigen::Isometry3d table_to_camera;
-  cv::Mat classes;  // CV_8UC1 PixelClass
-  cv::Mat rgb;      // CV_8UC3, RGB order
-};
 
 struct CarveOptions {
   double radius_m = 0.4;          // the working volume: a cylinder about the table axis ...
@@ -43,15 +38,25 @@ struct CarveOptions {
   // edge-on (it narrows below a pixel and its colour mixes with the backdrop); requiring two
   // keeps it, and fattens the hull only where two views' silhouettes disagree.
   int min_empty_views = 2;
+  // The final voxel stays when its footprint comes this close to the silhouette: a pixel that a
+  // leaf's edge or tip covers only in part may be classed background, so the silhouette can be a
+  // pixel short. Measured over five plants (tools/accuracy-report.sh): with 0, leaf tips came
+  // 2-5 mm short; with 1, length and width within 1.5 mm except where the ground truth's tip is
+  // a sliver thinner than a pixel.
+  double edge_slack_px = 1.0;
+  // Then the hull's surface is carved further where the views disagree (photo_consistency.hpp).
+  PhotoConsistencyOptions photo;
 };
 
 struct CarveStats {
   std::vector<size_t> cells_per_level;
   size_t final_voxels = 0, surface_voxels = 0;
+  PhotoConsistencyStats photo;
   double seconds = 0;
 };
 
-using CarveProgress = std::function<void(int level, int levels)>;
+// step of steps: the carving levels, then the photo-consistency stage.
+using CarveProgress = std::function<void(int step, int steps)>;
 
 Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOptions& options, CarveStats* stats = nullptr,
                             const CarveProgress& progress = {});

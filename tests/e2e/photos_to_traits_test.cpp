@@ -77,16 +77,16 @@ TEST(PhotosToTraits, HarderPhotographsWithApproximatePositionsGiveAMetricPlant) 
     for (const auto& t : *measured) {
       if (t.key != key) continue;
       EXPECT_NEAR(t.value, p.truth[key].get<double>(), tol_m) << key;
+      std::printf("%s: %+.2f mm\n", key, 1000 * (t.value - p.truth[key].get<double>()));
       return;
     }
     ADD_FAILURE() << "no trait " << key;
   };
-  // The scans' bounds (scan_to_traits_test.cpp says why): 8 mm for height, which the hull's lens
-  // over the top leaflets sets (two rings of views halve it: +4.5 mm seen), 4 mm for length and
-  // width (seen within 0.6 mm).
-  near_m("plant_height_m", 0.008);
-  near_m("plant_length_m", 0.004);
-  near_m("plant_width_m", 0.004);
+  // The scans' bounds (scan_to_traits_test.cpp says why): the 2 mm for height, length
+  // and width.
+  near_m("plant_height_m", 0.002);
+  near_m("plant_length_m", 0.002);
+  near_m("plant_width_m", 0.002);
 }
 
 TEST(PhotosToTraits, WithoutPositionsTheSparseModelIsMadeAndSaidToBeUnscaled) {

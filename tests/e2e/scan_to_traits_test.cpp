@@ -94,27 +94,30 @@ TEST(ScanToTraits, ASoybeanScannedReconstructedAndMeasuredMatchesItsGroundTruth)
     return 0.0;
   };
 
-  // Tolerances, and why (1280x1024 at 1.4 m: 0.93 mm per pixel at the axis; 2 mm voxels):
-  // - height: the hull keeps a lens above the topmost leaflets, as thick as tan(30 deg) times
-  //   the part of the blade that no view sees edge-on from above; seen here: +6.5 mm. 8 mm.
-  // - length and width: a voxel centre is within 1 mm of the hull at each end, and a tip that
-  //   narrows below a pixel is lost in the views that see it edge-on; seen: -0.7 and -2 mm. 4 mm.
+  // Tolerances, and why (1280x1024 at 1.4 m: 0.93 mm per pixel at the axis; 2 mm voxels): the
+  // issue's 2 mm on height and width, and 3 % on the hull's volume and projected areas.
+  // - height: photo-consistency carving takes the silhouettes' lens off the topmost leaflets
+  //   (it rose 6.5 mm above them); what is left is the voxel's quantisation, 1 mm either way.
+  //   Seen: +0.5 mm.
+  // - length and width: a voxel centre is within 1 mm of the hull at each end, and the last
+  //   millimetre of a leaf tip that narrows below a pixel is lost. Seen: -0.6 and -1.8 mm.
   // - convex hull volume and projected areas: those same edge effects over the outline; seen
-  //   within 1.3 %; 3 %.
+  //   within 0.5 %.
   // - scale: the reference sphere's size from its limb in every view (a sub-pixel edge along
   //   72 rays), against the calibration; it spans 46 px and its limb is found to about 0.05 px:
   //   seen 0.22 %; the issue's 0.5 %.
-  // (The reconstruction issue asks for 2 mm on height; see its note for what closes the gap.)
   auto near_m = [&](const char* key, double tol_m) {
     EXPECT_NEAR(value(key), truth[key].get<double>(), tol_m) << key;
+    std::printf("%s: %+.2f mm\n", key, 1000 * (value(key) - truth[key].get<double>()));
   };
   auto near_rel = [&](const char* key, double tol) {
     const double t = truth[key].get<double>();
     EXPECT_NEAR(value(key), t, tol * t) << key;
+    std::printf("%s: %+.2f %%\n", key, 100 * (value(key) - t) / t);
   };
-  near_m("plant_height_m", 0.008);
-  near_m("plant_length_m", 0.004);
-  near_m("plant_width_m", 0.004);
+  near_m("plant_height_m", 0.002);
+  near_m("plant_length_m", 0.002);
+  near_m("plant_width_m", 0.002);
   near_rel("convex_hull_volume_m3", 0.03);
   near_rel("top_convex_hull_area_m2", 0.03);
   near_rel("side_convex_hull_area_m2", 0.03);

@@ -93,6 +93,8 @@ TEST(SpaceCarving, TheHullHoldsTheBallAndHugsItAtItsEquator) {
   recon::CarveStats stats;
   auto cloud = recon::Carve(views, o, &stats);
   ASSERT_TRUE(cloud) << cloud.error().message;
+  // At 1.9 mm a pixel the texture is not resolved: photo-consistency leaves the hull alone.
+  EXPECT_NE(stats.photo.skipped.find("coarser than"), std::string::npos) << stats.photo.skipped;
   const std::vector<float>& cls = cloud->scalars.at("class");
   // A surface point is a voxel centre: within half a voxel diagonal (2.6 mm) of the hull's
   // surface, plus a pixel (1.9 mm) of silhouette edge: 4.5 mm.
@@ -118,6 +120,79 @@ TEST(SpaceCarving, TheHullHoldsTheBallAndHugsItAtItsEquator) {
   // The reference sphere survives although the pot hides it in some views (pot pixels carve only
   // above the rim).
   EXPECT_GT(reference, 300u);
+}
+
+// A level square "leaf" 60 mm across, textured like every rendered surface, and the ball beside
+// it, seen by the rig's ring of 36 views at 30 degrees from 0.6 m (0.4 mm a pixel at the axis).
+// The silhouettes leave a pyramid over the square (up to tan(30) x 30 mm = 17 mm high);
+// photo-consistency must take it down to the square without holing the square or cutting into
+// the ball.
+TEST(PhotoConsistency, TakesTheHullDownToALevelLeafAndLeavesTheBallWhole) {
+  constexpr double kLeafZ = 0.20, kLeafSide = 0.06;
+  const Eigen::Vector3d ball(0.0, 0.0, 0.11);
+  constexpr double ball_radius = 0.03;
+  synth::Plant scene;
+  scene.plant = synth::Square(kLeafSide, kLeafZ, synth::Organ::kLeaf, {60, 140, 45}, 6);
+  scene.plant.Append(synth::Sphere(ball, ball_radius, synth::Organ::kLeaf, {60, 140, 45}, 48));
+  scene.scene = synth::Square(0.8, -0.15, synth::Organ::kTable, {170, 170, 175});
+  const rigsim::SceneRenderer renderer(scene, {.noise_sigma = 2});
+  rig::CameraRig rig;
+  rig.intrinsics = rig::Pinhole{1280, 1024, 1500, 1500, 639.5, 511.5};
+  rig.world_to_camera = rig::LookAtAxis(0.6, 30, 0.15);
+  std::vector<recon::CarveView> views;
+  for (int k = 0; k < 36; ++k) {
+    const rigsim::RenderedFrame f = renderer.Render(rig, k * 10.0, static_cast<uint32_t>(k));
+    recon::CarveView v;
+    v.camera = rig.intrinsics;
+    v.table_to_camera = rig.TableToCamera(k * 10.0);
+    v.rgb = cv::Mat(f.height, f.width, CV_8UC3, const_cast<uint8_t*>(f.rgb.data())).clone();
+    v.classes = recon::ClassifyPixels(v.rgb, {});
+    views.push_back(v);
+  }
+  recon::CarveOptions o;
+  o.voxel_m = 0.002;
+  // The hull's top over the leaf, the fraction of the leaf's 2 mm cells that keep a point within
+  // 2 mm of its plane, and the deepest cut into the ball.
+  struct Outcome {
+    double top_m = -1, covered = 0, deepest_cut_m = 0;
+  };
+  auto carve = [&](bool photo) {
+    o.photo.enabled = photo;
+    recon::CarveStats stats;
+    auto cloud = recon::Carve(views, o, &stats);
+    EXPECT_TRUE(cloud) << cloud.error().message;
+    Outcome out;
+    if (!cloud) return out;
+    constexpr int kCells = 30;
+    std::vector<bool> cell(kCells * kCells, false);
+    for (const Eigen::Vector3f& pf : cloud->xyz) {
+      const Eigen::Vector3d p = pf.cast<double>();
+      if (std::abs(p.x()) < kLeafSide / 2 && std::abs(p.y()) < kLeafSide / 2 && p.z() > kLeafZ - 0.02) {
+        out.top_m = std::max(out.top_m, p.z());
+        if (std::abs(p.z() - kLeafZ) <= 0.002)
+          cell[static_cast<int>((p.x() / kLeafSide + 0.5) * kCells) * kCells + static_cast<int>((p.y() / kLeafSide + 0.5) * kCells)] = true;
+      }
+      if ((p - ball).norm() < ball_radius) out.deepest_cut_m = std::max(out.deepest_cut_m, ball_radius - (p - ball).norm());
+    }
+    out.covered = static_cast<double>(std::count(cell.begin(), cell.end(), true)) / cell.size();
+    if (photo) EXPECT_TRUE(stats.photo.skipped.empty()) << stats.photo.skipped;
+    return out;
+  };
+  const Outcome hull = carve(false), photo = carve(true);
+  // Without it, the pyramid: the test can tell.
+  EXPECT_GT(hull.top_m - kLeafZ, 0.010);
+  // With it, the top within a voxel (2 mm) of the leaf, which is still there: 90% of its cells
+  // (its rim's cells are half outside a voxel-centred grid).
+  EXPECT_LT(photo.top_m - kLeafZ, 0.002) << "top at " << photo.top_m;
+  EXPECT_GT(photo.covered, 0.9);
+  // The silhouettes' hull: voxel centres within half a voxel diagonal (1.7 mm) of the surface,
+  // plus a pixel (0.4 mm) of silhouette edge.
+  EXPECT_LT(hull.deepest_cut_m, 0.0021);
+  // Photo-consistency: on the ball's smooth, weakly textured sides the first depth that agrees
+  // can lie a voxel past the surface (the NCC peak is a few millimetres wide there), so a ray
+  // may carve a voxel (2 mm) deeper: 4.5 mm in all. Measured: 4.3 mm; 21 mm when the search
+  // took the best agreement along the ray instead of the first.
+  EXPECT_LT(photo.deepest_cut_m, 0.0045);
 }
 
 }  // namespace
