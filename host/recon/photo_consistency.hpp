@@ -57,7 +57,9 @@ struct PhotoConsistencyOptions {
   int max_crumb_voxels = 8;        // pieces this small that carving cut off a larger part go
   // The views must resolve a leaf's texture (veins, blotches of a few millimetres); coarser than
   // this at the plant, the stage is skipped (recon.json says so) and the hull stays as carved.
-  double max_pixel_m = 0.001;
+  // Measured on plant-synth's texture (blotches of 2.5 and 8 mm): it works at 0.93-1.01 mm a
+  // pixel (the simulated rig, and COLMAP's estimate of it) and finds false surfaces at 1.9 mm.
+  double max_pixel_m = 0.0014;
 };
 
 struct PhotoConsistencyStats {
