@@ -13,6 +13,8 @@
 #include "colmap_sfm.hpp"
 #include "store/scan_folder.hpp"
 #include "traits/filter/crop.hpp"
+#include "traits/filter/kdtree.hpp"
+#include "traits/segment/clustering.hpp"
 #include "traits/io/cloud_io.hpp"
 #include "util/atomic_file.hpp"
 #include "util/parallel.hpp"
@@ -210,6 +212,7 @@ Result<nlohmann::ordered_json> CarveScaleAndCrop(const std::vector<CarveView>& v
   std::vector<bool> keep(plant.size());
   for (size_t i = 0; i < plant.size(); ++i) keep[i] = cls[i] == kPlant && in_cylinder[i];
   plant.Filter(keep);
+  report["stray_points_removed"] = RemoveStrayPieces(plant, 2 * o.carving.voxel_m, o.max_stray_gap_m);
   report["points"] = plant.size();
   if (plant.empty()) return run.Finish("no plant-coloured points were carved (is the plant in the frames?)");
   const std::string ply = (fs::path(out_dir) / "plant.ply").string();
@@ -221,6 +224,37 @@ Result<nlohmann::ordered_json> CarveScaleAndCrop(const std::vector<CarveView>& v
 }
 
 }  // namespace
+
+size_t RemoveStrayPieces(traits::Cloud& plant, double link_m, double max_gap_m) {
+  if (plant.size() < 2) return 0;
+  const traits::Clustering pieces = traits::EuclideanClusters(plant, link_m);
+  if (pieces.clusters < 2) return 0;
+  // Pieces are numbered by size, largest first: grow the kept set outwards from piece 0.
+  std::vector<bool> kept_piece(static_cast<size_t>(pieces.clusters), false);
+  kept_piece[0] = true;
+  for (bool grew = true; grew;) {
+    grew = false;
+    std::vector<Eigen::Vector3f> kept_points;
+    for (size_t i = 0; i < plant.size(); ++i)
+      if (pieces.labels[i] >= 0 && kept_piece[static_cast<size_t>(pieces.labels[i])]) kept_points.push_back(plant.xyz[i]);
+    const traits::KdTree tree(kept_points);
+    for (size_t i = 0; i < plant.size(); ++i) {
+      const int l = pieces.labels[i];
+      if (l < 0 || kept_piece[static_cast<size_t>(l)]) continue;
+      uint32_t nearest = 0;
+      float d2 = 0;
+      if (tree.Knn(plant.xyz[i], 1, &nearest, &d2) == 1 && d2 <= max_gap_m * max_gap_m) kept_piece[static_cast<size_t>(l)] = grew = true;
+    }
+  }
+  std::vector<bool> keep(plant.size());
+  size_t dropped = 0;
+  for (size_t i = 0; i < plant.size(); ++i) {
+    keep[i] = pieces.labels[i] >= 0 && kept_piece[static_cast<size_t>(pieces.labels[i])];
+    dropped += !keep[i];
+  }
+  plant.Filter(keep);
+  return dropped;
+}
 
 Result<nlohmann::ordered_json> ReconstructScan(const std::string& scan_dir, const std::string& out_dir,
                                                const ReconOptions& o, const ReconProgress& progress) {

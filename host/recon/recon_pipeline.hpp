@@ -23,6 +23,9 @@ struct ReconOptions {
   std::string reference_shape = "sphere";  // ... and its shape
   double plant_radius_m = 0.35;        // crop: the plant's cylinder about the table axis ...
   double plant_z_min_m = -0.005;       // ... from just below the pot rim
+  // The plant is one piece: pieces farther than this from it are strays (noise held up by
+  // speckles on a dark backdrop), and go.
+  double max_stray_gap_m = 0.02;
   // Reference vs calibrated scale beyond this: a warning (the 1 %). The sphere spans
   // some 46 pixels at 1280x1024; its limb, fitted to a few hundredths of a pixel along rays,
   // gives its size to about 0.2 %.
@@ -36,6 +39,12 @@ struct ReconOptions {
 };
 
 using ReconProgress = std::function<void(const std::string& stage, double fraction)>;
+
+// Keeps the plant's largest connected piece (points within `link_m` of each other) and every
+// piece within `max_gap_m` of what is kept (a leaf tip that carving parted from its leaf); drops
+// the rest: bits of hull far from the plant that speckles of sensor noise on a dark backdrop
+// held up in every view. Returns how many points went.
+size_t RemoveStrayPieces(traits::Cloud& plant, double link_m, double max_gap_m);
 
 // Returns recon.json's content (also written to out_dir/recon.json).
 Result<nlohmann::ordered_json> ReconstructScan(const std::string& scan_dir, const std::string& out_dir,

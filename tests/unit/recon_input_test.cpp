@@ -109,3 +109,26 @@ TEST(ReconInput, WithoutColmapTheSparseStageIsSkippedAndSaidSo) {
 
 }  // namespace
 }  // namespace phenorig::recon
+
+namespace phenorig {
+namespace {
+
+// A plant-sized blob, a piece 1 cm off it (a leaf tip carving parted from its leaf) and a piece
+// 20 cm above (a stray held up by noise): the tip stays, the stray goes.
+TEST(StrayPieces, APieceNearThePlantStaysAndOneFarAwayGoes) {
+  traits::Cloud plant;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j) plant.xyz.emplace_back(0.002f * i, 0.002f * j, 0.1f);  // 4 x 4 cm, 2 mm apart
+  for (int i = 0; i < 3; ++i) plant.xyz.emplace_back(0.05f + 0.002f * i, 0.0f, 0.1f);    // 1.2 cm past its edge
+  for (int i = 0; i < 5; ++i) plant.xyz.emplace_back(0.002f * i, 0.0f, 0.3f);            // 20 cm above
+  EXPECT_EQ(recon::RemoveStrayPieces(plant, 0.004, 0.02), 5u);
+  ASSERT_EQ(plant.size(), 403u);
+  for (const auto& p : plant.xyz) EXPECT_LT(p.z(), 0.2f);
+  // One piece alone is the plant, whatever its size.
+  traits::Cloud alone;
+  alone.xyz = {Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(0.001f, 0, 0)};
+  EXPECT_EQ(recon::RemoveStrayPieces(alone, 0.004, 0.02), 0u);
+}
+
+}  // namespace
+}  // namespace phenorig
