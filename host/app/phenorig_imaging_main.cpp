@@ -2,13 +2,12 @@
 // execs; see imaging_commands.hpp for why they are a program of their own.
 #include <CLI/CLI.hpp>
 
-#include <iostream>
 
 #include "acquire_command.hpp"
 #include "calibrate_command.hpp"
+#include "cli_main.hpp"
 #include "camera_command.hpp"
 #include "recon_command.hpp"
-#include "util/toml_reader.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"phenorig: run the plant-phenotyping turntable rig and measure plants in 3D (image commands)", "phenorig"};
@@ -18,13 +17,5 @@ int main(int argc, char** argv) {
   phenorig::app::AddAcquireCommand(app, &exit_code);
   phenorig::app::AddReconCommand(app, &exit_code);
   phenorig::app::AddCalibrateCommand(app, &exit_code);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  } catch (const phenorig::ConfigError& e) {
-    std::cerr << "phenorig: " << e.what() << "\n";
-    return 2;
-  }
-  return exit_code;
+  return phenorig::app::ParseAndRun(app, argc, argv, exit_code);
 }

@@ -9,12 +9,12 @@
 #include <iostream>
 #include <string>
 
+#include "cli_main.hpp"
 #include "client_commands.hpp"
 #include "cloud_commands.hpp"
 #include "imaging_commands.hpp"
 #include "traits_command.hpp"
 #include "turntable_command.hpp"
-#include "util/toml_reader.hpp"
 
 namespace {
 
@@ -44,13 +44,5 @@ int main(int argc, char** argv) {
   // Listed here for the help; a command line naming one never reaches the parser (see above).
   for (const auto& c : phenorig::app::kImagingCommands) app.add_subcommand(std::string(c.name), std::string(c.description));
   phenorig::app::AddClientCommands(app, &exit_code);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  } catch (const phenorig::ConfigError& e) {
-    std::cerr << "phenorig: " << e.what() << "\n";
-    return 2;
-  }
-  return exit_code;
+  return phenorig::app::ParseAndRun(app, argc, argv, exit_code);
 }

@@ -31,6 +31,21 @@ rig::CameraRig Rig(int width, int height) {
   return c;
 }
 
+// The rig's 36 frames, 10 degrees apart (each seeded by its number), as carving takes them.
+std::vector<recon::CarveView> RingOfViews(const rigsim::SceneRenderer& renderer, const rig::CameraRig& rig) {
+  std::vector<recon::CarveView> views;
+  for (int k = 0; k < 36; ++k) {
+    const rigsim::RenderedFrame f = renderer.Render(rig, k * 10.0, static_cast<uint32_t>(k));
+    recon::CarveView v;
+    v.camera = rig.intrinsics;
+    v.table_to_camera = rig.TableToCamera(k * 10.0);
+    v.rgb = cv::Mat(f.height, f.width, CV_8UC3, const_cast<uint8_t*>(f.rgb.data())).clone();
+    v.classes = recon::ClassifyPixels(v.rgb, {});
+    views.push_back(v);
+  }
+  return views;
+}
+
 TEST(SceneRenderer, ThePlantsPixelsAreTheMeshProjectedThroughTheRigCamera) {
   const synth::Plant scene = BallScene();
   const rigsim::SceneRenderer renderer(scene);
@@ -77,16 +92,7 @@ TEST(SpaceCarving, TheHullHoldsTheBallAndHugsItAtItsEquator) {
   const synth::Plant scene = BallScene();
   const rigsim::SceneRenderer renderer(scene);
   const rig::CameraRig rig = Rig(640, 512);  // 1.9 mm per pixel at the axis
-  std::vector<recon::CarveView> views;
-  for (int k = 0; k < 36; ++k) {
-    const rigsim::RenderedFrame f = renderer.Render(rig, k * 10.0);
-    recon::CarveView v;
-    v.camera = rig.intrinsics;
-    v.table_to_camera = rig.TableToCamera(k * 10.0);
-    v.rgb = cv::Mat(f.height, f.width, CV_8UC3, const_cast<uint8_t*>(f.rgb.data())).clone();
-    v.classes = recon::ClassifyPixels(v.rgb, {});
-    views.push_back(v);
-  }
+  const std::vector<recon::CarveView> views = RingOfViews(renderer, rig);
   recon::CarveOptions o;
   o.voxel_m = 0.003;
   o.coarse_voxel_m = 0.024;
@@ -139,16 +145,7 @@ TEST(PhotoConsistency, TakesTheHullDownToALevelLeafAndLeavesTheBallWhole) {
   rig::CameraRig rig;
   rig.intrinsics = rig::Pinhole{1280, 1024, 1500, 1500, 639.5, 511.5};
   rig.world_to_camera = rig::LookAtAxis(0.6, 30, 0.15);
-  std::vector<recon::CarveView> views;
-  for (int k = 0; k < 36; ++k) {
-    const rigsim::RenderedFrame f = renderer.Render(rig, k * 10.0, static_cast<uint32_t>(k));
-    recon::CarveView v;
-    v.camera = rig.intrinsics;
-    v.table_to_camera = rig.TableToCamera(k * 10.0);
-    v.rgb = cv::Mat(f.height, f.width, CV_8UC3, const_cast<uint8_t*>(f.rgb.data())).clone();
-    v.classes = recon::ClassifyPixels(v.rgb, {});
-    views.push_back(v);
-  }
+  const std::vector<recon::CarveView> views = RingOfViews(renderer, rig);
   recon::CarveOptions o;
   o.voxel_m = 0.002;
   // The hull's top over the leaf, the fraction of the leaf's 2 mm cells that keep a point within
