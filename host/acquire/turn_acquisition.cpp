@@ -253,8 +253,15 @@ Result<TurnResult> AcquireTurn(camera::Camera& camera, plc::TurntableClient& tab
   for (const auto& f : frames) frame_t.push_back(FrameTimeS(f));
   for (const auto& p : result.log) pulse_t.push_back(p.time_us * 1e-6);
   std::optional<double> hint;
-  if (first_pulse_seen && !frames.empty())
-    hint = frame_t.front() + std::chrono::duration<double>(*first_pulse_seen - frames.front().host_time).count();
+  if (first_pulse_seen && !frames.empty()) {
+    // Host seconds to camera seconds: the camera's clock against the host's over the frames'
+    // arrivals (about 1 on a real rig; the simulated rig's camera runs on its world's time).
+    double camera_per_host = 1;
+    const double host_span = std::chrono::duration<double>(frames.back().host_time - frames.front().host_time).count();
+    if (frames.size() >= 2 && host_span > 0) camera_per_host = (frame_t.back() - frame_t.front()) / host_span;
+    hint = frame_t.front() +
+           camera_per_host * std::chrono::duration<double>(*first_pulse_seen - frames.front().host_time).count();
+  }
   const Pairing pairing = PairFrames(frame_t, pulse_t, hint);
   result.clock_rate = pairing.clock_rate;
   result.worst_residual_s = pairing.worst_residual_s;

@@ -52,7 +52,9 @@ TEST(AravisCamera, SoftwareTriggeredFramesCarryTheirContent) {
     EXPECT_EQ(f->rgb[(10 * 320 + 7) * 3 + 1], v);
     EXPECT_EQ(static_cast<uint8_t>(v - 10), static_cast<uint8_t>(f->rgb[(0 * 320 + 7) * 3])) << "rows differ by one";
     // Frame ids start near 65400 and wrap; only their order matters.
-    if (k > 0) EXPECT_NE(f->frame_id, last_id);
+    if (k > 0) {
+      EXPECT_NE(f->frame_id, last_id);
+    }
     last_id = f->frame_id;
   }
   EXPECT_GE(pattern->frames, 3);

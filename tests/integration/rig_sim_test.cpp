@@ -70,7 +70,9 @@ TEST(RigSim, ThirtySixFramesPairWithTheirTriggerPulses) {
   for (size_t k = 0; k < frames.size(); ++k) {
     const int pulse = frames[k].pulse;
     ASSERT_TRUE(pulse >= 1 && pulse <= 36) << "frame " << k;
-    if (k > 0) EXPECT_GT(pulse, frames[k - 1].pulse) << "frames come in pulse order";
+    if (k > 0) {
+      EXPECT_GT(pulse, frames[k - 1].pulse) << "frames come in pulse order";
+    }
     // The frame shows the physical angle latched with the pulse; the log has the commanded one.
     // They differ by the table's lag (10 ms at 7.2 deg/s: 0.07 deg) and the 0.01 deg encoding,
     // far inside one trigger period (10 deg).

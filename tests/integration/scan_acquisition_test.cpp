@@ -65,6 +65,21 @@ double AngleDiff(double a, double b) {
   return std::min(d, 360 - d);
 }
 
+// 36 frames, each logged at its planned angle and showing the table there.
+void ExpectEveryFrameShowsItsAngle(const acquire::TurnResult& turn) {
+  ASSERT_EQ(turn.frames.size(), 36u);
+  for (size_t k = 0; k < 36; ++k) {
+    const acquire::TakenFrame& f = turn.frames[k];
+    EXPECT_EQ(f.index, static_cast<int>(k));
+    // The plan: every 10 degrees from the rotation's start (homing left the table at 0).
+    EXPECT_LT(AngleDiff(f.angle_deg, 10.0 * k), 0.05) << "frame " << k << " logged at " << f.angle_deg;
+    // What the frame shows is the table where the log says: the table's lag (0.07 deg at
+    // 7.2 deg/s and 10 ms) plus the 0.01 deg encoding, far inside one 10 deg trigger period.
+    // A frame paired with the wrong pulse is off by a whole period.
+    EXPECT_LT(AngleDiff(ShownAngle(f.frame), f.angle_deg), 0.2) << "frame " << k << (f.reshot ? " (re-shot)" : "");
+  }
+}
+
 TEST(ScanAcquisition, AFrameTheCameraMissedIsReshotAtItsAngle) {
   rigsim::RigSimOptions o;
   o.drop_pulses = {5, 36};  // one mid-turn, and the last one
@@ -82,17 +97,9 @@ TEST(ScanAcquisition, AFrameTheCameraMissedIsReshotAtItsAngle) {
   EXPECT_GE(turn->reshot, 2);
   EXPECT_LE(turn->reshot, 4) << "overruns " << s.rig->overruns() << ", incomplete " << turn->incomplete_frames;
   EXPECT_TRUE(turn->missing.empty());
-  ASSERT_EQ(turn->frames.size(), 36u);
-  for (size_t k = 0; k < 36; ++k) {
-    const acquire::TakenFrame& f = turn->frames[k];
-    EXPECT_EQ(f.index, static_cast<int>(k));
-    // The plan: every 10 degrees from the rotation's start (homing left the table at 0).
-    EXPECT_LT(AngleDiff(f.angle_deg, 10.0 * k), 0.05) << "frame " << k << " logged at " << f.angle_deg;
-    // What the frame shows is the table where the log says: the table's lag (0.07 deg at
-    // 7.2 deg/s and 10 ms) plus the 0.01 deg encoding, far inside one 10 deg trigger period.
-    EXPECT_LT(AngleDiff(ShownAngle(f.frame), f.angle_deg), 0.2) << "frame " << k;
-    if (k == 4 || k == 35) EXPECT_TRUE(f.reshot) << "frame " << k;
-  }
+  ExpectEveryFrameShowsItsAngle(*turn);
+  EXPECT_TRUE(turn->frames[4].reshot);
+  EXPECT_TRUE(turn->frames[35].reshot);
 
   // Written as a scan folder and read back: 36 frames at 36 distinct angles.
   const std::string dir = testing::TempDir() + "/scan_reshot";
@@ -105,6 +112,29 @@ TEST(ScanAcquisition, AFrameTheCameraMissedIsReshotAtItsAngle) {
   EXPECT_EQ(back->camera.intrinsics.width, 320);  // the frames' size, intrinsics scaled to it
   EXPECT_DOUBLE_EQ(back->camera.intrinsics.fx, rig.camera.focal_px * 320 / rig.camera.width);
   EXPECT_EQ(back->meta["trigger_log"].size(), 36u + turn->reshot);  // the turn's 36 pulses and a test pulse per re-shot
+}
+
+// Seen once under CI load: the simulator, descheduled mid-turn, let its world clock (the
+// controller's) slip a whole trigger period against the camera's, and every later frame was
+// paired with the pulse before its own. The camera's stamps now follow the world's clock as a
+// real camera's and controller's both follow physical time. The stall here slips it by 1.1
+// periods (0.15 s at 10x time, less the 10 ms the simulator catches up at once).
+TEST(ScanAcquisition, ASimulatorStalledMidTurnStillPairsEveryFrameWithItsPulse) {
+  rigsim::RigSimOptions o;
+  o.stall_at_pulse = 12;
+  o.stall_s = 0.15;
+  SimScan s = Start(o);
+  ASSERT_TRUE(s.table && s.camera);
+  acquire::TurnOptions t;
+  t.images = 36;
+  t.settle_s = 0.2;
+  auto turn = acquire::AcquireTurn(*s.camera, *s.table, t);
+  ASSERT_TRUE(turn) << turn.error().message;
+  EXPECT_TRUE(turn->failure.empty()) << turn->failure;
+  EXPECT_LE(turn->reshot, 2) << "weather only, as above";
+  ExpectEveryFrameShowsItsAngle(*turn);
+  // The camera's crystal runs 30 ppm fast of the world's, and the pairing fits it.
+  EXPECT_NEAR(turn->clock_rate, 1 + 30e-6, 5e-6);
 }
 
 TEST(ScanAcquisition, ACameraThatLeavesEndsTheTurnAndKeepsItsFrames) {

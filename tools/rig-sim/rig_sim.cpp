@@ -18,6 +18,10 @@ Result<std::unique_ptr<RigSim>> RigSim::Start(const RigSimOptions& o, FrameFill 
   r->camera_->SetTriggerFrequency(o.camera_wake_hz);
   r->renderer_ = std::move(renderer);
   r->options_ = o;
+  // The camera's clock reads like a real one's (nanoseconds since it booted: any origin will do,
+  // the host fits the offset) but runs on the simulated world's time, as the exposure does.
+  r->camera_clock_origin_ns_ = static_cast<uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count());
   RigSim* self = r.get();
   // The trigger line: latch the table's physical angle with the pulse, then expose. The angle is
   // in the controller's frame (zero where homing set it), as a calibrated rig's table frame is:
@@ -46,9 +50,19 @@ Result<std::unique_ptr<RigSim>> RigSim::Start(const RigSimOptions& o, FrameFill 
     self->busy_since_ms_ = now_ms;
     self->latched_angle_deg_ = angle;
     self->latched_pulse_ = pulse;
+    // The exposure starts with the pulse, so the frame's stamp is the pulse's moment in the
+    // simulated world, read on the camera's own (slightly fast) crystal. Aravis would stamp the
+    // moment its stream thread got round to the frame: under load that lags the world by a
+    // varying amount, and the world's clock slips against real time whenever the simulator is
+    // descheduled, neither of which a real camera and controller do.
+    const double world_ns = static_cast<double>(self->turntable_->now_us()) * 1e3;
+    self->latched_time_ns_ = self->camera_clock_origin_ns_ + static_cast<uint64_t>(world_ns * (1 + o.camera_clock_ppm * 1e-6));
     self->camera_->PulseLine();
+    if (pulse == o.stall_at_pulse && o.stall_s > 0)
+      std::this_thread::sleep_for(std::chrono::duration<double>(o.stall_s));
   };
-  r->camera_->SetFill([self](const camera::SimImage& image) {
+  r->camera_->SetFill([self](camera::SimImage& image) {
+    image.timestamp_ns = self->latched_time_ns_.load();
     if (self->options_.frame_delay_s > 0)
       std::this_thread::sleep_for(std::chrono::duration<double>(self->options_.frame_delay_s));
     if (self->renderer_) self->renderer_(image, self->latched_angle_deg_.load(), self->latched_pulse_.load());

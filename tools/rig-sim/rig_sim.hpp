@@ -25,6 +25,13 @@ struct RigSimOptions {
   std::vector<uint32_t> drop_pulses;
   double frame_delay_s = 0;
   uint32_t disconnect_at_pulse = 0;
+  // The simulator itself stops this long right after this pulse, as a process descheduled on a
+  // loaded machine does; the simulated world's clock stands still meanwhile (test fault).
+  uint32_t stall_at_pulse = 0;
+  double stall_s = 0;
+  // The camera's clock against the simulated world's: a crystal off by this many parts per
+  // million, so the host's pairing has a rate to fit as it has on a real rig.
+  double camera_clock_ppm = 30;
 };
 
 // What the camera shows for a frame: the renderer's hook. Gets the image and the table angle
@@ -57,6 +64,8 @@ class RigSim {
   std::atomic<double> latched_angle_deg_{0};
   std::atomic<uint32_t> pulses_{0};
   std::atomic<uint32_t> latched_pulse_{0};
+  std::atomic<uint64_t> latched_time_ns_{0};  // the pulse's moment on the camera's clock
+  uint64_t camera_clock_origin_ns_ = 0;
   std::atomic<uint32_t> overruns_{0};
   std::atomic<int64_t> busy_since_ms_{0};  // steady clock, while a triggered frame is being made
   std::atomic<bool> stop_{false};

@@ -25,8 +25,10 @@ void SimGigECamera::FillThunk(void* buffer, void* self, uint32_t exposure_us, ui
   size_t size = 0;
   auto* data = const_cast<uint8_t*>(static_cast<const uint8_t*>(arv_buffer_get_data(b, &size)));
   SimImage image{data, size, arv_buffer_get_image_width(b), arv_buffer_get_image_height(b),
-                 pixel_format == ARV_PIXEL_FORMAT_RGB_8_PACKED, exposure_us};
-  if (me->fill_) me->fill_(image);
+                 pixel_format == ARV_PIXEL_FORMAT_RGB_8_PACKED, exposure_us, arv_buffer_get_timestamp(b)};
+  if (!me->fill_) return;
+  me->fill_(image);
+  arv_buffer_set_timestamp(b, image.timestamp_ns);
 }
 
 void SimGigECamera::SetFill(Fill fill) {

@@ -20,11 +20,15 @@ struct SimImage {
   int width, height;
   bool rgb;  // RGB8 when true, else Mono8
   uint32_t exposure_us;
+  // The frame's stamp on the camera's clock, sent in the GVSP leader. Aravis stamps the moment
+  // its stream thread makes the frame; a fill that knows when the exposure really began (on the
+  // simulated world's clock) sets it.
+  uint64_t timestamp_ns;
 };
 
 class SimGigECamera {
  public:
-  using Fill = std::function<void(const SimImage& image)>;
+  using Fill = std::function<void(SimImage& image)>;
 
   // serial: the device id becomes "Aravis-Fake-<serial>". genicam_xml: empty for Aravis's own.
   static Result<std::unique_ptr<SimGigECamera>> Start(const std::string& serial, const std::string& genicam_xml = "");
