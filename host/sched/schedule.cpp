@@ -37,9 +37,17 @@ std::optional<std::time_t> LocalTime(const std::string& s) {
   if (t == -1) return std::nullopt;
   return t;
 }
+
+std::string LocalIso(std::time_t t) {
+  std::tm tm{};
+  localtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
+  return buf;
+}
 }  // namespace
 
-Result<void> Check(const Schedule& s) {
+Result<void> Check(const Schedule& s, std::time_t now) {
   if (s.plants.empty() && s.groups.empty())
     return Fail(ErrorCode::kInvalidArgument, "a schedule needs at least one plant or plant group");
   if (s.weekday < 0 && s.once_local.empty()) return Fail(ErrorCode::kInvalidArgument, "give a weekday and time, or a one-off time");
@@ -47,6 +55,8 @@ Result<void> Check(const Schedule& s) {
   if (s.minute_of_day < 0 || s.minute_of_day >= 24 * 60) return Fail(ErrorCode::kInvalidArgument, "time of day must be 00:00 to 23:59");
   if (!s.once_local.empty() && !LocalTime(s.once_local))
     return Fail(ErrorCode::kInvalidArgument, "one-off time '" + s.once_local + "' is not YYYY-MM-DDTHH:MM[:SS]");
+  if (!s.once_local.empty() && *LocalTime(s.once_local) < now - 60)
+    return Fail(ErrorCode::kInvalidArgument, "one-off time '" + s.once_local + "' has passed (it is now " + LocalIso(now) + ")");
   return {};
 }
 

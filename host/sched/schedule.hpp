@@ -28,7 +28,9 @@ std::optional<int> ParseWeekday(const std::string& name);
 // "HH:MM" -> minutes since midnight.
 std::optional<int> ParseTimeOfDay(const std::string& hhmm);
 // Validates a schedule; the message names the bad field.
-Result<void> Check(const Schedule& s);
+// now: a one-off time more than a minute before it has passed and would never come (a typo of
+// the date, most often), so it is refused.
+Result<void> Check(const Schedule& s, std::time_t now);
 
 // The schedule's slots in (from, to], as time_t, oldest first (local time, TZ as the system's).
 std::vector<std::time_t> SlotsBetween(const Schedule& s, std::time_t from, std::time_t to);

@@ -480,7 +480,8 @@ Result<std::vector<std::string>> Database::ScheduledPlants(const sched::Schedule
 }
 
 Result<int64_t> Database::AddSchedule(const sched::Schedule& s) {
-  if (auto ok = sched::Check(s); !ok) return tl::unexpected(ok.error());
+  const std::time_t now_t = std::time(nullptr);
+  if (auto ok = sched::Check(s, now_t); !ok) return tl::unexpected(ok.error());
   for (const auto& p : s.plants) {
     auto plant = FindPlant(p);
     if (!plant) return tl::unexpected(plant.error());
@@ -495,13 +496,15 @@ Result<int64_t> Database::AddSchedule(const sched::Schedule& s) {
   return Guard(path_ + ": adding a schedule", [&] {
     SQLite::Statement q(*db_, "INSERT INTO schedules (name, plants, weekday, minute_of_day, once_local, checked_utc, created_utc, "
                               "plant_groups) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
-    const std::string now = UtcNowIso();
+    const std::string now = sched::UtcIso(now_t);
     q.bind(1, s.name);
     q.bind(2, Join(s.plants));
     q.bind(3, s.weekday);
     q.bind(4, s.minute_of_day);
     q.bind(5, s.once_local);
-    q.bind(6, s.checked_utc.empty() ? now : s.checked_utc);
+    // Slots are due in (checked, now]. Counting from a minute back, a slot a client asked for "now"
+    // still comes though its request crossed into a later second; Check refuses older one-offs.
+    q.bind(6, s.checked_utc.empty() ? sched::UtcIso(now_t - 60) : s.checked_utc);
     q.bind(7, now);
     q.bind(8, Join(s.groups));
     q.exec();

@@ -108,6 +108,9 @@ TEST(DaemonApi, ADueSlotWaitsForItsPlantAndAnUnservedOneIsReportedMissed) {
   ASSERT_EQ(added->status, 201) << added->body;
   auto bad = c.Post("/api/schedules", json{{"plants", {"A"}}, {"weekly", "mnday"}}.dump(), "application/json");
   EXPECT_EQ(bad->status, 400);
+  auto passed = c.Post("/api/schedules", json{{"plants", {"A"}}, {"once", "2020-01-06T09:00"}}.dump(), "application/json");
+  EXPECT_EQ(passed->status, 400);
+  EXPECT_NE(json::parse(passed->body)["error"].get<std::string>().find("'2020-01-06T09:00' has passed"), std::string::npos) << passed->body;
   auto unknown = c.Post("/api/schedules", json{{"plants", {"Z"}}, {"once", LocalIn(60)}}.dump(), "application/json");
   EXPECT_EQ(unknown->status, 400);
   EXPECT_NE(json::parse(unknown->body)["error"].get<std::string>().find("unknown plant Z"), std::string::npos);

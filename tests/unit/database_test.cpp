@@ -122,6 +122,30 @@ TEST(Database, AVersion2DatabaseIsMigratedKeepingItsPlants) {
   EXPECT_EQ((*old)->group, "") << "plants from before groups are in none";
 }
 
+// Seen once in CI: a one-off slot asked for "in a second" was posted as the seconds turned; the
+// schedule counted slots from after its own second, and the slot never came.
+TEST(Database, AOneOffSlotOfTheSecondTheScheduleIsMadeInStillComes) {
+  auto db = Database::Open(FreshPath("once_now"));
+  ASSERT_TRUE(db);
+  ASSERT_TRUE((*db)->AddPlant({"N1", "", "", "", "", "", "V1", ""}));
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&now, &tm);
+  char local[32];
+  std::strftime(local, sizeof local, "%Y-%m-%dT%H:%M:%S", &tm);
+  sched::Schedule s;
+  s.plants = {"N1"};
+  s.once_local = local;
+  ASSERT_TRUE((*db)->AddSchedule(s));
+  auto stored = (*db)->ListSchedules();
+  ASSERT_TRUE(stored && stored->size() == 1u);
+  const auto checked = sched::ParseUtcIso((*stored)[0].checked_utc);
+  ASSERT_TRUE(checked);
+  // The daemon's next check looks at (checked, its now]: the slot is in it, in whichever second
+  // the insert and the check ran.
+  EXPECT_EQ(sched::SlotsBetween((*stored)[0], *checked, std::time(nullptr)).size(), 1u) << local;
+}
+
 TEST(Database, ASchedulesGroupsResolveToTheirMembersWhenTheSlotComes) {
   auto db = Database::Open(FreshPath("groups"));
   ASSERT_TRUE(db);

@@ -53,12 +53,19 @@ TEST_F(ScheduleTest, BadSchedulesAreNamed) {
   EXPECT_FALSE(ParseWeekday("Mnday"));
   EXPECT_FALSE(ParseTimeOfDay("9h00"));
   EXPECT_FALSE(ParseTimeOfDay("24:00"));
+  const std::time_t kNow = *ParseUtcIso("2026-12-14T08:00:00Z");
   Schedule s;
-  EXPECT_EQ(Check(s).error().message, "a schedule needs at least one plant or plant group");
+  EXPECT_EQ(Check(s, kNow).error().message, "a schedule needs at least one plant or plant group");
   s.plants = {"P1"};
-  EXPECT_EQ(Check(s).error().message, "give a weekday and time, or a one-off time");
+  EXPECT_EQ(Check(s, kNow).error().message, "give a weekday and time, or a one-off time");
   s.once_local = "14/12/2026 09:00";
-  EXPECT_EQ(Check(s).error().message, "one-off time '14/12/2026 09:00' is not YYYY-MM-DDTHH:MM[:SS]");
+  EXPECT_EQ(Check(s, kNow).error().message, "one-off time '14/12/2026 09:00' is not YYYY-MM-DDTHH:MM[:SS]");
+  // A one-off time that has passed would never come: refused. Within the minute it is kept (the
+  // client's clock and the daemon's, or a slow request).
+  s.once_local = "2025-12-14T09:00";
+  EXPECT_EQ(Check(s, kNow).error().message, "one-off time '2025-12-14T09:00' has passed (it is now 2026-12-14T08:00:00)");
+  s.once_local = "2026-12-14T07:59:30";
+  EXPECT_TRUE(Check(s, kNow));
 }
 
 }  // namespace
