@@ -7,6 +7,9 @@
 #   PHENORIG_PLANTS  "species:stage:seed ..." (default: five plants, three species)
 #   PHENORIG_SPARSE  recon's --sparse (default none: COLMAP checks the poses, it does not change
 #                    the carved cloud; set auto to include it)
+#   PHENORIG_RECON_ARGS  more options for `phenorig recon`
+#   PHENORIG_REUSE_SCANS=1  reconstruct the scans already in OUT_DIR instead of scanning again
+#                    (to compare reconstruction settings on the same frames)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -19,8 +22,12 @@ for p in $plants; do
   IFS=: read -r species stage seed <<< "$p"
   dir="$out/$species-$stage-$seed"
   echo "== $species $stage seed $seed" >&2
-  tools/sim-scan.sh "$build" "$species" "$stage" "$seed" "$dir"
-  "$build/bin/phenorig" recon --scan "$dir/scan" --sparse "${PHENORIG_SPARSE:-none}" > "$dir/recon.log" 2>&1 ||
+  if [[ "${PHENORIG_REUSE_SCANS:-0}" == 1 && -f "$dir/scan/scan.json" ]]; then
+    rm -rf "$dir/scan/recon"
+  else
+    tools/sim-scan.sh "$build" "$species" "$stage" "$seed" "$dir"
+  fi
+  "$build/bin/phenorig" recon --scan "$dir/scan" --sparse "${PHENORIG_SPARSE:-none}" ${PHENORIG_RECON_ARGS:-} > "$dir/recon.log" 2>&1 ||
     { cat "$dir/recon.log" >&2; exit 1; }
   "$build/bin/phenorig" traits "$dir/scan/recon/plant.ply" --format json > "$dir/traits.json"
   rows+=("$dir")

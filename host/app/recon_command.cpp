@@ -91,10 +91,10 @@ void AddReconCommand(CLI::App& app, int* exit_code) {
                 "(the silhouettes' visual hull alone)")
       ->check(CLI::IsMember({"on", "off"}));
   c->add_option("--min-empty-views", a->options.carving.min_empty_views,
-                "Silhouette carving: views that must see nothing at a voxel for it to go. 2 by default; narrow, "
-                "twisted blades (wheat, grasses) are edge-on to two opposite views at once, and keep their tips "
-                "with 4")
-      ->check(CLI::Range(1, 36))
+                "Silhouette carving: views that must see nothing at a voxel for it to go; 0: one view in nine, at "
+                "least 2 (4 of 36). Blades narrower than a pixel vanish from the views near their plane; more keeps "
+                "their tips and fattens the hull")
+      ->check(CLI::Range(0, 360))
       ->capture_default_str();
   c->add_option("--photo-ncc-min", a->options.carving.photo.ncc_min,
                 "Photo-consistency: a surface voxel whose views correlate (NCC) less than this goes")
@@ -103,6 +103,11 @@ void AddReconCommand(CLI::App& app, int* exit_code) {
   c->add_option("--sparse", a->options.sparse,
                 "COLMAP's sparse stage with the known poses: auto (when installed), colmap (required), none")
       ->check(CLI::IsMember({"auto", "colmap", "none"}))
+      ->capture_default_str();
+  c->add_option("--dense", a->options.dense,
+                "The dense step: carving (space carving and photo-consistency, on the CPU) or colmap (COLMAP's "
+                "patch_match_stereo and stereo_fusion: needs a COLMAP built with CUDA, which `colmap -h` names)")
+      ->check(CLI::IsMember({"carving", "colmap"}))
       ->capture_default_str();
   c->add_option("--threads", a->options.colmap.threads, "COLMAP's threads")->capture_default_str();
   c->add_option("--max-features", a->options.colmap.max_features, "SIFT features per image (matching time grows with their square)")

@@ -119,6 +119,8 @@ Result<SparseModel> TriangulateKnownPoses(const store::ScanFolder& scan, const s
       !ok)
     return tl::unexpected(ok.error());
   model.timings_s["triangulation"] = colmap::Lap(t);
+  model.model_dir = (fs::path(work_dir) / "sparse").string();
+  model.images_dir = images;
 
   // Its statistics, from model_analyzer's report.
   if (auto ok = colmap::Analyze(*binary, (fs::path(work_dir) / "sparse").string(), model.log_path, model); !ok)

@@ -28,6 +28,7 @@ struct SparseModel {
   double mean_reprojection_px = 0;
   nlohmann::ordered_json timings_s;
   std::string log_path;
+  std::string model_dir, images_dir;  // the triangulated model, and the images it names
 };
 
 using ColmapProgress = std::function<void(const std::string& stage, double fraction)>;

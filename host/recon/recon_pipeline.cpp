@@ -10,6 +10,7 @@
 #include <optional>
 #include <filesystem>
 
+#include "colmap_dense.hpp"
 #include "colmap_sfm.hpp"
 #include "store/scan_folder.hpp"
 #include "traits/filter/crop.hpp"
@@ -154,20 +155,22 @@ std::optional<double> ReferenceSphereDiameter(const std::vector<Eigen::Vector3d>
   return 2 * radii[radii.size() / 2];
 }
 
-// The dense part, from views whose poses are metric in the table frame (z up, z = 0 at the pot
-// rim): carve, check the scale by the reference object, pick out the plant into plant.ply.
+Result<nlohmann::ordered_json> ScaleAndCrop(const traits::Cloud& scene, const std::vector<CarveView>& views, Report& run,
+                                            const ReconOptions& o, const ReconProgress& progress, const std::string& pose_source);
+
+// The dense part by carving, from views whose poses are metric in the table frame (z up, z = 0
+// at the pot rim): carve, then scale and crop.
 Result<nlohmann::ordered_json> CarveScaleAndCrop(const std::vector<CarveView>& views, Report& run, const ReconOptions& o,
                                                  const ReconProgress& progress, const std::string& pose_source) {
   nlohmann::ordered_json& report = run.json;
   const std::string& out_dir = run.out_dir;
-  // Carving.
   CarveStats stats;
   auto scene = Carve(views, o.carving, &stats, [&](int level, int levels) {
     if (progress) progress("carving", static_cast<double>(level) / levels);
   });
   run.timer.Done("carving");
   if (!scene) return run.Finish("carving: " + scene.error().message);
-  report["carving"] = {{"voxel_m", o.carving.voxel_m}, {"cells_per_level", stats.cells_per_level},
+  report["carving"] = {{"voxel_m", o.carving.voxel_m}, {"min_empty_views", stats.min_empty_views}, {"cells_per_level", stats.cells_per_level},
                        {"voxels", stats.final_voxels}, {"surface_points", stats.surface_voxels}};
   if (o.carving.photo.enabled && !stats.photo.skipped.empty())
     report["carving"]["photo_consistency"] = {{"skipped", stats.photo.skipped}};
@@ -178,14 +181,37 @@ Result<nlohmann::ordered_json> CarveScaleAndCrop(const std::vector<CarveView>& v
                                               {"seconds", stats.photo.seconds}};
   if (o.keep_scene)
     if (auto ok = traits::WritePly((fs::path(out_dir) / "scene.ply").string(), *scene); !ok) return tl::unexpected(ok.error());
+  return ScaleAndCrop(*scene, views, run, o, progress, pose_source);
+}
 
-  // Scale: the calibrated poses are metric; the reference object checks them. Its voxels are
+// The dense part by COLMAP's stereo, whose fused cloud is in the poses' metric frame: each point
+// classed by its colour as the pixels are, then scale and crop.
+Result<nlohmann::ordered_json> FusedScaleAndCrop(traits::Cloud fused, const std::vector<CarveView>& views, Report& run,
+                                                 const ReconOptions& o, const ReconProgress& progress, const std::string& pose_source) {
+  run.json["dense"] = {{"method", "COLMAP patch_match_stereo + stereo_fusion"}, {"fused_points", fused.size()}};
+  cv::Mat colours(1, static_cast<int>(fused.size()), CV_8UC3, fused.rgb.data());
+  const cv::Mat classes = ClassifyPixels(colours, o.segmentation);
+  std::vector<float>& cls = fused.scalars["class"];
+  cls.resize(fused.size());
+  for (size_t i = 0; i < fused.size(); ++i) cls[i] = classes.at<uint8_t>(0, static_cast<int>(i));
+  if (o.keep_scene)
+    if (auto ok = traits::WritePly((fs::path(run.out_dir) / "scene.ply").string(), fused); !ok) return tl::unexpected(ok.error());
+  return ScaleAndCrop(fused, views, run, o, progress, pose_source);
+}
+
+// Check the scale by the reference object and pick out the plant into plant.ply, from a scene
+// cloud in the table frame whose points carry their pixel class ("class").
+Result<nlohmann::ordered_json> ScaleAndCrop(const traits::Cloud& scene, const std::vector<CarveView>& views, Report& run,
+                                            const ReconOptions& o, const ReconProgress& progress, const std::string& pose_source) {
+  nlohmann::ordered_json& report = run.json;
+  const std::string& out_dir = run.out_dir;
+  // Scale: the calibrated poses are metric; the reference object checks them. Its points are
   // those the views call reference.
   if (progress) progress("scaling", 0);
-  const std::vector<float>& cls = scene->scalars.at("class");
+  const std::vector<float>& cls = scene.scalars.at("class");
   std::vector<Eigen::Vector3d> reference_pts;
-  for (size_t i = 0; i < scene->size(); ++i)
-    if (cls[i] == kReference) reference_pts.push_back(scene->xyz[i].cast<double>());
+  for (size_t i = 0; i < scene.size(); ++i)
+    if (cls[i] == kReference) reference_pts.push_back(scene.xyz[i].cast<double>());
   nlohmann::ordered_json scale = {{"applied", 1.0}, {"source", pose_source}};
   const std::optional<double> diameter = o.reference_shape == "sphere" ? ReferenceSphereDiameter(reference_pts, views, o.segmentation.reference_rgb) : std::nullopt;
   if (diameter) {
@@ -207,7 +233,7 @@ Result<nlohmann::ordered_json> CarveScaleAndCrop(const std::vector<CarveView>& v
   run.timer.Done("scaling");
 
   // The plant: what the views call plant, inside its cylinder above the pot rim.
-  traits::Cloud plant = *scene;
+  traits::Cloud plant = scene;
   const std::vector<bool> in_cylinder = traits::InCylinder(plant, {0, 0}, o.plant_radius_m, o.plant_z_min_m, o.carving.z_max_m);
   std::vector<bool> keep(plant.size());
   for (size_t i = 0; i < plant.size(); ++i) keep[i] = cls[i] == kPlant && in_cylinder[i];
@@ -221,6 +247,28 @@ Result<nlohmann::ordered_json> CarveScaleAndCrop(const std::vector<CarveView>& v
   run.timer.Done("plant");
   if (progress) progress("done", 1);
   return run.Finish("");
+}
+
+// The COLMAP that runs the dense step "colmap", or why none can: asked before any work is done.
+Result<std::string> ColmapForStereo(const ReconOptions& o, const std::string& out_dir) {
+  if (o.sparse == "none") return Fail(ErrorCode::kInvalidArgument, "the dense step \"colmap\" works from the sparse stage: not with --sparse none");
+  auto colmap = FindColmap(o.colmap.binary);
+  if (!colmap) return tl::unexpected(colmap.error());
+  const fs::path dir = fs::path(out_dir) / "colmap";
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  auto cuda = ColmapHasCuda(*colmap, (dir / "colmap.log").string());
+  if (!cuda) return tl::unexpected(cuda.error());
+  if (!*cuda)
+    return Fail(ErrorCode::kInvalidArgument, *colmap + " was built without CUDA (its `colmap -h` says so), and COLMAP's dense stereo "
+                                             "(patch_match_stereo) needs CUDA: use --dense carving, or a COLMAP built with CUDA");
+  return *colmap;
+}
+
+ColmapProgress ColmapStages(const ReconProgress& progress) {
+  return [progress](const std::string& stage, double f) {
+    if (progress) progress("colmap " + stage, f);
+  };
 }
 
 }  // namespace
@@ -271,6 +319,13 @@ Result<nlohmann::ordered_json> ReconstructScan(const std::string& scan_dir, cons
   if (!scan) return Fail(scan.error().code, scan.error().message);
   report["images_total"] = scan->images_planned > 0 ? scan->images_planned : static_cast<int>(scan->frames.size());
   if (scan->frames.size() < 3) return run.Finish(scan_dir + ": " + std::to_string(scan->frames.size()) + " frames: carving needs at least 3");
+  std::string stereo_colmap;
+  if (o.dense == "colmap") {
+    auto colmap = ColmapForStereo(o, out_dir);
+    if (!colmap) return run.Finish(colmap.error().message);
+    stereo_colmap = *colmap;
+    report["method"] = "COLMAP dense stereo (patch_match_stereo, stereo_fusion) with the turntable's calibrated poses";
+  }
 
   // Frames and silhouettes.
   if (progress) progress("silhouettes", 0);
@@ -303,21 +358,22 @@ Result<nlohmann::ordered_json> ReconstructScan(const std::string& scan_dir, cons
   report["images_registered"] = static_cast<int>(views.size());  // every frame has its calibrated pose
   run.timer.Done("silhouettes");
 
-  // The sparse stage: COLMAP with the known poses, kept beside the output as colmap/.
+  // The sparse stage: COLMAP with the known poses, kept beside the output as colmap/. COLMAP's
+  // dense step needs it.
+  const bool colmap_required = o.sparse == "colmap" || !stereo_colmap.empty();
+  std::optional<SparseModel> sparse_model;
   if (o.sparse != "none") {
     auto colmap = FindColmap(o.colmap.binary);
-    if (!colmap && o.sparse == "colmap") return run.Finish(colmap.error().message);
+    if (!colmap && colmap_required) return run.Finish(colmap.error().message);
     if (!colmap) {
       report["colmap"] = {{"skipped", colmap.error().message}};
     } else {
-      auto sparse = TriangulateKnownPoses(*scan, (fs::path(out_dir) / "colmap").string(), o.colmap,
-                                          [&](const std::string& stage, double f) {
-                                            if (progress) progress("colmap " + stage, f);
-                                          });
+      auto sparse = TriangulateKnownPoses(*scan, (fs::path(out_dir) / "colmap").string(), o.colmap, ColmapStages(progress));
       if (!sparse) {
         report["colmap"] = {{"failure", sparse.error().message}};
-        if (o.sparse == "colmap") return run.Finish(sparse.error().message);
+        if (colmap_required) return run.Finish(sparse.error().message);
       } else {
+        sparse_model = *sparse;
         report["colmap"] = {{"images_registered", sparse->images_registered}, {"points", sparse->points},
                             {"mean_track_length", sparse->mean_track_length},
                             {"mean_reprojection_error_px", sparse->mean_reprojection_px},
@@ -328,6 +384,13 @@ Result<nlohmann::ordered_json> ReconstructScan(const std::string& scan_dir, cons
     run.timer.Done("sparse");
   }
 
+  if (!stereo_colmap.empty()) {
+    auto fused = DenseStereo(stereo_colmap, sparse_model->images_dir, sparse_model->model_dir,
+                             (fs::path(out_dir) / "colmap" / "dense").string(), sparse_model->log_path, ColmapStages(progress));
+    run.timer.Done("dense");
+    if (!fused) return run.Finish("dense stereo: " + fused.error().message);
+    return FusedScaleAndCrop(std::move(*fused), views, run, o, progress, "calibrated poses");
+  }
   return CarveScaleAndCrop(views, run, o, progress, "calibrated poses");
 }
 
@@ -354,11 +417,16 @@ Result<nlohmann::ordered_json> ReconstructImages(const std::string& images_dir, 
   std::sort(names.begin(), names.end());
   report["images_total"] = names.size();
   if (names.size() < 3) return run.Finish(images_dir + ": " + std::to_string(names.size()) + " images (PNG, JPEG or TIFF); structure from motion needs at least 3");
+  std::string stereo_colmap;
+  if (o.dense == "colmap" && !positions_file.empty()) {
+    auto colmap = ColmapForStereo(o, out_dir);
+    if (!colmap) return run.Finish(colmap.error().message);
+    stereo_colmap = *colmap;
+    report["method"] = "COLMAP structure from motion aligned to the given camera positions, then COLMAP dense stereo";
+  }
 
   auto sfm = ReconstructUnknownPoses(images_dir, names, (fs::path(out_dir) / "colmap").string(), positions_file, o.colmap,
-                                     [&](const std::string& stage, double f) {
-                                       if (progress) progress("colmap " + stage, f);
-                                     });
+                                     ColmapStages(progress));
   if (!sfm) return run.Finish(sfm.error().message);
   const SparseModel& m = sfm->model;
   report["images_registered"] = m.images_registered;
@@ -400,7 +468,14 @@ Result<nlohmann::ordered_json> ReconstructImages(const std::string& images_dir, 
   for (const std::string& e : errors)
     if (!e.empty()) return run.Finish(e);
   run.timer.Done("silhouettes");
-  return CarveScaleAndCrop(views, run, o, progress, "camera positions (COLMAP model_aligner)");
+  const std::string pose_source = "camera positions (COLMAP model_aligner)";
+  if (!stereo_colmap.empty()) {
+    auto fused = DenseStereoInWorkspace(stereo_colmap, sfm->undistorted_dir, m.log_path, ColmapStages(progress));
+    run.timer.Done("dense");
+    if (!fused) return run.Finish("dense stereo: " + fused.error().message);
+    return FusedScaleAndCrop(std::move(*fused), views, run, o, progress, pose_source);
+  }
+  return CarveScaleAndCrop(views, run, o, progress, pose_source);
 }
 
 }  // namespace phenorig::recon

@@ -35,6 +35,10 @@ struct ReconOptions {
   // checks the poses by its reprojection error: "auto" runs it when COLMAP is installed,
   // "colmap" requires it, "none" skips it.
   std::string sparse = "auto";
+  // The dense step: "carving" (space carving then photo-consistency, on the CPU) or "colmap"
+  // (COLMAP's patch_match_stereo and stereo_fusion, which need a COLMAP built with CUDA; after
+  // the sparse stage, so not with sparse "none").
+  std::string dense = "carving";
   ColmapOptions colmap;
 };
 

@@ -54,6 +54,11 @@ struct Cell {
 
 }  // namespace
 
+int MinEmptyViews(const CarveOptions& o, size_t views) {
+  if (o.min_empty_views > 0) return o.min_empty_views;
+  return std::max(2, static_cast<int>(std::lround(static_cast<double>(views) / 9)));
+}
+
 Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOptions& o, CarveStats* stats,
                             const CarveProgress& progress) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -78,6 +83,8 @@ Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOpti
   // count as empty there.
   // slack_px: coarse levels add a pixel, so they never carve what the final level would keep;
   // the final level adds the options' edge slack (see there).
+  const int min_empty_views = MinEmptyViews(o, views.size());
+  if (stats) stats->min_empty_views = min_empty_views;
   auto test = [&](const Eigen::Vector3d& p, double half_diagonal, double slack_px) {
     const bool strict = p.z() - half_diagonal > o.unknown_is_empty_above_z_m;
     bool partial = false;
@@ -88,7 +95,7 @@ Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOpti
       const double r_px = views[v].camera.fx * half_diagonal / q.depth;
       const Distances& d = dist[v];
       if ((strict ? d.to_foreground_strict : d.to_foreground).at<uint8_t>(q.v, q.u) > (r_px + slack_px) * kDistanceUnitsPerPx) {
-        if (++empty_views >= o.min_empty_views) return CellTest::kEmpty;
+        if (++empty_views >= min_empty_views) return CellTest::kEmpty;
         partial = true;
         continue;
       }

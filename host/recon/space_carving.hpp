@@ -34,10 +34,15 @@ struct CarveOptions {
   // Above this height (the pot rim, z = 0) pixels of unknown class (pot, soil) carve like
   // background; below it they may hide the reference object, so they do not.
   double unknown_is_empty_above_z_m = 0.0;
-  // A cell goes only when this many views see nothing there. One view may miss a thin blade seen
-  // edge-on (it narrows below a pixel and its colour mixes with the backdrop); requiring two
-  // keeps it, and fattens the hull only where two views' silhouettes disagree.
-  int min_empty_views = 2;
+  // A cell goes only when this many views see nothing there; 0: one view in nine (at least 2),
+  // 4 of a 36-view turn. A blade narrower than a pixel where the views meet it near edge-on
+  // vanishes from them (its colour mixes with the backdrop): from one ring, the views within
+  // about 20 degrees of its plane, on both sides of the plant. Measured over five plants
+  // (tools/accuracy-report.sh, 36 views): with 2, wheat's blade tips were lost (length -21 mm)
+  // and soybean R2's width came 2.9 mm short; with 4, -6.8 and -0.9 mm, heights unchanged,
+  // hull volumes up by 0.1-1.3 % (what the extra views no longer carve); with 9, wheat -2.4 mm
+  // but hull volumes up to +4.6 %.
+  int min_empty_views = 0;
   // The final voxel stays when its footprint comes this close to the silhouette: a pixel that a
   // leaf's edge or tip covers only in part may be classed background, so the silhouette can be a
   // pixel short. Measured over five plants (tools/accuracy-report.sh): with 0, leaf tips came
@@ -48,7 +53,11 @@ struct CarveOptions {
   PhotoConsistencyOptions photo;
 };
 
+// The option's count, or for 0 the default for this many views.
+int MinEmptyViews(const CarveOptions& o, size_t views);
+
 struct CarveStats {
+  int min_empty_views = 0;  // as used
   std::vector<size_t> cells_per_level;
   size_t final_voxels = 0, surface_voxels = 0;
   PhotoConsistencyStats photo;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "recon/colmap_runner.hpp"
 #include "recon/recon_pipeline.hpp"
 
 namespace phenorig::recon {
@@ -105,6 +106,28 @@ TEST(ReconInput, WithoutColmapTheSparseStageIsSkippedAndSaidSo) {
   std::ifstream in(dir + "/recon/recon.json");
   const auto j = nlohmann::json::parse(in);
   EXPECT_NE(j["colmap"]["skipped"].get<std::string>().find("COLMAP not found"), std::string::npos);
+}
+
+// COLMAP's dense stereo needs CUDA; Debian's COLMAP has none. Asking for it must say so before
+// any work, in the CLI's message and in recon.json.
+TEST(ReconInput, DenseStereoWithACOLMAPWithoutCudaIsRefusedWithTheReason) {
+  if (!FindColmap()) GTEST_SKIP() << "COLMAP is not installed (tools/install-deps.sh)";
+  const std::string dir = BlankScan("densenocuda");
+  ReconOptions o;
+  o.dense = "colmap";
+  auto r = ReconstructScan(dir, dir + "/recon", o);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("was built without CUDA"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("--dense carving"), std::string::npos) << r.error().message;
+  std::ifstream in(dir + "/recon/recon.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_NE(j["failure"].get<std::string>().find("without CUDA"), std::string::npos);
+  EXPECT_FALSE(j.contains("images_registered")) << "refused before the frames were read";
+
+  o.sparse = "none";
+  auto none = ReconstructScan(dir, dir + "/recon", o);
+  ASSERT_FALSE(none);
+  EXPECT_NE(none.error().message.find("not with --sparse none"), std::string::npos) << none.error().message;
 }
 
 }  // namespace
