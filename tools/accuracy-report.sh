@@ -8,6 +8,7 @@
 #   PHENORIG_SPARSE  recon's --sparse (default none: COLMAP checks the poses, it does not change
 #                    the carved cloud; set auto to include it)
 #   PHENORIG_RECON_ARGS  more options for `phenorig recon`
+#   PHENORIG_RIG     the rig file to scan with (default rigs/sim.toml: 0.97 mm a pixel at the plant)
 #   PHENORIG_REUSE_SCANS=1  reconstruct the scans already in OUT_DIR instead of scanning again
 #                    (to compare reconstruction settings on the same frames)
 set -euo pipefail

@@ -4,12 +4,13 @@
 # scan-to-traits benchmark.
 #   sim-scan.sh BUILD_DIR SPECIES STAGE SEED OUT_DIR [PORT]
 # Writes OUT_DIR/scan/ (the scan folder), OUT_DIR/ground_truth.json, OUT_DIR/rig.toml and logs.
+# PHENORIG_RIG: another rig file to scan with (default rigs/sim.toml; its turntable port is replaced).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 [ $# -ge 5 ] || { echo "usage: $0 BUILD_DIR SPECIES STAGE SEED OUT_DIR [PORT]" >&2; exit 2; }
 build=$1 species=$2 stage=$3 seed=$4 out=$5 port=${6:-15800}
 mkdir -p "$out"
-sed "s|tcp://127.0.0.1:1502|tcp://127.0.0.1:$port|" rigs/sim.toml > "$out/rig.toml"
+sed "s|tcp://127.0.0.1:1502|tcp://127.0.0.1:$port|" "${PHENORIG_RIG:-rigs/sim.toml}" > "$out/rig.toml"
 "$build/bin/rig-sim" --rig "$out/rig.toml" --plant "$species" --stage "$stage" --seed "$seed" --time-scale 2 \
   --camera-serial "SIMSCAN-$port" --ground-truth "$out/ground_truth.json" > "$out/rig-sim.log" 2>&1 &
 sim=$!
