@@ -91,9 +91,9 @@ void AddReconCommand(CLI::App& app, int* exit_code) {
                 "(the silhouettes' visual hull alone)")
       ->check(CLI::IsMember({"on", "off"}));
   c->add_option("--min-empty-views", a->options.carving.min_empty_views,
-                "Silhouette carving: views that must see nothing at a voxel for it to go; 0: one view in nine, at "
-                "least 2 (4 of 36). Blades narrower than a pixel vanish from the views near their plane; more keeps "
-                "their tips and fattens the hull")
+                "Silhouette carving: views that must see nothing at a voxel for it to go; 0: those in 35 degrees of "
+                "arc at the views' spacing, at least 2 (4 of a 36-frame turn). Blades narrower than a pixel vanish "
+                "from the views near their plane; more keeps their tips and fattens the hull")
       ->check(CLI::Range(0, 360))
       ->capture_default_str();
   c->add_option("--photo-ncc-min", a->options.carving.photo.ncc_min,

@@ -249,6 +249,47 @@ Result<nlohmann::ordered_json> ScaleAndCrop(const traits::Cloud& scene, const st
   return run.Finish("");
 }
 
+// Where a view comes from: its image, the pinhole (at any size: scaled to the image's), the lens
+// distortion at that size (zero when the image is already undistorted), and its pose.
+struct ViewSource {
+  std::string image_path;
+  rig::Pinhole camera;
+  std::array<double, 4> distortion;
+  Eigen::Isometry3d table_to_camera;
+};
+
+// Each view's image read (undistorted where its lens is calibrated: carving projects through
+// pinholes) and classed by colour, in parallel; the first unreadable image is named.
+Result<std::vector<CarveView>> LoadViews(const std::vector<ViewSource>& sources, const SegmentationOptions& segmentation) {
+  std::vector<CarveView> views(sources.size());
+  std::vector<std::string> errors(sources.size());
+  ParallelDynamic(views.size(), 1, [&](size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i) {
+      const ViewSource& src = sources[i];
+      cv::Mat bgr = cv::imread(src.image_path, cv::IMREAD_COLOR);
+      if (bgr.empty()) {
+        errors[i] = src.image_path + ": cannot read the image";
+        continue;
+      }
+      views[i].camera = src.camera.Resized(bgr.cols, bgr.rows);
+      const auto& d = src.distortion;
+      if (d[0] != 0 || d[1] != 0 || d[2] != 0 || d[3] != 0) {
+        const rig::Pinhole& k = views[i].camera;
+        const cv::Matx33d kk(k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
+        cv::Mat undistorted;
+        cv::undistort(bgr, undistorted, kk, cv::Vec4d(d[0], d[1], d[2], d[3]));
+        bgr = undistorted;
+      }
+      cv::cvtColor(bgr, views[i].rgb, cv::COLOR_BGR2RGB);
+      views[i].table_to_camera = src.table_to_camera;
+      views[i].classes = ClassifyPixels(views[i].rgb, segmentation);
+    }
+  });
+  for (const std::string& e : errors)
+    if (!e.empty()) return Fail(ErrorCode::kIo, e);
+  return views;
+}
+
 // The COLMAP that runs the dense step "colmap", or why none can: asked before any work is done.
 Result<std::string> ColmapForStereo(const ReconOptions& o, const std::string& out_dir) {
   if (o.sparse == "none") return Fail(ErrorCode::kInvalidArgument, "the dense step \"colmap\" works from the sparse stage: not with --sparse none");
@@ -329,32 +370,13 @@ Result<nlohmann::ordered_json> ReconstructScan(const std::string& scan_dir, cons
 
   // Frames and silhouettes.
   if (progress) progress("silhouettes", 0);
-  std::vector<CarveView> views(scan->frames.size());
-  std::vector<std::string> errors(scan->frames.size());
-  ParallelDynamic(views.size(), 1, [&](size_t b, size_t e) {
-    for (size_t i = b; i < e; ++i) {
-      const auto& f = scan->frames[i];
-      cv::Mat bgr = cv::imread((fs::path(scan_dir) / f.file).string(), cv::IMREAD_COLOR);
-      if (bgr.empty()) {
-        errors[i] = (fs::path(scan_dir) / f.file).string() + ": cannot read the image";
-        continue;
-      }
-      views[i].camera = scan->camera.intrinsics.Resized(bgr.cols, bgr.rows);
-      const auto& d = scan->camera.distortion;
-      if (d[0] != 0 || d[1] != 0 || d[2] != 0 || d[3] != 0) {  // a calibrated lens: carving projects through pinholes
-        const rig::Pinhole& k = views[i].camera;
-        const cv::Matx33d kk(k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
-        cv::Mat undistorted;
-        cv::undistort(bgr, undistorted, kk, cv::Vec4d(d[0], d[1], d[2], d[3]));
-        bgr = undistorted;
-      }
-      cv::cvtColor(bgr, views[i].rgb, cv::COLOR_BGR2RGB);
-      views[i].table_to_camera = scan->camera.TableToCamera(f.angle_deg);
-      views[i].classes = ClassifyPixels(views[i].rgb, o.segmentation);
-    }
-  });
-  for (const std::string& e : errors)
-    if (!e.empty()) return run.Finish(e);
+  std::vector<ViewSource> sources;
+  for (const auto& f : scan->frames)
+    sources.push_back({(fs::path(scan_dir) / f.file).string(), scan->camera.intrinsics, scan->camera.distortion,
+                       scan->camera.TableToCamera(f.angle_deg)});
+  auto loaded = LoadViews(sources, o.segmentation);
+  if (!loaded) return run.Finish(loaded.error().message);
+  const std::vector<CarveView>& views = *loaded;
   report["images_registered"] = static_cast<int>(views.size());  // every frame has its calibrated pose
   run.timer.Done("silhouettes");
 
@@ -447,26 +469,16 @@ Result<nlohmann::ordered_json> ReconstructImages(const std::string& images_dir, 
   report["alignment"] = {{"images", sfm->alignment_images}, {"rms_m", sfm->alignment_rms_m}};
 
   // Views from the undistorted frames and their aligned poses.
-  std::vector<CarveView> views(sfm->views.size());
-  std::vector<std::string> errors(views.size());
-  ParallelDynamic(views.size(), 1, [&](size_t b, size_t e) {
-    for (size_t i = b; i < e; ++i) {
-      const auto& v = sfm->views[i];
-      const std::string path = (fs::path(sfm->undistorted_dir) / "images" / v.name).string();
-      cv::Mat bgr = cv::imread(path, cv::IMREAD_COLOR);
-      const auto camera = sfm->cameras.find(v.camera_id);
-      if (bgr.empty() || camera == sfm->cameras.end()) {
-        errors[i] = path + ": cannot read the undistorted image or its camera";
-        continue;
-      }
-      cv::cvtColor(bgr, views[i].rgb, cv::COLOR_BGR2RGB);
-      views[i].camera = camera->second;
-      views[i].table_to_camera = v.world_to_camera;
-      views[i].classes = ClassifyPixels(views[i].rgb, o.segmentation);
-    }
-  });
-  for (const std::string& e : errors)
-    if (!e.empty()) return run.Finish(e);
+  std::vector<ViewSource> sources;
+  for (const auto& v : sfm->views) {
+    const auto camera = sfm->cameras.find(v.camera_id);
+    const std::string path = (fs::path(sfm->undistorted_dir) / "images" / v.name).string();
+    if (camera == sfm->cameras.end()) return run.Finish(path + ": COLMAP's model has no camera " + std::to_string(v.camera_id) + " for it");
+    sources.push_back({path, camera->second, {0, 0, 0, 0}, v.world_to_camera});
+  }
+  auto loaded = LoadViews(sources, o.segmentation);
+  if (!loaded) return run.Finish(loaded.error().message);
+  const std::vector<CarveView>& views = *loaded;
   run.timer.Done("silhouettes");
   const std::string pose_source = "camera positions (COLMAP model_aligner)";
   if (!stereo_colmap.empty()) {

@@ -54,9 +54,21 @@ struct Cell {
 
 }  // namespace
 
-int MinEmptyViews(const CarveOptions& o, size_t views) {
+int MinEmptyViews(const CarveOptions& o, const std::vector<CarveView>& views) {
   if (o.min_empty_views > 0) return o.min_empty_views;
-  return std::max(2, static_cast<int>(std::lround(static_cast<double>(views) / 9)));
+  std::vector<Eigen::Vector3d> directions;
+  for (const CarveView& v : views) directions.push_back(v.table_to_camera.inverse().translation().normalized());
+  std::vector<double> nearest_deg;
+  for (size_t a = 0; a < directions.size(); ++a) {
+    double best = 180;
+    for (size_t b = 0; b < directions.size(); ++b)
+      if (b != a) best = std::min(best, std::acos(std::clamp(directions[a].dot(directions[b]), -1.0, 1.0)) * 180 / M_PI);
+    nearest_deg.push_back(best);
+  }
+  if (nearest_deg.empty()) return 2;
+  std::nth_element(nearest_deg.begin(), nearest_deg.begin() + nearest_deg.size() / 2, nearest_deg.end());
+  const double spacing = std::max(nearest_deg[nearest_deg.size() / 2], 1.0);  // coincident views: no extra count
+  return std::max(2, static_cast<int>(std::lround(35 / spacing)));
 }
 
 Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOptions& o, CarveStats* stats,
@@ -83,7 +95,7 @@ Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOpti
   // count as empty there.
   // slack_px: coarse levels add a pixel, so they never carve what the final level would keep;
   // the final level adds the options' edge slack (see there).
-  const int min_empty_views = MinEmptyViews(o, views.size());
+  const int min_empty_views = MinEmptyViews(o, views);
   if (stats) stats->min_empty_views = min_empty_views;
   auto test = [&](const Eigen::Vector3d& p, double half_diagonal, double slack_px) {
     const bool strict = p.z() - half_diagonal > o.unknown_is_empty_above_z_m;

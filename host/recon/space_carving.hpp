@@ -34,14 +34,17 @@ struct CarveOptions {
   // Above this height (the pot rim, z = 0) pixels of unknown class (pot, soil) carve like
   // background; below it they may hide the reference object, so they do not.
   double unknown_is_empty_above_z_m = 0.0;
-  // A cell goes only when this many views see nothing there; 0: one view in nine (at least 2),
-  // 4 of a 36-view turn. A blade narrower than a pixel where the views meet it near edge-on
-  // vanishes from them (its colour mixes with the backdrop): from one ring, the views within
-  // about 20 degrees of its plane, on both sides of the plant. Measured over five plants
-  // (tools/accuracy-report.sh, 36 views): with 2, wheat's blade tips were lost (length -21 mm)
-  // and soybean R2's width came 2.9 mm short; with 4, -6.8 and -0.9 mm, heights unchanged,
-  // hull volumes up by 0.1-1.3 % (what the extra views no longer carve); with 9, wheat -2.4 mm
-  // but hull volumes up to +4.6 %.
+  // A cell goes only when this many views see nothing there; 0: the views in 35 degrees of arc
+  // at their spacing (at least 2): 4 of a 36-view turn at 30 degrees elevation (lines of sight
+  // 8.7 degrees apart), 6 of a 48-view one, 2 for views 20 degrees apart. The 35 is fitted to
+  // the measurements below, the best count at each spacing. A blade
+  // narrower than a pixel where the views meet it near edge-on vanishes from them (its colour
+  // mixes with the backdrop), on both sides of the plant. Measured over five plants
+  // (tools/accuracy-report.sh, 36 views 10 degrees apart): with 2, wheat's blade tips were lost
+  // (length -21 mm) and soybean R2's width came 2.9 mm short; with 4, -6.8 and -0.9 mm, heights
+  // unchanged, hull volumes up by 0.1-1.3 % (what the extra views no longer carve); with 9, wheat
+  // -2.4 mm but hull volumes up to +4.6 %. On 24 photographs in two rings (nearest views 20
+  // degrees apart), 3 put length and width 1.5-1.8 mm out where 2 kept them within 0.3 mm.
   int min_empty_views = 0;
   // The final voxel stays when its footprint comes this close to the silhouette: a pixel that a
   // leaf's edge or tip covers only in part may be classed background, so the silhouette can be a
@@ -53,8 +56,9 @@ struct CarveOptions {
   PhotoConsistencyOptions photo;
 };
 
-// The option's count, or for 0 the default for this many views.
-int MinEmptyViews(const CarveOptions& o, size_t views);
+// The option's count, or for 0 the default for these views: 35 degrees over the median angle
+// (seen from the table's centre) between a view and its nearest neighbour, at least 2.
+int MinEmptyViews(const CarveOptions& o, const std::vector<CarveView>& views);
 
 struct CarveStats {
   int min_empty_views = 0;  // as used

@@ -38,11 +38,13 @@ std::optional<std::time_t> LocalTime(const std::string& s) {
   return t;
 }
 
-std::string LocalIso(std::time_t t) {
+// t as local time (no zone suffix) or UTC (with "Z").
+std::string IsoTime(std::time_t t, bool local) {
   std::tm tm{};
-  localtime_r(&t, &tm);
+  if (local) localtime_r(&t, &tm);
+  else gmtime_r(&t, &tm);
   char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
+  std::strftime(buf, sizeof buf, local ? "%Y-%m-%dT%H:%M:%S" : "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
 }
 }  // namespace
@@ -56,7 +58,7 @@ Result<void> Check(const Schedule& s, std::time_t now) {
   if (!s.once_local.empty() && !LocalTime(s.once_local))
     return Fail(ErrorCode::kInvalidArgument, "one-off time '" + s.once_local + "' is not YYYY-MM-DDTHH:MM[:SS]");
   if (!s.once_local.empty() && *LocalTime(s.once_local) < now - 60)
-    return Fail(ErrorCode::kInvalidArgument, "one-off time '" + s.once_local + "' has passed (it is now " + LocalIso(now) + ")");
+    return Fail(ErrorCode::kInvalidArgument, "one-off time '" + s.once_local + "' has passed (it is now " + IsoTime(now, /*local=*/true) + ")");
   return {};
 }
 
@@ -84,13 +86,7 @@ std::vector<std::time_t> SlotsBetween(const Schedule& s, std::time_t from, std::
   return out;
 }
 
-std::string UtcIso(std::time_t t) {
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
+std::string UtcIso(std::time_t t) { return IsoTime(t, /*local=*/false); }
 
 std::optional<std::time_t> ParseUtcIso(const std::string& iso) {
   std::tm tm{};

@@ -65,6 +65,14 @@ double AngleDiff(double a, double b) {
   return std::min(d, 360 - d);
 }
 
+// One turn of 36 frames, re-shooting what is missing.
+Result<acquire::TurnResult> TurnOf36(SimScan& s) {
+  acquire::TurnOptions t;
+  t.images = 36;
+  t.settle_s = 0.2;
+  return acquire::AcquireTurn(*s.camera, *s.table, t);
+}
+
 // 36 frames, each logged at its planned angle and showing the table there.
 void ExpectEveryFrameShowsItsAngle(const acquire::TurnResult& turn) {
   ASSERT_EQ(turn.frames.size(), 36u);
@@ -85,10 +93,7 @@ TEST(ScanAcquisition, AFrameTheCameraMissedIsReshotAtItsAngle) {
   o.drop_pulses = {5, 36};  // one mid-turn, and the last one
   SimScan s = Start(o);
   ASSERT_TRUE(s.table && s.camera);
-  acquire::TurnOptions t;
-  t.images = 36;
-  t.settle_s = 0.2;
-  auto turn = acquire::AcquireTurn(*s.camera, *s.table, t);
+  auto turn = TurnOf36(s);
   ASSERT_TRUE(turn) << turn.error().message;
   EXPECT_TRUE(turn->failure.empty()) << turn->failure;
   // The two dropped pulses are re-shot; so is any frame lost on its own on a loaded 2-core
@@ -125,10 +130,7 @@ TEST(ScanAcquisition, ASimulatorStalledMidTurnStillPairsEveryFrameWithItsPulse) 
   o.stall_s = 0.15;
   SimScan s = Start(o);
   ASSERT_TRUE(s.table && s.camera);
-  acquire::TurnOptions t;
-  t.images = 36;
-  t.settle_s = 0.2;
-  auto turn = acquire::AcquireTurn(*s.camera, *s.table, t);
+  auto turn = TurnOf36(s);
   ASSERT_TRUE(turn) << turn.error().message;
   EXPECT_TRUE(turn->failure.empty()) << turn->failure;
   EXPECT_LE(turn->reshot, 2) << "weather only, as above";

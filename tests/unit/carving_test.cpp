@@ -88,6 +88,31 @@ TEST(SceneRenderer, IsDeterministic) {
   EXPECT_EQ(renderer.Render(rig, 33, 7).rgb, renderer.Render(rig, 33, 7).rgb);
 }
 
+// The default count of empty views follows the views' spacing: the measured best was 4 for a
+// 36-frame turn and 2 for photographs in two rings 20 degrees apart (space_carving.hpp).
+TEST(SpaceCarving, TheEmptyViewsNeededFollowTheViewsSpacing) {
+  auto ring = [](int n, std::vector<double> elevations) {
+    std::vector<recon::CarveView> views;
+    for (double e : elevations)
+      for (int k = 0; k < n; ++k) {
+        rig::CameraRig c;
+        c.world_to_camera = rig::LookAtAxis(1.4, e, 0.12);
+        recon::CarveView v;
+        v.table_to_camera = c.TableToCamera(k * 360.0 / n);
+        views.push_back(v);
+      }
+    return views;
+  };
+  const recon::CarveOptions automatic;
+  EXPECT_EQ(recon::MinEmptyViews(automatic, ring(36, {30})), 4);
+  EXPECT_EQ(recon::MinEmptyViews(automatic, ring(48, {30})), 6);
+  EXPECT_EQ(recon::MinEmptyViews(automatic, ring(12, {20, 40})), 2);
+  EXPECT_EQ(recon::MinEmptyViews(automatic, ring(4, {30})), 2) << "never fewer than two";
+  recon::CarveOptions three;
+  three.min_empty_views = 3;
+  EXPECT_EQ(recon::MinEmptyViews(three, ring(36, {30})), 3) << "a count given is used as given";
+}
+
 TEST(SpaceCarving, TheHullHoldsTheBallAndHugsItAtItsEquator) {
   const synth::Plant scene = BallScene();
   const rigsim::SceneRenderer renderer(scene);
