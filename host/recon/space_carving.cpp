@@ -68,13 +68,19 @@ int MinEmptyViews(const CarveOptions& o, const std::vector<CarveView>& views) {
   if (nearest_deg.empty()) return 2;
   std::nth_element(nearest_deg.begin(), nearest_deg.begin() + nearest_deg.size() / 2, nearest_deg.end());
   const double spacing = std::max(nearest_deg[nearest_deg.size() / 2], 1.0);  // coincident views: no extra count
-  return std::max(2, static_cast<int>(std::lround(35 / spacing)));
+  // Never more than half the views: a few close views would otherwise carve nothing.
+  const int half = static_cast<int>(views.size() / 2);
+  return std::max(2, std::min(half, static_cast<int>(std::lround(35 / spacing))));
 }
 
 Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOptions& o, CarveStats* stats,
                             const CarveProgress& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   if (views.size() < 3) return Fail(ErrorCode::kInvalidArgument, "space carving needs at least 3 views, got " + std::to_string(views.size()));
+  const int min_empty_views = MinEmptyViews(o, views);
+  if (min_empty_views > static_cast<int>(views.size()))
+    return Fail(ErrorCode::kInvalidArgument, "carving: " + std::to_string(min_empty_views) + " empty views needed of " +
+                                                 std::to_string(views.size()) + " views: nothing could be carved");
   if (!(o.voxel_m > 0) || o.coarse_voxel_m < o.voxel_m)
     return Fail(ErrorCode::kInvalidArgument, "carving: voxel sizes must be positive, coarse >= final");
   int levels = 1;
@@ -95,7 +101,6 @@ Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOpti
   // count as empty there.
   // slack_px: coarse levels add a pixel, so they never carve what the final level would keep;
   // the final level adds the options' edge slack (see there).
-  const int min_empty_views = MinEmptyViews(o, views);
   if (stats) stats->min_empty_views = min_empty_views;
   auto test = [&](const Eigen::Vector3d& p, double half_diagonal, double slack_px) {
     const bool strict = p.z() - half_diagonal > o.unknown_is_empty_above_z_m;

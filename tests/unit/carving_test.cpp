@@ -108,9 +108,17 @@ TEST(SpaceCarving, TheEmptyViewsNeededFollowTheViewsSpacing) {
   EXPECT_EQ(recon::MinEmptyViews(automatic, ring(48, {30})), 6);
   EXPECT_EQ(recon::MinEmptyViews(automatic, ring(12, {20, 40})), 2);
   EXPECT_EQ(recon::MinEmptyViews(automatic, ring(4, {30})), 2) << "never fewer than two";
+  auto close = ring(36, {30});
+  close.resize(5);  // five views 10 degrees apart: 4 would leave one view to carve with
+  EXPECT_EQ(recon::MinEmptyViews(automatic, close), 2) << "never more than half the views";
   recon::CarveOptions three;
   three.min_empty_views = 3;
   EXPECT_EQ(recon::MinEmptyViews(three, ring(36, {30})), 3) << "a count given is used as given";
+  recon::CarveOptions too_many;
+  too_many.min_empty_views = 6;
+  auto refused = recon::Carve(close, too_many);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().message, "carving: 6 empty views needed of 5 views: nothing could be carved");
 }
 
 TEST(SpaceCarving, TheHullHoldsTheBallAndHugsItAtItsEquator) {
