@@ -184,10 +184,13 @@ Result<nlohmann::ordered_json> CarveScaleAndCrop(const std::vector<CarveView>& v
   return ScaleAndCrop(*scene, views, run, o, progress, pose_source);
 }
 
-// The dense part by COLMAP's stereo, whose fused cloud is in the poses' metric frame: each point
-// classed by its colour as the pixels are, then scale and crop.
-Result<nlohmann::ordered_json> FusedScaleAndCrop(traits::Cloud fused, const std::vector<CarveView>& views, Report& run,
+// The dense part by COLMAP's stereo (its result, failed or not), whose fused cloud is in the
+// poses' metric frame: each point classed by its colour as the pixels are, then scale and crop.
+Result<nlohmann::ordered_json> FusedScaleAndCrop(Result<traits::Cloud> stereo, const std::vector<CarveView>& views, Report& run,
                                                  const ReconOptions& o, const ReconProgress& progress, const std::string& pose_source) {
+  run.timer.Done("dense");
+  if (!stereo) return run.Finish("dense stereo: " + stereo.error().message);
+  traits::Cloud& fused = *stereo;
   run.json["dense"] = {{"method", "COLMAP patch_match_stereo + stereo_fusion"}, {"fused_points", fused.size()}};
   cv::Mat colours(1, static_cast<int>(fused.size()), CV_8UC3, fused.rgb.data());
   const cv::Mat classes = ClassifyPixels(colours, o.segmentation);
@@ -406,13 +409,11 @@ Result<nlohmann::ordered_json> ReconstructScan(const std::string& scan_dir, cons
     run.timer.Done("sparse");
   }
 
-  if (!stereo_colmap.empty()) {
-    auto fused = DenseStereo(stereo_colmap, sparse_model->images_dir, sparse_model->model_dir,
-                             (fs::path(out_dir) / "colmap" / "dense").string(), sparse_model->log_path, ColmapStages(progress));
-    run.timer.Done("dense");
-    if (!fused) return run.Finish("dense stereo: " + fused.error().message);
-    return FusedScaleAndCrop(std::move(*fused), views, run, o, progress, "calibrated poses");
-  }
+  if (!stereo_colmap.empty())
+    return FusedScaleAndCrop(DenseStereo(stereo_colmap, sparse_model->images_dir, sparse_model->model_dir,
+                                         (fs::path(out_dir) / "colmap" / "dense").string(), sparse_model->log_path,
+                                         ColmapStages(progress)),
+                             views, run, o, progress, "calibrated poses");
   return CarveScaleAndCrop(views, run, o, progress, "calibrated poses");
 }
 
@@ -481,12 +482,9 @@ Result<nlohmann::ordered_json> ReconstructImages(const std::string& images_dir, 
   const std::vector<CarveView>& views = *loaded;
   run.timer.Done("silhouettes");
   const std::string pose_source = "camera positions (COLMAP model_aligner)";
-  if (!stereo_colmap.empty()) {
-    auto fused = DenseStereoInWorkspace(stereo_colmap, sfm->undistorted_dir, m.log_path, ColmapStages(progress));
-    run.timer.Done("dense");
-    if (!fused) return run.Finish("dense stereo: " + fused.error().message);
-    return FusedScaleAndCrop(std::move(*fused), views, run, o, progress, pose_source);
-  }
+  if (!stereo_colmap.empty())
+    return FusedScaleAndCrop(DenseStereoInWorkspace(stereo_colmap, sfm->undistorted_dir, m.log_path, ColmapStages(progress)),
+                             views, run, o, progress, pose_source);
   return CarveScaleAndCrop(views, run, o, progress, pose_source);
 }
 

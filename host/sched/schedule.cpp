@@ -55,9 +55,10 @@ Result<void> Check(const Schedule& s, std::time_t now) {
   if (s.weekday < 0 && s.once_local.empty()) return Fail(ErrorCode::kInvalidArgument, "give a weekday and time, or a one-off time");
   if (s.weekday > 6) return Fail(ErrorCode::kInvalidArgument, "weekday must be 0 (Sunday) to 6");
   if (s.minute_of_day < 0 || s.minute_of_day >= 24 * 60) return Fail(ErrorCode::kInvalidArgument, "time of day must be 00:00 to 23:59");
-  if (!s.once_local.empty() && !LocalTime(s.once_local))
-    return Fail(ErrorCode::kInvalidArgument, "one-off time '" + s.once_local + "' is not YYYY-MM-DDTHH:MM[:SS]");
-  if (!s.once_local.empty() && *LocalTime(s.once_local) < now - 60)
+  if (s.once_local.empty()) return {};
+  const std::optional<std::time_t> once = LocalTime(s.once_local);
+  if (!once) return Fail(ErrorCode::kInvalidArgument, "one-off time '" + s.once_local + "' is not YYYY-MM-DDTHH:MM[:SS]");
+  if (*once < now - 60)
     return Fail(ErrorCode::kInvalidArgument, "one-off time '" + s.once_local + "' has passed (it is now " + IsoTime(now, /*local=*/true) + ")");
   return {};
 }
