@@ -41,6 +41,7 @@ class StageTimer {
 
 // recon.json, written at the end of every run, failed or not, with whatever was computed.
 struct Report {
+  explicit Report(std::string dir) : out_dir(std::move(dir)) {}
   std::string out_dir;
   nlohmann::ordered_json json, timings;
   StageTimer timer{timings};
@@ -214,7 +215,7 @@ Result<nlohmann::ordered_json> ScaleAndCrop(const traits::Cloud& scene, const st
   const std::vector<float>& cls = scene.scalars.at("class");
   std::vector<Eigen::Vector3d> reference_pts;
   for (size_t i = 0; i < scene.size(); ++i)
-    if (cls[i] == kReference) reference_pts.push_back(scene.xyz[i].cast<double>());
+    if (cls[i] == static_cast<float>(kReference)) reference_pts.push_back(scene.xyz[i].cast<double>());
   nlohmann::ordered_json scale = {{"applied", 1.0}, {"source", pose_source}};
   const std::optional<double> diameter = o.reference_shape == "sphere" ? ReferenceSphereDiameter(reference_pts, views, o.segmentation.reference_rgb) : std::nullopt;
   if (diameter) {
@@ -239,7 +240,7 @@ Result<nlohmann::ordered_json> ScaleAndCrop(const traits::Cloud& scene, const st
   traits::Cloud plant = scene;
   const std::vector<bool> in_cylinder = traits::InCylinder(plant, {0, 0}, o.plant_radius_m, o.plant_z_min_m, o.carving.z_max_m);
   std::vector<bool> keep(plant.size());
-  for (size_t i = 0; i < plant.size(); ++i) keep[i] = cls[i] == kPlant && in_cylinder[i];
+  for (size_t i = 0; i < plant.size(); ++i) keep[i] = cls[i] == static_cast<float>(kPlant) && in_cylinder[i];
   plant.Filter(keep);
   report["stray_points_removed"] = RemoveStrayPieces(plant, 2 * o.carving.voxel_m, o.max_stray_gap_m);
   report["points"] = plant.size();
@@ -353,7 +354,7 @@ Result<nlohmann::ordered_json> ReconstructScan(const std::string& scan_dir, cons
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) return Fail(ErrorCode::kIo, out_dir + ": cannot create (" + ec.message() + ")");
-  Report run{out_dir};
+  Report run(out_dir);
   nlohmann::ordered_json& report = run.json;
   nlohmann::ordered_json& timings = run.timings;
   report["scan"] = scan_dir;
@@ -423,7 +424,7 @@ Result<nlohmann::ordered_json> ReconstructImages(const std::string& images_dir, 
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) return Fail(ErrorCode::kIo, out_dir + ": cannot create (" + ec.message() + ")");
-  Report run{out_dir};
+  Report run(out_dir);
   nlohmann::ordered_json& report = run.json;
   report["images"] = images_dir;
   report["method"] = positions_file.empty()

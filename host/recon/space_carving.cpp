@@ -26,6 +26,9 @@ constexpr double kDistanceUnitsPerPx = 4;
 struct Distances {
   cv::Mat to_foreground, to_background;                // loose
   cv::Mat to_foreground_strict, to_background_strict;  // strict
+  cv::Mat final_slack;  // the final level's edge slack at each pixel, in the same units
+  cv::Mat to_plant;     // to the nearest plant pixel: where it equals to_foreground_strict, the
+                        // nearest object pixel is plant, not the reference
 };
 
 cv::Mat SaturatedDistance(const cv::Mat& zero_where_target) {
@@ -36,13 +39,33 @@ cv::Mat SaturatedDistance(const cv::Mat& zero_where_target) {
   return out;
 }
 
-Distances MakeDistances(const cv::Mat& classes) {
+// How far from a pixel the silhouette's thickness is judged: far enough to reach past the final
+// level's widest test disc (a voxel's half side plus the slack, 2-3 px) a few pixels into the
+// object, so that the broad leaf behind an edge is seen, and no farther, so that a blade tip
+// beside a leaf is still thin.
+constexpr int kThicknessReachPx = 5;
+
+// Where the object near a pixel is thin (its deepest pixel within reach lies at most
+// thin_max_px from the background: a blade or a tip), the full edge slack; elsewhere (a broad
+// leaf's edge) the smaller one.
+cv::Mat FinalSlack(const cv::Mat& object_inner_distance, const CarveOptions& o) {
+  cv::Mat thickness;
+  const int d = 2 * kThicknessReachPx + 1;
+  cv::dilate(object_inner_distance, thickness, cv::getStructuringElement(cv::MORPH_ELLIPSE, {d, d}));
+  cv::Mat slack(thickness.size(), CV_8U, cv::Scalar(std::lround(o.broad_edge_slack_px * kDistanceUnitsPerPx)));
+  slack.setTo(cv::Scalar(std::lround(o.edge_slack_px * kDistanceUnitsPerPx)), thickness <= o.thin_max_px * kDistanceUnitsPerPx);
+  return slack;
+}
+
+Distances MakeDistances(const cv::Mat& classes, const CarveOptions& o) {
   cv::Mat is_background = classes == kBackground;  // 255 where background
   cv::Mat not_background = classes != kBackground;
   cv::Mat object = (classes == kPlant) | (classes == kReference);
   cv::Mat not_object = ~object;
-  return {SaturatedDistance(is_background), SaturatedDistance(not_background), SaturatedDistance(not_object),
-          SaturatedDistance(object)};
+  Distances d{SaturatedDistance(is_background), SaturatedDistance(not_background), SaturatedDistance(not_object),
+              SaturatedDistance(object), {}, SaturatedDistance(classes != kPlant)};
+  d.final_slack = FinalSlack(d.to_background_strict, o);  // inside the object: its distance to the outside
+  return d;
 }
 
 enum class CellTest { kEmpty, kInside, kPartial };
@@ -90,7 +113,7 @@ Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOpti
 
   std::vector<Distances> dist(views.size());
   ParallelDynamic(views.size(), 1, [&](size_t b, size_t e) {
-    for (size_t v = b; v < e; ++v) dist[v] = MakeDistances(views[v].classes);
+    for (size_t v = b; v < e; ++v) dist[v] = MakeDistances(views[v].classes, o);
   });
 
   auto centre = [&](const Cell& c, double size) {
@@ -99,10 +122,12 @@ Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOpti
   // The cell's bounding sphere against every view's silhouette. Wholly above the pot rim, nothing
   // can be hidden behind the pot or soil (the camera looks down on them), so unknown pixels
   // count as empty there.
-  // slack_px: coarse levels add a pixel, so they never carve what the final level would keep;
-  // the final level adds the options' edge slack (see there).
+  // Coarse levels add a pixel of slack (the final level's full slack if that is more), so they
+  // never carve what the final level would keep; the final level adds the options' edge slack,
+  // full or broad by the view's pixel (see there).
   if (stats) stats->min_empty_views = min_empty_views;
-  auto test = [&](const Eigen::Vector3d& p, double half_diagonal, double slack_px) {
+  const double coarse_slack_units = std::max(1.0, o.edge_slack_px) * kDistanceUnitsPerPx;
+  auto test = [&](const Eigen::Vector3d& p, double half_diagonal, bool final_level) {
     const bool strict = p.z() - half_diagonal > o.unknown_is_empty_above_z_m;
     bool partial = false;
     int empty_views = 0;
@@ -111,7 +136,8 @@ Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOpti
       if (!q.in_view) return CellTest::kEmpty;  // the plant is wholly in every view, so this is not plant
       const double r_px = views[v].camera.fx * half_diagonal / q.depth;
       const Distances& d = dist[v];
-      if ((strict ? d.to_foreground_strict : d.to_foreground).at<uint8_t>(q.v, q.u) > (r_px + slack_px) * kDistanceUnitsPerPx) {
+      const double slack_units = final_level ? d.final_slack.at<uint8_t>(q.v, q.u) : coarse_slack_units;
+      if ((strict ? d.to_foreground_strict : d.to_foreground).at<uint8_t>(q.v, q.u) > r_px * kDistanceUnitsPerPx + slack_units) {
         if (++empty_views >= min_empty_views) return CellTest::kEmpty;
         partial = true;
         continue;
@@ -147,14 +173,14 @@ Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOpti
         if (last) {
           // The final voxel stays if its footprint (the disc of half its side) touches the
           // silhouette in every view: a centre-only test would lose the thin edges of a leaf's hull.
-          keep[n] = c.inside || test(centre(c, size), size / 2, o.edge_slack_px) != CellTest::kEmpty;
+          keep[n] = c.inside || test(centre(c, size), size / 2, true) != CellTest::kEmpty;
           continue;
         }
         if (c.inside) {
           keep[n] = 1;
           continue;
         }
-        const CellTest t = test(centre(c, size), half_diagonal, 1.0);
+        const CellTest t = test(centre(c, size), half_diagonal, false);
         keep[n] = t != CellTest::kEmpty;
         c.inside = t == CellTest::kInside;
       }
@@ -196,6 +222,20 @@ Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOpti
     cloud.normals.push_back(s.normal);
   }
 
+  // The class a view votes for at a surface voxel: what it shows there. Above the rim only the
+  // object's pixels kept the voxel (unknown ones carve there), and where the slack kept it, its
+  // centre shows what lies beside the object (soil behind a thin stem's base); so there the vote
+  // goes to the object class nearest in the footprint, and a view with none in it does not vote.
+  const auto vote_of = [&](size_t v, const Projected& q, double z) -> int {
+    const uint8_t shown = views[v].classes.at<uint8_t>(q.v, q.u) & 3;
+    if (z <= o.unknown_is_empty_above_z_m || shown == kPlant || shown == kReference) return shown;
+    const Distances& d = dist[v];
+    const uint8_t to_object = d.to_foreground_strict.at<uint8_t>(q.v, q.u);
+    const double footprint = views[v].camera.fx * size / 2 / q.depth * kDistanceUnitsPerPx + d.final_slack.at<uint8_t>(q.v, q.u);
+    if (to_object > footprint) return kBackground;  // not counted: background votes are ignored below
+    return d.to_plant.at<uint8_t>(q.v, q.u) == to_object ? kPlant : kReference;
+  };
+
   // Colour: per view, a depth buffer of the surface voxels; a voxel takes the mean colour of the
   // views that see it (at its depth, facing it), weighted by how squarely they do.
   const size_t n = cloud.size();
@@ -221,7 +261,7 @@ Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOpti
         // The class vote counts every view: carving left the voxel inside all silhouettes, and
         // what it is (plant, reference, pot) shows wherever it projects, seen or hidden.
         const uint8_t* px = view.rgb.ptr<uint8_t>(proj[i].v) + 3 * proj[i].u;
-        local_votes[i][view.classes.at<uint8_t>(proj[i].v, proj[i].u) & 3] += 1;
+        local_votes[i][vote_of(v, proj[i], centres[i].z())] += 1;
         local_any[i] += Eigen::Vector3f(px[0], px[1], px[2]);
         if (proj[i].depth > zbuf.at<float>(proj[i].v, proj[i].u) + 2 * size) continue;
         const Eigen::Vector3f to_cam = (cam_centre.cast<float>() - cloud.xyz[i]).normalized();

@@ -48,10 +48,17 @@ struct CarveOptions {
   int min_empty_views = 0;
   // The final voxel stays when its footprint comes this close to the silhouette: a pixel that a
   // leaf's edge or tip covers only in part may be classed background, so the silhouette can be a
-  // pixel short. Measured over five plants (tools/accuracy-report.sh): with 0, leaf tips came
-  // 2-5 mm short; with 1, length and width within 1.5 mm except where the ground truth's tip is
-  // a sliver thinner than a pixel.
+  // pixel short. This full slack holds where the silhouette near the voxel is thin (its deepest
+  // pixel within 5 px lies at most thin_max_px inside: a blade, a stem, a tip); at a broad
+  // leaf's edge the pixel lost is only part of one, and a full pixel there pushes the hull out,
+  // so it is broad_edge_slack_px. Measured over five plants (tools/accuracy-report.sh): a full
+  // pixel everywhere put cotton V4's hull volume at +3.6 %; half a pixel everywhere lost
+  // soybean's leaflet tips (length -3.2 mm) and wheat's (-8.9 mm); thin-aware, cotton +2.3 %,
+  // lengths as with a full pixel. A thin limit of 2 px left wheat's side area at -3.1 %, 3 px at
+  // -2.8 % (soybean V3's hull +2.4 and +2.9 %). 0 slack: leaf tips 2-5 mm short.
   double edge_slack_px = 1.0;
+  double broad_edge_slack_px = 0.5;
+  double thin_max_px = 3.0;
   // Then the hull's surface is carved further where the views disagree (photo_consistency.hpp).
   PhotoConsistencyOptions photo;
 };

@@ -24,10 +24,10 @@ synth::Plant BallScene() {
   return p;
 }
 
-rig::CameraRig Rig(int width, int height) {
+rig::CameraRig Rig(int width, int height, double distance_m = 1.4) {
   rig::CameraRig c;
   c.intrinsics = rig::Pinhole{1280, 1024, 1500, 1500, 639.5, 511.5}.Resized(width, height);
-  c.world_to_camera = rig::LookAtAxis(1.4, 30, 0.12);
+  c.world_to_camera = rig::LookAtAxis(distance_m, 30, 0.12);
   return c;
 }
 
@@ -142,14 +142,14 @@ TEST(SpaceCarving, TheHullHoldsTheBallAndHugsItAtItsEquator) {
   double worst_equator = 0;
   for (size_t i = 0; i < cloud->size(); ++i) {
     const Eigen::Vector3d p = cloud->xyz[i].cast<double>();
-    if (cls[i] == recon::kPlant) {
+    if (cls[i] == static_cast<float>(recon::kPlant)) {
       ++ball;
       const double r = (p - kBall).norm();
       EXPECT_GT(r, kBallRadius - tol) << "a hull never cuts into the object";
       // Near the equator the views' tangent cones touch the ball: the hull is tight there. (Above
       // and below, one ring of views at 30 degrees leaves caps: a visual hull's known excess.)
       if (std::abs(p.z() - kBall.z()) < 0.3 * kBallRadius) worst_equator = std::max(worst_equator, r - kBallRadius);
-    } else if (cls[i] == recon::kReference) {
+    } else if (cls[i] == static_cast<float>(recon::kReference)) {
       ++reference;
     }
   }
@@ -205,7 +205,9 @@ TEST(PhotoConsistency, TakesTheHullDownToALevelLeafAndLeavesTheBallWhole) {
       if ((p - ball).norm() < ball_radius) out.deepest_cut_m = std::max(out.deepest_cut_m, ball_radius - (p - ball).norm());
     }
     out.covered = static_cast<double>(std::count(cell.begin(), cell.end(), true)) / cell.size();
-    if (photo) EXPECT_TRUE(stats.photo.skipped.empty()) << stats.photo.skipped;
+    if (photo) {
+      EXPECT_TRUE(stats.photo.skipped.empty()) << stats.photo.skipped;
+    }
     return out;
   };
   const Outcome hull = carve(false), photo = carve(true);
@@ -223,6 +225,70 @@ TEST(PhotoConsistency, TakesTheHullDownToALevelLeafAndLeavesTheBallWhole) {
   // may carve a voxel (2 mm) deeper: 4.5 mm in all. Measured: 4.3 mm; 21 mm when the search
   // took the best agreement along the ray instead of the first.
   EXPECT_LT(photo.deepest_cut_m, 0.0045);
+}
+
+// A ball (broad) and a tapering spike beside it (a blade tip: 3 mm wide at its foot, 0.4 mm at
+// its top), seen by the ring of 36 views from 1.4 m (0.93 mm a pixel at the axis) and carved
+// at 2 mm. A pixel the object covers only in part may be classed background, so the final
+// voxel keeps an edge slack: a full pixel where the silhouette is thin, half a pixel at a broad
+// edge, where the pixel that is lost is only part of one (space_carving.hpp).
+TEST(SpaceCarving, TheFullEdgeSlackIsKeptForThinPartsAndHalvedAtBroadEdges) {
+  const Eigen::Vector3d ball(0.03, 0.0, 0.10);
+  constexpr double ball_radius = 0.04;
+  const Eigen::Vector3d foot(-0.05, -0.06, 0.10), top(-0.05, 0.06, 0.10);
+  synth::Plant scene;
+  scene.plant = synth::Sphere(ball, ball_radius, synth::Organ::kLeaf, {60, 140, 45}, 48);
+  std::vector<Eigen::Vector3d> path;
+  std::vector<double> radius;
+  for (int k = 0; k <= 20; ++k) {
+    path.push_back(foot + (top - foot) * k / 20.0);
+    radius.push_back(0.0015 - (0.0015 - 0.0001) * k / 20.0);
+  }
+  scene.plant.Append(synth::Tube(path, radius, synth::Organ::kStem, 0, {60, 140, 45}, 8));
+  scene.scene = synth::Square(0.8, -0.15, synth::Organ::kTable, {170, 170, 175});
+  const rigsim::SceneRenderer renderer(scene);
+  const std::vector<recon::CarveView> views = RingOfViews(renderer, Rig(640, 512, 0.7));
+  struct Outcome {
+    double spike_top_m = 0, ball_excess_m = 0;
+  };
+  auto carve = [&](const recon::CarveOptions& o) {
+    Outcome out;
+    auto cloud = recon::Carve(views, o);
+    EXPECT_TRUE(cloud) << cloud.error().message;
+    if (!cloud) return out;
+    double excess = 0;
+    int equator = 0;
+    for (const Eigen::Vector3f& pf : cloud->xyz) {
+      const Eigen::Vector3d p = pf.cast<double>();
+      if (std::abs(p.x() - foot.x()) < 0.006 && std::abs(p.z() - foot.z()) < 0.006) out.spike_top_m = std::max(out.spike_top_m, p.y());
+      if ((p - ball).norm() < 2 * ball_radius && std::abs(p.z() - ball.z()) < 0.3 * ball_radius && p.x() > ball.x()) {
+        excess += (p - ball).norm() - ball_radius;
+        ++equator;
+      }
+    }
+    out.ball_excess_m = equator > 0 ? excess / equator : 1;
+    return out;
+  };
+  recon::CarveOptions o;
+  o.photo.enabled = false;
+  const Outcome thin_aware = carve(o);
+  recon::CarveOptions full = o;
+  full.broad_edge_slack_px = full.edge_slack_px;
+  const Outcome everywhere_full = carve(full);
+  recon::CarveOptions half = o;
+  half.thin_max_px = 0;
+  const Outcome everywhere_half = carve(half);
+  // The spike ends at y = 60 mm, 0.2 mm wide. Up to where it is 0.4 px (0.37 mm) wide, at 52 mm,
+  // one of the renderer's 2x2 samples per pixel always falls on it; beyond, only by chance.
+  // Measured: 55 mm with the thin-aware slack and with a full pixel everywhere, 47 mm with half
+  // a pixel everywhere.
+  EXPECT_GT(thin_aware.spike_top_m, 0.052);
+  EXPECT_NEAR(thin_aware.spike_top_m, everywhere_full.spike_top_m, 0.002) << "a voxel at most";
+  EXPECT_LT(everywhere_half.spike_top_m, thin_aware.spike_top_m - 0.004) << "the test can tell: two voxels of tip";
+  // At the ball's edge the half pixel of slack that is saved (0.47 mm) shows in the hull's mean
+  // excess over the ball at its equator. Measured: 0.71 mm against 1.44 with a full pixel.
+  EXPECT_LT(thin_aware.ball_excess_m, everywhere_full.ball_excess_m - 0.0004);
+  EXPECT_NEAR(thin_aware.ball_excess_m, everywhere_half.ball_excess_m, 0.0002);
 }
 
 }  // namespace
