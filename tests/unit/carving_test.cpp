@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "plant-synth/plant.hpp"
 #include "plant-synth/shapes.hpp"
 #include "recon/silhouette.hpp"
 #include "recon/space_carving.hpp"
@@ -289,6 +290,32 @@ TEST(SpaceCarving, TheFullEdgeSlackIsKeptForThinPartsAndHalvedAtBroadEdges) {
   // excess over the ball at its equator. Measured: 0.71 mm against 1.44 with a full pixel.
   EXPECT_LT(thin_aware.ball_excess_m, everywhere_full.ball_excess_m - 0.0004);
   EXPECT_NEAR(thin_aware.ball_excess_m, everywhere_half.ball_excess_m, 0.0002);
+}
+
+// plant-synth's wheat at V3: its tillers' foot, 3 to 5 mm across, stands in the soil, which
+// every view shows beside it. Slack keeps the voxels a little beside the foot, and their centres
+// show soil; they must still be classed plant, or the plant loses its foot (and its height).
+TEST(SpaceCarving, AWheatPlantKeepsItsFootAboveTheSoil) {
+  synth::PlantSpec spec;
+  spec.species = "wheat";
+  spec.stage = "V3";
+  auto plant = synth::GeneratePlant(spec);
+  ASSERT_TRUE(plant) << plant.error().message;
+  const rigsim::SceneRenderer renderer(*plant);
+  // The rig's own camera (0.93 mm a pixel at 1.4 m): at half the size and distance the same
+  // pixel size did not show the fault, the perspective matters.
+  const std::vector<recon::CarveView> views = RingOfViews(renderer, Rig(1280, 1024));
+  recon::CarveOptions o;
+  o.photo.enabled = false;
+  auto cloud = recon::Carve(views, o);
+  ASSERT_TRUE(cloud) << cloud.error().message;
+  const std::vector<float>& cls = cloud->scalars.at("class");
+  double lowest = 1;
+  for (size_t i = 0; i < cloud->size(); ++i)
+    if (cls[i] == static_cast<float>(recon::kPlant)) lowest = std::min(lowest, static_cast<double>(cloud->xyz[i].z()));
+  // The plant's mesh starts at the rim (z = 0); the first row of 2 mm voxels above it has its
+  // centres at 1 mm. Measured: 1 mm; 5 mm when a voxel took the class of its centre's pixel.
+  EXPECT_LE(lowest, 0.0011);
 }
 
 }  // namespace
