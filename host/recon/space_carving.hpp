@@ -1,12 +1,14 @@
 // Dense geometry on the CPU: the visual hull of the plant (and reference object) from calibrated
-// silhouettes, carved coarse to fine. A cell is removed when, in some view, the disc that bounds
-// its projection is all background; it is kept unsplit-tested when that disc is all foreground in
-// every view; otherwise it is split, down to the final voxel size, where a voxel stays when the
-// disc of half its side touches the silhouette in every view. The plant must be wholly inside
+// silhouettes, carved coarse to fine. A cell is removed when the disc that bounds its projection
+// is all background in enough views (min_empty_views below); it is kept unsplit-tested when that
+// disc is all foreground in every view; otherwise it is split, down to the final voxel size,
+// where a voxel stays unless the disc of half its side, grown by the edge slack, misses the
+// silhouette in that many views. The plant must be wholly inside
 // every view: what projects outside one is carved. The surface voxels become points, coloured
 // from the views that see them (a depth buffer per view decides which do), with normals from
 // their empty neighbours and a "class" scalar: the object class (plant, reference, unknown) most
-// views show there.
+// views show there (above the pot rim: the object class nearest in each view's footprint, since
+// only object pixels keep a voxel there).
 //
 // What silhouettes cannot do: concavities that no silhouette shows stay filled, and from one ring
 // of views at one elevation a thin horizontal leaf keeps a lens-shaped bulge above and below it
