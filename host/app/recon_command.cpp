@@ -84,7 +84,7 @@ void AddReconCommand(CLI::App& app, int* exit_code) {
                 "rim, the plant's axis at x = y = 0); the model is aligned to them and carved. Without: sparse model only");
   c->add_option("--out", a->out, "Output folder (default for --scan: SCAN/recon)");
   c->add_option("--voxel-mm", [a](const CLI::results_t& r) { a->options.carving.voxel_m = std::stod(r[0]) / 1000; return true; },
-                "Final carving resolution in mm (default 2)");
+                "Final carving resolution in mm (default 2; 1 is about 8 times the voxels and twice the carving time)");
   c->add_option("--photo-consistency",
                 [a](const CLI::results_t& r) { a->options.carving.photo.enabled = r[0] == "on"; return true; },
                 "Carve the hull's surface further where the views disagree on its texture: on (default) or off "

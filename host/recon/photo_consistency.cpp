@@ -258,12 +258,15 @@ void RefineByPhotoConsistency(const std::vector<CarveView>& views, const PhotoCo
                 entry_cell >= 0 && cell_normal[static_cast<size_t>(entry_cell)].squaredNorm() > 0
                     ? Eigen::Vector3d(cell_normal[static_cast<size_t>(entry_cell)].cast<double>())
                     : Eigen::Vector3d(-(g.rotation.transpose() * ray).normalized());
-            // Coarse, half-voxel steps from the hull's surface inwards (a voxel's gap allowed):
-            // the first depth where the views agree is the surface.
+            // Coarse steps from the hull's surface inwards (a voxel's gap allowed): the first depth
+            // where the views agree is the surface. Half a voxel, or a pixel's width at that depth
+            // if more: finer steps resolve nothing more and give the lens more chances to agree
+            // by chance (at 1 mm voxels and 0.97 mm pixels, half as many rays carved).
             double best = -1, best_depth = entry;
             int outside = 0;
             along.clear();
-            for (double d = entry; d < entry + o.search_depth_m; d += 0.5 * size) {
+            const double step = std::max(0.5 * size, entry / view.camera.fx);
+            for (double d = entry; d < entry + o.search_depth_m; d += step) {
               if (cell_at(at(d)) < 0) {
                 if (++outside > 2) break;
                 continue;
@@ -308,9 +311,20 @@ void RefineByPhotoConsistency(const std::vector<CarveView>& views, const PhotoCo
             // (the voxel that holds the surface stays), is empty.
             if (best_depth - entry <= size) continue;
             ++carving;
+            // The ray stands for the pixels between it and the next rays: across it, the voxels
+            // within half the rays' spacing go too (none beside it when voxels are as wide as that).
+            const Eigen::Vector3d axis = (g.rotation.transpose() * ray).normalized();
+            const Eigen::Vector3d across1 = axis.unitOrthogonal(), across2 = axis.cross(across1);
+            const double half_spacing = 0.5 * o.pixel_step * best_depth / view.camera.fx;
+            const int reach = static_cast<int>(half_spacing / size);
             for (double d = entry; d < best_depth - size; d += 0.25 * size) {
-              const Eigen::Vector3d p = at(d);
-              if (const int64_t c = p.z() > only_above_z_m ? cell_at(p) : -1; c >= 0) through[static_cast<size_t>(c)] = 1;
+              const Eigen::Vector3d centre = at(d);
+              for (int i = -reach; i <= reach; ++i)
+                for (int j = -reach; j <= reach; ++j) {
+                  if (std::hypot(i, j) * size > half_spacing) continue;
+                  const Eigen::Vector3d p = centre + size * (i * across1 + j * across2);
+                  if (const int64_t c = p.z() > only_above_z_m ? cell_at(p) : -1; c >= 0) through[static_cast<size_t>(c)] = 1;
+                }
             }
           }
         }

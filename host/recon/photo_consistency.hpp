@@ -21,7 +21,8 @@
 // partner as reference with its own partners; at least half the depths crossed must have been
 // judged (textured, on the plant in every view), for an unjudged one says nothing; and the
 // surface must lie more than a voxel in. Then the hull voxels crossed, up to a voxel in front of
-// the surface, are empty: the camera saw through them. A voxel goes when rays from `min_votes`
+// the surface, are empty: the camera saw through them; with voxels finer than the rays' spacing,
+// so are those beside the ray within half that spacing (the pixels the ray stands for). A voxel goes when rays from `min_votes`
 // different views say so (rays of one view share its noise). NCC ignores the gain and offset
 // between views, which change with the light as the table turns. Last, crumbs go: pieces of
 // up to `max_crumb_voxels` that carving cut off a part more than four times their size.

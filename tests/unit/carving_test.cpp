@@ -162,24 +162,31 @@ TEST(SpaceCarving, TheHullHoldsTheBallAndHugsItAtItsEquator) {
   EXPECT_GT(reference, 300u);
 }
 
-// A level square "leaf" 60 mm across, textured like every rendered surface, and the ball beside
-// it, seen by the rig's ring of 36 views at 30 degrees from 0.6 m (0.4 mm a pixel at the axis).
-// The silhouettes leave a pyramid over the square (up to tan(30) x 30 mm = 17 mm high);
-// photo-consistency must take it down to the square without holing the square or cutting into
-// the ball.
-TEST(PhotoConsistency, TakesTheHullDownToALevelLeafAndLeavesTheBallWhole) {
-  constexpr double kLeafZ = 0.20, kLeafSide = 0.06;
-  const Eigen::Vector3d ball(0.0, 0.0, 0.11);
-  constexpr double ball_radius = 0.03;
+// A level square "leaf" 60 mm across, textured like every rendered surface, and a ball beside
+// it, seen by the rig's ring of 36 views at 30 degrees from `distance_m`. The silhouettes leave a
+// pyramid over the square (up to tan(30) x 30 mm = 17 mm high).
+constexpr double kLeafZ = 0.20, kLeafSide = 0.06;
+const Eigen::Vector3d kLeafBall(0.0, 0.0, 0.11);
+constexpr double kLeafBallRadius = 0.03;
+
+std::vector<recon::CarveView> LeafAndBallViews(double distance_m) {
   synth::Plant scene;
   scene.plant = synth::Square(kLeafSide, kLeafZ, synth::Organ::kLeaf, {60, 140, 45}, 6);
-  scene.plant.Append(synth::Sphere(ball, ball_radius, synth::Organ::kLeaf, {60, 140, 45}, 48));
+  scene.plant.Append(synth::Sphere(kLeafBall, kLeafBallRadius, synth::Organ::kLeaf, {60, 140, 45}, 48));
   scene.scene = synth::Square(0.8, -0.15, synth::Organ::kTable, {170, 170, 175});
   const rigsim::SceneRenderer renderer(scene, {.noise_sigma = 2});
   rig::CameraRig rig;
   rig.intrinsics = rig::Pinhole{1280, 1024, 1500, 1500, 639.5, 511.5};
-  rig.world_to_camera = rig::LookAtAxis(0.6, 30, 0.15);
-  const std::vector<recon::CarveView> views = RingOfViews(renderer, rig);
+  rig.world_to_camera = rig::LookAtAxis(distance_m, 30, 0.15);
+  return RingOfViews(renderer, rig);
+}
+
+// From 0.6 m (0.4 mm a pixel at the axis): photo-consistency must take the pyramid down to the
+// square without holing the square or cutting into the ball.
+TEST(PhotoConsistency, TakesTheHullDownToALevelLeafAndLeavesTheBallWhole) {
+  const Eigen::Vector3d ball = kLeafBall;
+  constexpr double ball_radius = kLeafBallRadius;
+  const std::vector<recon::CarveView> views = LeafAndBallViews(0.6);
   recon::CarveOptions o;
   o.voxel_m = 0.002;
   // The hull's top over the leaf, the fraction of the leaf's 2 mm cells that keep a point within
@@ -226,6 +233,30 @@ TEST(PhotoConsistency, TakesTheHullDownToALevelLeafAndLeavesTheBallWhole) {
   // may carve a voxel (2 mm) deeper: 4.5 mm in all. Measured: 4.3 mm; 21 mm when the search
   // took the best agreement along the ray instead of the first.
   EXPECT_LT(photo.deepest_cut_m, 0.0045);
+}
+
+// The rig's distance (0.93 mm a pixel) and 1 mm voxels, finer than the rays' spacing (every third
+// pixel: 2.8 mm). Each ray must carve the voxels across it within half that spacing, or most of
+// the pyramid's voxels are crossed by no ray of two views and stay.
+TEST(PhotoConsistency, TakesTheHullDownToALevelLeafAtVoxelsFinerThanItsRays) {
+  const std::vector<recon::CarveView> views = LeafAndBallViews(1.4);
+  recon::CarveOptions o;
+  o.voxel_m = 0.001;
+  o.radius_m = 0.08;  // the scene's extent: a smaller volume to carve
+  o.z_min_m = 0.05;
+  o.z_max_m = 0.3;
+  recon::CarveStats stats;
+  auto cloud = recon::Carve(views, o, &stats);
+  ASSERT_TRUE(cloud) << cloud.error().message;
+  EXPECT_TRUE(stats.photo.skipped.empty()) << stats.photo.skipped;
+  double top = -1;
+  for (const Eigen::Vector3f& p : cloud->xyz)
+    if (std::abs(p.x()) < kLeafSide / 2 && std::abs(p.y()) < kLeafSide / 2) top = std::max(top, static_cast<double>(p.z()));
+  // The leaf's own voxels have their centres within half a voxel of it; one more voxel may hold
+  // its surface (the ray's stop, space_carving). Measured: 1.5 mm; 16.5 mm (the whole pyramid)
+  // when a ray carved only the voxels on its line.
+  EXPECT_LT(top - kLeafZ, 0.002);
+  EXPECT_GT(top - kLeafZ, -0.001) << "the leaf itself stays";
 }
 
 // A ball (broad) and a tapering spike beside it (a blade tip: 3 mm wide at its foot, 0.4 mm at
