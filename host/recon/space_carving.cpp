@@ -68,6 +68,13 @@ Distances MakeDistances(const cv::Mat& classes, const CarveOptions& o) {
   return d;
 }
 
+// The final level's test disc at a view's pixel, in distance units: the voxel's half side as
+// projected there, plus the edge slack at that pixel. Carving keeps a voxel by it, and the class
+// vote (above the rim) looks for the object within it.
+double FinalFootprintUnits(const CarveView& view, const Distances& d, const Projected& q, double half_side) {
+  return view.camera.fx * half_side / q.depth * kDistanceUnitsPerPx + d.final_slack.at<uint8_t>(q.v, q.u);
+}
+
 enum class CellTest { kEmpty, kInside, kPartial };
 
 struct Cell {
@@ -136,8 +143,9 @@ Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOpti
       if (!q.in_view) return CellTest::kEmpty;  // the plant is wholly in every view, so this is not plant
       const double r_px = views[v].camera.fx * half_diagonal / q.depth;
       const Distances& d = dist[v];
-      const double slack_units = final_level ? d.final_slack.at<uint8_t>(q.v, q.u) : coarse_slack_units;
-      if ((strict ? d.to_foreground_strict : d.to_foreground).at<uint8_t>(q.v, q.u) > r_px * kDistanceUnitsPerPx + slack_units) {
+      const double reach_units = final_level ? FinalFootprintUnits(views[v], d, q, half_diagonal)
+                                             : r_px * kDistanceUnitsPerPx + coarse_slack_units;
+      if ((strict ? d.to_foreground_strict : d.to_foreground).at<uint8_t>(q.v, q.u) > reach_units) {
         if (++empty_views >= min_empty_views) return CellTest::kEmpty;
         partial = true;
         continue;
@@ -171,8 +179,9 @@ Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOpti
       for (size_t n = b; n < e; ++n) {
         Cell& c = cells[n];
         if (last) {
-          // The final voxel stays if its footprint (the disc of half its side) touches the
-          // silhouette in every view: a centre-only test would lose the thin edges of a leaf's hull.
+          // The final voxel stays unless its footprint (the disc of half its side, with the edge
+          // slack) misses the silhouette in min_empty_views views: a centre-only test would lose
+          // the thin edges of a leaf's hull.
           keep[n] = c.inside || test(centre(c, size), size / 2, true) != CellTest::kEmpty;
           continue;
         }
@@ -231,8 +240,7 @@ Result<traits::Cloud> Carve(const std::vector<CarveView>& views, const CarveOpti
     if (z <= o.unknown_is_empty_above_z_m || shown == kPlant || shown == kReference) return shown;
     const Distances& d = dist[v];
     const uint8_t to_object = d.to_foreground_strict.at<uint8_t>(q.v, q.u);
-    const double footprint = views[v].camera.fx * size / 2 / q.depth * kDistanceUnitsPerPx + d.final_slack.at<uint8_t>(q.v, q.u);
-    if (to_object > footprint) return kBackground;  // not counted: background votes are ignored below
+    if (to_object > FinalFootprintUnits(views[v], d, q, size / 2)) return kBackground;  // not counted: background votes are ignored below
     return d.to_plant.at<uint8_t>(q.v, q.u) == to_object ? kPlant : kReference;
   };
 
