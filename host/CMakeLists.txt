@@ -1,6 +1,6 @@
 add_library(phenorig_util STATIC util/result.cpp util/toml_reader.cpp util/atomic_file.cpp util/subprocess.cpp)
 target_include_directories(phenorig_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(phenorig_util PUBLIC tl::expected PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(phenorig_util PUBLIC tl::expected PRIVATE tomlplusplus::tomlplusplus phenorig_common)
 
 add_library(phenorig_plc STATIC plc/endpoint.cpp plc/register_profile.cpp plc/turntable_client.cpp)
 target_link_libraries(phenorig_plc PUBLIC phenorig_util phenorig_common PkgConfig::MODBUS)
@@ -11,7 +11,7 @@ target_link_libraries(phenorig_rig PUBLIC phenorig_plc phenorig_util Eigen3::Eig
 
 
 # The trait engine: depends on no rig code (a user can take it alone).
-add_library(phenorig_traits STATIC traits/cloud.cpp traits/io/cloud_io.cpp traits/io/ply_header.cpp traits/io/ply_binary.cpp traits/io/text_cloud.cpp
+add_library(phenorig_traits STATIC traits/cloud.cpp traits/io/cloud_io.cpp traits/io/ply_header.cpp traits/io/ply_reader.cpp traits/io/pcd_reader.cpp traits/io/mapped_file.cpp traits/io/text_cloud.cpp
   traits/measure/canopy_1d.cpp traits/measure/voxel_traits.cpp traits/measure/canopy_parameters.cpp
   traits/measure/cgal_hulls.cpp traits/measure/cgal_alpha_shapes.cpp traits/measure/cgal_obb.cpp
   traits/filter/voxel_grid.cpp traits/filter/kdtree.cpp traits/filter/morton.cpp traits/filter/outliers.cpp

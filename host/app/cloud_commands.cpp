@@ -95,7 +95,7 @@ int RunStep(const Args& a, const char* name, const Step& step, bool neighbours) 
   }
   const bool big = cloud->size() > 1'000'000;
   if (big) std::fprintf(stderr, "read %zu points in %.2f s\n", cloud->size(), Seconds(t0));
-  if (report.non_finite_dropped > 0) std::fprintf(stderr, "dropped %zu points with NaN or infinite coordinates\n", report.non_finite_dropped);
+  if (const std::string dropped = traits::DroppedSummary(report); !dropped.empty()) std::fprintf(stderr, "%s\n", dropped.c_str());
   // Morton order on load for steps that search neighbours: they run 2-4x faster on a spatially
   // coherent cloud. The others keep the file's order and skip the sort.
   if (neighbours) {

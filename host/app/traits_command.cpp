@@ -58,9 +58,8 @@ bool ApplySettings(const char* command, const std::vector<std::string>& settings
 
 Result<traits::Cloud> Load(const char* command, const TraitsArgs& a, traits::ReadReport& report) {
   auto cloud = traits::ReadCloud(a.cloud, {.drop_non_finite = !a.refuse_non_finite, .columns = a.columns}, &report);
-  if (cloud && report.non_finite_dropped > 0)
-    std::cerr << "phenorig " << command << ": dropped " << report.non_finite_dropped
-              << " points with NaN or infinite coordinates\n";
+  if (const std::string dropped = traits::DroppedSummary(report); cloud && !dropped.empty())
+    std::cerr << "phenorig " << command << ": " << dropped << "\n";
   return cloud;
 }
 
@@ -96,6 +95,10 @@ int Run(const TraitsArgs& a) {
     if (!truth.is_null()) std::printf(" %12s %12s %8s", "truth", "error", "error %");
     std::printf("\n");
     for (const auto& t : *measured) {
+      if (!t.computed()) {
+        std::printf("%-28s %12s %-4s %s\n", t.key.c_str(), "n/a", t.unit.c_str(), t.reason.c_str());
+        continue;
+      }
       std::printf("%-28s %12.6g %-4s", t.key.c_str(), t.value, t.unit.c_str());
       if (truth.contains(t.key) && truth[t.key].is_number()) {
         const double g = truth[t.key].get<double>();
@@ -109,8 +112,8 @@ int Run(const TraitsArgs& a) {
     std::string header = "input,points", row = a.cloud + "," + std::to_string(cloud->size());
     for (const auto& t : *measured) {
       header += "," + t.key;
-      char value[32];
-      std::snprintf(value, sizeof value, "%.9g", t.value);
+      char value[32] = "";  // an empty cell for a parameter that cannot be computed
+      if (t.computed()) std::snprintf(value, sizeof value, "%.9g", t.value);
       row += std::string(",") + value;
     }
     for (const auto& [name, value] : options.Echo()) {
@@ -124,12 +127,15 @@ int Run(const TraitsArgs& a) {
   j["input"] = a.cloud;
   j["points"] = cloud->size();
   j["non_finite_dropped"] = report.non_finite_dropped;
-  nlohmann::ordered_json units;
+  j["far_dropped"] = report.far_dropped;
+  nlohmann::ordered_json units, not_computed = nlohmann::ordered_json::object();
   for (const auto& t : *measured) {
-    j[t.key] = t.value;
+    j[t.key] = t.computed() ? nlohmann::ordered_json(t.value) : nlohmann::ordered_json(nullptr);
     units[t.key] = t.unit;
+    if (!t.computed()) not_computed[t.key] = t.reason;
   }
   j["units"] = units;
+  j["not_computed"] = not_computed;  // key: why it has no value
   nlohmann::ordered_json params;
   for (const auto& [name, value] : options.Echo()) params[name] = value;
   if (!a.preset.empty()) params["preset"] = a.preset;

@@ -1,5 +1,7 @@
 #include "endpoint.hpp"
 
+#include <arpa/inet.h>
+
 #include <charconv>
 
 namespace phenorig::plc {
@@ -56,6 +58,19 @@ Result<void> ParseQuery(const std::string& url, const std::string& query, Endpoi
   return {};
 }
 
+// A dotted-decimal IPv4 address (each part 0-255), or a host name of letters, digits, hyphens
+// and dots that the resolver is asked at connect time.
+Result<void> CheckHost(const std::string& url, const std::string& host) {
+  const bool numeric = host.find_first_not_of("0123456789.") == std::string::npos;
+  in_addr addr{};
+  if (numeric && inet_pton(AF_INET, host.c_str(), &addr) != 1)
+    return Fail(ErrorCode::kInvalidArgument, "'" + url + "': '" + host + "' is not an IPv4 address (four numbers 0-255)");
+  if (!numeric && (host.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-.") != std::string::npos ||
+                   host.size() > 253 || host[0] == '-' || host[0] == '.'))
+    return Fail(ErrorCode::kInvalidArgument, "'" + url + "': '" + host + "' is neither an IPv4 address nor a host name");
+  return {};
+}
+
 }  // namespace
 
 Result<Endpoint> ParseEndpoint(const std::string& url) {
@@ -79,6 +94,7 @@ Result<Endpoint> ParseEndpoint(const std::string& url) {
     const auto colon = rest.rfind(':');
     ep.host = colon == std::string::npos ? rest : rest.substr(0, colon);
     if (ep.host.empty()) return Fail(ErrorCode::kInvalidArgument, "'" + url + "': no host");
+    if (auto ok = CheckHost(url, ep.host); !ok) return tl::unexpected(ok.error());
     if (colon != std::string::npos) {
       auto port = ParseInt(url, "port", rest.substr(colon + 1), 1, 65535);
       if (!port) return tl::unexpected(port.error());

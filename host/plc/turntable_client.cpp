@@ -86,7 +86,7 @@ Result<void> TurntableClient::Open() {
     ctx_ = nullptr;
   }
   ctx_ = ep.kind == Endpoint::Kind::kTcp
-             ? modbus_new_tcp(ep.host.c_str(), ep.port)
+             ? modbus_new_tcp_pi(ep.host.c_str(), std::to_string(ep.port).c_str())  // resolves host names too
              : modbus_new_rtu(ep.device.c_str(), ep.baud, ep.parity, ep.data_bits, ep.stop_bits);
   if (ctx_ == nullptr) return Fail(ErrorCode::kInvalidArgument, "cannot use " + ep.ToUrl() + ": " + modbus_strerror(errno));
   modbus_set_slave(ctx_, ep.unit_id);

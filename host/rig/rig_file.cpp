@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -54,6 +55,10 @@ void AcquisitionOptions::Check(const std::string& where) const {
 void CameraOptions::Check(const std::string& where) const {
   if (driver != "sim" && driver != "aravis" && driver != "v4l2" && driver != "libcamera")
     Bad(where, "camera.driver must be sim, aravis, v4l2 or libcamera, not \"" + driver + "\"");
+  static const char* const kFormats[] = {"RGB8", "Mono8", "BayerRG8", "BayerGR8", "BayerGB8", "BayerBG8", "YUYV"};
+  if (std::find(std::begin(kFormats), std::end(kFormats), pixel_format) == std::end(kFormats))
+    Bad(where, "camera.pixel_format must be RGB8, Mono8, BayerRG8, BayerGR8, BayerGB8, BayerBG8 or YUYV, not \"" +
+                   pixel_format + "\"");
   if (width < 16 || width > 16384 || height < 16 || height > 16384) Bad(where, "camera.width and height must be 16 to 16384");
   if (!(exposure_us > 0)) Bad(where, "camera.exposure_us must be positive");
   if (!(focal_px > 10 && focal_px < 1e6)) Bad(where, "camera.focal_px must be 10 to 1e6 pixels");
@@ -63,8 +68,11 @@ void CameraOptions::Check(const std::string& where) const {
 }
 
 void ReferenceObject::Check(const std::string& where) const {
-  if (shape != "sphere" && shape != "cube" && shape != "cylinder")
-    Bad(where, "reference.shape must be sphere, cube or cylinder, not \"" + shape + "\"");
+  // Reconstruction measures the reference by its limb in every view, which only a sphere shows
+  // the same from every side.
+  if (shape != "sphere")
+    Bad(where, "reference.shape must be \"sphere\" (the only shape reconstruction measures: its outline is a disc "
+               "in every view), not \"" + shape + "\"");
   if (!(size_m > 0.001 && size_m < 1)) Bad(where, "reference.size_m must be between 0.001 and 1 m");
   if (colour_rgb.size() != 3) Bad(where, "reference.colour_rgb must be three numbers 0-255");
   for (double c : colour_rgb)
@@ -122,13 +130,17 @@ Result<void> WriteCalibrationFile(const std::string& path, const Calibration& c)
 
 RigFile LoadRigFile(const std::string& path) {
   TomlDocument doc(path);
+  if (doc.Empty()) throw ConfigError(path + ": no settings in it (a rig file has at least [turntable] and [camera])");
   TomlReader root = doc.Root();
   RigFile rig;
   rig.path = path;
+  rig.name = std::filesystem::path(path).stem().string();
   if (auto r = root.Table("rig")) {
     r->Read("name", rig.name);
     r->Finish();
+    if (rig.name.empty()) r->Fail("name", "must not be empty");
   }
+  const bool has_turntable = root.Table("turntable").has_value(), has_camera = root.Table("camera").has_value();
   if (auto t = root.Table("turntable")) ReadTurntable(*t, rig.turntable);
   if (auto a = root.Table("acquisition")) {
     a->Read("images_vegetative", rig.acquisition.images_vegetative);
@@ -171,6 +183,10 @@ RigFile LoadRigFile(const std::string& path) {
   rig.acquisition.Check(path);
   rig.camera.Check(path);
   rig.reference.Check(path);
+  // Every program that takes a rig file drives the table or the camera, and their defaults do
+  // not describe any real rig: a file without either section is not a rig file, or was cut short.
+  for (const auto& [present, section] : {std::pair{has_turntable, "turntable"}, std::pair{has_camera, "camera"}})
+    if (!present) throw ConfigError(path + ": no [" + section + "] section (every rig file has [turntable] and [camera]; truncated file?)");
   return rig;
 }
 

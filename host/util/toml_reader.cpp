@@ -4,6 +4,12 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "printable.hpp"
+#include "toml_guard.hpp"
 
 namespace phenorig {
 
@@ -23,6 +29,7 @@ size_t EditDistance(const std::string& a, const std::string& b) {
   }
   return row[b.size()];
 }
+
 
 }  // namespace
 
@@ -133,15 +140,34 @@ void TomlReader::Finish() const {
 }
 
 TomlDocument::TomlDocument(const std::string& path) : path_(path), table_(nullptr) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw ConfigError(path + ": no such file");
+  if (!std::filesystem::is_regular_file(status)) throw ConfigError(path + ": not a file (a TOML file is needed)");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) throw ConfigError(path + ": " + ec.message());
+  if (size > config::kMaxTomlBytes)
+    throw ConfigError(path + ": " + std::to_string(size) + " bytes is too large for a configuration file (at most " +
+                      std::to_string(config::kMaxTomlBytes) + ")");
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in) throw ConfigError(path + ": cannot read it");
+  const std::string content = text.str();
+  if (const std::string where = config::TooDeep(content); !where.empty())
+    throw ConfigError(path + ":" + where + ": nested more than " + std::to_string(config::kMaxTomlDepth) +
+                      " levels deep (brackets or a dotted key): not a configuration file");
   try {
-    table_ = new toml::table(toml::parse_file(path));
+    table_ = new toml::table(toml::parse(content, path));
   } catch (const toml::parse_error& e) {
     std::string where = path;
     if (e.source().begin.line > 0)
       where += ":" + std::to_string(e.source().begin.line) + ":" + std::to_string(e.source().begin.column);
-    throw ConfigError(where + ": " + std::string(e.description()));
+    throw ConfigError(where + ": " + Printable(e.description(), 200));
   }
 }
+
+bool TomlDocument::Empty() const { return table_->empty(); }
 
 TomlDocument::~TomlDocument() { delete table_; }
 

@@ -55,12 +55,16 @@ class TomlReader {
   std::set<std::string> used_;
 };
 
-// Parses a whole file; a syntax error becomes a ConfigError naming file, line and column.
+// Parses a whole file; a syntax error becomes a ConfigError naming file, line and column. A
+// file over 1 MiB, or nested more than 32 levels deep, is refused before it is parsed.
 class TomlDocument {
  public:
   explicit TomlDocument(const std::string& path);
   ~TomlDocument();
+  TomlDocument(const TomlDocument&) = delete;
+  TomlDocument& operator=(const TomlDocument&) = delete;
   TomlReader Root() const;
+  bool Empty() const;  // no keys at all (an empty or comment-only file)
 
  private:
   std::string path_;

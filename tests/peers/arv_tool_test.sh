@@ -6,7 +6,7 @@ command -v arv-tool-0.8 > /dev/null || { echo "SKIP: arv-tool-0.8 not installed 
 rig_sim=$1 xml=$2
 work=$(mktemp -d)
 port=$((20000 + RANDOM % 20000))
-printf '[turntable]\nconnect = "tcp://127.0.0.1:%d"\n' "$port" > "$work/rig.toml"
+printf '[turntable]\nconnect = "tcp://127.0.0.1:%d"\n[camera]\ndriver = "sim"\n' "$port" > "$work/rig.toml"
 "$rig_sim" --rig "$work/rig.toml" --genicam "$xml" --camera-serial PEERTEST > "$work/out" 2>&1 &
 pid=$!
 # Wait for rig-sim to exit: the next GigE test needs the loopback GVCP port it holds.

@@ -132,9 +132,6 @@ TEST(CanopyParameters, SettingsAreCheckedAndEchoed) {
   EXPECT_NE(o.Set("alpha", 0.05).error().message.find("unknown canopy setting 'alpha'"), std::string::npos);
   EXPECT_NE(o.Set("voxel_size_m", -1).error().message.find("voxel_size_m must be a length"), std::string::npos);
   EXPECT_EQ(o.Echo().size(), 6u);
-  Cloud tiny;
-  tiny.xyz.resize(3);
-  EXPECT_NE(MeasureCanopy(tiny).error().message.find("at least 4"), std::string::npos);
 }
 
 }  // namespace

@@ -170,24 +170,24 @@ TEST_F(CloudIo, TruncatedBinaryPlyNamesTheElementAndCount) {
   const std::string path = Write("cut.ply",
                                  "ply\nformat binary_little_endian 1.0\nelement vertex 10\nproperty float x\n"
                                  "property float y\nproperty float z\nend_header\n" + body.substr(0, body.size() - 2));
-  EXPECT_EQ(Error(path), ": element 'vertex': the header declares 10 but the file holds only 4 (truncated file?)");
+  EXPECT_EQ(Error(path), ": element 'vertex': the header declares 10 rows but the file holds only 4 (truncated file?)");
 }
 
 TEST_F(CloudIo, AsciiHeaderThatLiesAboutItsCount) {
   const std::string path = Write("lie.ply",
                                  "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\n"
                                  "property float z\nend_header\n1 2 3\n4 5 6\n");
-  EXPECT_EQ(Error(path), ": element 'vertex': the header declares 5 but the data ends after 2 (line 2 of the body)");
+  EXPECT_EQ(Error(path), ": element 'vertex': the header declares 5 rows but the file holds only 2 (truncated file?)");
 }
 
 TEST_F(CloudIo, BadHeadersAreNamedByLine) {
   EXPECT_EQ(Error(Write("x.ply", "plx\n")), ":1: not a PLY file (the first line is not 'ply')");
   EXPECT_EQ(Error(Write("y.ply", "ply\nformat ascii 1.0\nelement vertex many\n")),
-            ":3: element 'vertex' has no valid count ('many')");
+            ":3: element 'vertex' has no valid count ('many'): a count is a whole number, 0 or more");
   EXPECT_EQ(Error(Write("z.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n0\n")),
             ":4: unknown property type 'float128' for 'x'");
   EXPECT_EQ(Error(Write("h.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n")),
-            ": the PLY header has no end_header line");
+            ": the PLY header has no end_header line (truncated, or not a PLY file)");
 }
 
 TEST_F(CloudIo, NonFiniteCoordinatesAreDroppedWithACountOrRefused) {

@@ -32,6 +32,9 @@ TEST(Endpoint, RejectsWhatItCannotUseWithAReason) {
   EXPECT_NE(ParseEndpoint("rtu:///dev/x?parity=X").error().message.find("parity"), std::string::npos);
   EXPECT_NE(ParseEndpoint("rtu:///dev/x?bauds=9600").error().message.find("unknown option 'bauds'"), std::string::npos);
   EXPECT_NE(ParseEndpoint("tcp://h:1?baud=9600").error().message.find("unknown option 'baud'"), std::string::npos);
+  EXPECT_NE(ParseEndpoint("tcp://256.1.1.1:1502").error().message.find("not an IPv4 address"), std::string::npos);
+  EXPECT_NE(ParseEndpoint("tcp://10.0.0:1502").error().message.find("not an IPv4 address"), std::string::npos);
+  EXPECT_NE(ParseEndpoint("tcp://plc_1:1502").error().message.find("neither an IPv4 address nor a host name"), std::string::npos);
 }
 
 }  // namespace

@@ -59,13 +59,52 @@ TEST(RigFile, SyntaxErrorsAndUnknownSectionsAreNamed) {
 TEST(RigFile, ProfileMovesRegistersForAPlc) {
   const std::string path = WriteTemp(
       "[turntable]\nconnect = \"rtu:///dev/ttyUSB0?baud=9600&parity=N\"\n"
-      "[turntable.profile]\nidentify = false\nIR_STATE = \"HR:100\"\nHR_SPEED_MRPM = 40\n");
+      "[turntable.profile]\nidentify = false\nIR_STATE = \"HR:100\"\nHR_SPEED_MRPM = 40\n[camera]\n");
   const RigFile rig = LoadRigFile(path);
   std::remove(path.c_str());
   EXPECT_FALSE(rig.turntable.profile.identify);
   EXPECT_EQ(rig.turntable.profile.Locate(reg::Space::IR, reg::IR_STATE), (plc::Location{reg::Space::HR, 100}));
   EXPECT_EQ(rig.turntable.profile.Locate(reg::Space::HR, reg::HR_SPEED_MRPM), (plc::Location{reg::Space::HR, 40}));
   EXPECT_NE(LoadError("[turntable.profile]\nIR_STAT = 5\n").find("unknown register 'IR_STAT'"), std::string::npos);
+}
+
+TEST(RigFile, FilesThatAreNotRigFilesAreRefusedByName) {
+  const std::string good = "[turntable]\nconnect = \"tcp://127.0.0.1:1502\"\n[camera]\ndriver = \"sim\"\n";
+  EXPECT_EQ(LoadError(good), "loaded");
+  EXPECT_EQ(LoadError(""), ": no settings in it (a rig file has at least [turntable] and [camera])");
+  EXPECT_EQ(LoadError("# just a comment\n\n"), ": no settings in it (a rig file has at least [turntable] and [camera])");
+  EXPECT_EQ(LoadError("[turntable]\nconnect = \"tcp://127.0.0.1:1502\"\n"),
+            ": no [camera] section (every rig file has [turntable] and [camera]; truncated file?)");
+  EXPECT_NE(LoadError("[turntable]\nconnect = \"tcp://127.0.0.1:1502\"\n[cam").find(":3:"), std::string::npos);
+  EXPECT_EQ(LoadError("[turntable]\nconnect = \"tcp://256.1.1.1:1502\"\n[camera]\n"),
+            ": turntable.connect: 'tcp://256.1.1.1:1502': '256.1.1.1' is not an IPv4 address (four numbers 0-255)");
+  EXPECT_EQ(LoadError(good + "pixel_format = \"RGB999\"\n"),
+            ": camera.pixel_format must be RGB8, Mono8, BayerRG8, BayerGR8, BayerGB8, BayerBG8 or YUYV, not \"RGB999\"");
+  EXPECT_NE(LoadError(good + "[reference]\nshape = \"cube\"\n").find("reference.shape must be \"sphere\""), std::string::npos);
+  EXPECT_EQ(LoadError("[rig]\nname = \"\"\n" + good), ":2:8: rig.name: must not be empty");
+  try {
+    LoadRigFile(PHENORIG_SOURCE_DIR "/rigs");
+    FAIL() << "a directory loaded";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("rigs: not a file"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RigFile, NestingAndSizeAreBoundedBeforeParsing) {
+  // toml++ parses these by recursion: 50,000 levels would overflow the stack.
+  std::string deep_key = "[turntable]\n";
+  for (int i = 0; i < 50000; ++i) deep_key += "a.";
+  EXPECT_EQ(LoadError(deep_key + "b = 1\n"), ":2:66: nested more than 32 levels deep (brackets or a dotted key): not a configuration file");
+  EXPECT_NE(LoadError("x = " + std::string(50000, '[') + "\n").find(":1:37: nested more than 32 levels"), std::string::npos);
+  EXPECT_NE(LoadError("x = " + std::string(50000, '{') + "\n").find("nested more than 32 levels"), std::string::npos);
+  EXPECT_EQ(LoadError("[turntable]\nconnect = \"a.b.c.d.e.f.g.h.i.j.k.l.m.n.o.p.q.r.s.t.u.v.w.x.y.z.a.b.c.d.e.f.g.h\"\n[camera]\n")
+                .find("nested"),
+            std::string::npos)
+      << "dots inside a string are not keys";
+  EXPECT_NE(LoadError("# " + std::string(2 << 20, 'x') + "\n").find("bytes is too large for a configuration file"), std::string::npos);
+  EXPECT_EQ(LoadError("[turntable]\nconnect = \"tcp://127.0.0.1:1502\"\n[camera]\nid = \"\x01\x02\"\n").find('\x01'),
+            std::string::npos)
+      << "a control byte is named, not printed";
 }
 
 TEST(RigFile, MissingFileIsNamed) {

@@ -39,7 +39,7 @@ nlohmann::ordered_json GroundTruth(const Plant& p) {
     top.push_back(v.head<2>());
     side.emplace_back(a, v.z());
   }
-  const traits::SolidMeasures hull = traits::ConvexHull3d(vertices);
+  const traits::SolidMeasures hull = traits::ConvexHull3d(vertices, traits::SpanOf(vertices)).measures;
 
   nlohmann::ordered_json j;
   j["species"] = p.spec.species;

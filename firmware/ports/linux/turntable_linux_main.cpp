@@ -2,6 +2,10 @@
 #include <CLI/CLI.hpp>
 #include <toml++/toml.h>
 
+#include <fstream>
+
+#include "toml_guard.hpp"
+
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -28,9 +32,17 @@ uint64_t MonotonicUs() {
 // Reads the board file; returns an error message naming the file and key.
 std::string LoadBoard(const std::string& path, phenorig::fw::linux_port::GpioLines& lines,
                       phenorig::fw::ServerOptions& server) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return path + ": cannot open the board file";
+  std::string text(phenorig::config::kMaxTomlBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<size_t>(in.gcount()));
+  if (text.size() > phenorig::config::kMaxTomlBytes) return path + ": too large for a board file";
+  if (const std::string where = phenorig::config::TooDeep(text); !where.empty())
+    return path + ":" + where + ": nested too deep for a board file";
   toml::table t;
   try {
-    t = toml::parse_file(path);
+    t = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     return path + ":" + std::to_string(e.source().begin.line) + ": " + std::string(e.description());
   }

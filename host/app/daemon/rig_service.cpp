@@ -391,7 +391,8 @@ void RigService::RunJob(const store::Job& job) {
   auto measured = traits::MeasureCanopy(*cloud);
   if (!measured) return finish(false, "traits: " + measured.error().message);
   std::vector<std::pair<std::string, std::pair<double, std::string>>> rows;
-  for (const auto& t : *measured) rows.push_back({t.key, {t.value, t.unit}});
+  for (const auto& t : *measured)
+    if (t.computed()) rows.push_back({t.key, {t.value, t.unit}});
   {
     std::lock_guard<std::mutex> db_lock(db_mutex_);
     if (auto ok = db_->StoreTraits(job.scan_id, rows); !ok) {

@@ -1,12 +1,5 @@
 #include "cloud_io.hpp"
 
-#include <fcntl.h>
-#include <pcl/PCLPointCloud2.h>
-#include <pcl/console/print.h>
-#include <pcl/io/pcd_io.h>
-#include <pcl/io/ply_io.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -14,11 +7,11 @@
 #include <filesystem>
 #include <fstream>
 
-#include "field_names.hpp"
-#include "ply_binary.hpp"
-#include "ply_header.hpp"
+#include "pcd_reader.hpp"
+#include "ply_reader.hpp"
 #include "text_cloud.hpp"
 #include "util/atomic_file.hpp"
+#include "util/printable.hpp"
 
 namespace phenorig::traits {
 
@@ -30,153 +23,63 @@ std::string Extension(const std::string& path) {
   return ext;
 }
 
-// One field of a PCLPointCloud2 read as double, whatever its stored type.
-class FieldReader {
- public:
-  FieldReader(const pcl::PCLPointCloud2& c, const pcl::PCLPointField& f) : cloud_(c), field_(f) {}
-  double At(size_t i) const {
-    const uint8_t* p = cloud_.data.data() + i * cloud_.point_step + field_.offset;
-    switch (field_.datatype) {
-      case pcl::PCLPointField::INT8: return *reinterpret_cast<const int8_t*>(p);
-      case pcl::PCLPointField::UINT8: return *p;
-      case pcl::PCLPointField::INT16: return Load<int16_t>(p);
-      case pcl::PCLPointField::UINT16: return Load<uint16_t>(p);
-      case pcl::PCLPointField::INT32: return Load<int32_t>(p);
-      case pcl::PCLPointField::UINT32: return Load<uint32_t>(p);
-      case pcl::PCLPointField::FLOAT32: return Load<float>(p);
-      case pcl::PCLPointField::FLOAT64: return Load<double>(p);
-      default: return std::nan("");
-    }
-  }
-  uint32_t Bits32(size_t i) const { return Load<uint32_t>(cloud_.data.data() + i * cloud_.point_step + field_.offset); }
-
- private:
-  template <class T>
-  static T Load(const uint8_t* p) {
-    T v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
-  }
-  const pcl::PCLPointCloud2& cloud_;
-  const pcl::PCLPointField& field_;
-};
-
-template <size_t N>
-const pcl::PCLPointField* FindField(const pcl::PCLPointCloud2& c, const std::array<const char*, N>& names) {
-  for (const char* n : names)
-    for (const auto& f : c.fields)
-      if (f.name == n) return &f;
-  return nullptr;
+// "N points have NaN or infinite coordinates and M lie farther than 20000 km from the origin",
+// naming only the kinds there are ("with", "farther" for a report of what was dropped).
+std::string Counted(size_t bad, size_t far, const char* have, const char* lie) {
+  std::string out;
+  if (bad > 0) out = std::to_string(bad) + " points " + have + " NaN or infinite coordinates";
+  if (far > 0)
+    out += (out.empty() ? "" : " and ") + std::to_string(far) + " points " + lie + " farther than " +
+           std::to_string(static_cast<long long>(kMaxCoordinateM / 1000)) + " km from the origin";
+  return out;
 }
 
-Result<Cloud> Convert(const std::string& path, const pcl::PCLPointCloud2& c) {
-  const size_t n = static_cast<size_t>(c.width) * c.height;
-  const auto* fx = FindField(c, names::kX);
-  const auto* fy = FindField(c, names::kY);
-  const auto* fz = FindField(c, names::kZ);
-  if (fx == nullptr || fy == nullptr || fz == nullptr)
-    return Fail(ErrorCode::kInvalidArgument, path + ": the points have no x, y and z properties");
-  Cloud cloud;
-  cloud.xyz.resize(n);
-  const FieldReader x(c, *fx), y(c, *fy), z(c, *fz);
-  for (size_t i = 0; i < n; ++i) cloud.xyz[i] = Eigen::Vector3d(x.At(i), y.At(i), z.At(i)).cast<float>();
-
-  if (const auto* packed = FindField(c, names::kPackedColour)) {
-    const FieldReader f(c, *packed);
-    cloud.rgb.resize(n);
-    for (size_t i = 0; i < n; ++i) {
-      const uint32_t v = f.Bits32(i);
-      cloud.rgb[i] = {static_cast<uint8_t>(v >> 16), static_cast<uint8_t>(v >> 8), static_cast<uint8_t>(v)};
-    }
-  } else if (const auto* r = FindField(c, names::kRed)) {
-    const auto* g = FindField(c, names::kGreen);
-    const auto* b = FindField(c, names::kBlue);
-    if (g != nullptr && b != nullptr) {
-      const FieldReader fr(c, *r), fg(c, *g), fb(c, *b);
-      cloud.rgb.resize(n);
-      for (size_t i = 0; i < n; ++i)
-        cloud.rgb[i] = {static_cast<uint8_t>(fr.At(i)), static_cast<uint8_t>(fg.At(i)), static_cast<uint8_t>(fb.At(i))};
-    }
-  }
-  const auto* nx = FindField(c, names::kNormalX);
-  const auto* ny = FindField(c, names::kNormalY);
-  const auto* nz = FindField(c, names::kNormalZ);
-  if (nx != nullptr && ny != nullptr && nz != nullptr) {
-    const FieldReader a(c, *nx), b(c, *ny), d(c, *nz);
-    cloud.normals.resize(n);
-    for (size_t i = 0; i < n; ++i) cloud.normals[i] = Eigen::Vector3d(a.At(i), b.At(i), d.At(i)).cast<float>();
-  }
-  for (const auto& f : c.fields) {
-    const bool known = names::IsMapped(f.name);
-    if (known || f.count != 1) continue;
-    const FieldReader r(c, f);
-    std::vector<float>& values = cloud.scalars[f.name];
-    values.resize(n);
-    for (size_t i = 0; i < n; ++i) values[i] = static_cast<float>(r.At(i));
-  }
-
-  return cloud;
-}
-
-// What every reader does last: non-finite coordinates dropped (or refused), emptiness refused.
+// What every reader does last: non-finite coordinates, and coordinates farther from the origin
+// than any scene on Earth (a flipped exponent byte), dropped with a count or refused; emptiness
+// refused. (Each trait still bounds the grids it makes by the extent it is given.)
 Result<Cloud> Finish(const std::string& path, Cloud cloud, const ReadOptions& opts, ReadReport* report) {
   const size_t n = cloud.size();
   std::vector<bool> keep(n, true);
-  size_t bad = 0, first_bad = 0;
-  for (size_t i = 0; i < n; ++i)
-    if (!cloud.xyz[i].allFinite()) {
-      if (bad++ == 0) first_bad = i;
-      keep[i] = false;
-    }
-  if (bad > 0 && !opts.drop_non_finite)
-    return Fail(ErrorCode::kInvalidArgument, path + ": " + std::to_string(bad) +
-                                                 " points have NaN or infinite coordinates (the first is point " +
+  size_t bad = 0, far = 0, first_bad = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const bool finite = cloud.xyz[i].allFinite();
+    if (finite && cloud.xyz[i].cwiseAbs().maxCoeff() <= kMaxCoordinateM) continue;
+    if (bad + far == 0) first_bad = i;
+    (finite ? far : bad) += 1;
+    keep[i] = false;
+  }
+  if (bad + far > 0 && !opts.drop_non_finite)
+    return Fail(ErrorCode::kInvalidArgument, path + ": " + Counted(bad, far, "have", "lie") + " (the first is point " +
                                                  std::to_string(first_bad) + "); allow dropping them to go on");
-  if (bad > 0) cloud.Filter(keep);
-  if (cloud.empty()) return Fail(ErrorCode::kInvalidArgument, path + ": the cloud has no points");
-  if (report != nullptr) *report = {n, bad};
+  if (bad + far > 0) cloud.Filter(keep);
+  if (cloud.empty())
+    return Fail(ErrorCode::kInvalidArgument,
+                path + ": the cloud has no points" +
+                    (bad + far > 0 ? " (all " + std::to_string(n) + " had NaN, infinite or impossibly far coordinates)" : ""));
+  if (report != nullptr) *report = {n, bad, far};
   return cloud;
 }
 
 }  // namespace
 
+std::string DroppedSummary(const ReadReport& r) {
+  const std::string what = Counted(r.non_finite_dropped, r.far_dropped, "with", "lying");
+  return what.empty() ? what : "dropped " + what;
+}
+
 Result<Cloud> ReadCloud(const std::string& path, const ReadOptions& options, ReadReport* report) {
-  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);  // our messages, not PCL's console lines
   if (!std::filesystem::exists(path)) return Fail(ErrorCode::kIo, path + ": no such file");
   const std::string ext = Extension(path);
-  pcl::PCLPointCloud2 blob;
-  if (ext == ".ply") {
-    auto header = ReadPlyHeader(path);
-    if (!header) return tl::unexpected(header.error());
-    bool has_vertex = false;
-    for (const PlyElement& e : header->elements) has_vertex = has_vertex || e.name == "vertex";
-    if (!has_vertex) return Fail(ErrorCode::kInvalidArgument, path + ": no 'vertex' element in the PLY header");
-    if (auto body = CheckPlyBody(path, *header); !body) return tl::unexpected(body.error());
-    if (BinaryPlyFastPath(*header)) {
-      auto cloud = ReadBinaryPly(path, *header);
-      if (!cloud) return cloud;
-      return Finish(path, std::move(*cloud), options, report);
-    }
-    pcl::PLYReader reader;
-    if (reader.read(path, blob) < 0)
-      return Fail(ErrorCode::kInvalidArgument, path + ": PCL could not parse the PLY data (malformed values?)");
-  } else if (ext == ".pcd") {
-    pcl::PCDReader reader;
-    if (reader.read(path, blob) < 0)
-      return Fail(ErrorCode::kInvalidArgument, path + ": not a readable PCD file (bad header, or data shorter than declared)");
-  } else if (ext == ".xyz" || ext == ".csv" || ext == ".txt") {
-    auto text = ReadTextCloud(path, options.columns);
-    if (!text) return text;
-    return Finish(path, std::move(*text), options, report);
-  } else {
+  Result<Cloud> cloud = Fail(ErrorCode::kInvalidArgument, "");
+  if (ext == ".ply") cloud = ReadPly(path);
+  else if (ext == ".pcd") cloud = ReadPcd(path);
+  else if (ext == ".xyz" || ext == ".csv" || ext == ".txt") cloud = ReadTextCloud(path, options.columns);
+  else
     return Fail(ErrorCode::kInvalidArgument,
-                path + ": unknown point cloud format '" + ext + "' (use .ply, .pcd, .xyz, .csv or .txt)");
-  }
-  auto cloud = Convert(path, blob);
+                path + ": unknown point cloud format '" + Printable(ext) + "' (use .ply, .pcd, .xyz, .csv or .txt)");
   if (!cloud) return cloud;
   return Finish(path, std::move(*cloud), options, report);
 }
-
 
 Result<void> WriteCsv(const std::string& path, const Cloud& cloud) {
   const std::string tmp = path + ".tmp";

@@ -1,10 +1,9 @@
 // Reading and writing point clouds.
 //
-// PLY (ASCII, binary little and big endian, float or double, any extra properties, PlantEye's
-// x y z intensity xpos profile) and PCD (ascii, binary, binary_compressed) are read with PCL's
-// readers, which handle arbitrary fields. A PLY header is checked against the file first, so a
-// truncated file or a header that lies about its count gets a message that says so instead of
-// PCL's generic failure. Writing is our own binary little-endian PLY with standard property
+// PLY (ASCII, binary little and big endian, float or double, lists, any extra properties,
+// PlantEye's x y z intensity xpos profile) and PCD (ascii, binary, binary_compressed) are read by
+// our own readers (ply_reader, pcd_reader), which check every count against the file before
+// they allocate and read a file exactly as its header says or refuse it in one line. Writing is our own binary little-endian PLY with standard property
 // names (CloudCompare and Open3D open it), written atomically. Text clouds (.xyz, .csv, .txt)
 // are read by text_cloud.hpp.
 #pragma once
@@ -17,14 +16,23 @@
 namespace phenorig::traits {
 
 struct ReadOptions {
-  bool drop_non_finite = true;  // NaN or infinite coordinates: drop and count (else refuse)
+  bool drop_non_finite = true;  // NaN, infinite or impossibly far coordinates: drop and count (else refuse)
   std::string columns;          // XYZ/CSV text: column spec, e.g. "x,y,z,r,g,b" (see text_cloud.hpp)
 };
+
+// No scene on Earth has a point farther than this from its origin (half the planet's
+// circumference; UTM and ECEF coordinates are well inside it).
+inline constexpr double kMaxCoordinateM = 2e7;
 
 struct ReadReport {
   size_t points_read = 0;
   size_t non_finite_dropped = 0;
+  size_t far_dropped = 0;  // beyond kMaxCoordinateM
 };
+
+// "dropped N points with NaN or infinite coordinates, M farther than ... km from the origin",
+// or empty when nothing was dropped: the one line a command prints about it.
+std::string DroppedSummary(const ReadReport& report);
 
 Result<Cloud> ReadCloud(const std::string& path, const ReadOptions& options = {}, ReadReport* report = nullptr);
 // Binary little-endian PLY: x y z (float), nx ny nz, red green blue, then each scalar as float.

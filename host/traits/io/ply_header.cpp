@@ -1,19 +1,44 @@
 #include "ply_header.hpp"
 
-#include <filesystem>
-#include <fstream>
-#include <sstream>
+#include <charconv>
+#include <set>
+
+#include "util/printable.hpp"
 
 namespace phenorig::traits {
 
 namespace {
 
-int TypeBytes(const std::string& t) {
-  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
-  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") return 4;
-  if (t == "double" || t == "float64") return 8;
-  return 0;
+// A header this long is not a point cloud's: stop before reading a binary file as text.
+constexpr size_t kMaxHeaderBytes = 1 << 20;
+constexpr size_t kMaxProperties = 4096;
+
+struct Type {
+  char kind;
+  int bytes;
+};
+
+bool TypeOf(std::string_view t, Type& out) {
+  static constexpr std::pair<std::string_view, Type> kTypes[] = {
+      {"char", {'i', 1}},   {"int8", {'i', 1}},    {"uchar", {'u', 1}}, {"uint8", {'u', 1}},  {"short", {'i', 2}},
+      {"int16", {'i', 2}},  {"ushort", {'u', 2}},  {"uint16", {'u', 2}}, {"int", {'i', 4}},   {"int32", {'i', 4}},
+      {"uint", {'u', 4}},   {"uint32", {'u', 4}},  {"float", {'f', 4}}, {"float32", {'f', 4}}, {"double", {'f', 8}},
+      {"float64", {'f', 8}}};
+  for (const auto& [name, type] : kTypes)
+    if (t == name) return out = type, true;
+  return false;
+}
+
+std::vector<std::string_view> Words(std::string_view line) {
+  std::vector<std::string_view> out;
+  size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+    const size_t start = i;
+    while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
+    if (i > start) out.push_back(line.substr(start, i - start));
+  }
+  return out;
 }
 
 }  // namespace
@@ -30,117 +55,89 @@ uint64_t PlyElement::RowBytes() const {
   return n;
 }
 
-Result<PlyHeader> ReadPlyHeader(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Fail(ErrorCode::kIo, path + ": cannot open for reading");
+Result<PlyHeader> ParsePlyHeader(const std::string& path, std::string_view file) {
+  if (file.empty()) return Fail(ErrorCode::kInvalidArgument, path + ": the file is empty");
   PlyHeader h;
-  std::string line;
   int line_no = 0;
+  size_t pos = 0;
   auto bad = [&](const std::string& what) {
     return Fail(ErrorCode::kInvalidArgument, path + ":" + std::to_string(line_no) + ": " + what);
   };
   bool format_seen = false;
-  while (std::getline(in, line)) {
+  size_t properties = 0;
+  std::set<std::string> names;
+  while (pos < file.size() && pos < kMaxHeaderBytes) {
+    const size_t eol = file.find('\n', pos);
+    if (eol == std::string_view::npos) break;
+    std::string_view line = file.substr(pos, eol - pos);
+    pos = eol + 1;
     ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::istringstream words(line);
-    std::string word;
-    words >> word;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    const std::vector<std::string_view> w = Words(line);
     if (line_no == 1) {
-      if (word != "ply") return bad("not a PLY file (the first line is not 'ply')");
+      if (w.size() != 1 || w[0] != "ply") return bad("not a PLY file (the first line is not 'ply')");
       continue;
     }
-    if (word == "format") {
-      std::string f;
-      words >> f;
-      if (f == "ascii") h.format = PlyHeader::Format::kAscii;
-      else if (f == "binary_little_endian") h.format = PlyHeader::Format::kBinaryLittleEndian;
-      else if (f == "binary_big_endian") h.format = PlyHeader::Format::kBinaryBigEndian;
-      else return bad("unknown PLY format '" + f + "'");
+    if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
+    if (w[0] == "format") {
+      if (format_seen) return bad("a second 'format' line");
+      if (w.size() != 3) return bad("expected 'format ascii|binary_little_endian|binary_big_endian 1.0', not '" + Printable(line) + "'");
+      if (w[1] == "ascii") h.format = PlyHeader::Format::kAscii;
+      else if (w[1] == "binary_little_endian") h.format = PlyHeader::Format::kBinaryLittleEndian;
+      else if (w[1] == "binary_big_endian") h.format = PlyHeader::Format::kBinaryBigEndian;
+      else return bad("unknown PLY format '" + Printable(w[1]) + "'");
       format_seen = true;
-    } else if (word == "element") {
+    } else if (w[0] == "element") {
       PlyElement e;
-      std::string count;
-      words >> e.name >> count;
-      try {
-        size_t used = 0;
-        e.count = std::stoull(count, &used);
-        if (used != count.size()) throw std::invalid_argument(count);
-      } catch (const std::exception&) {
-        return bad("element '" + e.name + "' has no valid count ('" + count + "')");
-      }
-      h.elements.push_back(e);
-    } else if (word == "property") {
+      e.header_line = line_no;
+      if (w.size() != 3) return bad("expected 'element NAME COUNT', not '" + Printable(line) + "'");
+      e.name = std::string(w[1]);
+      const auto [end, ec] = std::from_chars(w[2].data(), w[2].data() + w[2].size(), e.count);
+      if (ec != std::errc() || end != w[2].data() + w[2].size() || w[2][0] == '-' || w[2][0] == '+')
+        return bad("element '" + Printable(e.name) + "' has no valid count ('" + Printable(w[2]) +
+                   "'): a count is a whole number, 0 or more");
+      for (const PlyElement& other : h.elements)
+        if (other.name == e.name) return bad("a second element '" + Printable(e.name) + "'");
+      h.elements.push_back(std::move(e));
+      names.clear();
+    } else if (w[0] == "property") {
       if (h.elements.empty()) return bad("a property before any element");
+      if (++properties > kMaxProperties) return bad("more than " + std::to_string(kMaxProperties) + " properties");
       PlyProperty p;
-      std::string type;
-      words >> type;
-      if (type == "list") {
-        std::string count_type, item_type;
-        words >> count_type >> item_type >> p.name;
+      Type value{}, count{};
+      if (w.size() == 5 && w[1] == "list") {
+        if (!TypeOf(w[2], count) || count.kind == 'f' || !TypeOf(w[3], value))
+          return bad("unknown list types '" + Printable(w[2]) + " " + Printable(w[3]) +
+                     "' (the count is an integer type, the items any PLY type)");
         p.list = true;
-        p.count_bytes = TypeBytes(count_type);
-        p.bytes = TypeBytes(item_type);
-        if (p.count_bytes == 0 || p.bytes == 0) return bad("unknown list types '" + count_type + " " + item_type + "'");
+        p.count_kind = count.kind;
+        p.count_bytes = count.bytes;
+        p.name = std::string(w[4]);
+      } else if (w.size() == 3 && w[1] != "list") {
+        if (!TypeOf(w[1], value)) return bad("unknown property type '" + Printable(w[1]) + "' for '" + Printable(w[2]) + "'");
+        p.name = std::string(w[2]);
       } else {
-        words >> p.name;
-        p.type = type;
-        p.bytes = TypeBytes(type);
-        if (p.bytes == 0) return bad("unknown property type '" + type + "' for '" + p.name + "'");
+        return bad("expected 'property TYPE NAME' or 'property list COUNT_TYPE ITEM_TYPE NAME', not '" + Printable(line) + "'");
       }
-      h.elements.back().properties.push_back(p);
-    } else if (word == "end_header") {
+      p.kind = value.kind;
+      p.bytes = value.bytes;
+      if (!names.insert(p.name).second)
+        return bad("element '" + Printable(h.elements.back().name) + "' has two properties named '" + Printable(p.name) + "'");
+      h.elements.back().properties.push_back(std::move(p));
+    } else if (w[0] == "end_header") {
       if (!format_seen) return bad("no 'format' line in the header");
-      h.data_offset = static_cast<uint64_t>(in.tellg());
+      for (const PlyElement& e : h.elements)
+        if (e.properties.empty() && e.count > 0)
+          return Fail(ErrorCode::kInvalidArgument, path + ":" + std::to_string(e.header_line) + ": element '" +
+                                                       Printable(e.name) + "' has rows but no properties");
+      h.data_offset = pos;
       return h;
-    } else if (word != "comment" && word != "obj_info" && !word.empty()) {
-      return bad("unexpected header line '" + line + "'");
+    } else {
+      return bad("unexpected header line '" + Printable(line) + "'");
     }
   }
-  return Fail(ErrorCode::kInvalidArgument, path + ": the PLY header has no end_header line");
-}
-
-Result<void> CheckPlyBody(const std::string& path, const PlyHeader& h) {
-  std::error_code ec;
-  const uint64_t size = std::filesystem::file_size(path, ec);
-  if (ec) return Fail(ErrorCode::kIo, path + ": " + ec.message());
-  if (h.format != PlyHeader::Format::kAscii) {
-    // Fixed-size elements up to the first list can be checked exactly from the file size.
-    uint64_t offset = h.data_offset;
-    for (const PlyElement& e : h.elements) {
-      if (!e.FixedSize()) return {};
-      const uint64_t need = e.count * e.RowBytes();
-      if (offset + need > size) {
-        const uint64_t whole = e.RowBytes() > 0 && size > offset ? (size - offset) / e.RowBytes() : 0;
-        return Fail(ErrorCode::kInvalidArgument,
-                    path + ": element '" + e.name + "': the header declares " + std::to_string(e.count) +
-                        " but the file holds only " + std::to_string(whole) + " (truncated file?)");
-      }
-      offset += need;
-    }
-    return {};
-  }
-  // ASCII: one line per row; count the non-empty lines after the header.
-  std::ifstream in(path, std::ios::binary);
-  in.seekg(static_cast<std::streamoff>(h.data_offset));
-  uint64_t lines = 0;
-  std::string line;
-  while (std::getline(in, line))
-    if (line.find_first_not_of(" \t\r") != std::string::npos) ++lines;
-  uint64_t declared = 0;
-  for (const PlyElement& e : h.elements) declared += e.count;
-  if (lines < declared) {
-    uint64_t before = 0;
-    for (const PlyElement& e : h.elements) {
-      if (lines < before + e.count)
-        return Fail(ErrorCode::kInvalidArgument, path + ": element '" + e.name + "': the header declares " +
-                                                     std::to_string(e.count) + " but the data ends after " +
-                                                     std::to_string(lines - before) + " (line " +
-                                                     std::to_string(lines) + " of the body)");
-      before += e.count;
-    }
-  }
-  return {};
+  if (file.substr(0, 3) != "ply") return Fail(ErrorCode::kInvalidArgument, path + ": not a PLY file (it does not start with 'ply')");
+  return Fail(ErrorCode::kInvalidArgument, path + ": the PLY header has no end_header line (truncated, or not a PLY file)");
 }
 
 }  // namespace phenorig::traits

@@ -1,8 +1,10 @@
-// Just enough of a PLY header to check a file before PCL reads it: the format, the elements
-// with their counts and properties, and where the data starts.
+// A PLY header, checked strictly: the format, each element with its count and properties, and
+// where the data starts. Counts are digits only (no sign), types are the eight of the PLY
+// specification (and their intN / floatN spellings), names are unique within an element.
 #pragma once
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "util/result.hpp"
@@ -11,9 +13,10 @@ namespace phenorig::traits {
 
 struct PlyProperty {
   std::string name;
-  std::string type;     // char, uchar, short, ushort, int, uint, float, double (or the intN names)
-  int bytes = 0;        // size of a scalar property, or of a list's items
+  char kind = 'f';      // 'i', 'u' or 'f' of the value (a list's items)
+  int bytes = 0;        // size of the value (a list's items)
   bool list = false;
+  char count_kind = 'u';
   int count_bytes = 0;  // size of a list's count
 };
 
@@ -21,8 +24,9 @@ struct PlyElement {
   std::string name;
   uint64_t count = 0;
   std::vector<PlyProperty> properties;
+  int header_line = 0;  // where the element is declared, for messages
   bool FixedSize() const;
-  uint64_t RowBytes() const;  // for fixed-size elements
+  uint64_t RowBytes() const;  // binary size of a row of a fixed-size element
 };
 
 struct PlyHeader {
@@ -32,10 +36,8 @@ struct PlyHeader {
   uint64_t data_offset = 0;  // bytes before the first data byte
 };
 
-// Parses the header of `path`; errors name the file and the header line.
-Result<PlyHeader> ReadPlyHeader(const std::string& path);
-// Checks the data against the header's counts: a truncated file, or an ASCII body with fewer
-// lines than declared, is an error naming the element and how far the data goes.
-Result<void> CheckPlyBody(const std::string& path, const PlyHeader& header);
+// Parses the header at the start of `file` (the whole file's bytes); errors name `path` and
+// the header line, and quote the file's text printably.
+Result<PlyHeader> ParsePlyHeader(const std::string& path, std::string_view file);
 
 }  // namespace phenorig::traits

@@ -26,11 +26,16 @@ struct CanopyOptions {
 
 struct Trait {
   std::string key;
-  double value;
+  double value;        // NaN when it cannot be computed
   std::string unit;
+  std::string reason;  // why it cannot be computed; empty when it has a value
+  bool computed() const { return reason.empty(); }
 };
 
-// The 24 parameters in the order of the paper's table, plus the yz side projections.
+// The 24 parameters in the order of the paper's table, plus the yz side projections. Any cloud
+// of one point or more is measured: a flat, collinear or single-point cloud gets its defined
+// values (a flat set has no volume; its hulls' areas count both sides) and a reason for each
+// parameter that has none (a ratio of nothing to nothing, a grid too fine for the extent).
 Result<std::vector<Trait>> MeasureCanopy(const Cloud& cloud, const CanopyOptions& options = {});
 
 // One line per key: "key [unit]: definition", for --help and the README.

@@ -26,6 +26,16 @@ using Vb3 = CGAL::Alpha_shape_vertex_base_3<K>;
 using Cb3 = CGAL::Alpha_shape_cell_base_3<K>;
 using Tds3 = CGAL::Triangulation_data_structure_3<Vb3, Cb3>;
 using Alpha3 = CGAL::Alpha_shape_3<CGAL::Delaunay_triangulation_3<K, Tds3, CGAL::Fast_location>>;
+
+// CGAL's alpha shapes are undefined on a triangulation of lower dimension than their space.
+bool Collinear(const std::vector<K::Point_2>& p) {
+  size_t i = 1;
+  while (i < p.size() && p[i] == p[0]) ++i;
+  if (i >= p.size()) return true;
+  for (size_t j = i + 1; j < p.size(); ++j)
+    if (!CGAL::collinear(p[0], p[i], p[j])) return false;
+  return true;
+}
 }  // namespace
 
 double AlphaShapeArea2d(const std::vector<Eigen::Vector2d>& points, double alpha_radius_m) {
@@ -33,6 +43,7 @@ double AlphaShapeArea2d(const std::vector<Eigen::Vector2d>& points, double alpha
   std::vector<K::Point_2> in;
   in.reserve(points.size());
   for (const auto& p : points) in.emplace_back(p.x(), p.y());
+  if (Collinear(in)) return 0;
   const Alpha2 shape(in.begin(), in.end(), K::FT(alpha_radius_m * alpha_radius_m), Alpha2::REGULARIZED);
   double area = 0;
   for (auto f = shape.finite_faces_begin(); f != shape.finite_faces_end(); ++f)

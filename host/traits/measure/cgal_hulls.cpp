@@ -1,10 +1,11 @@
-// Convex hulls (2D and 3D) with CGAL.
+// Convex hulls (2D and 3D), the affine span and the minimum-area rectangle, with CGAL.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_2_algorithms.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/convex_hull_2.h>
 #include <CGAL/convex_hull_3.h>
+#include <CGAL/min_quadrilateral_2.h>
 
 #include "cgal_geometry.hpp"
 
@@ -20,7 +21,40 @@ std::vector<K::Point_2> Hull2(const std::vector<Eigen::Vector2d>& points) {
   CGAL::convex_hull_2(in.begin(), in.end(), std::back_inserter(hull));
   return hull;
 }
+
+K::Point_3 P(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
 }  // namespace
+
+AffineSpan SpanOf(const std::vector<Eigen::Vector3d>& points) {
+  AffineSpan span;
+  if (points.empty()) return span;
+  span.origin = points[0];
+  const K::Point_3 a = P(points[0]);
+  size_t i = 1;
+  while (i < points.size() && P(points[i]) == a) ++i;
+  if (i == points.size()) return span;
+  const K::Point_3 b = P(points[i]);
+  span.dimension = 1;
+  span.u = (points[i] - points[0]).normalized();
+  while (i < points.size() && CGAL::collinear(a, b, P(points[i]))) ++i;
+  if (i == points.size()) return span;
+  const K::Point_3 c = P(points[i]);
+  span.dimension = 2;
+  const Eigen::Vector3d w = points[i] - points[0];
+  span.v = (w - w.dot(span.u) * span.u).normalized();
+  while (i < points.size() && CGAL::coplanar(a, b, c, P(points[i]))) ++i;
+  if (i < points.size()) span.dimension = 3;
+  return span;
+}
+
+std::array<Eigen::Vector2d, 2> MinimumAreaRectangle(const std::vector<Eigen::Vector2d>& points) {
+  const auto hull = Hull2(points);
+  if (hull.size() < 3) return {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  std::vector<K::Point_2> rect;
+  CGAL::min_rectangle_2(hull.begin(), hull.end(), std::back_inserter(rect));
+  auto edge = [&](int k) { return Eigen::Vector2d(rect[k].x() - rect[0].x(), rect[k].y() - rect[0].y()); };
+  return {edge(1), edge(3)};
+}
 
 double ConvexHullArea2d(const std::vector<Eigen::Vector2d>& points) {
   const auto hull = Hull2(points);
@@ -37,20 +71,28 @@ double ConvexHullPerimeter2d(const std::vector<Eigen::Vector2d>& points) {
   return hull.size() == 2 ? length / 2 : length;
 }
 
-SolidMeasures ConvexHull3d(const std::vector<Eigen::Vector3d>& points) {
+ConvexHull ConvexHull3d(const std::vector<Eigen::Vector3d>& points, const AffineSpan& span) {
+  ConvexHull out;
+  if (span.dimension < 2) return out;  // a point or a segment: no area, no volume
+  if (span.dimension == 2) {
+    std::vector<Eigen::Vector2d> flat;
+    flat.reserve(points.size());
+    for (const auto& p : points) flat.push_back(span.InPlane(p));
+    out.measures.area_m2 = 2 * ConvexHullArea2d(flat);  // both sides of the flat hull
+    return out;
+  }
   std::vector<K::Point_3> in;
   in.reserve(points.size());
-  for (const auto& p : points) in.emplace_back(p.x(), p.y(), p.z());
-  SolidMeasures out;
-  if (in.size() < 4) return out;
+  for (const auto& p : points) in.push_back(P(p));
   CGAL::Surface_mesh<K::Point_3> mesh;
   CGAL::convex_hull_3(in.begin(), in.end(), mesh);
-  out.area_m2 = CGAL::Polygon_mesh_processing::area(mesh);
-  // A flat cloud gives an open polygon, with no volume.
-  if (CGAL::is_closed(mesh) && mesh.number_of_faces() >= 4)
-    out.volume_m3 = std::abs(CGAL::Polygon_mesh_processing::volume(mesh));
-  else
-    out.area_m2 *= 2;  // both sides of the flat hull
+  out.measures.area_m2 = CGAL::Polygon_mesh_processing::area(mesh);
+  out.measures.volume_m3 = std::abs(CGAL::Polygon_mesh_processing::volume(mesh));
+  out.vertices.reserve(mesh.number_of_vertices());
+  for (const auto& v : mesh.vertices()) {
+    const K::Point_3& q = mesh.point(v);
+    out.vertices.emplace_back(q.x(), q.y(), q.z());
+  }
   return out;
 }
 

@@ -41,6 +41,7 @@ VoxelTraits MeasureVoxels(const Cloud& cloud, double a) {
     (centre_z >= z_half ? faces_upper : faces_lower) += exposed;
   }
   out.voxel_area_m2 = static_cast<double>(faces) * a * a;
+  out.voxel_faces_lower = faces_lower;
   out.voxel_area_ratio_top_bottom = faces_lower > 0 ? static_cast<double>(faces_upper) / faces_lower : 0;
   return out;
 }
