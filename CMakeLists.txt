@@ -20,7 +20,9 @@ pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus)
 find_package(tl-expected REQUIRED)
 
 if(PHENORIG_FUZZ)
-  # A clang build of the firmware core and its fuzz targets only.
+  # A clang build of the firmware core, the host's parsers and their fuzz targets only.
+  find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+  find_package(tomlplusplus REQUIRED)
   add_subdirectory(common)
   add_subdirectory(firmware)
   add_subdirectory(tests/fuzz)

@@ -32,7 +32,7 @@ target_link_libraries(phenorig_camera PUBLIC phenorig_util PkgConfig::ARAVIS PRI
   opencv_imgcodecs)
 
 # The store: scan folders (and, with the daemon, the SQLite database).
-add_library(phenorig_store STATIC store/scan_folder.cpp store/database.cpp sched/schedule.cpp)
+add_library(phenorig_store STATIC store/scan_folder.cpp store/plant_fields.cpp store/database.cpp sched/schedule.cpp)
 target_link_libraries(phenorig_store PUBLIC phenorig_rig phenorig_util nlohmann_json::nlohmann_json PRIVATE SQLiteCpp)
 
 # Acquisition: a turn of the table with the camera on its trigger line, frames paired with pulses,
@@ -66,7 +66,7 @@ target_link_libraries(phenorig-imaging PRIVATE phenorig_allocator phenorig_rig p
 add_dependencies(phenorig phenorig-imaging)
 
 # phenorigd: the daemon.
-add_library(phenorig_daemon STATIC app/daemon/rig_service.cpp app/daemon/http_api.cpp app/daemon/barcode_reader.cpp
+add_library(phenorig_daemon STATIC app/daemon/rig_service.cpp app/daemon/http_api.cpp app/daemon/guarded_server.cpp app/daemon/barcode_reader.cpp
             app/daemon/barcode_decoder.cpp)
 target_include_directories(phenorig_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
 target_link_libraries(phenorig_daemon PUBLIC phenorig_acquire phenorig_recon phenorig_store phenorig_traits

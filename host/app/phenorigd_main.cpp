@@ -7,6 +7,9 @@
 #include "daemon/barcode_reader.hpp"
 #include "daemon/http_api.hpp"
 #include "daemon/rig_service.hpp"
+#include "store/plant_fields.hpp"
+// httplib (through guarded_server.hpp) last: its <resolv.h> defines a `_res` macro.
+#include "daemon/guarded_server.hpp"
 
 #include <CLI/CLI.hpp>
 #include <httplib.h>
@@ -112,15 +115,12 @@ int main(int argc, char** argv) {
     }
     barcode = std::move(*reader);
   }
-  httplib::Server server;
-  // Each keep-alive connection and each /api/events subscriber holds a worker while it is open;
-  // httplib's default (8 on a small machine) lets a few dashboards starve the operator's CLI.
-  server.new_task_queue = [] { return new httplib::ThreadPool(32); };
-  // httplib writes a response's headers and body separately; with Nagle's algorithm on, the body
-  // waits for the client's delayed ACK (40 ms on Linux): 90 requests a second per 4 connections.
-  server.set_tcp_nodelay(true);
+  // Requests reach its workers only once their headers have arrived, so slow or idle clients
+  // cannot hold them (daemon/guarded_server.hpp); each /api/events subscriber holds one.
+  daemon::GuardedServer server;
+  server.set_payload_max_length(store::kMaxImportBytes + (1 << 20));  // httplib answers 413 beyond it
   daemon::InstallRoutes(server, **service, token);
-  if (!server.bind_to_port(host, port)) {
+  if (!server.Bind(host, port)) {
     std::cerr << "<3>phenorigd: cannot listen on " << listen << " (in use, or not this machine's address)\n";
     return 1;
   }
@@ -129,12 +129,12 @@ int main(int argc, char** argv) {
     sigwait(&signals, &sig);
     std::cerr << "<5>phenorigd: " << (sig == SIGTERM ? "SIGTERM" : "SIGINT") << ": stopping\n";
     sd_notify(0, "STOPPING=1");
-    server.stop();
+    server.Stop();
   });
   std::cerr << "<6>phenorigd: serving http://" << listen << "/api/ for rig " << options.rig.name << ", data in " << data_dir
             << "\n";
   sd_notify(0, "READY=1");
-  server.listen_after_bind();
+  server.Serve();
   signal_thread.join();
   barcode.reset();
   (*service)->Shutdown();

@@ -129,7 +129,16 @@ Result<void> WriteCalibrationFile(const std::string& path, const Calibration& c)
 }
 
 RigFile LoadRigFile(const std::string& path) {
-  TomlDocument doc(path);
+  const TomlDocument doc(path);
+  return RigFromToml(path, doc);
+}
+
+RigFile ParseRigFile(const std::string& path, std::string_view text) {
+  const TomlDocument doc(path, text);
+  return RigFromToml(path, doc);
+}
+
+RigFile RigFromToml(const std::string& path, const TomlDocument& doc) {
   if (doc.Empty()) throw ConfigError(path + ": no settings in it (a rig file has at least [turntable] and [camera])");
   TomlReader root = doc.Root();
   RigFile rig;

@@ -98,6 +98,9 @@ struct RigFile {
 };
 
 RigFile LoadRigFile(const std::string& path);
+// The same for a rig file's text in memory (`path` names it and anchors a relative calibration).
+RigFile ParseRigFile(const std::string& path, std::string_view text);
+RigFile RigFromToml(const std::string& path, const TomlDocument& doc);
 
 // The Modbus client's options from [turntable]: endpoint, register profile, timeout, retries.
 Result<plc::ClientOptions> TurntableClientOptions(const RigFile& rig);

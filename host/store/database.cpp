@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -116,31 +117,6 @@ void InsertPlant(SQLite::Database& db, const Plant& p) {
 constexpr const char* kScanColumns =
     "id, plant_id, stage, folder, state, reason, images_planned, images_taken, created_utc, updated_utc";
 
-// One CSV line into fields: commas separate, double quotes quote ("" is a quote).
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> out(1);
-  bool quoted = false;
-  for (size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') out.back() += '"', ++i;
-      else if (c == '"') quoted = false;
-      else out.back() += c;
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      out.emplace_back();
-    } else if (c != '\r') {
-      out.back() += c;
-    }
-  }
-  for (auto& f : out) {
-    const size_t b = f.find_first_not_of(" \t"), e = f.find_last_not_of(" \t");
-    f = b == std::string::npos ? "" : f.substr(b, e - b + 1);
-  }
-  return out;
-}
-
 }  // namespace
 
 const char* ScanStateName(ScanState s) { return kScanStates[static_cast<size_t>(s)]; }
@@ -190,7 +166,7 @@ Result<void> Database::Migrate() {
 }
 
 Result<void> Database::AddPlant(const Plant& p) {
-  if (p.id.empty()) return Fail(ErrorCode::kInvalidArgument, "a plant needs an id");
+  if (auto ok = CheckPlant(p); !ok) return ok;
   auto existing = FindPlant(p.id);
   if (!existing) return tl::unexpected(existing.error());
   if (*existing) return Fail(ErrorCode::kInvalidArgument, "plant " + p.id + " is already registered");
@@ -228,38 +204,23 @@ Result<void> Database::SetPlantStage(const std::string& id, const std::string& s
 }
 
 Result<int> Database::ImportPlantsCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return Fail(ErrorCode::kIo, path + ": cannot read");
-  std::string line;
-  if (!std::getline(in, line)) return Fail(ErrorCode::kInvalidArgument, path + ": empty file (expected a header line)");
-  const std::vector<std::string> header = SplitCsv(line);
-  static const std::vector<std::string> known = {"id", "barcode", "genotype", "treatment", "pot", "sowing_date", "stage", "group"};
-  std::vector<int> column(known.size(), -1);
-  for (size_t c = 0; c < header.size(); ++c) {
-    const auto it = std::find(known.begin(), known.end(), header[c]);
-    if (it == known.end()) {
-      std::string names;
-      for (const auto& k : known) names += (names.empty() ? "" : ", ") + k;
-      return Fail(ErrorCode::kInvalidArgument, path + ":1: unknown column '" + header[c] + "' (known: " + names + ")");
-    }
-    column[it - known.begin()] = static_cast<int>(c);
-  }
-  if (column[0] < 0) return Fail(ErrorCode::kInvalidArgument, path + ":1: no 'id' column");
-  std::vector<Plant> plants;
-  for (int n = 2; std::getline(in, line); ++n) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const std::vector<std::string> f = SplitCsv(line);
-    if (f.size() != header.size())
-      return Fail(ErrorCode::kInvalidArgument, path + ":" + std::to_string(n) + ": " + std::to_string(f.size()) +
-                                                   " fields, the header has " + std::to_string(header.size()));
-    auto get = [&](size_t k) { return column[k] >= 0 ? f[column[k]] : std::string(); };
-    Plant p{get(0), get(1), get(2), get(3), get(4), get(5), get(6), get(7)};
-    if (p.id.empty()) return Fail(ErrorCode::kInvalidArgument, path + ":" + std::to_string(n) + ": empty id");
-    if (!p.sowing_date.empty() && (p.sowing_date.size() != 10 || p.sowing_date[4] != '-' || p.sowing_date[7] != '-'))
-      return Fail(ErrorCode::kInvalidArgument, path + ":" + std::to_string(n) + ": sowing_date '" + p.sowing_date +
-                                                   "' is not YYYY-MM-DD");
-    plants.push_back(p);
-  }
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) return Fail(ErrorCode::kIo, path + ": cannot read (" + ec.message() + ")");
+  if (size > kMaxImportBytes)
+    return Fail(ErrorCode::kInvalidArgument, path + ": " + std::to_string(size) + " bytes is more than an import takes (" +
+                                                 std::to_string(kMaxImportBytes >> 20) + " MiB); split it");
+  std::ifstream in(path, std::ios::binary);
+  std::string text(size, '\0');
+  if (!in.read(text.data(), static_cast<std::streamsize>(size))) return Fail(ErrorCode::kIo, path + ": cannot read");
+  auto plants = ParsePlantsCsv(path, text);
+  if (!plants) return tl::unexpected(plants.error());
+  return ImportPlants(*plants, path);
+}
+
+Result<int> Database::ImportPlants(const std::vector<Plant>& plants, const std::string& path) {
+  for (const Plant& p : plants)
+    if (auto ok = CheckPlant(p); !ok) return Fail(ErrorCode::kInvalidArgument, path + ": " + ok.error().message);
   // All or nothing: a plant already registered (a constraint) names the plant; anything else is the store's.
   const Plant* inserting = nullptr;
   try {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "plant_fields.hpp"
 #include "sched/schedule.hpp"
 #include "util/result.hpp"
 
@@ -19,16 +20,6 @@ class Database;
 
 namespace phenorig::store {
 
-struct Plant {
-  std::string id;           // the label on the pot
-  std::string barcode;      // what the reader sends; empty: the id itself
-  std::string genotype;     // genotype or variety
-  std::string treatment;
-  std::string pot;
-  std::string sowing_date;  // YYYY-MM-DD
-  std::string stage;        // current growth stage, e.g. V3, R2
-  std::string group;        // a trial group (e.g. "drought-2027"); schedules can name groups
-};
 
 // A scan's life: queued -> waiting (for the plant on the table) -> homing -> acquiring ->
 // verifying -> stored; or failed (with a reason) or cancelled at any point.
@@ -84,9 +75,11 @@ class Database {
   Result<std::optional<Plant>> FindPlant(const std::string& id_or_barcode);
   Result<std::vector<Plant>> ListPlants();
   Result<void> SetPlantStage(const std::string& id, const std::string& stage);
-  // CSV with a header naming any of: id, barcode, genotype, treatment, pot, sowing_date, stage
-  // (id required). All rows or none: the first bad one is named by line and nothing is added.
+  // A CSV file as ParsePlantsCsv reads it. All rows or none: the first bad one is named by line
+  // and nothing is added.
   Result<int> ImportPlantsCsv(const std::string& path);
+  // Plants already parsed (an upload), all or none; `source` names them in messages.
+  Result<int> ImportPlants(const std::vector<Plant>& plants, const std::string& source);
 
   // Scans.
   Result<int64_t> CreateScan(const std::string& plant_id, const std::string& stage, const std::string& folder,

@@ -33,6 +33,8 @@ size_t EditDistance(const std::string& a, const std::string& b) {
 
 }  // namespace
 
+ConfigError::ConfigError(const std::string& message) : std::runtime_error(OneLine(message)) {}
+
 TomlReader::TomlReader(const toml::table& table, std::string file, std::string section)
     : table_(table), file_(std::move(file)), section_(std::move(section)) {}
 
@@ -146,21 +148,32 @@ TomlDocument::TomlDocument(const std::string& path) : path_(path), table_(nullpt
   if (!std::filesystem::is_regular_file(status)) throw ConfigError(path + ": not a file (a TOML file is needed)");
   const auto size = std::filesystem::file_size(path, ec);
   if (ec) throw ConfigError(path + ": " + ec.message());
-  if (size > config::kMaxTomlBytes)
-    throw ConfigError(path + ": " + std::to_string(size) + " bytes is too large for a configuration file (at most " +
-                      std::to_string(config::kMaxTomlBytes) + ")");
+  if (size > config::kMaxTomlBytes) throw TooLarge(path, size);
   std::ifstream in(path, std::ios::binary);
   std::stringstream text;
   text << in.rdbuf();
   if (!in) throw ConfigError(path + ": cannot read it");
-  const std::string content = text.str();
+  Parse(text.str());
+}
+
+TomlDocument::TomlDocument(const std::string& name, std::string_view text) : path_(name), table_(nullptr) {
+  if (text.size() > config::kMaxTomlBytes) throw TooLarge(name, text.size());
+  Parse(text);
+}
+
+ConfigError TomlDocument::TooLarge(const std::string& name, size_t size) {
+  return ConfigError(name + ": " + std::to_string(size) + " bytes is too large for a configuration file (at most " +
+                     std::to_string(config::kMaxTomlBytes) + ")");
+}
+
+void TomlDocument::Parse(std::string_view content) {
   if (const std::string where = config::TooDeep(content); !where.empty())
-    throw ConfigError(path + ":" + where + ": nested more than " + std::to_string(config::kMaxTomlDepth) +
+    throw ConfigError(path_ + ":" + where + ": nested more than " + std::to_string(config::kMaxTomlDepth) +
                       " levels deep (brackets or a dotted key): not a configuration file");
   try {
-    table_ = new toml::table(toml::parse(content, path));
+    table_ = new toml::table(toml::parse(content, path_));
   } catch (const toml::parse_error& e) {
-    std::string where = path;
+    std::string where = path_;
     if (e.source().begin.line > 0)
       where += ":" + std::to_string(e.source().begin.line) + ":" + std::to_string(e.source().begin.column);
     throw ConfigError(where + ": " + Printable(e.description(), 200));

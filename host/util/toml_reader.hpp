@@ -7,6 +7,7 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace toml {
@@ -19,9 +20,10 @@ class node;
 namespace phenorig {
 
 // Thrown while loading configuration only (DESIGN.md: the host throws only there).
+// Its message is one line: control characters a file quoted into it are shown as \xNN.
 class ConfigError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit ConfigError(const std::string& message);
 };
 
 class TomlReader {
@@ -60,6 +62,8 @@ class TomlReader {
 class TomlDocument {
  public:
   explicit TomlDocument(const std::string& path);
+  // The same for text already in memory; messages name it `name`.
+  TomlDocument(const std::string& name, std::string_view text);
   ~TomlDocument();
   TomlDocument(const TomlDocument&) = delete;
   TomlDocument& operator=(const TomlDocument&) = delete;
@@ -67,6 +71,8 @@ class TomlDocument {
   bool Empty() const;  // no keys at all (an empty or comment-only file)
 
  private:
+  static ConfigError TooLarge(const std::string& name, size_t size);
+  void Parse(std::string_view text);
   std::string path_;
   toml::table* table_;
 };

@@ -50,3 +50,13 @@ target_compile_definitions(calibration_tests PRIVATE PHENORIG_BIN_DIR="${CMAKE_B
 add_dependencies(calibration_tests phenorig rig-sim)
 gtest_discover_tests(calibration_tests TEST_PREFIX "integration." DISCOVERY_TIMEOUT 30
                      PROPERTIES TIMEOUT 300 RESOURCE_LOCK gige_loopback)
+
+# phenorigd against hostile clients (slow headers, thousands of connections, oversized bodies):
+# no rig needed, so beside the other tests.
+add_executable(daemon_hostile_tests daemon_hostile_test.cpp)
+target_link_libraries(daemon_hostile_tests PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json GTest::gtest_main)
+target_include_directories(daemon_hostile_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+target_compile_definitions(daemon_hostile_tests PRIVATE PHENORIG_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                                                        PHENORIG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(daemon_hostile_tests phenorigd)
+gtest_discover_tests(daemon_hostile_tests TEST_PREFIX "integration." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)

@@ -97,6 +97,37 @@ TEST(Database, CsvImportIsAllOrNothingAndNamesTheBadLine) {
   EXPECT_NE(t.error().message.find(":1: unknown column 'genotpye'"), std::string::npos) << t.error().message;
 }
 
+TEST(Database, PlantFieldsAreBoundedAndCheckedEveryWayIn) {
+  auto db = Database::Open(FreshPath("fields"));
+  ASSERT_TRUE(db);
+  auto refused = [&](const Plant& p) {
+    auto ok = (*db)->AddPlant(p);
+    return ok ? std::string("added") : ok.error().message;
+  };
+  EXPECT_EQ(refused({std::string(10 << 20, 'a')}), "plant id '" + std::string(60, 'a') + "...' is 10485760 characters long (at most 64)");
+  EXPECT_EQ(refused({"../x"}), "plant id '../x' may hold only letters, digits, '.', '_' and '-', and not start with '.'");
+  EXPECT_EQ(refused({"a/b"}), "plant id 'a/b' may hold only letters, digits, '.', '_' and '-', and not start with '.'");
+  EXPECT_EQ(refused({"P1", "has space"}), "barcode 'has space' must be at most 64 printable ASCII characters without spaces");
+  EXPECT_EQ(refused({"P1", "", "\xff\xfe"}), "genotype '\\xff\\xfe' is not valid UTF-8");
+  EXPECT_EQ(refused({"P1", "", "\xed\xa0\x80"}), "genotype '\\xed\\xa0\\x80' is not valid UTF-8") << "a lone surrogate";
+  EXPECT_EQ(refused({"P1", "", "a\tb"}), "genotype 'a\\x09b' holds a control character");
+  EXPECT_EQ(refused({"P1", "", "", "", "", "2026-02-30"}), "sowing_date '2026-02-30' is not YYYY-MM-DD");
+  EXPECT_EQ(refused({"P1", "", "Zhonghuang 13 \xe4\xb8\xad", "", "", "2028-02-29"}), "added") << "UTF-8 names and leap days";
+  auto csv = [](std::string_view text) {
+    auto plants = ParsePlantsCsv("up.csv", text);
+    return plants ? std::to_string(plants->size()) + " plants" : plants.error().message;
+  };
+  EXPECT_EQ(csv("\xEF\xBB\xBFid,genotype\nA,x\n"), "1 plants") << "a spreadsheet's byte order mark";
+  EXPECT_EQ(csv(std::string("id\nA\nB\0C\n", 10)), "up.csv:3: a NUL byte: not a CSV text file");
+  EXPECT_EQ(csv("id\nA\nA\n"), "up.csv:3: plant A appears twice in the file");
+  EXPECT_EQ(csv("id,id\nA,A\n"), "up.csv:1: column 'id' appears twice");
+  EXPECT_EQ(csv("id\n" + std::string(100, 'x') + "\n"), "up.csv:2: plant id '" + std::string(60, 'x') + "...' is 100 characters long (at most 64)");
+  EXPECT_EQ(csv(std::string(17 << 20, ' ')), "up.csv: 17825792 bytes is more than an import takes (16 MiB); split it");
+  std::string many = "id\n";
+  for (int i = 0; i < 200001; ++i) many += "p" + std::to_string(i) + "\n";
+  EXPECT_EQ(csv(many), "up.csv: more than 200000 lines; split it");
+}
+
 TEST(Database, AVersion2DatabaseIsMigratedKeepingItsPlants) {
   const std::string path = FreshPath("v2");
   {

@@ -13,7 +13,7 @@
 #include <random>
 
 #include "traits/io/cloud_io.hpp"
-#include "traits/io/pcd_reader.hpp"
+#include "traits/io/pcd_reader.hpp"  // LzfDecompress
 
 namespace phenorig::traits {
 namespace {
@@ -192,7 +192,7 @@ TEST_F(HostileClouds, PcdAgreesWithPclOnWhatPclWrites) {
     ASSERT_EQ(encoding == 0 ? w.writeASCII(path, pc, 9) : encoding == 1 ? w.writeBinary(path, pc) : w.writeBinaryCompressed(path, pc), 0);
     pcl::PointCloud<pcl::PointXYZRGBNormal> theirs;
     ASSERT_EQ(pcl::io::loadPCDFile(path, theirs), 0);
-    auto ours = ReadPcd(path);
+    auto ours = ReadCloud(path);
     ASSERT_TRUE(ours) << ours.error().message;
     ASSERT_EQ(ours->size(), theirs.size());
     for (size_t i = 0; i < theirs.size(); ++i) {

@@ -4,9 +4,12 @@
 // macro would rewrite an Eigen parameter name.
 #include "rig_service.hpp"
 #include "sched/schedule.hpp"
+#include "store/plant_fields.hpp"
+#include "util/printable.hpp"
 
 #include <httplib.h>
 
+#include <charconv>
 #include <condition_variable>
 #include <deque>
 #include <filesystem>
@@ -20,12 +23,32 @@ using nlohmann::json;
 
 namespace {
 
+// A JSON body that cannot fail: text from a client or a file that is not UTF-8 is replaced, not
+// thrown over.
 void Reply(httplib::Response& res, int status, const json& body) {
   res.status = status;
-  res.set_content(body.dump(2) + "\n", "application/json");
+  res.set_content(body.dump(2, ' ', false, json::error_handler_t::replace) + "\n", "application/json");
 }
 
-void SendError(httplib::Response& res, int status, const std::string& message) { Reply(res, status, {{"error", message}}); }
+// Messages quote what a client sent: one printable line, however hostile the input.
+void SendError(httplib::Response& res, int status, const std::string& message) {
+  Reply(res, status, {{"error", Printable(message, 400)}});
+}
+
+// Bodies of JSON requests; a plant import may be larger (store::kMaxImportBytes).
+constexpr size_t kMaxJsonBodyBytes = 1 << 20;
+
+// The numeric id in a route's capture `index`, or a 400 saying it is not one.
+std::optional<int64_t> PathId(const httplib::Request& req, httplib::Response& res, int index, const char* what) {
+  const std::string text = req.matches[index];
+  int64_t id = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), id);
+  if (ec != std::errc() || end != text.data() + text.size() || id <= 0) {
+    SendError(res, 400, std::string(what) + " id '" + text + "' is not a whole number from 1 to 2^63 - 1");
+    return std::nullopt;
+  }
+  return id;
+}
 
 int StatusFor(const Error& e) {
   switch (e.code) {
@@ -53,6 +76,11 @@ json ScanJson(const store::ScanRecord& s) {
 
 // A JSON body, or a 400 naming what is wrong with it.
 std::optional<json> Body(const httplib::Request& req, httplib::Response& res) {
+  if (req.body.size() > kMaxJsonBodyBytes) {
+    SendError(res, 413, "the request body is " + std::to_string(req.body.size()) + " bytes; a JSON request takes at most " +
+                            std::to_string(kMaxJsonBodyBytes));
+    return std::nullopt;
+  }
   try {
     json j = json::parse(req.body);
     if (!j.is_object()) throw json::type_error::create(302, "the body must be a JSON object", nullptr);
@@ -106,12 +134,13 @@ void InstallRoutes(httplib::Server& server, RigService& service, const std::stri
     Reply(res, 201, PlantJson(p));
   });
   server.Post("/api/plants/import", [&](const httplib::Request& req, httplib::Response& res) {
-    // The CSV goes through a file so the importer names lines the same way for files and uploads.
-    const std::string tmp = (fs::path(service.options().data_dir) / ("import-" + std::to_string(::getpid()) + ".csv")).string();
-    std::ofstream(tmp) << req.body;
-    auto n = service.db().ImportPlantsCsv(tmp);
-    fs::remove(tmp);
-    if (!n) return SendError(res, 400, n.error().message.replace(0, tmp.size(), "upload"));
+    if (req.body.size() > store::kMaxImportBytes)
+      return SendError(res, 413, "the upload is " + std::to_string(req.body.size()) + " bytes; an import takes at most " +
+                                     std::to_string(store::kMaxImportBytes >> 20) + " MiB (split it)");
+    auto plants = store::ParsePlantsCsv("upload", req.body);
+    if (!plants) return SendError(res, 400, plants.error().message);
+    auto n = service.db().ImportPlants(*plants, "upload");
+    if (!n) return SendError(res, StatusFor(n.error()), n.error().message);
     Reply(res, 201, {{"imported", *n}});
   });
 
@@ -123,7 +152,9 @@ void InstallRoutes(httplib::Server& server, RigService& service, const std::stri
     Reply(res, 200, out);
   });
   server.Get(R"(/api/scans/(\d+))", [&](const httplib::Request& req, httplib::Response& res) {
-    const int64_t id = std::stoll(req.matches[1]);
+    const auto path_id = PathId(req, res, 1, "scan");
+    if (!path_id) return;
+    const int64_t id = *path_id;
     auto scan = service.db().GetScan(id);
     if (!scan) return SendError(res, 500, scan.error().message);
     if (!*scan) return SendError(res, 404, "no scan " + std::to_string(id));
@@ -160,13 +191,17 @@ void InstallRoutes(httplib::Server& server, RigService& service, const std::stri
     Reply(res, 202, {{"id", *id}, {"state", "queued"}});
   });
   server.Post(R"(/api/scans/(\d+)/cancel)", [&](const httplib::Request& req, httplib::Response& res) {
-    const int64_t id = std::stoll(req.matches[1]);
+    const auto path_id = PathId(req, res, 1, "scan");
+    if (!path_id) return;
+    const int64_t id = *path_id;
     if (auto ok = service.CancelScan(id); !ok)
       return SendError(res, ok.error().message.rfind("no scan", 0) == 0 ? 404 : StatusFor(ok.error()), ok.error().message);
     Reply(res, 202, {{"id", id}, {"cancelling", true}});
   });
   server.Get(R"(/api/scans/(\d+)/frames/([^/]*))", [&](const httplib::Request& req, httplib::Response& res) {
-    const int64_t id = std::stoll(req.matches[1]);
+    const auto path_id = PathId(req, res, 1, "scan");
+    if (!path_id) return;
+    const int64_t id = *path_id;
     const std::string name = req.matches[2];
     if (!IsSafeName(name)) return SendError(res, 400, "frame name '" + name + "' is not a file name in the scan's images/");
     auto scan = service.db().GetScan(id);
@@ -223,8 +258,10 @@ void InstallRoutes(httplib::Server& server, RigService& service, const std::stri
     Reply(res, 201, {{"id", *id}});
   });
   server.Delete(R"(/api/schedules/(\d+))", [&](const httplib::Request& req, httplib::Response& res) {
-    if (auto ok = service.db().DeleteSchedule(std::stoll(req.matches[1])); !ok) return SendError(res, 404, ok.error().message);
-    Reply(res, 200, {{"deleted", std::stoll(req.matches[1])}});
+    const auto id = PathId(req, res, 1, "schedule");
+    if (!id) return;
+    if (auto ok = service.db().DeleteSchedule(*id); !ok) return SendError(res, 404, ok.error().message);
+    Reply(res, 200, {{"deleted", *id}});
   });
   // The barcode reader's message: this plant is on the table now.
   server.Post("/api/barcode", [&](const httplib::Request& req, httplib::Response& res) {
@@ -301,8 +338,28 @@ void InstallRoutes(httplib::Server& server, RigService& service, const std::stri
         [&service, id](bool) { service.Unsubscribe(id); });
   });
 
+  // httplib's own refusals (a body over the limit, a malformed request) and unknown routes get
+  // a JSON message of the same shape as every other error.
   server.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
-    if (res.body.empty()) SendError(res, res.status, "no such endpoint: " + req.method + " " + req.path);
+    if (!res.body.empty()) return;
+    switch (res.status) {
+      case 404: return SendError(res, 404, "no such endpoint: " + req.method + " " + req.path);
+      case 413: return SendError(res, 413, "the request body is larger than phenorigd takes");
+      case 414: return SendError(res, 414, "the request's URI is too long");
+      case 400: return SendError(res, 400, "a malformed HTTP request");
+      default: return SendError(res, res.status, "HTTP status " + std::to_string(res.status));
+    }
+  });
+  // A handler that throws is a bug of ours: say so, not "no such endpoint".
+  server.set_exception_handler([](const httplib::Request& req, httplib::Response& res, std::exception_ptr ep) {
+    std::string what = "unknown exception";
+    try {
+      std::rethrow_exception(ep);
+    } catch (const std::exception& e) {
+      what = e.what();
+    } catch (...) {
+    }
+    SendError(res, 500, "internal error in " + req.method + " " + req.path + ": " + what);
   });
 }
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "mapped_file.hpp"
 #include "pcd_reader.hpp"
 #include "ply_reader.hpp"
 #include "text_cloud.hpp"
@@ -67,18 +68,24 @@ std::string DroppedSummary(const ReadReport& r) {
   return what.empty() ? what : "dropped " + what;
 }
 
-Result<Cloud> ReadCloud(const std::string& path, const ReadOptions& options, ReadReport* report) {
-  if (!std::filesystem::exists(path)) return Fail(ErrorCode::kIo, path + ": no such file");
-  const std::string ext = Extension(path);
+Result<Cloud> ParseCloud(const std::string& name, std::string_view bytes, const ReadOptions& options, ReadReport* report) {
+  const std::string ext = Extension(name);
   Result<Cloud> cloud = Fail(ErrorCode::kInvalidArgument, "");
-  if (ext == ".ply") cloud = ReadPly(path);
-  else if (ext == ".pcd") cloud = ReadPcd(path);
-  else if (ext == ".xyz" || ext == ".csv" || ext == ".txt") cloud = ReadTextCloud(path, options.columns);
+  if (ext == ".ply") cloud = ParsePly(name, bytes);
+  else if (ext == ".pcd") cloud = ParsePcd(name, bytes);
+  else if (ext == ".xyz" || ext == ".csv" || ext == ".txt") cloud = ParseTextCloud(name, bytes, options.columns);
   else
     return Fail(ErrorCode::kInvalidArgument,
-                path + ": unknown point cloud format '" + Printable(ext) + "' (use .ply, .pcd, .xyz, .csv or .txt)");
+                name + ": unknown point cloud format '" + Printable(ext) + "' (use .ply, .pcd, .xyz, .csv or .txt)");
   if (!cloud) return cloud;
-  return Finish(path, std::move(*cloud), options, report);
+  return Finish(name, std::move(*cloud), options, report);
+}
+
+Result<Cloud> ReadCloud(const std::string& path, const ReadOptions& options, ReadReport* report) {
+  if (!std::filesystem::exists(path)) return Fail(ErrorCode::kIo, path + ": no such file");
+  auto file = MappedFile::Open(path);
+  if (!file) return tl::unexpected(file.error());
+  return ParseCloud(path, file->text(), options, report);
 }
 
 Result<void> WriteCsv(const std::string& path, const Cloud& cloud) {

@@ -8,6 +8,7 @@
 // are read by text_cloud.hpp.
 #pragma once
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "traits/cloud.hpp"
@@ -35,6 +36,9 @@ struct ReadReport {
 std::string DroppedSummary(const ReadReport& report);
 
 Result<Cloud> ReadCloud(const std::string& path, const ReadOptions& options = {}, ReadReport* report = nullptr);
+// The same for a file's bytes already in memory; the format is taken from `name`'s extension.
+Result<Cloud> ParseCloud(const std::string& name, std::string_view bytes, const ReadOptions& options = {},
+                         ReadReport* report = nullptr);
 // Binary little-endian PLY: x y z (float), nx ny nz, red green blue, then each scalar as float.
 Result<void> WritePly(const std::string& path, const Cloud& cloud);
 // CSV with a header line: x,y,z[,nx,ny,nz][,r,g,b][,scalar...]; readable back by ReadCloud.

@@ -4,7 +4,6 @@
 #include <cstring>
 #include <string_view>
 
-#include "mapped_file.hpp"
 #include "point_fields.hpp"
 #include "util/printable.hpp"
 
@@ -170,16 +169,16 @@ struct Parsed {
   }
 };
 
-bool TrailingIsSpace(const MappedFile& file, size_t from) {
+bool TrailingIsSpace(std::string_view file, size_t from) {
   for (size_t i = from; i < file.size(); ++i) {
-    const uint8_t c = file.data()[i];
+    const char c = file[i];
     if (c != ' ' && c != '\t' && c != '\r' && c != '\n') return false;
   }
   return true;
 }
 
-Result<Cloud> ReadAscii(const std::string& path, const MappedFile& file, const PcdHeader& h) {
-  const std::string_view text = file.text();
+Result<Cloud> ReadAscii(const std::string& path, std::string_view file, const PcdHeader& h) {
+  const std::string_view text = file;
   uint64_t tokens_per_point = 0;
   for (const PointField& f : h.fields) tokens_per_point += f.count;
   // Each value takes at least a character and a separator: only what the file can hold is
@@ -255,17 +254,15 @@ bool LzfDecompress(const uint8_t* in, size_t in_size, uint8_t* out, size_t out_s
   return op == out_size;
 }
 
-Result<Cloud> ReadPcd(const std::string& path) {
-  auto file = MappedFile::Open(path);
-  if (!file) return tl::unexpected(file.error());
-  auto header = ParseHeader(path, file->text());
+Result<Cloud> ParsePcd(const std::string& path, std::string_view file) {
+  auto header = ParseHeader(path, file);
   if (!header) return tl::unexpected(header.error());
   const PcdHeader& h = *header;
-  if (h.encoding == Encoding::kAscii) return ReadAscii(path, *file, h);
+  if (h.encoding == Encoding::kAscii) return ReadAscii(path, file, h);
 
   const uint64_t point_bytes = h.PointBytes();
-  const size_t left = file->size() - h.data_offset;
-  const uint8_t* data = file->data() + h.data_offset;
+  const size_t left = file.size() - h.data_offset;
+  const uint8_t* data = reinterpret_cast<const uint8_t*>(file.data()) + h.data_offset;
   std::vector<uint64_t> offset;
   for (uint64_t o = 0; const PointField& f : h.fields) offset.push_back(o), o += static_cast<uint64_t>(f.bytes) * f.count;
   if (h.encoding == Encoding::kBinary) {
@@ -273,7 +270,7 @@ Result<Cloud> ReadPcd(const std::string& path) {
       return Fail(ErrorCode::kInvalidArgument, path + ": the header declares " + std::to_string(h.points) +
                                                    " points of " + std::to_string(point_bytes) + " bytes but the file holds " +
                                                    std::to_string(left / point_bytes) + " (truncated file?)");
-    if (!TrailingIsSpace(*file, h.data_offset + h.points * point_bytes))
+    if (!TrailingIsSpace(file, h.data_offset + h.points * point_bytes))
       return Fail(ErrorCode::kInvalidArgument, path + ": " + std::to_string(left - h.points * point_bytes) +
                                                    " bytes follow the points the header declares");
     return AssembleCloud(path, h.fields, h.points, RowMajor{data, point_bytes, offset, &h.fields});

@@ -6,13 +6,15 @@
 // on the files PCL writes is a test.
 #pragma once
 #include <string>
+#include <string_view>
 
 #include "traits/cloud.hpp"
 #include "util/result.hpp"
 
 namespace phenorig::traits {
 
-Result<Cloud> ReadPcd(const std::string& path);
+// `bytes` is the whole file; messages name it `name`.
+Result<Cloud> ParsePcd(const std::string& name, std::string_view bytes);
 
 // LZF decompression (the compression of DATA binary_compressed): true only when `in` decodes to
 // exactly out_size bytes without reading or writing out of bounds.

@@ -6,7 +6,6 @@
 #include <optional>
 #include <string_view>
 
-#include "mapped_file.hpp"
 #include "ply_header.hpp"
 #include "point_fields.hpp"
 #include "util/printable.hpp"
@@ -58,11 +57,12 @@ bool IsSpace(uint8_t c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'
 
 class Reader {
  public:
-  Reader(const std::string& path, const MappedFile& file, const PlyHeader& h) : path_(path), file_(file), h_(h) {}
+  Reader(const std::string& path, std::string_view file, const PlyHeader& h)
+      : path_(path), file_(file), data_(reinterpret_cast<const uint8_t*>(file.data())), h_(h) {}
 
   Result<Cloud> Run() {
     pos_ = h_.data_offset;
-    for (size_t i = 0; i < pos_; ++i) line_ += file_.data()[i] == '\n';
+    for (size_t i = 0; i < pos_; ++i) line_ += data_[i] == '\n';
     const bool ascii = h_.format == PlyHeader::Format::kAscii;
     std::optional<Result<Cloud>> cloud;
     for (const PlyElement& e : h_.elements) {
@@ -73,7 +73,7 @@ class Reader {
     }
     if (!cloud) return Fail(ErrorCode::kInvalidArgument, path_ + ": no 'vertex' element in the PLY header");
     size_t extra = 0;
-    for (size_t i = pos_; i < file_.size(); ++i) extra += !IsSpace(file_.data()[i]);
+    for (size_t i = pos_; i < file_.size(); ++i) extra += !IsSpace(data_[i]);
     if (extra > 0)
       return Fail(ErrorCode::kInvalidArgument,
                   path_ + ": " + std::to_string(file_.size() - pos_) + " bytes follow the last element ('" +
@@ -92,7 +92,7 @@ class Reader {
     const bool swap = h_.format == PlyHeader::Format::kBinaryBigEndian;
     const size_t left = file_.size() - pos_;
     const std::vector<PointField> fields = FieldsOf(e);
-    BinaryRows rows{file_.data() + pos_, {}, 0, {}, {}, &fields, swap};
+    BinaryRows rows{data_ + pos_, {}, 0, {}, {}, &fields, swap};
     if (e.count == 0) return vertex ? AssembleCloud(path_, fields, 0, rows) : Cloud{};
     if (e.FixedSize()) {
       const uint64_t row = e.RowBytes();
@@ -120,7 +120,7 @@ class Reader {
           continue;
         }
         if (file_.size() - p < static_cast<size_t>(prop.count_bytes)) return Truncated(e, r);
-        const double n = DecodeValue(file_.data() + p, prop.count_kind, prop.count_bytes, swap);
+        const double n = DecodeValue(data_ + p, prop.count_kind, prop.count_bytes, swap);
         p += prop.count_bytes;
         if (n < 0)
           return Fail(ErrorCode::kInvalidArgument, path_ + ": element '" + Printable(e.name) + "' row " + std::to_string(r) +
@@ -137,7 +137,7 @@ class Reader {
 
   // One row per line; blank lines are skipped.
   Result<Cloud> Ascii(const PlyElement& e, bool vertex) {
-    const std::string_view text = file_.text();
+    const std::string_view text = file_;
     const std::vector<PointField> fields = FieldsOf(e);
     AsciiRows rows{{}, fields.size()};
     if (e.count == 0) return vertex ? AssembleCloud(path_, fields, 0, rows) : Cloud{};
@@ -198,7 +198,8 @@ class Reader {
   }
 
   const std::string& path_;
-  const MappedFile& file_;
+  std::string_view file_;
+  const uint8_t* data_;
   const PlyHeader& h_;
   size_t pos_ = 0;
   uint64_t line_ = 0;
@@ -206,12 +207,10 @@ class Reader {
 
 }  // namespace
 
-Result<Cloud> ReadPly(const std::string& path) {
-  auto file = MappedFile::Open(path);
-  if (!file) return tl::unexpected(file.error());
-  auto header = ParsePlyHeader(path, file->text());
+Result<Cloud> ParsePly(const std::string& name, std::string_view bytes) {
+  auto header = ParsePlyHeader(name, bytes);
   if (!header) return tl::unexpected(header.error());
-  return Reader(path, *file, *header).Run();
+  return Reader(name, bytes, *header).Run();
 }
 
 }  // namespace phenorig::traits

@@ -6,12 +6,14 @@
 // exactly as its header says or not at all. (PCL's reader is not safe on untrusted input.)
 #pragma once
 #include <string>
+#include <string_view>
 
 #include "traits/cloud.hpp"
 #include "util/result.hpp"
 
 namespace phenorig::traits {
 
-Result<Cloud> ReadPly(const std::string& path);
+// `bytes` is the whole file; messages name it `name`.
+Result<Cloud> ParsePly(const std::string& name, std::string_view bytes);
 
 }  // namespace phenorig::traits

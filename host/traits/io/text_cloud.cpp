@@ -3,7 +3,6 @@
 #include <charconv>
 #include <string_view>
 
-#include "mapped_file.hpp"
 #include "util/printable.hpp"
 
 namespace phenorig::traits {
@@ -56,10 +55,7 @@ bool IsName(std::string_view s) {
 
 }  // namespace
 
-Result<Cloud> ReadTextCloud(const std::string& path, const std::string& spec) {
-  auto file = MappedFile::Open(path);
-  if (!file) return tl::unexpected(file.error());
-  const std::string_view text = file->text();
+Result<Cloud> ParseTextCloud(const std::string& path, std::string_view text, const std::string& spec) {
   std::vector<std::string> columns;
   if (!spec.empty())
     for (std::string_view c : Split(spec)) columns.emplace_back(c);

@@ -4,6 +4,7 @@
 // 9 is x y z r g b nx ny nz.
 #pragma once
 #include <string>
+#include <string_view>
 
 #include "traits/cloud.hpp"
 #include "util/result.hpp"
@@ -11,6 +12,7 @@
 namespace phenorig::traits {
 
 // Errors name the file, the line and the column.
-Result<Cloud> ReadTextCloud(const std::string& path, const std::string& column_spec = "");
+// `text` is the whole file; messages name it `name`.
+Result<Cloud> ParseTextCloud(const std::string& name, std::string_view text, const std::string& column_spec = "");
 
 }  // namespace phenorig::traits

@@ -1,0 +1,53 @@
+// What every parser owes any input, however hostile: a result, or a refusal of one printable
+// line that names the file. One definition for the fuzz targets (which trap when it breaks) and
+// for the unit test that replays the corpus and every input that ever crashed.
+#pragma once
+#include <string_view>
+
+#include "rig/rig_file.hpp"
+#include "store/plant_fields.hpp"
+#include "traits/io/cloud_io.hpp"
+
+namespace phenorig::fuzzing {
+
+inline bool OnePrintableLine(std::string_view m) {
+  for (const char ch : m)
+    if (static_cast<unsigned char>(ch) < 0x20 || static_cast<unsigned char>(ch) >= 0x7f) return false;
+  return !m.empty();
+}
+
+// A cloud reader: `ext` is ".ply", ".pcd" or ".xyz".
+inline bool CloudContractHolds(std::string_view ext, std::string_view bytes) {
+  using namespace traits;
+  const std::string name = "fuzz" + std::string(ext);
+  auto cloud = ParseCloud(name, bytes);
+  if (!cloud) return OnePrintableLine(cloud.error().message) && cloud.error().message.rfind(name, 0) == 0;
+  if (cloud->empty()) return false;
+  if (!(cloud->rgb.empty() || cloud->rgb.size() == cloud->size())) return false;
+  if (!(cloud->normals.empty() || cloud->normals.size() == cloud->size())) return false;
+  for (const auto& [field, values] : cloud->scalars)
+    if (values.size() != cloud->size()) return false;
+  for (const auto& p : cloud->xyz)
+    if (!p.allFinite() || p.cwiseAbs().maxCoeff() > kMaxCoordinateM) return false;
+  return true;
+}
+
+inline bool RigFileContractHolds(std::string_view text) {
+  try {
+    return !rig::ParseRigFile("fuzz.toml", text).name.empty();
+  } catch (const ConfigError& e) {
+    const std::string_view m = e.what();
+    // toml++ quotes the offending text; newlines and NULs never reach the message.
+    return m.rfind("fuzz.toml", 0) == 0 && m.find('\n') == std::string_view::npos && m.find('\0') == std::string_view::npos;
+  }
+}
+
+inline bool PlantsCsvContractHolds(std::string_view text) {
+  auto plants = store::ParsePlantsCsv("upload", text);
+  if (!plants) return OnePrintableLine(plants.error().message) && plants.error().message.rfind("upload", 0) == 0;
+  for (const store::Plant& p : *plants)
+    if (!store::CheckPlant(p)) return false;
+  return true;
+}
+
+}  // namespace phenorig::fuzzing
