@@ -48,6 +48,10 @@ add_library(phenorig_recon STATIC recon/silhouette.cpp recon/space_carving.cpp r
 target_link_libraries(phenorig_recon PUBLIC phenorig_traits phenorig_rig phenorig_store opencv_core
   PRIVATE opencv_imgproc opencv_imgcodecs opencv_calib3d SQLite::SQLite3)
 
+# Jobs: what a job is and where it runs (a local child process, or Slurm).
+add_library(phenorig_jobs STATIC jobs/job_spec.cpp jobs/local_runner.cpp)
+target_link_libraries(phenorig_jobs PUBLIC phenorig_util nlohmann_json::nlohmann_json)
+
 # phenorig (the trait engine, the turntable, the daemon client) and phenorig-imaging (the image
 # commands, which phenorig execs): apart, so that a trait command does not pay for loading the
 # image libraries (app/imaging_commands.hpp).
@@ -56,8 +60,8 @@ add_library(phenorig_allocator OBJECT util/jemalloc_config.cpp)
 target_link_libraries(phenorig_allocator PUBLIC PkgConfig::JEMALLOC)
 
 add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp app/traits_command.cpp app/cloud_commands.cpp
-  app/client_commands.cpp)
-target_link_libraries(phenorig PRIVATE phenorig_allocator phenorig_rig phenorig_plc phenorig_traits PkgConfig::HTTPLIB CLI11::CLI11
+  app/client_commands.cpp app/job_command.cpp)
+target_link_libraries(phenorig PRIVATE phenorig_allocator phenorig_rig phenorig_plc phenorig_traits phenorig_jobs PkgConfig::HTTPLIB CLI11::CLI11
   nlohmann_json::nlohmann_json)
 add_executable(phenorig-imaging app/phenorig_imaging_main.cpp app/camera_command.cpp app/acquire_command.cpp
   app/recon_command.cpp app/calibrate_command.cpp)
@@ -66,10 +70,10 @@ target_link_libraries(phenorig-imaging PRIVATE phenorig_allocator phenorig_rig p
 add_dependencies(phenorig phenorig-imaging)
 
 # phenorigd: the daemon.
-add_library(phenorig_daemon STATIC app/daemon/rig_service.cpp app/daemon/http_api.cpp app/daemon/guarded_server.cpp app/daemon/barcode_reader.cpp
+add_library(phenorig_daemon STATIC app/daemon/rig_service.cpp app/daemon/http_api.cpp app/daemon/guarded_server.cpp app/daemon/recon_job.cpp app/daemon/barcode_reader.cpp
             app/daemon/barcode_decoder.cpp)
 target_include_directories(phenorig_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
-target_link_libraries(phenorig_daemon PUBLIC phenorig_acquire phenorig_recon phenorig_store phenorig_traits
+target_link_libraries(phenorig_daemon PUBLIC phenorig_acquire phenorig_recon phenorig_store phenorig_traits phenorig_jobs
   nlohmann_json::nlohmann_json Threads::Threads PkgConfig::HTTPLIB)
 add_executable(phenorigd app/phenorigd_main.cpp)
 target_link_libraries(phenorigd PRIVATE phenorig_allocator phenorig_daemon CLI11::CLI11 PkgConfig::SYSTEMD)

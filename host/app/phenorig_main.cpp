@@ -13,6 +13,7 @@
 #include "client_commands.hpp"
 #include "cloud_commands.hpp"
 #include "imaging_commands.hpp"
+#include "job_command.hpp"
 #include "traits_command.hpp"
 #include "turntable_command.hpp"
 
@@ -44,5 +45,6 @@ int main(int argc, char** argv) {
   // Listed here for the help; a command line naming one never reaches the parser (see above).
   for (const auto& c : phenorig::app::kImagingCommands) app.add_subcommand(std::string(c.name), std::string(c.description));
   phenorig::app::AddClientCommands(app, &exit_code);
+  phenorig::app::AddJobCommand(app, &exit_code);
   return phenorig::app::ParseAndRun(app, argc, argv, exit_code);
 }

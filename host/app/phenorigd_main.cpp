@@ -17,6 +17,7 @@
 
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <thread>
@@ -84,6 +85,12 @@ int main(int argc, char** argv) {
   }
   options.data_dir = data_dir;
   options.recon.reference_size_m = options.rig.reference.size_m;
+  options.recon.reference_shape = options.rig.reference.shape;
+  for (int c = 0; c < 3; ++c) options.recon.segmentation.reference_rgb[c] = options.rig.reference.colour_rgb[c];
+  // Jobs run the phenorig that sits beside this phenorigd.
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  options.phenorig = ((ec ? std::filesystem::path(argv[0]) : self).parent_path() / "phenorig").string();
 
   // Signals are taken by a thread of their own (sigwait), so no handler runs inside a scan.
   sigset_t signals;

@@ -100,6 +100,20 @@ void AddReconCommand(CLI::App& app, int* exit_code) {
                 "Photo-consistency: a surface voxel whose views correlate (NCC) less than this goes")
       ->capture_default_str();
   c->add_option("--reference-size-m", a->options.reference_size_m, "The reference sphere's diameter")->capture_default_str();
+  c->add_option(
+       "--reference-rgb",
+       [a](const CLI::results_t& r) {
+         if (r.size() != 3) return false;
+         for (int k = 0; k < 3; ++k) {
+           const double v = std::stod(r[k]);
+           if (!(v >= 0 && v <= 255)) return false;
+           a->options.segmentation.reference_rgb[k] = v;
+         }
+         return true;
+       },
+       "The reference sphere's colour R,G,B (each 0-255), as the rig file's [reference] colour_rgb (default 230,40,40)")
+      ->delimiter(',')
+      ->expected(3);
   c->add_option("--sparse", a->options.sparse,
                 "COLMAP's sparse stage with the known poses: auto (when installed), colmap (required), none")
       ->check(CLI::IsMember({"auto", "colmap", "none"}))

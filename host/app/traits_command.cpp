@@ -12,6 +12,7 @@
 #include "traits/measure/canopy_parameters.hpp"
 #include "traits/measure/platform_traits.hpp"
 #include "traits/measure/presets.hpp"
+#include "util/atomic_file.hpp"
 
 namespace phenorig::app {
 
@@ -26,11 +27,22 @@ struct TraitsArgs {
   std::string preset;
   double reference_size_m = 0;
   std::string truth;  // ground_truth.json (plant-synth, rig-sim): print it and the error alongside
+  std::string out;    // write the JSON or CSV here (atomically) instead of to standard output
 };
 
 int Fail(const std::string& message) {
   std::cerr << "phenorig traits: " << message << "\n";
   return 1;
+}
+
+// The command's JSON or CSV: to standard output, or whole to the --out file.
+int Emit(const TraitsArgs& a, const std::string& text) {
+  if (a.out.empty()) {
+    std::cout << text;
+    return 0;
+  }
+  if (auto ok = WriteFileAtomically(a.out, text); !ok) return Fail(ok.error().message);
+  return 0;
 }
 
 // Applies each --set name=value through options.Set; false (after one message) on a bad one.
@@ -120,8 +132,7 @@ int Run(const TraitsArgs& a) {
       header += ",param_" + name;
       row += "," + std::to_string(value);
     }
-    std::cout << header << "\n" << row << "\n";
-    return 0;
+    return Emit(a, header + "\n" + row + "\n");
   }
   nlohmann::ordered_json j;
   j["input"] = a.cloud;
@@ -146,8 +157,7 @@ int Run(const TraitsArgs& a) {
       j["preprocessing"].push_back({{"step", s.step}, {"points_before", s.points_before}, {"points_after", s.points_after},
                                     {"detail", s.detail}});
   }
-  std::cout << j.dump(2) << "\n";
-  return 0;
+  return Emit(a, j.dump(2) + "\n");
 }
 
 int RunPlatform(const TraitsArgs& a) {
@@ -220,6 +230,7 @@ void AddTraitsCommand(CLI::App& app, int* exit_code) {
       ->check(CLI::IsMember({"json", "csv", "table"}))
       ->capture_default_str();
   c->add_option("--truth", args->truth, "With --format table: a ground_truth.json (plant-synth, rig-sim) to compare with");
+  c->add_option("--out", args->out, "Write the JSON or CSV to this file (whole, or not at all) instead of standard output");
   c->add_option("--set", args->settings,
                 "Change a setting, name=value in metres: voxel_size_m (0.015), alpha_m (0.02), concave_alpha_m "
                 "(0.02), layer_thickness_m (0.02), concave_grid_m (0.002), alpha_grid_m (0.004)");

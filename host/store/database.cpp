@@ -44,7 +44,17 @@ const std::vector<const char*> kMigrations = {
     ALTER TABLE schedules ADD COLUMN plant_groups TEXT NOT NULL DEFAULT '';
     CREATE INDEX plants_by_group ON plants(plant_group);
     )sql",
+    // v4: a job carries its specification (what it runs, as JSON), where it was submitted (the
+    // backend and its id for the job) and the backend's last word on it.
+    R"sql(
+    ALTER TABLE jobs ADD COLUMN spec TEXT NOT NULL DEFAULT '';
+    ALTER TABLE jobs ADD COLUMN backend TEXT NOT NULL DEFAULT '';
+    ALTER TABLE jobs ADD COLUMN backend_id TEXT NOT NULL DEFAULT '';
+    ALTER TABLE jobs ADD COLUMN reason TEXT NOT NULL DEFAULT '';
+    )sql",
 };
+
+constexpr const char* kJobColumns = "id, kind, scan_id, state, attempts, error, spec, backend, backend_id, reason";
 
 const std::array<const char*, 8> kScanStates = {"queued", "waiting", "homing", "acquiring", "verifying", "stored", "failed", "cancelled"};
 const std::array<const char*, 4> kJobStates = {"queued", "running", "done", "failed"};
@@ -90,6 +100,10 @@ Job ReadJob(SQLite::Statement& q) {
     if (state == kJobStates[k]) j.state = static_cast<JobState>(k);
   j.attempts = q.getColumn(4).getInt();
   j.error = Text(q.getColumn(5));
+  j.spec = Text(q.getColumn(6));
+  j.backend = Text(q.getColumn(7));
+  j.backend_id = Text(q.getColumn(8));
+  j.reason = Text(q.getColumn(9));
   return j;
 }
 
@@ -310,14 +324,15 @@ Result<int> Database::FailInterruptedScans(const std::string& reason) {
   });
 }
 
-Result<int64_t> Database::EnqueueJob(const std::string& kind, int64_t scan_id) {
+Result<int64_t> Database::EnqueueJob(const std::string& kind, int64_t scan_id, const std::string& spec) {
   return Guard(path_ + ": queueing a " + kind + " job", [&] {
-    SQLite::Statement q(*db_, "INSERT INTO jobs (kind, scan_id, state, created_utc, updated_utc) VALUES (?, ?, 'queued', ?, ?)");
+    SQLite::Statement q(*db_, "INSERT INTO jobs (kind, scan_id, state, spec, created_utc, updated_utc) VALUES (?, ?, 'queued', ?, ?, ?)");
     const std::string now = UtcNowIso();
     q.bind(1, kind);
     q.bind(2, static_cast<int64_t>(scan_id));
-    q.bind(3, now);
+    q.bind(3, spec);
     q.bind(4, now);
+    q.bind(5, now);
     q.exec();
     return db_->getLastInsertRowid();
   });
@@ -326,7 +341,7 @@ Result<int64_t> Database::EnqueueJob(const std::string& kind, int64_t scan_id) {
 Result<std::optional<Job>> Database::ClaimJob() {
   return Guard(path_, [&]() -> std::optional<Job> {
     SQLite::Transaction t(*db_, SQLite::TransactionBehavior::IMMEDIATE);
-    SQLite::Statement q(*db_, "SELECT id, kind, scan_id, state, attempts, error FROM jobs WHERE state = 'queued' ORDER BY id LIMIT 1");
+    SQLite::Statement q(*db_, std::string("SELECT ") + kJobColumns + " FROM jobs WHERE state = 'queued' ORDER BY id LIMIT 1");
     if (!q.executeStep()) return std::nullopt;
     Job j = ReadJob(q);
     q.reset();
@@ -354,15 +369,62 @@ Result<void> Database::FinishJob(int64_t id, bool ok, const std::string& error) 
 
 Result<std::vector<Job>> Database::ListJobs() {
   return Guard(path_, [&] {
-    SQLite::Statement q(*db_, "SELECT id, kind, scan_id, state, attempts, error FROM jobs ORDER BY id");
+    SQLite::Statement q(*db_, std::string("SELECT ") + kJobColumns + " FROM jobs ORDER BY id");
     std::vector<Job> out;
     while (q.executeStep()) out.push_back(ReadJob(q));
     return out;
   });
 }
 
-Result<int> Database::RequeueInterruptedJobs() {
-  return Guard(path_, [&] { return db_->exec("UPDATE jobs SET state = 'queued' WHERE state = 'running'"); });
+Result<int> Database::RequeueInterruptedJobs(const std::string& reattaching_backend) {
+  return Guard(path_, [&] {
+    SQLite::Statement q(*db_, "UPDATE jobs SET state = 'queued', backend_id = '', reason = 'the daemon stopped while it ran' "
+                              "WHERE state = 'running' AND (backend = '' OR backend != ? OR backend_id = '')");
+    q.bind(1, reattaching_backend);
+    return q.exec();
+  });
+}
+
+Result<void> Database::SetJobSpec(int64_t id, const std::string& spec) {
+  return Guard(path_ + ": job " + std::to_string(id), [&] {
+    SQLite::Statement q(*db_, "UPDATE jobs SET spec = ?, updated_utc = ? WHERE id = ?");
+    q.bind(1, spec);
+    q.bind(2, UtcNowIso());
+    q.bind(3, static_cast<int64_t>(id));
+    q.exec();
+  });
+}
+
+Result<void> Database::SetJobSubmitted(int64_t id, const std::string& backend, const std::string& backend_id) {
+  return Guard(path_ + ": job " + std::to_string(id), [&] {
+    SQLite::Statement q(*db_, "UPDATE jobs SET backend = ?, backend_id = ?, reason = '', updated_utc = ? WHERE id = ?");
+    q.bind(1, backend);
+    q.bind(2, backend_id);
+    q.bind(3, UtcNowIso());
+    q.bind(4, static_cast<int64_t>(id));
+    q.exec();
+  });
+}
+
+Result<void> Database::SetJobReason(int64_t id, const std::string& reason) {
+  return Guard(path_ + ": job " + std::to_string(id), [&] {
+    SQLite::Statement q(*db_, "UPDATE jobs SET reason = ?, updated_utc = ? WHERE id = ?");
+    q.bind(1, reason);
+    q.bind(2, UtcNowIso());
+    q.bind(3, static_cast<int64_t>(id));
+    q.exec();
+  });
+}
+
+Result<void> Database::RequeueJob(int64_t id, const std::string& reason) {
+  return Guard(path_ + ": job " + std::to_string(id), [&]() -> void {
+    SQLite::Statement q(*db_, "UPDATE jobs SET state = 'queued', backend_id = '', reason = ?, updated_utc = ? "
+                              "WHERE id = ? AND state = 'running'");
+    q.bind(1, reason);
+    q.bind(2, UtcNowIso());
+    q.bind(3, static_cast<int64_t>(id));
+    if (q.exec() == 0) throw SQLite::Exception("not running");
+  });
 }
 
 Result<void> Database::StoreTraits(int64_t scan_id,

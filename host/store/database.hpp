@@ -42,11 +42,15 @@ const char* JobStateName(JobState state);
 
 struct Job {
   int64_t id = 0;
-  std::string kind;  // "recon", "traits"
+  std::string kind;  // "recon": reconstruct the scan and measure it
   int64_t scan_id = 0;
   JobState state = JobState::kQueued;
   int attempts = 0;
   std::string error;
+  std::string spec;        // what it runs (jobs::JobSpec as JSON), fixed when it was queued
+  std::string backend;     // where it was last submitted: "local", "slurm"
+  std::string backend_id;  // the backend's id for it (a process id, a Slurm job id)
+  std::string reason;      // the backend's last word on it (pending because ..., retried because ...)
 };
 
 struct TraitRow {
@@ -94,12 +98,18 @@ class Database {
   Result<int> FailInterruptedScans(const std::string& reason);
 
   // Jobs: a persisted queue. Claim marks the oldest queued job running and counts the attempt.
-  Result<int64_t> EnqueueJob(const std::string& kind, int64_t scan_id);
+  Result<int64_t> EnqueueJob(const std::string& kind, int64_t scan_id, const std::string& spec = "");
   Result<std::optional<Job>> ClaimJob();
+  Result<void> SetJobSpec(int64_t job_id, const std::string& spec);
+  Result<void> SetJobSubmitted(int64_t job_id, const std::string& backend, const std::string& backend_id);
+  Result<void> SetJobReason(int64_t job_id, const std::string& reason);
   Result<void> FinishJob(int64_t job_id, bool ok, const std::string& error = "");
+  // A running job back to the queue (a retry after its machine lost it).
+  Result<void> RequeueJob(int64_t job_id, const std::string& reason);
   Result<std::vector<Job>> ListJobs();
-  // After a restart: jobs left running go back to the queue. Returns how many.
-  Result<int> RequeueInterruptedJobs();
+  // After a restart: jobs left running go back to the queue, but for those submitted to
+  // `reattaching_backend` (a cluster the daemon follows again). Returns how many.
+  Result<int> RequeueInterruptedJobs(const std::string& reattaching_backend = "");
 
   // Schedules (see sched/schedule.hpp); their plants must be registered.
   Result<int64_t> AddSchedule(const sched::Schedule& schedule);

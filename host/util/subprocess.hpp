@@ -1,5 +1,7 @@
 // Runs a program with an argument vector (no shell, so no quoting or injection), its standard
 // output and error merged, each line appended to a log file and passed to a callback as it comes.
+// The program is killed when the thread that started it ends (PR_SET_PDEATHSIG), so it cannot
+// outlive a cancelled job or a killed daemon.
 #pragma once
 #include <functional>
 #include <string>

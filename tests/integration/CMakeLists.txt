@@ -60,3 +60,13 @@ target_compile_definitions(daemon_hostile_tests PRIVATE PHENORIG_BIN_DIR="${CMAK
                                                         PHENORIG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(daemon_hostile_tests phenorigd)
 gtest_discover_tests(daemon_hostile_tests TEST_PREFIX "integration." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
+
+# phenorigd's jobs as processes (SIGTERM, kill -9, restarts); rig-sim's camera takes the GVCP port.
+add_executable(daemon_jobs_tests daemon_jobs_test.cpp)
+target_link_libraries(daemon_jobs_tests PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json GTest::gtest_main)
+target_include_directories(daemon_jobs_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+target_compile_definitions(daemon_jobs_tests PRIVATE PHENORIG_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                                                     PHENORIG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(daemon_jobs_tests phenorigd phenorig rig-sim)
+gtest_discover_tests(daemon_jobs_tests TEST_PREFIX "integration." DISCOVERY_TIMEOUT 30
+                     PROPERTIES TIMEOUT 300 RESOURCE_LOCK gige_loopback)

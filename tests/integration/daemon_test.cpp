@@ -290,7 +290,11 @@ TEST(DaemonScan, AKilledDaemonFailsItsScanKeepsWhatWasStoredAndScansAgainAfterRe
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   ASSERT_EQ(job_of_second(c2).value("state", ""), "running");
   std::this_thread::sleep_for(std::chrono::milliseconds(800));  // into its silhouettes and carving
+  const std::string folder = dir + "/data/" + stored["folder"].get<std::string>();
+  EXPECT_FALSE(ProcessesMentioning(folder).empty()) << "the job runs as processes of its own";
   d->process->KillHard();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_TRUE(ProcessesMentioning(folder).empty()) << "a job process outlived the daemon killed with -9";
   d.reset();
   d.emplace(rig, dir + "/data", 18764);
   httplib::Client c3(d->url());

@@ -52,18 +52,19 @@ class ChildProcess {
     pid_ = -1;
     if (stdout_ != nullptr) fclose(stdout_), stdout_ = nullptr;
   }
-  // Sends SIGTERM, then SIGKILL if it lingers; returns the exit status.
-  int Kill() {
+  // Sends SIGTERM, then SIGKILL if it lingers past `patience_s`; returns the wait status.
+  int Kill(double patience_s = 1.0) {
     if (pid_ <= 0) return -1;
     kill(pid_, SIGTERM);
     int status = 0;
-    for (int i = 0; i < 50; ++i) {
-      if (waitpid(pid_, &status, WNOHANG) == pid_) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      if (i == 49) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(patience_s);
+    while (waitpid(pid_, &status, WNOHANG) != pid_) {
+      if (std::chrono::steady_clock::now() > deadline) {
         kill(pid_, SIGKILL);
         waitpid(pid_, &status, 0);
+        break;
       }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     pid_ = -1;
     if (stdout_ != nullptr) fclose(stdout_), stdout_ = nullptr;

@@ -7,7 +7,9 @@
 #include <nlohmann/json.hpp>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -46,7 +48,9 @@ struct Daemon {
   }
   void Start(const std::string& rig, const std::string& data, const std::vector<std::string>& extra) {
     std::vector<std::string> argv = {PHENORIG_BIN_DIR "/phenorigd", "--rig", rig, "--data", data, "--listen",
-                                     "127.0.0.1:" + std::to_string(port), "--sparse", "none"};
+                                     "127.0.0.1:" + std::to_string(port)};
+    // Without COLMAP's sparse stage unless the test asks for it: the daemon's tests are about the daemon.
+    if (std::find(extra.begin(), extra.end(), "--sparse") == extra.end()) argv.insert(argv.end(), {"--sparse", "none"});
     argv.insert(argv.end(), extra.begin(), extra.end());
     process.emplace(argv);
     httplib::Client c(url());
@@ -101,6 +105,19 @@ inline std::string WaitForScan(httplib::Client& c, int64_t id, const std::functi
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   return scan.dump();
+}
+
+// Processes whose command line names `text` (a job's scan folder, a stand-in's path).
+inline std::vector<int> ProcessesMentioning(const std::string& text) {
+  std::vector<int> out;
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(entry.path() / "cmdline", std::ios::binary);
+    std::string cmdline((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (cmdline.find(text) != std::string::npos && std::stoi(name) != getpid()) out.push_back(std::stoi(name));
+  }
+  return out;
 }
 
 inline int64_t StartScanOf(httplib::Client& c, const std::string& plant) {

@@ -171,6 +171,8 @@ TEST_F(HostileClouds, TextCloudsCutMidNumberOrHoldingBinary) {
   EXPECT_NE(Refused("cut2.xyz", lines + "0.323456 0.43").find("found 2 (the file ends mid-line"), std::string::npos);
   EXPECT_NE(Refused("nul.xyz", lines + std::string("0.1 0.2 0.3\0\n", 13)).find("a control byte (\\x00)"), std::string::npos);
   EXPECT_NE(Refused("nul.csv", std::string("x,y,z\n1,2,3\n4,\0,6\n", 19)).find(":3: a control byte"), std::string::npos);
+  // Found by fuzz_cloud_xyz: a name twice filled one field with two values a point.
+  EXPECT_NE(Refused("twice.csv", "x,q,z,y,q\n1,2,3,4,5\n").find("column 'q' appears twice (columns 2 and 5)"), std::string::npos);
 }
 
 // PCL writes each encoding; our reader gives back every field PCL reads, exactly.

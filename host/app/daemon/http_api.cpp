@@ -64,8 +64,9 @@ json PlantJson(const store::Plant& p) {
 }
 
 json JobJson(const store::Job& j) {
-  return {{"id", j.id},           {"kind", j.kind},         {"scan", j.scan_id},
-          {"state", store::JobStateName(j.state)}, {"attempts", j.attempts}, {"error", j.error}};
+  return {{"id", j.id},         {"kind", j.kind},           {"scan", j.scan_id},          {"state", store::JobStateName(j.state)},
+          {"attempts", j.attempts}, {"error", j.error},     {"backend", j.backend},       {"backend_id", j.backend_id},
+          {"reason", j.reason}};
 }
 
 json ScanJson(const store::ScanRecord& s) {

@@ -1,6 +1,8 @@
 #include "rig_service.hpp"
 
 #include <algorithm>
+#include <deque>
+#include <fstream>
 #include <filesystem>
 #include <iostream>
 
@@ -9,8 +11,8 @@
 #include "acquire/turn_acquisition.hpp"
 #include "sched/schedule.hpp"
 #include "store/scan_folder.hpp"
-#include "traits/io/cloud_io.hpp"
-#include "traits/measure/canopy_parameters.hpp"
+#include "jobs/local_runner.hpp"
+#include "recon_job.hpp"
 #include "util/atomic_file.hpp"
 
 namespace phenorig::daemon {
@@ -27,7 +29,9 @@ Result<std::unique_ptr<RigService>> RigService::Start(const ServiceOptions& opti
   // Where the last run left off: scans it was taking failed; jobs it was running run again.
   if (auto n = s->db_->FailInterruptedScans("the daemon stopped during the scan (frames taken are in its folder)"); !n)
     return tl::unexpected(n.error());
-  if (auto n = s->db_->RequeueInterruptedJobs(); !n) return tl::unexpected(n.error());
+  s->runner_ = std::make_unique<jobs::LocalRunner>(options.phenorig);
+  if (auto n = s->db_->RequeueInterruptedJobs(s->runner_->Reattaches() ? s->runner_->Name() : ""); !n)
+    return tl::unexpected(n.error());
   auto queued = s->db_->ListScans();
   if (!queued) return tl::unexpected(queued.error());
   for (const auto& scan : *queued)
@@ -336,67 +340,157 @@ void RigService::RunScan(int64_t id) {
   set_state(store::ScanState::kStored, "", static_cast<int>(verified->frames.size()));
   {
     std::lock_guard<std::mutex> db_lock(db_mutex_);
-    (void)db_->EnqueueJob("recon", id);
+    const jobs::JobSpec spec = ReconJobSpec(options_.phenorig, folder, id, options_.recon, options_.job_resources);
+    (void)db_->EnqueueJob("recon", id, spec.ToJson().dump());
   }
   wake_.notify_all();
 }
 
+// A job the loop follows: claimed, submitted, and read from its log as it goes.
+struct RigService::ActiveJob {
+  store::Job job;
+  jobs::JobSpec spec;
+  std::string backend_id;
+  size_t log_offset = 0;
+  std::string pending;  // a log line not yet ended
+};
+
 void RigService::JobLoop() {
+  std::vector<ActiveJob> active;
   for (;;) {
-    std::optional<store::Job> job;
-    {
-      std::lock_guard<std::mutex> db_lock(db_mutex_);
-      auto claimed = db_->ClaimJob();
-      if (claimed) job = *claimed;
+    while (!stopping_ && static_cast<int>(active.size()) < runner_->Slots()) {
+      auto started = StartNextJob();
+      if (!started) break;
+      active.push_back(std::move(*started));
     }
-    if (!job) {
-      std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait_for(lock, std::chrono::milliseconds(500), [&] { return stopping_.load(); });
-      if (stopping_) return;
-      continue;
+    for (auto it = active.begin(); it != active.end();) {
+      FollowLog(*it);
+      auto status = runner_->Status(it->backend_id);
+      if (status && !jobs::IsFinished(status->state)) {
+        ++it;
+        continue;
+      }
+      FinishJob(*it, status ? *status : jobs::RunStatus{jobs::RunState::kFailed, -1, status.error().message, false});
+      it = active.erase(it);
     }
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      current_job_ = job->kind + " of scan " + std::to_string(job->scan_id);
+      current_job_.clear();
+      for (const auto& a : active)
+        current_job_ += (current_job_.empty() ? "" : "; ") + a.job.kind + " of scan " + std::to_string(a.job.scan_id);
     }
-    RunJob(*job);
-    std::lock_guard<std::mutex> lock(mutex_);
-    current_job_.clear();
-    if (stopping_) return;
+    std::unique_lock<std::mutex> lock(mutex_);
+    wake_.wait_for(lock, std::chrono::milliseconds(250), [&] { return stopping_.load(); });
+    if (!stopping_) continue;
+    lock.unlock();
+    // Stopping: a local job is ended with its whole process group and stays "running" in the
+    // store, so the next start runs it again; a cluster job runs on and is followed again then.
+    if (!runner_->Reattaches())
+      for (const auto& a : active) (void)runner_->Cancel(a.backend_id);
+    return;
   }
 }
 
-void RigService::RunJob(const store::Job& job) {
-  auto finish = [&](bool ok, const std::string& error) {
-    std::lock_guard<std::mutex> db_lock(db_mutex_);
-    (void)db_->FinishJob(job.id, ok, error);
-    Emit({{"event", "job"}, {"job", job.id}, {"scan", job.scan_id}, {"kind", job.kind}, {"ok", ok}, {"error", error}});
-  };
+std::optional<RigService::ActiveJob> RigService::StartNextJob() {
+  std::optional<store::Job> job;
   store::ScanRecord scan;
   {
     std::lock_guard<std::mutex> db_lock(db_mutex_);
-    auto rec = db_->GetScan(job.scan_id);
-    if (!rec || !*rec) return finish(false, "no scan " + std::to_string(job.scan_id));
+    auto claimed = db_->ClaimJob();
+    if (!claimed || !*claimed) return std::nullopt;
+    job = **claimed;
+    auto rec = db_->GetScan(job->scan_id);
+    if (!rec || !*rec) {
+      (void)db_->FinishJob(job->id, false, "no scan " + std::to_string(job->scan_id));
+      return std::nullopt;
+    }
     scan = **rec;
   }
+  ActiveJob a{*job, {}, "", 0, ""};
   const std::string folder = (fs::path(options_.data_dir) / scan.folder).string();
-  Emit({{"event", "job"}, {"job", job.id}, {"scan", job.scan_id}, {"kind", job.kind}, {"state", "running"}});
-  auto report = recon::ReconstructScan(folder, (fs::path(folder) / "recon").string(), options_.recon,
-                                       [&](const std::string& stage, double f) {
-                                         Emit({{"event", "job_progress"}, {"job", job.id}, {"stage", stage}, {"fraction", f}});
-                                       });
-  if (!report) return finish(false, "reconstruction: " + report.error().message);
-  auto cloud = traits::ReadCloud((fs::path(folder) / "recon" / "plant.ply").string());
-  if (!cloud) return finish(false, "traits: " + cloud.error().message);
-  auto measured = traits::MeasureCanopy(*cloud);
-  if (!measured) return finish(false, "traits: " + measured.error().message);
-  std::vector<std::pair<std::string, std::pair<double, std::string>>> rows;
-  for (const auto& t : *measured)
-    if (t.computed()) rows.push_back({t.key, {t.value, t.unit}});
+  auto fail = [&](const std::string& error) -> std::optional<ActiveJob> {
+    std::lock_guard<std::mutex> db_lock(db_mutex_);
+    (void)db_->FinishJob(job->id, false, error);
+    Emit({{"event", "job"}, {"job", job->id}, {"scan", job->scan_id}, {"kind", job->kind}, {"ok", false}, {"error", error}});
+    return std::nullopt;
+  };
+  if (job->kind != "recon") return fail("unknown job kind '" + job->kind + "'");
+  // A job queued before jobs kept their specification gets one now, and keeps it.
+  if (job->spec.empty()) {
+    a.spec = ReconJobSpec(options_.phenorig, folder, scan.id, options_.recon, options_.job_resources);
+    std::lock_guard<std::mutex> db_lock(db_mutex_);
+    (void)db_->SetJobSpec(job->id, a.spec.ToJson().dump());
+  } else {
+    const auto parsed = nlohmann::json::parse(job->spec, nullptr, false);
+    auto spec = jobs::JobSpec::FromJson(parsed);
+    if (!spec) return fail("its stored specification: " + spec.error().message);
+    a.spec = *spec;
+  }
+  std::error_code ec;
+  a.log_offset = fs::exists(a.spec.log, ec) ? fs::file_size(a.spec.log, ec) : 0;
+  auto spec_file = jobs::WriteSpecFile(a.spec, (fs::path(folder) / "job.json").string());
+  if (!spec_file) return fail(spec_file.error().message);
+  auto id = runner_->Submit(a.spec, *spec_file);
+  if (!id) return fail(runner_->Name() + ": " + id.error().message);
+  a.backend_id = *id;
   {
     std::lock_guard<std::mutex> db_lock(db_mutex_);
-    if (auto ok = db_->StoreTraits(job.scan_id, rows); !ok) {
-      (void)db_->FinishJob(job.id, false, ok.error().message);
+    (void)db_->SetJobSubmitted(job->id, runner_->Name(), *id);
+  }
+  Emit({{"event", "job"}, {"job", job->id}, {"scan", job->scan_id}, {"kind", job->kind}, {"state", "running"},
+        {"backend", runner_->Name()}, {"backend_id", *id}});
+  return a;
+}
+
+// The job's new log lines: progress ("  stage  40%") becomes events.
+void RigService::FollowLog(ActiveJob& a) {
+  std::ifstream in(a.spec.log, std::ios::binary);
+  if (!in) return;
+  in.seekg(static_cast<std::streamoff>(a.log_offset));
+  std::string chunk((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  a.log_offset += chunk.size();
+  a.pending += chunk;
+  for (size_t eol; (eol = a.pending.find('\n')) != std::string::npos;) {
+    const std::string line = a.pending.substr(0, eol);
+    a.pending.erase(0, eol + 1);
+    const size_t pct = line.rfind('%'), space = line.find_last_of(' ', pct == std::string::npos ? 0 : pct);
+    if (pct == std::string::npos || pct + 1 != line.size() || space == std::string::npos || line.rfind("  ", 0) != 0) continue;
+    const std::string stage = line.substr(2, line.find_last_not_of(' ', space) - 1);
+    try {
+      const double fraction = std::stod(line.substr(space + 1, pct - space - 1)) / 100;
+      Emit({{"event", "job_progress"}, {"job", a.job.id}, {"stage", stage}, {"fraction", fraction}});
+    } catch (const std::exception&) {
+    }
+  }
+}
+
+void RigService::FinishJob(const ActiveJob& a, const jobs::RunStatus& status) {
+  const std::string folder = a.spec.workdir;
+  auto finish = [&](bool ok, const std::string& error) {
+    std::lock_guard<std::mutex> db_lock(db_mutex_);
+    (void)db_->FinishJob(a.job.id, ok, error);
+    Emit({{"event", "job"}, {"job", a.job.id}, {"scan", a.job.scan_id}, {"kind", a.job.kind}, {"ok", ok}, {"error", error},
+          {"backend", runner_->Name()}, {"backend_id", a.backend_id}});
+  };
+  if (status.state != jobs::RunState::kSucceeded) {
+    // Its last lines say why, as the job's own commands put it.
+    std::string tail;
+    if (std::ifstream in(a.spec.log); in) {
+      std::deque<std::string> last;
+      for (std::string line; std::getline(in, line);)
+        if (line.rfind("job: ", 0) == 0) last.push_back(line.substr(5)), last.size() > 2 ? last.pop_front() : void();
+      for (const auto& l : last) tail += (tail.empty() ? "" : "; ") + l;
+    }
+    return finish(false, runner_->Name() + " job " + a.backend_id + ": " + status.reason + (tail.empty() ? "" : " (" + tail + ")"));
+  }
+  auto measured = ReadJobTraits(folder);
+  if (!measured) return finish(false, "the job's results: " + measured.error().message);
+  std::vector<std::pair<std::string, std::pair<double, std::string>>> rows;
+  for (const auto& t : *measured) rows.push_back({t.name, {t.value, t.unit}});
+  {
+    std::lock_guard<std::mutex> db_lock(db_mutex_);
+    if (auto ok = db_->StoreTraits(a.job.scan_id, rows); !ok) {
+      (void)db_->FinishJob(a.job.id, false, ok.error().message);
       return;
     }
   }

@@ -8,11 +8,13 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
 #include <nlohmann/json.hpp>
 
+#include "jobs/job_runner.hpp"
 #include "recon/recon_pipeline.hpp"
 #include "rig/rig_file.hpp"
 #include "store/database.hpp"
@@ -26,6 +28,8 @@ struct ServiceOptions {
   std::string camera_id;                 // overrides the rig file's
   double schedule_tick_s = 20;           // how often schedules are checked for due slots
   double missed_after_s = 12 * 3600;     // a scheduled scan not started this long after its slot is missed
+  std::string phenorig = "phenorig";     // the CLI a job runs (beside phenorigd, as installed)
+  jobs::Resources job_resources;         // what a job asks a cluster for
 };
 
 class RigService {
@@ -61,11 +65,15 @@ class RigService {
   void ScheduleLoop();
   void JobLoop();
   void RunScan(int64_t scan_id);
-  void RunJob(const store::Job& job);
+  struct ActiveJob;
+  std::optional<ActiveJob> StartNextJob();
+  void FollowLog(ActiveJob& job);
+  void FinishJob(const ActiveJob& job, const jobs::RunStatus& status);
   void Emit(nlohmann::json event);
 
   ServiceOptions options_;
   std::unique_ptr<store::Database> db_;
+  std::unique_ptr<jobs::JobRunner> runner_;
   std::mutex db_mutex_;  // SQLiteCpp connections are not shared across threads unguarded
 
   std::mutex mutex_;

@@ -72,6 +72,11 @@ Result<Cloud> ParseTextCloud(const std::string& path, std::string_view text, con
   int ix = -1, iy = -1, iz = -1, ir = -1, ig = -1, ib = -1, inx = -1, iny = -1, inz = -1;
   std::vector<std::vector<float>*> scalar_of;  // per column, or null
   auto resolve = [&]() -> Result<void> {
+    for (size_t i = 0; i < columns.size(); ++i)
+      for (size_t k = 0; k < i; ++k)
+        if (columns[i] == columns[k] && columns[i] != "_")
+          return Fail(ErrorCode::kInvalidArgument, path + ": column '" + Printable(columns[i]) + "' appears twice (columns " +
+                                                       std::to_string(k + 1) + " and " + std::to_string(i + 1) + ")");
     ix = index_of("x"), iy = index_of("y"), iz = index_of("z");
     if (ix < 0 || iy < 0 || iz < 0)
       return Fail(ErrorCode::kInvalidArgument, path + ": the columns (" + std::to_string(columns.size()) +
