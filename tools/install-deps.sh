@@ -17,7 +17,9 @@ packages=(
   libcamera-dev                                 # Raspberry Pi class cameras (V4L2 comes with the kernel headers)
   clang libclang-rt-14-dev                      # libFuzzer and the sanitizers
   gcc-arm-none-eabi libnewlib-arm-none-eabi     # the Cortex-M image
-  mbpoll python3-pymodbus socat wrk             # peers, the RTU pty pair, the API load test
+  mbpoll python3-pymodbus python3-serial-asyncio  # Modbus peers (Debian's pymodbus 3.0 imports serial_asyncio
+                                                # without depending on it)
+  socat wrk                                     # the RTU pty pair, the API load test
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -14,19 +14,22 @@ Result<std::unique_ptr<plc::TurntableClient>> ConnectTurntable(const rig::RigFil
   return client;
 }
 
+Result<void> ApplyRigCameraSettings(camera::Camera& c, const rig::CameraOptions& o) {
+  if (auto ok = c.SetPixelFormat(o.pixel_format); !ok) return ok;
+  if (auto ok = c.SetRoi({0, 0, o.width, o.height}); !ok) return ok;
+  if (auto ok = c.SetExposureUs(o.exposure_us); !ok) return ok;
+  if (o.gain_db != 0)
+    if (auto ok = c.SetGainDb(o.gain_db); !ok) return ok;
+  return {};
+}
+
 Result<std::unique_ptr<camera::Camera>> OpenRigCamera(const rig::RigFile& rig, const std::string& id_override,
                                                      const camera::TriggerSettings& trigger) {
-  const rig::CameraOptions& o = rig.camera;
-  const std::string id = id_override.empty() ? o.id : id_override;
-  auto cam = camera::OpenCamera(o.driver, id);
+  const std::string id = id_override.empty() ? rig.camera.id : id_override;
+  auto cam = camera::OpenCamera(rig.camera.driver, id);
   if (!cam) return cam;
-  camera::Camera& c = **cam;
-  if (auto ok = c.SetPixelFormat(o.pixel_format); !ok) return tl::unexpected(ok.error());
-  if (auto ok = c.SetRoi({0, 0, o.width, o.height}); !ok) return tl::unexpected(ok.error());
-  if (auto ok = c.SetExposureUs(o.exposure_us); !ok) return tl::unexpected(ok.error());
-  if (o.gain_db != 0)
-    if (auto ok = c.SetGainDb(o.gain_db); !ok) return tl::unexpected(ok.error());
-  if (auto ok = c.SetTrigger(trigger); !ok) return tl::unexpected(ok.error());
+  if (auto ok = ApplyRigCameraSettings(**cam, rig.camera); !ok) return tl::unexpected(ok.error());
+  if (auto ok = (*cam)->SetTrigger(trigger); !ok) return tl::unexpected(ok.error());
   return cam;
 }
 

@@ -14,8 +14,13 @@ namespace phenorig::acquire {
 // watchdog, so the table stops by itself if this host goes away mid-turn.
 Result<std::unique_ptr<plc::TurntableClient>> ConnectTurntable(const rig::RigFile& rig);
 
-// Opens the camera (id_override, else [camera] id, else the first found), then sets pixel format,
-// size, exposure, gain and the trigger (the hardware line for rotation scans).
+// Sets what [camera] says of the image: pixel format, size, exposure and gain. Every command
+// that opens the rig's camera (a scan, a grab, calibration) goes through here, so a frame looks
+// the same whichever took it.
+Result<void> ApplyRigCameraSettings(camera::Camera& camera, const rig::CameraOptions& options);
+
+// Opens the camera (id_override, else [camera] id, else the first found), applies the rig's
+// settings, then the trigger (the hardware line for rotation scans).
 Result<std::unique_ptr<camera::Camera>> OpenRigCamera(const rig::RigFile& rig, const std::string& id_override,
                                                      const camera::TriggerSettings& trigger);
 

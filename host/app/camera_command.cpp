@@ -4,9 +4,11 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "imaging_commands.hpp"
 #include "acquire/frame_png.hpp"
+#include "acquire/rig_devices.hpp"
 #include "camera/open_camera.hpp"
 #include "camera/sim/sim_gige_camera.hpp"
 #include "rig/rig_file.hpp"
@@ -41,12 +43,15 @@ bool WriteImage(const std::string& path, const camera::Frame& f) {
 }
 
 // Resolves --camera / --rig into an id to open; --simulate starts the simulated camera first.
+// With --rig the camera is set up as the rig file says (format, size, exposure, gain), exactly
+// as a scan sets it.
 Result<std::unique_ptr<camera::Camera>> Open(const CameraArgs& a, std::unique_ptr<camera::SimGigECamera>& sim) {
   std::string id = a.camera, driver = a.driver;
+  std::optional<rig::RigFile> rig;
   if (!a.rig.empty()) {
-    const rig::RigFile rig = rig::LoadRigFile(a.rig);
-    driver = rig.camera.driver;
-    if (id.empty()) id = rig.camera.id;
+    rig = rig::LoadRigFile(a.rig);
+    driver = rig->camera.driver;
+    if (id.empty()) id = rig->camera.id;
   }
   if (a.simulate) {
     auto s = camera::SimGigECamera::Start("PHENORIG-SIM");
@@ -54,7 +59,10 @@ Result<std::unique_ptr<camera::Camera>> Open(const CameraArgs& a, std::unique_pt
     sim = std::move(*s);
     if (id.empty()) id = sim->device_id();
   }
-  return camera::OpenCamera(driver, id);
+  auto cam = camera::OpenCamera(driver, id);
+  if (cam && rig)
+    if (auto ok = acquire::ApplyRigCameraSettings(**cam, rig->camera); !ok) return tl::unexpected(ok.error());
+  return cam;
 }
 
 int RunList() {

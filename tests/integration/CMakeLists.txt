@@ -31,7 +31,7 @@ add_dependencies(daemon_tests phenorigd phenorig rig-sim)
 gtest_discover_tests(daemon_tests TEST_PREFIX "integration." DISCOVERY_TIMEOUT 30
                      PROPERTIES TIMEOUT 300 RESOURCE_LOCK gige_loopback)
 
-# The API load test compares two scans' timing: it runs alone, on a machine no other test loads.
+# The API load test: a scan under 200+ requests a second keeps every frame.
 add_executable(daemon_load_tests daemon_load_test.cpp)
 target_link_libraries(daemon_load_tests PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json GTest::gtest_main)
 target_include_directories(daemon_load_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
@@ -39,7 +39,7 @@ target_compile_definitions(daemon_load_tests PRIVATE PHENORIG_BIN_DIR="${CMAKE_B
                                                      PHENORIG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(daemon_load_tests phenorigd phenorig rig-sim)
 gtest_discover_tests(daemon_load_tests TEST_PREFIX "integration." DISCOVERY_TIMEOUT 30
-                     PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+                     PROPERTIES TIMEOUT 300 RESOURCE_LOCK gige_loopback)
 
 # phenorig calibrate on a board that rig-sim shows; rig-sim's camera takes the GVCP port.
 add_executable(calibration_tests calibrate_cli_test.cpp)

@@ -144,6 +144,20 @@ TEST(CameraCli, GrabWritesAFrameAndUnknownCamerasAreNamed) {
   EXPECT_STREQ(magic, "P6");
   EXPECT_EQ(w, 512);
   EXPECT_EQ(h, 512);
+  // With the rig file, the frame is the rig's: 1280x1024 RGB8, not the camera's power-up 512x512 Mono8.
+  p = popen((std::string(PHENORIG_BIN_DIR) + "/phenorig camera grab --simulate --rig " PHENORIG_SOURCE_DIR "/rigs/sim.toml --out " +
+             out + " 2>&1").c_str(), "r");
+  std::string said;  // an incomplete frame over loopback is re-triggered, with a line saying so first
+  while (std::fgets(line, sizeof line, p) != nullptr) said += line;
+  EXPECT_EQ(WEXITSTATUS(pclose(p)), 0) << said;
+  EXPECT_NE(said.find(": 1280x1024 RGB8 frame"), std::string::npos) << said;
+  f = std::fopen(out.c_str(), "rb");
+  ASSERT_NE(f, nullptr) << said;
+  EXPECT_EQ(std::fscanf(f, "%2s %d %d", magic, &w, &h), 3);
+  std::fclose(f);
+  std::remove(out.c_str());
+  EXPECT_EQ(w, 1280);
+  EXPECT_EQ(h, 1024);
   p = popen((std::string(PHENORIG_BIN_DIR) + "/phenorig camera grab --camera NOPE-1 2>&1").c_str(), "r");
   std::fgets(line, sizeof line, p);
   EXPECT_EQ(WEXITSTATUS(pclose(p)), 1);

@@ -170,7 +170,7 @@ void ExpectTheReadCodeServesTheWaitingScan(const std::string& dir, int modbus_po
 
 TEST(DaemonApi, ACodeFromTheSerialBarcodeReaderServesItsPlantsWaitingScan) {
   const std::string dir = TempDir("barcode");
-  if (std::system("command -v socat > /dev/null") != 0) GTEST_SKIP() << "socat is not installed (tools/install-deps.sh)";
+  if (std::system("command -v socat > /dev/null") != 0) FAIL() << "socat is not installed (tools/install-deps.sh installs it)";
   // A pty pair stands in for the reader's serial line: the daemon reads one end, we type at the other.
   const std::string reader = dir + "/reader", scanner = dir + "/scanner";
   testing::ChildProcess pty({"/usr/bin/socat", "pty,raw,echo=0,link=" + reader, "pty,raw,echo=0,link=" + scanner});

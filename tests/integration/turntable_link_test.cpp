@@ -26,8 +26,10 @@ std::unique_ptr<TurntableClient> ConnectOrDie(const std::string& url) {
 // Homes, turns once with `per_turn` pulses and checks each pulse against the plan. The sim runs at
 // 20x, so a 50 s turn takes 2.5 s; the tolerance is one microstep of 16000 per turn.
 void HomeAndTurn(TurntableClient& c, uint16_t per_turn) {
-  // 10 s virtual is 0.5 s real at 20x: room for a loaded CI machine between polls.
-  ASSERT_TRUE(c.SetWatchdog(10000));
+  // The watchdog stays on, as on a rig, at its longest: 60 s virtual is 3 s real at 20x. A
+  // loaded 2-core machine has starved this process for over 0.5 s between polls (the watchdog
+  // fired mid-turn at 10 s); the watchdog itself is proven in link_fault_test.cpp.
+  ASSERT_TRUE(c.SetWatchdog(60000));
   ASSERT_TRUE(c.Home()) << "home";
   auto homed = c.WaitUntilIdle(std::chrono::seconds(30), {});
   ASSERT_TRUE(homed) << homed.error().message;
@@ -107,7 +109,7 @@ TEST(TurntableTcp, WrongDeviceIsNamed) {
 }
 
 TEST(TurntableRtu, HomesAndTurnsOverASocatPtyPair) {
-  if (access("/usr/bin/socat", X_OK) != 0) GTEST_SKIP() << "socat is not installed (apt-get install socat)";
+  if (access("/usr/bin/socat", X_OK) != 0) FAIL() << "socat is not installed (tools/install-deps.sh installs it)";
   const std::string dir = std::filesystem::temp_directory_path() / ("phenorig-rtu-" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   ChildProcess socat({"/usr/bin/socat", "pty,raw,echo=0,link=" + dir + "/sim", "pty,raw,echo=0,link=" + dir + "/host"});

@@ -1,8 +1,8 @@
-# Peers: Modbus masters nobody here wrote, talking to turntable-sim. Exit 77 means the peer tool
-# is not installed, which ctest reports as skipped.
+# Peers: Modbus masters nobody here wrote, talking to turntable-sim. The install script installs
+# every peer, so a missing one fails (it never skips).
 add_test(NAME peers.mbpoll COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mbpoll_test.sh $<TARGET_FILE:turntable-sim>)
 add_test(NAME peers.pymodbus COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/pymodbus_test.py $<TARGET_FILE:turntable-sim>)
-set_tests_properties(peers.mbpoll peers.pymodbus PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
+set_tests_properties(peers.mbpoll peers.pymodbus PROPERTIES TIMEOUT 60)
 
 # Open3D reads the clouds the trait engine writes.
 add_executable(peer_tests open3d_ply_test.cpp open3d_filters_test.cpp)
@@ -13,4 +13,4 @@ gtest_discover_tests(peer_tests TEST_PREFIX "peers." DISCOVERY_TIMEOUT 30 PROPER
 # arv-tool against rig-sim's camera, from another process; one GigE test at a time on loopback.
 add_test(NAME peers.arv_tool COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/arv_tool_test.sh $<TARGET_FILE:rig-sim>
          ${CMAKE_SOURCE_DIR}/rigs/sim-camera.xml)
-set_tests_properties(peers.arv_tool PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 RESOURCE_LOCK gige_loopback)
+set_tests_properties(peers.arv_tool PROPERTIES TIMEOUT 120 RESOURCE_LOCK gige_loopback)

@@ -2,7 +2,7 @@
 # arv-tool-0.8, a GigE Vision client nobody here wrote, finds rig-sim's camera on loopback from
 # another process and reads its features, including the simulated trigger line.
 set -u
-command -v arv-tool-0.8 > /dev/null || { echo "SKIP: arv-tool-0.8 not installed (apt-get install aravis-tools-cli)"; exit 77; }
+command -v arv-tool-0.8 > /dev/null || { echo "FAIL: arv-tool-0.8 is not installed (tools/install-deps.sh installs aravis-tools-cli)"; exit 1; }
 rig_sim=$1 xml=$2
 work=$(mktemp -d)
 port=$((20000 + RANDOM % 20000))

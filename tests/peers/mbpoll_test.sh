@@ -3,7 +3,7 @@
 # a speed write read back, a move started and seen to finish, and exceptions 2 and 3.
 # mbpoll needs -1 to poll once and exit; -0 makes references zero-based like REGISTERS.md.
 set -u
-command -v mbpoll > /dev/null || { echo "SKIP: mbpoll not installed (apt-get install mbpoll)"; exit 77; }
+command -v mbpoll > /dev/null || { echo "FAIL: mbpoll is not installed (tools/install-deps.sh installs it)"; exit 1; }
 . "$(dirname "$0")/sim_harness.sh"
 start_sim "$1" --time-scale 10
 # Usage: mb OPTIONS [-- VALUES TO WRITE]; the host goes between them, as mbpoll wants.

@@ -20,7 +20,7 @@ std::string Python(const std::string& code) { return phenorig::testing::Shell("/
 class Open3dFilters : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (Python("import open3d").find("Error") != std::string::npos) GTEST_SKIP() << "python3-open3d is not installed";
+    if (Python("import open3d").find("Error") != std::string::npos) FAIL() << "python3-open3d cannot be imported by /usr/bin/python3 (tools/install-deps.sh installs it)";
     // Three leaf-like blobs, a stem, and scattered noise: 30k points.
     std::mt19937 rng(21);
     std::normal_distribution<float> g;

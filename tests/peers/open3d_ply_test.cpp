@@ -16,7 +16,7 @@ std::string Shell(const std::string& command) { return phenorig::testing::Shell(
 
 TEST(Open3dPeer, ReadsOurBinaryPly) {
   if (Shell("/usr/bin/python3 -c 'import open3d'").find("Error") != std::string::npos)
-    GTEST_SKIP() << "python3-open3d is not installed";
+    FAIL() << "python3-open3d cannot be imported by /usr/bin/python3 (tools/install-deps.sh installs it)";
   Cloud c;
   for (int i = 0; i < 500; ++i) {
     c.xyz.emplace_back(i * 0.002f, 0.5f, 0.25f);

@@ -6,11 +6,14 @@ import subprocess
 import sys
 import time
 
+# The install script installs pymodbus with what it imports (Debian's 3.0 needs serial_asyncio,
+# which it does not depend on): an import error is a broken install, and fails.
 try:
     from pymodbus.client import ModbusTcpClient
-except ImportError:
-    print("SKIP: pymodbus not installed (apt-get install python3-pymodbus; run with /usr/bin/python3)")
-    sys.exit(77)
+except ImportError as e:
+    print("FAIL: pymodbus cannot be imported by /usr/bin/python3 (tools/install-deps.sh installs "
+          "python3-pymodbus and python3-serial-asyncio):", e)
+    sys.exit(1)
 
 sim = subprocess.Popen([sys.argv[1], "--modbus-tcp", "127.0.0.1:0", "--time-scale", "10"],
                        stdout=subprocess.PIPE, text=True)

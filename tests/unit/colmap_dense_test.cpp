@@ -31,7 +31,7 @@ TEST(ColmapDense, TheBannerSaysWhichBuild) {
 
 TEST(ColmapDense, TheInstalledColmapIsAsked) {
   const auto colmap = FindColmap();
-  if (!colmap) GTEST_SKIP() << "COLMAP is not installed (tools/install-deps.sh)";
+  if (!colmap) FAIL() << "COLMAP is not installed (tools/install-deps.sh installs it)";
   auto cuda = ColmapHasCuda(*colmap, testing::TempDir() + "/colmap_banner.log");
   ASSERT_TRUE(cuda) << cuda.error().message;
   EXPECT_FALSE(*cuda) << "Debian builds COLMAP without CUDA";

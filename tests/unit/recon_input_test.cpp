@@ -111,7 +111,7 @@ TEST(ReconInput, WithoutColmapTheSparseStageIsSkippedAndSaidSo) {
 // COLMAP's dense stereo needs CUDA; Debian's COLMAP has none. Asking for it must say so before
 // any work, in the CLI's message and in recon.json.
 TEST(ReconInput, DenseStereoWithACOLMAPWithoutCudaIsRefusedWithTheReason) {
-  if (!FindColmap()) GTEST_SKIP() << "COLMAP is not installed (tools/install-deps.sh)";
+  if (!FindColmap()) FAIL() << "COLMAP is not installed (tools/install-deps.sh installs it)";
   const std::string dir = BlankScan("densenocuda");
   ReconOptions o;
   o.dense = "colmap";

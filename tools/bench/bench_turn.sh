@@ -3,8 +3,10 @@
 # phenorigd on rig-sim in real time (time scale 1), against the table's own time for a turn
 # (60 s / rpm = 50 s; the peer, exact by construction). Prints the turn (rotation start to the
 # last frame, re-shots included) and the whole scan (request to stored: turn, frame writing and
-# verification; the table is homed before) as ratios to it. The issue's goal: at most 1.05.
-#   bench_turn.sh [build-dir]     (about 70 s; needs the build: tools/build.sh rig-sim phenorig phenorigd)
+# verification; the table is homed before) as ratios to it (goal: at most 1.05). Then the same
+# scan again under 200+ API requests a second (wrk, tests/integration/data/api_load.lua), and
+# the loaded turn's ratio to the unloaded one (goal: within 2 %).
+#   bench_turn.sh [build-dir]     (about 2.5 min; needs the build: tools/build.sh rig-sim phenorig phenorigd)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 BUILD=${1:-build}
@@ -32,29 +34,49 @@ pids+=($!)
 for _ in $(seq 100); do PHENORIG_URL=$url "$BUILD/bin/phenorig" status > /dev/null 2>&1 && break; sleep 0.1; done
 PHENORIG_URL=$url "$BUILD/bin/phenorig" plants add bench-1 --stage V5 > /dev/null
 
-echo "scanning: 36 frames at $rpm rpm in real time"
-start=$(date +%s.%N)
-id=$(curl -sf -X POST -d '{"plant": "bench-1"}' "$url/api/scans" | $PY -c 'import json,sys; print(json.load(sys.stdin)["id"])')
-state=queued
-while [ "$state" != stored ] && [ "$state" != failed ]; do
-  sleep 0.05
-  state=$(curl -sf "$url/api/scans/$id" | $PY -c 'import json,sys; print(json.load(sys.stdin)["state"])')
-done
-end=$(date +%s.%N)
-[ "$state" = stored ] || { echo "the scan failed:"; curl -s "$url/api/scans/$id"; exit 1; }
-folder=$(curl -sf "$url/api/scans/$id" | $PY -c 'import json,sys; print(json.load(sys.stdin)["folder"])')
+# One scan through the API; prints "SECONDS FOLDER" (request to stored).
+scan() {
+  local start end id state folder
+  start=$(date +%s.%N)
+  id=$(curl -sf -X POST -d '{"plant": "bench-1"}' "$url/api/scans" | $PY -c 'import json,sys; print(json.load(sys.stdin)["id"])')
+  state=queued
+  while [ "$state" != stored ] && [ "$state" != failed ]; do
+    sleep 0.05
+    state=$(curl -sf "$url/api/scans/$id" | $PY -c 'import json,sys; print(json.load(sys.stdin)["state"])')
+  done
+  end=$(date +%s.%N)
+  [ "$state" = stored ] || { echo "the scan failed:" >&2; curl -s "$url/api/scans/$id" >&2; exit 1; }
+  folder=$(curl -sf "$url/api/scans/$id" | $PY -c 'import json,sys; print(json.load(sys.stdin)["folder"])')
+  echo "$($PY -c "print($end - $start)") $work/data/$folder"
+}
 
-$PY - "$work/data/$folder/scan.json" "$rpm" "$start" "$end" <<'PY'
-import json, sys
-scan = json.load(open(sys.argv[1]))
-rpm, start, end = float(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
+echo "scanning: 36 frames at $rpm rpm in real time"
+read -r quiet_s quiet_folder < <(scan)
+echo "scanning again under API load (wrk: 5 connections, a request each 20 ms)"
+wrk -t1 -c5 -d75s -s tests/integration/data/api_load.lua "$url" > "$work/wrk.log" 2>&1 &
+wrk_pid=$!
+pids+=($wrk_pid)
+sleep 1
+read -r loaded_s loaded_folder < <(scan)
+kill -INT "$wrk_pid" 2> /dev/null || true
+wait "$wrk_pid" 2> /dev/null || true
+
+$PY - "$rpm" "$quiet_folder/scan.json" "$quiet_s" "$loaded_folder/scan.json" "$loaded_s" "$work/wrk.log" <<'PY'
+import json, re, sys
+rpm = float(sys.argv[1])
 table = 60.0 / rpm
-turn = scan["timings_s"]["turn"] + scan["timings_s"]["reshoot"]
-log = scan["trigger_log"]
-pairing = scan["pairing"]
-pulses = (log[-1]["time_us"] - log[0]["time_us"]) * 1e-6 if len(log) > 1 else 0.0
-print(f"table's own turn (60 s / {rpm:g} rpm):   {table:6.2f} s   (peer)")
-print(f"first to last trigger (controller clock): {pulses:6.2f} s")
-print(f"turn, rotation start to last frame:  {turn:6.2f} s   ratio {turn / table:.3f}  (re-shot: {pairing['reshot']}, incomplete frames: {pairing.get('incomplete_frames', 0)})")
-print(f"scan, request to stored:             {end - start:6.2f} s   ratio {(end - start) / table:.3f}  (goal: at most 1.05)")
+def report(name, path, seconds):
+    scan = json.load(open(path))
+    turn = scan["timings_s"]["turn"] + scan["timings_s"]["reshoot"]
+    pairing = scan["pairing"]
+    print(f"{name}: turn {turn:6.2f} s (ratio to the table's {table:.2f} s: {turn / table:.3f}; re-shot {pairing['reshot']}, "
+          f"incomplete {pairing.get('incomplete_frames', 0)}), request to stored {seconds:6.2f} s (ratio {seconds / table:.3f}; goal 1.05)")
+    return turn
+quiet = report("unloaded   ", sys.argv[2], float(sys.argv[3]))
+loaded = report("under load ", sys.argv[4], float(sys.argv[5]))
+m = re.search(r"requests=(\d+) duration_us=(\d+) status_errors=(\d+) socket_errors=(\d+)", open(sys.argv[6]).read())
+if m:
+    n, us, status, sock = map(int, m.groups())
+    print(f"API load: {n / (us * 1e-6):.0f} requests/s, {status} error responses, {sock} socket errors")
+print(f"loaded turn / unloaded turn: {loaded / quiet:.3f}  (goal: within 2 %)")
 PY
