@@ -21,7 +21,7 @@ add_library(phenorig_traits STATIC traits/cloud.cpp traits/io/cloud_io.cpp trait
 target_include_directories(phenorig_traits PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PCL_INCLUDE_DIRS})
 find_package(Threads REQUIRED)
 target_link_libraries(phenorig_traits PUBLIC phenorig_util Eigen3::Eigen Threads::Threads
-  PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES} CGAL::CGAL)
+  PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES} CGAL::CGAL qhull_r)
 
 
 # Cameras: the Aravis driver (GigE Vision, USB3 Vision) and the simulated GigE camera.

@@ -137,33 +137,55 @@ TEST(CanopyParameters, SettingsAreCheckedAndEchoed) {
 }  // namespace
 }  // namespace phenorig::traits
 
-// Cross-check with an implementation that is not CGAL: qhull through PCL's ConvexHull.
-#include <pcl/point_types.h>
-#include <pcl/surface/convex_hull.h>
+// Cross-checks: our 3D hull (Qhull) against CGAL's convex_hull_3, and the minimum box of a
+// large hull (searched on its directional extremes) against CGAL's box on every vertex.
+#include "traits/measure/cgal_geometry.hpp"
 
 namespace phenorig::traits {
 namespace {
 
-TEST(CanopyParameters, ConvexHullAgreesWithQhull) {
+TEST(CanopyParameters, ConvexHullAgreesWithCgal) {
   std::mt19937 rng(11);
   std::normal_distribution<double> g(0, 0.05);
   Cloud c;
-  auto pc = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  std::vector<Eigen::Vector3d> points;
   for (int i = 0; i < 5000; ++i) {
     const Eigen::Vector3f p(static_cast<float>(g(rng)), static_cast<float>(2 * g(rng)), static_cast<float>(std::abs(3 * g(rng))));
     c.xyz.push_back(p);
-    pc->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+    points.push_back(p.cast<double>());
   }
-  pcl::ConvexHull<pcl::PointXYZ> qhull;
-  qhull.setInputCloud(pc);
-  qhull.setComputeAreaVolume(true);
-  qhull.setDimension(3);
-  pcl::PointCloud<pcl::PointXYZ> hull_points;
-  qhull.reconstruct(hull_points);
+  const ConvexHull cgal = ConvexHull3dCgal(points);
   const Values v = Measure(c);
-  // Both are exact hulls of the same float points: they agree to rounding.
-  EXPECT_NEAR(v.at("convex_hull_volume_m3"), qhull.getTotalVolume(), qhull.getTotalVolume() * 1e-6);
-  EXPECT_NEAR(v.at("convex_hull_area_m2"), qhull.getTotalArea(), qhull.getTotalArea() * 1e-6);
+  // Both are exact hulls of the same float points; Qhull merges facets that its rounding cannot
+  // tell from coplanar (4e-9 relative here), so they agree to 1e-6.
+  EXPECT_NEAR(v.at("convex_hull_volume_m3"), cgal.measures.volume_m3, cgal.measures.volume_m3 * 1e-6);
+  EXPECT_NEAR(v.at("convex_hull_area_m2"), cgal.measures.area_m2, cgal.measures.area_m2 * 1e-6);
+  const ConvexHull ours = ConvexHull3d(points, SpanOf(points));
+  EXPECT_EQ(ours.vertices.size(), cgal.vertices.size());
+}
+
+// A dense shell puts thousands of points on the hull, where CGAL's box search is slow: the box
+// is then searched on the vertices extreme in 2000 directions and widened to hold all of them.
+// Against the search on every vertex: within 0.5 % in volume (the goal), and it holds every point.
+TEST(CanopyParameters, TheMinimumBoxOfALargeHullIsWithinHalfAPercentOfTheFullSearch) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g(0, 1);
+  for (const Eigen::Vector3d axes : {Eigen::Vector3d(0.3, 0.2, 0.12), Eigen::Vector3d(0.25, 0.25, 0.25)}) {
+    std::vector<Eigen::Vector3d> shell;
+    for (int i = 0; i < 6000; ++i) {  // an ellipsoid's surface, every point a hull vertex
+      Eigen::Vector3d u(g(rng), g(rng), g(rng));
+      shell.push_back(u.normalized().cwiseProduct(axes));
+    }
+    const auto volume = [](const std::array<Eigen::Vector3d, 3>& e) { return e[0].norm() * e[1].norm() * e[2].norm(); };
+    const auto full = MinimumBoundingBox(shell, shell.size());
+    const auto reduced = MinimumBoundingBox(shell, 500);
+    EXPECT_NEAR(volume(reduced) / volume(full), 1.0, 0.005) << axes.transpose();
+    for (const auto& e : reduced) {  // every point's extent along each edge fits the edge's length
+      double lo = 1e9, hi = -1e9;
+      for (const auto& p : shell) lo = std::min(lo, p.dot(e.normalized())), hi = std::max(hi, p.dot(e.normalized()));
+      EXPECT_LE(hi - lo, e.norm() + 1e-9);
+    }
+  }
 }
 
 }  // namespace

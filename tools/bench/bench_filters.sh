@@ -71,9 +71,22 @@ line "voxel 1cm" "$(secs "$us")" "$(secs "$them")" "$(secs "$pcl")"
 "$bin/plant-synth" --species soybean --stage R6 --seed 2 --density 12000000 --out "$work/big" > /dev/null
 "$bin/plant-synth" --species soybean --stage R6 --seed 2 --density 1200000 --out "$work/small" > /dev/null
 echo
-for size in big small; do
+# A dense canopy shell (a dome of 1M points, 3 mm thick), the shape whose hull and minimum box
+# cost the most: most points near the hull.
+/usr/bin/python3 - "$work/dome/plant.ply" <<'PY'
+import numpy as np, os, sys
+rng = np.random.default_rng(1)
+n = 1000000
+u = rng.normal(size=(n, 3)); u /= np.linalg.norm(u, axis=1)[:, None]; u[:, 2] = np.abs(u[:, 2])
+p = (u * (0.3 + rng.normal(scale=0.003, size=n))[:, None]).astype(np.float32)
+os.makedirs(os.path.dirname(sys.argv[1]), exist_ok=True)
+with open(sys.argv[1], "wb") as f:
+    f.write(f"ply\nformat binary_little_endian 1.0\nelement vertex {n}\nproperty float x\nproperty float y\nproperty float z\nend_header\n".encode())
+    f.write(p.tobytes())
+PY
+for size in big small dome; do
   n=$(head -c 400 "$work/$size/plant.ply" | sed -n 's/^element vertex //p')
   r=$(run "$bin/phenorig" traits "$work/$size/plant.ply")
-  printf 'canopy parameters, %8s points: %6.2f s, peak %5d MB (goal: %s)\n' "$n" "$(secs "$r")" \
-    "$(( $(echo "$r" | awk '{ print $2 }') / 1024 ))" "$([ "$size" = big ] && echo '< 5 s' || echo '< 0.5 s')"
+  printf 'canopy parameters, %-6s %8s points: %6.2f s, peak %5d MB (goal: %s)\n' "$size" "$n" "$(secs "$r")" \
+    "$(( $(echo "$r" | awk '{ print $2 }') / 1024 ))" "$([ "$size" = small ] && echo '< 0.5 s' || echo '< 5 s')"
 done

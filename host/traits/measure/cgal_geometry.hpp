@@ -42,6 +42,9 @@ struct ConvexHull {
   std::vector<Eigen::Vector3d> vertices;
 };
 ConvexHull ConvexHull3d(const std::vector<Eigen::Vector3d>& points, const AffineSpan& span);
+// CGAL's convex_hull_3 alone (the fallback above, and the cross-check of the tests); the points
+// must span three dimensions.
+ConvexHull ConvexHull3dCgal(const std::vector<Eigen::Vector3d>& points);
 
 struct AlphaShape3d {
   double volume_m3 = 0;

@@ -11,6 +11,7 @@
 #include <unordered_set>
 
 #include "cgal_geometry.hpp"
+#include "util/parallel.hpp"
 
 namespace phenorig::traits {
 
@@ -22,18 +23,19 @@ namespace {
 // so these vertices miss the true extreme by at most the hull's radius times (1 - cos theta):
 // under 0.1 % of the extent for n = 2000.
 std::vector<Eigen::Vector3d> DirectionalExtremes(const std::vector<Eigen::Vector3d>& vertices, size_t n) {
-  std::unordered_set<size_t> chosen;
+  std::vector<size_t> best(n, 0);
   const double golden = M_PI * (3 - std::sqrt(5.0));
-  for (size_t k = 0; k < n; ++k) {
-    const double z = 1 - (2 * static_cast<double>(k) + 1) / static_cast<double>(n);
-    const double r = std::sqrt(1 - z * z), phi = golden * static_cast<double>(k);
-    const Eigen::Vector3d d(r * std::cos(phi), r * std::sin(phi), z);
-    size_t best = 0;
-    double best_dot = -std::numeric_limits<double>::infinity();
-    for (size_t i = 0; i < vertices.size(); ++i)
-      if (const double t = vertices[i].dot(d); t > best_dot) best_dot = t, best = i;
-    chosen.insert(best);
-  }
+  ParallelDynamic(n, 64, [&](size_t begin, size_t end) {
+    for (size_t k = begin; k < end; ++k) {
+      const double z = 1 - (2 * static_cast<double>(k) + 1) / static_cast<double>(n);
+      const double r = std::sqrt(1 - z * z), phi = golden * static_cast<double>(k);
+      const Eigen::Vector3d d(r * std::cos(phi), r * std::sin(phi), z);
+      double best_dot = -std::numeric_limits<double>::infinity();
+      for (size_t i = 0; i < vertices.size(); ++i)
+        if (const double t = vertices[i].dot(d); t > best_dot) best_dot = t, best[k] = i;
+    }
+  });
+  const std::unordered_set<size_t> chosen(best.begin(), best.end());
   std::vector<Eigen::Vector3d> out;
   out.reserve(chosen.size());
   for (size_t i : chosen) out.push_back(vertices[i]);
