@@ -244,7 +244,7 @@ void AddCloudCommands(CLI::App& app, int* exit_code) {
   radius->add_option("--min-neighbours", a->min_neighbours, "Other points needed within it")->capture_default_str();
   bind(radius, "filter radius", [](Cloud& c, const Args& x) { return KeepMask(c, traits::RadiusOutliers(c, x.radius, x.min_neighbours), "radius"); }, true);
 
-  CLI::App* plane = filter->add_subcommand("plane-fit", "Plane-fit outlier removal (seed 000): distance to the plane of the k "
+  CLI::App* plane = filter->add_subcommand("plane-fit", "Plane-fit outlier removal (Herrero-Huerta et al. 2020): distance to the plane of the k "
                                                         "nearest points beyond mu + std_ratio * sigma");
   plane->add_option("--k", a->k, "Neighbours in each plane fit")->capture_default_str();
   plane->add_option("--std-ratio", a->plane_std_ratio, "Threshold in standard deviations (the paper: 3)")->capture_default_str();

@@ -204,7 +204,7 @@ int RunPlatform(const TraitsArgs& a) {
 
 void AddPlatformCommand(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<TraitsArgs>();
-  CLI::App* c = app.add_subcommand("platform", "Sensor-platform traits per sub-plot (LeasyScan / PlantEye clouds, seed 003)");
+  CLI::App* c = app.add_subcommand("platform", "Sensor-platform traits per sub-plot (LeasyScan / PlantEye clouds; Shreeshan et al. 2020)");
   c->add_option("cloud", args->cloud, "Point cloud: .ply (PlantEye's x y z intensity xpos profile too), .pcd, .xyz, .csv")->required();
   c->add_option("--format", args->format, "Output format")->check(CLI::IsMember({"json", "csv"}))->capture_default_str();
   c->add_option("--set", args->settings,

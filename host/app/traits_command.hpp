@@ -6,7 +6,7 @@
 namespace phenorig::app {
 
 void AddTraitsCommand(CLI::App& app, int* exit_code);
-// `phenorig platform CLOUD`: sensor-platform traits per sub-plot (seed 003).
+// `phenorig platform CLOUD`: sensor-platform traits per sub-plot (Shreeshan et al. 2020).
 void AddPlatformCommand(CLI::App& app, int* exit_code);
 
 }  // namespace phenorig::app

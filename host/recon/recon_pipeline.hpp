@@ -26,7 +26,8 @@ struct ReconOptions {
   // The plant is one piece: pieces farther than this from it are strays (noise held up by
   // speckles on a dark backdrop), and go.
   double max_stray_gap_m = 0.02;
-  // Reference vs calibrated scale beyond this: a warning (the 1 %). The sphere spans
+  // Reference vs calibrated scale beyond this: a warning (1 %, a tenth of the 10 % a weekly
+  // growth increment can be, so a scale error never passes for growth). The sphere spans
   // some 46 pixels at 1280x1024; its limb, fitted to a few hundredths of a pixel along rays,
   // gives its size to about 0.2 %.
   double scale_warning = 0.01;

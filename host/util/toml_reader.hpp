@@ -19,7 +19,7 @@ class node;
 
 namespace phenorig {
 
-// Thrown while loading configuration only (DESIGN.md: the host throws only there).
+// Thrown while loading configuration only: the host returns Result<T> everywhere else.
 // Its message is one line: control characters a file quoted into it are shown as \xNN.
 class ConfigError : public std::runtime_error {
  public:

@@ -1,7 +1,7 @@
 // Reconstruction from photographs with no turntable record, on renders made harder the way real
 // photographs are: a dark backdrop, sensor noise, defocus blur, vignetting and an exposure that
 // changes from frame to frame. Structure from motion must register at least 90 % of the frames
-// (the figure); given the cameras' approximate positions the model is aligned to them,
+// (fewer leave gaps in the ring that carving cannot close); given the cameras' approximate positions the model is aligned to them,
 // carved and measured against the plant's ground truth.
 #include <gtest/gtest.h>
 
@@ -61,7 +61,7 @@ TEST(PhotosToTraits, HarderPhotographsWithApproximatePositionsGiveAMetricPlant) 
   auto report = recon::ReconstructImages(p.dir + "/images", out, p.dir + "/positions.txt", Options());
   ASSERT_TRUE(report) << report.error().message;
   const auto& r = *report;
-  EXPECT_GE(r["images_registered"].get<int>(), 0.9 * 24) << "the issue's 90 % of the frames";
+  EXPECT_GE(r["images_registered"].get<int>(), 0.9 * 24) << "90 % of the frames: fewer leave gaps in the ring";
   // The given positions are exact here: the aligned cameras must sit within 2 mm of them (COLMAP
   // reaches well under 1 mm; 2 mm is 0.15 % of the 1.4 m camera distance).
   EXPECT_LT(r["alignment"]["rms_m"].get<double>(), 0.002);

@@ -94,8 +94,9 @@ TEST(ScanToTraits, ASoybeanScannedReconstructedAndMeasuredMatchesItsGroundTruth)
     return 0.0;
   };
 
-  // Tolerances, and why (1280x1024 at 1.4 m: 0.93 mm per pixel at the axis; 2 mm voxels): the
-  // issue's 2 mm on height and width, and 3 % on the hull's volume and projected areas.
+  // Tolerances, and why (1280x1024 at 1.4 m: 0.93 mm per pixel at the axis; 2 mm voxels): 2 mm
+  // on height and width (a voxel, about two pixels), and 3 % on the hull's volume and projected
+  // areas (a voxel's excess over the outline of a plant this size).
   // - height: photo-consistency carving takes the silhouettes' lens off the topmost leaflets
   //   (it rose 6.5 mm above them); what is left is the voxel's quantisation, 1 mm either way.
   //   Seen: +0.5 mm.
@@ -105,7 +106,7 @@ TEST(ScanToTraits, ASoybeanScannedReconstructedAndMeasuredMatchesItsGroundTruth)
   //   within 0.5 %.
   // - scale: the reference sphere's size from its limb in every view (a sub-pixel edge along
   //   72 rays), against the calibration; it spans 46 px and its limb is found to about 0.05 px:
-  //   seen 0.22 %; the 0.5 %.
+  //   seen 0.22 %; allowed 0.5 % (ten limb fits' worth of error).
   auto near_m = [&](const char* key, double tol_m) {
     EXPECT_NEAR(value(key), truth[key].get<double>(), tol_m) << key;
     std::printf("%s: %+.2f mm\n", key, 1000 * (value(key) - truth[key].get<double>()));

@@ -47,7 +47,7 @@ TEST(DaemonLoad, TwoHundredRequestsASecondDuringAScanGetNoErrorsAndCostItNoFrame
   std::cout << summary << " rate=" << rate << "/s\n";
   EXPECT_EQ(status_errors, 0) << "no 4xx or 5xx to well-formed requests";
   EXPECT_EQ(socket_errors, 0);
-  EXPECT_GE(rate, 200.0) << "the load the issue asks for";
+  EXPECT_GE(rate, 200.0) << "the load of a dashboard polling every endpoint from several browsers";
 
   ASSERT_EQ(loaded["state"], "stored") << loaded;
   const json record = Record(dir + "/data", loaded);

@@ -1,4 +1,4 @@
-// Point-cloud I/O: each PLY flavour and PCD encoding the issue lists, round trips, and each kind
+// Point-cloud I/O: each PLY flavour and PCD encoding a scanner writes, round trips, and each kind
 // of bad input with its message.
 #include <gtest/gtest.h>
 #include <pcl/io/pcd_io.h>

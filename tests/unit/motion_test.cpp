@@ -1,5 +1,6 @@
 // The trapezoidal profile in whole microsteps. Tolerances are the ones a step count allows:
-// positions exact, speeds within the 0.5% the issue asks for in the cruise phase.
+// positions exact, speeds within 0.5 % in the cruise phase (the trigger spacing a
+// 36-frame turn needs to keep each frame within a tenth of a degree of its angle).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Preprocessing steps of TRAITS.md section 1 on clouds with known answers.
+// Preprocessing steps (host/traits/METHODS.md section 1) on clouds with known answers.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -41,7 +41,7 @@ Cloud Coloured(std::vector<std::array<uint8_t, 3>> colours) {
 
 TEST(Colour, RangesAndHueWrap) {
   const Cloud c = Coloured({{40, 150, 30}, {90, 110, 80}, {250, 10, 20}, {200, 10, 180}});
-  // The green band of seed 000: G above 115 of 255 is vegetation.
+  // The green band of Herrero-Huerta et al. 2020: G above 115 of 255 is vegetation.
   ColourRange green{ColourSpace::kRgb, {0, 116.0 / 255, 0}, {1, 1, 1}};
   EXPECT_EQ(*InColourRange(c, green), (std::vector<bool>{true, false, false, false}));
   // Reds through the wrap of hue: 0.95 .. 0.05.

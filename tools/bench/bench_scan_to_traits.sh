@@ -4,7 +4,7 @@
 # the plant crop, then the 24 canopy parameters. The peer, measured in the same run on the same
 # frames: COLMAP's own way without poses (all-pairs matching and the incremental mapper, as
 # `phenorig recon --images` runs it), the usual route when a rig's poses are not used. The
-# issue's goal is 5 minutes on 2 cores; the soybean rig paper needed about 22 minutes for 36.
+# goal is 5 minutes on 2 cores (a plant a week for 2,000 plants on one machine); the soybean rig paper needed about 22 minutes for 36.
 #   bench_scan_to_traits.sh [build-dir]       (about 8 min; the scan itself is not timed here)
 set -euo pipefail
 cd "$(dirname "$0")/../.."

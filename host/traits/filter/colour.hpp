@@ -1,4 +1,4 @@
-// Colour thresholds (seeds 000, 002): keep or drop points by ranges in RGB, HSV or HSI, or by
+// Colour thresholds (Herrero-Huerta et al. 2020; Li et al. 2025): keep or drop points by ranges in RGB, HSV or HSI, or by
 // their deviation from a reference colour. All channels are scaled to [0, 1] (RGB as value / 255,
 // hue as a fraction of a turn), the convention of MATLAB's rgb2hsv that the soybean paper used.
 #pragma once

@@ -14,7 +14,7 @@ std::vector<bool> InCylinder(const Cloud& cloud, const Eigen::Vector2d& centre_x
 // Voxel downsampling: one point per occupied voxel, the centroid of its points (colours, normals
 // and scalars averaged too).
 Cloud VoxelDownsample(const Cloud& cloud, double voxel_m);
-// The wheat paper's variant (seed 004): at most max_per_voxel points kept per voxel (the first
+// The wheat paper's variant (Duan et al. 2016): at most max_per_voxel points kept per voxel (the first
 // in input order), and voxels holding min_to_keep points or fewer dropped entirely.
 std::vector<bool> VoxelThin(const Cloud& cloud, double voxel_m, size_t max_per_voxel = 10, size_t min_to_keep = 2);
 

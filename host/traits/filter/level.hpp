@@ -1,4 +1,4 @@
-// Levelling (seeds 001, 003): find the ground, table or pot plane by RANSAC (PCL), turn its
+// Levelling (Liu et al. 2026; Shreeshan et al. 2020): find the ground, table or pot plane by RANSAC (PCL), turn its
 // normal onto +z with the quaternion of axis n x z and angle acos(n . z), and move it to z = 0.
 #pragma once
 #include "traits/cloud.hpp"

@@ -1,4 +1,4 @@
-// Scaling by a reference object (seeds 002, 004): find the object by its colour, measure it
+// Scaling by a reference object (Li et al. 2025; Duan et al. 2016): find the object by its colour, measure it
 // along three axes (the sides of its minimum-volume bounding box), and scale by known / measured.
 // The three factors are reported; the soybean paper checked they agree, and so do we.
 #pragma once

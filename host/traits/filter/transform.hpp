@@ -1,4 +1,4 @@
-// Homogeneous transforms (seed 002): 4x4 matrices of rotation and translation, applied to a
+// Homogeneous transforms (Li et al. 2025): 4x4 matrices of rotation and translation, applied to a
 // cloud's points and normals, composed, inverted, read and written as four lines of four numbers.
 #pragma once
 #include <Eigen/Geometry>

@@ -1,4 +1,4 @@
-// The soybean rig paper's one-dimensional canopy parameters (TRAITS.md section 2), on a cloud that
+// The soybean rig paper's one-dimensional canopy parameters (Li et al. 2025), on a cloud that
 // is metric, levelled and z up.
 #pragma once
 #include <Eigen/Core>

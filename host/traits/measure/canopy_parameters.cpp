@@ -22,7 +22,7 @@ struct Definition {
   const char* text;
 };
 
-// The paper's table (seed 002), in its order; yz side projections added after it.
+// The paper's table (Li et al. 2025), in its order; yz side projections added after it.
 constexpr Definition kDefinitions[] = {
     {"plant_height_m", "m", "z_max - z_min"},
     {"plant_length_m", "m", "extent along the principal axis of the top view (xy covariance)"},

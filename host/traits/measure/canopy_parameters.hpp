@@ -1,4 +1,4 @@
-// All canopy parameters of the soybean rig paper (seed 002; TRAITS.md section 2), computed on a
+// All canopy parameters of the soybean rig paper (Li et al. 2025; METHODS.md section 2), computed on a
 // cloud that is already metric, levelled and z up. Each is reported with its key (the JSON key of
 // `phenorig traits`), its unit and the settings that produced it.
 #pragma once

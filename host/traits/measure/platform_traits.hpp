@@ -1,4 +1,4 @@
-// Sensor-platform traits (seed 003, LeasyScan / PlantEye; TRAITS.md section 3): sub-plots found
+// Sensor-platform traits (Shreeshan et al. 2020, LeasyScan / PlantEye; METHODS.md section 3): sub-plots found
 // by sliding a pass-through box along one axis, ground by RANSAC, plant height by the top-10%
 // rule, leaf area and LAI by voxels, leaf inclination by the projected area.
 #pragma once

@@ -1,4 +1,4 @@
-// Validation statistics against reference measurements (seeds 002, 003, 004): the coefficient of
+// Validation statistics against reference measurements (Li et al. 2025; Shreeshan et al. 2020; Duan et al. 2016): the coefficient of
 // determination R^2 = 1 - SS_res / SS_tot of the measured values as predictions of the reference,
 // the root-mean-square error, the mean absolute error, and Pearson's correlation.
 #pragma once
