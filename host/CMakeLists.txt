@@ -43,7 +43,7 @@ target_link_libraries(phenorig_acquire PUBLIC phenorig_camera phenorig_plc pheno
   PRIVATE opencv_imgcodecs opencv_imgproc)
 
 # Reconstruction: a scan folder to a metric plant cloud.
-add_library(phenorig_recon STATIC recon/silhouette.cpp recon/space_carving.cpp recon/voxel_surface.cpp recon/photo_consistency.cpp recon/recon_pipeline.cpp
+add_library(phenorig_recon STATIC recon/silhouette.cpp recon/space_carving.cpp recon/voxel_surface.cpp recon/photo_consistency.cpp recon/self_check.cpp recon/recon_pipeline.cpp
   recon/colmap_cli.cpp recon/colmap_runner.cpp recon/colmap_sfm.cpp recon/colmap_dense.cpp recon/calibration.cpp)
 target_link_libraries(phenorig_recon PUBLIC phenorig_traits phenorig_rig phenorig_store opencv_core
   PRIVATE opencv_imgproc opencv_imgcodecs opencv_calib3d SQLite::SQLite3)

@@ -67,7 +67,16 @@ int Run(const ReconArgs& a) {
       std::printf("scale: %s; the reference object agrees to %.2f%%\n", r["scale"]["source"].get<std::string>().c_str(),
                   100 * r["scale"]["disagreement"].get<double>());
     if (r["scale"].contains("warning")) std::printf("warning: %s\n", r["scale"]["warning"].get<std::string>().c_str());
+    if (r.contains("self_check")) {
+      const auto& check = r["self_check"];
+      std::printf("self-check: the cloud explains %.1f %% of the plant's pixels in its %zu frames; %.1f %% of it falls off them\n",
+                  100 * check["coverage"].get<double>(), check["views"].size(), 100 * check["outside_share"].get<double>());
+      for (const auto& w : check["warnings"]) std::printf("warning: %s\n", w.get<std::string>().c_str());
+    }
   }
+  // Whatever the format: a suspect result is said in one line where a person looks.
+  if (report->contains("self_check") && (*report)["self_check"]["suspect"].get<bool>())
+    std::fprintf(stderr, "phenorig recon: suspect reconstruction: %s\n", (*report)["self_check"]["reason"].get<std::string>().c_str());
   return 0;
 }
 
@@ -96,9 +105,19 @@ void AddReconCommand(CLI::App& app, int* exit_code) {
                 "from the views near their plane; more keeps their tips and fattens the hull")
       ->check(CLI::Range(0, 360))
       ->capture_default_str();
+  c->add_option("--min-coverage", a->options.self_check.min_coverage,
+                "Self-check: below this share of the plant's pixels explained by the cloud (projected back into every "
+                "frame) the result is marked suspect")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   c->add_option("--photo-ncc-min", a->options.carving.photo.ncc_min,
                 "Photo-consistency: a surface voxel whose views correlate (NCC) less than this goes")
       ->capture_default_str();
+  c->add_option("--volume-radius-m", a->options.carving.radius_m,
+                "With --scan: the working volume, a cylinder about the table axis, this wide (photographs: from the cameras)")
+      ->capture_default_str();
+  c->add_option("--volume-z-min-m", a->options.carving.z_min_m, "With --scan: the working volume's bottom (table frame)")->capture_default_str();
+  c->add_option("--volume-z-max-m", a->options.carving.z_max_m, "With --scan: the working volume's top (table frame)")->capture_default_str();
   c->add_option("--reference-size-m", a->options.reference_size_m, "The reference sphere's diameter")->capture_default_str();
   c->add_option(
        "--reference-rgb",

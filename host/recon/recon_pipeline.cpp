@@ -7,11 +7,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <filesystem>
 
 #include "colmap_dense.hpp"
 #include "colmap_sfm.hpp"
+#include "self_check.hpp"
 #include "store/scan_folder.hpp"
 #include "traits/filter/crop.hpp"
 #include "traits/filter/kdtree.hpp"
@@ -242,13 +244,23 @@ Result<nlohmann::ordered_json> ScaleAndCrop(const traits::Cloud& scene, const st
   std::vector<bool> keep(plant.size());
   for (size_t i = 0; i < plant.size(); ++i) keep[i] = cls[i] == static_cast<float>(kPlant) && in_cylinder[i];
   plant.Filter(keep);
-  report["stray_points_removed"] = RemoveStrayPieces(plant, 2 * o.carving.voxel_m, o.max_stray_gap_m);
+  // The plant's frames judge the pieces: one far from the rest stays if the views show plant
+  // where it projects (a stem carving broke, the pods above it), and goes if they show noise.
+  const Silhouettes silhouettes(views, o.self_check);
+  report["stray_points_removed"] = RemoveStrayPieces(plant, 2 * o.carving.voxel_m, o.max_stray_gap_m,
+                                                     [&](const std::vector<Eigen::Vector3f>& piece) {
+                                                       return silhouettes.Support(piece) >= o.min_piece_support;
+                                                     });
   report["points"] = plant.size();
   if (plant.empty()) return run.Finish("no plant-coloured points were carved (is the plant in the frames?)");
   const std::string ply = (fs::path(out_dir) / "plant.ply").string();
   if (auto ok = traits::WritePly(ply, plant); !ok) return tl::unexpected(ok.error());
   report["cloud"] = ply;
   run.timer.Done("plant");
+  if (progress) progress("self-check", 0);
+  const SelfCheck check = silhouettes.Check(plant, o.carving.voxel_m, o.carving.radius_m, o.carving.z_min_m, o.carving.z_max_m);
+  report["self_check"] = check.ToJson();
+  run.timer.Done("self_check");
   if (progress) progress("done", 1);
   return run.Finish("");
 }
@@ -310,6 +322,36 @@ Result<std::string> ColmapForStereo(const ReconOptions& o, const std::string& ou
   return *colmap;
 }
 
+// The working volume of photographs taken round a plant: a cylinder about the axis inside the
+// cameras' ring (three quarters of the nearest camera's distance), as tall as the views reach
+// within it (every image corner's and edge midpoint's ray, where it crosses the cylinder). Not a
+// fixed height: a plant taller than a rig's is not cut at its top.
+void VolumeFromViews(const std::vector<CarveView>& views, CarveOptions& carving) {
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const CarveView& v : views) nearest = std::min(nearest, v.table_to_camera.inverse().translation().head<2>().norm());
+  const double radius = std::clamp(0.75 * nearest, 0.05, 2.0);
+  double z_lo = std::numeric_limits<double>::infinity(), z_hi = -z_lo;
+  for (const CarveView& v : views) {
+    const Eigen::Isometry3d camera_to_table = v.table_to_camera.inverse();
+    const Eigen::Vector3d c = camera_to_table.translation();
+    const double w = v.camera.width, h = v.camera.height;
+    for (const auto& [u, row] : {std::pair{0.0, 0.0}, {w / 2, 0.0}, {w, 0.0}, {0.0, h}, {w / 2, h}, {w, h}, {0.0, h / 2}, {w, h / 2}}) {
+      const Eigen::Vector3d d = camera_to_table.linear() * Eigen::Vector3d((u - v.camera.cx) / v.camera.fx, (row - v.camera.cy) / v.camera.fy, 1);
+      // |c.xy + t d.xy| = radius: the ray's span inside the cylinder, [t0, t1].
+      const double a = d.head<2>().squaredNorm(), b = 2 * c.head<2>().dot(d.head<2>()), k = c.head<2>().squaredNorm() - radius * radius;
+      const double disc = b * b - 4 * a * k;
+      if (a <= 0 || disc <= 0) continue;
+      for (const double t : {(-b - std::sqrt(disc)) / (2 * a), (-b + std::sqrt(disc)) / (2 * a)})
+        if (t > 0) z_lo = std::min(z_lo, c.z() + t * d.z()), z_hi = std::max(z_hi, c.z() + t * d.z());
+    }
+  }
+  carving.radius_m = radius;
+  if (std::isfinite(z_lo) && std::isfinite(z_hi)) {
+    carving.z_min_m = std::max(-1.0, z_lo);
+    carving.z_max_m = std::min(2.0, z_hi);
+  }
+}
+
 ColmapProgress ColmapStages(const ReconProgress& progress) {
   return [progress](const std::string& stage, double f) {
     if (progress) progress("colmap " + stage, f);
@@ -318,7 +360,7 @@ ColmapProgress ColmapStages(const ReconProgress& progress) {
 
 }  // namespace
 
-size_t RemoveStrayPieces(traits::Cloud& plant, double link_m, double max_gap_m) {
+size_t RemoveStrayPieces(traits::Cloud& plant, double link_m, double max_gap_m, const PieceConfirmed& confirmed) {
   if (plant.size() < 2) return 0;
   const traits::Clustering pieces = traits::EuclideanClusters(plant, link_m);
   if (pieces.clusters < 2) return 0;
@@ -338,6 +380,13 @@ size_t RemoveStrayPieces(traits::Cloud& plant, double link_m, double max_gap_m) 
       float d2 = 0;
       if (tree.Knn(plant.xyz[i], 1, &nearest, &d2) == 1 && d2 <= max_gap_m * max_gap_m) kept_piece[static_cast<size_t>(l)] = grew = true;
     }
+  }
+  if (confirmed) {  // farther pieces the frames vouch for stay too
+    std::vector<std::vector<Eigen::Vector3f>> far(static_cast<size_t>(pieces.clusters));
+    for (size_t i = 0; i < plant.size(); ++i)
+      if (pieces.labels[i] >= 0 && !kept_piece[static_cast<size_t>(pieces.labels[i])]) far[static_cast<size_t>(pieces.labels[i])].push_back(plant.xyz[i]);
+    for (size_t l = 0; l < far.size(); ++l)
+      if (!far[l].empty() && confirmed(far[l])) kept_piece[l] = true;
   }
   std::vector<bool> keep(plant.size());
   size_t dropped = 0;
@@ -382,6 +431,8 @@ Result<nlohmann::ordered_json> ReconstructScan(const std::string& scan_dir, cons
   if (!loaded) return run.Finish(loaded.error().message);
   const std::vector<CarveView>& views = *loaded;
   report["images_registered"] = static_cast<int>(views.size());  // every frame has its calibrated pose
+  report["volume"] = {{"radius_m", o.carving.radius_m}, {"z_min_m", o.carving.z_min_m}, {"z_max_m", o.carving.z_max_m},
+                      {"source", "the rig's working volume"}};
   run.timer.Done("silhouettes");
 
   // The sparse stage: COLMAP with the known poses, kept beside the output as colmap/. COLMAP's
@@ -483,10 +534,17 @@ Result<nlohmann::ordered_json> ReconstructImages(const std::string& images_dir, 
   const std::vector<CarveView>& views = *loaded;
   run.timer.Done("silhouettes");
   const std::string pose_source = "camera positions (COLMAP model_aligner)";
+  // No rig: the volume is where the cameras look, and the plant is not cut at an assumed pot rim.
+  ReconOptions photographed = o;
+  VolumeFromViews(views, photographed.carving);
+  photographed.plant_radius_m = photographed.carving.radius_m;
+  photographed.plant_z_min_m = photographed.carving.z_min_m;
+  report["volume"] = {{"radius_m", photographed.carving.radius_m}, {"z_min_m", photographed.carving.z_min_m},
+                      {"z_max_m", photographed.carving.z_max_m}, {"source", "the cameras' extent"}};
   if (!stereo_colmap.empty())
     return FusedScaleAndCrop(DenseStereoInWorkspace(stereo_colmap, sfm->undistorted_dir, m.log_path, ColmapStages(progress)),
-                             views, run, o, progress, pose_source);
-  return CarveScaleAndCrop(views, run, o, progress, pose_source);
+                             views, run, photographed, progress, pose_source);
+  return CarveScaleAndCrop(views, run, photographed, progress, pose_source);
 }
 
 }  // namespace phenorig::recon

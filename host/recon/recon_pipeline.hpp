@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "colmap_runner.hpp"
+#include "self_check.hpp"
 #include "silhouette.hpp"
 #include "space_carving.hpp"
 #include "util/result.hpp"
@@ -26,12 +27,15 @@ struct ReconOptions {
   // The plant is one piece: pieces farther than this from it are strays (noise held up by
   // speckles on a dark backdrop), and go.
   double max_stray_gap_m = 0.02;
+  // ... unless their projections land on the frames' plant silhouettes at least this often.
+  double min_piece_support = 0.5;
   // Reference vs calibrated scale beyond this: a warning (1 %, a tenth of the 10 % a weekly
   // growth increment can be, so a scale error never passes for growth). The sphere spans
   // some 46 pixels at 1280x1024; its limb, fitted to a few hundredths of a pixel along rays,
   // gives its size to about 0.2 %.
   double scale_warning = 0.01;
   bool keep_scene = false;             // also write scene.ply: everything carved, unfiltered
+  SelfCheckOptions self_check;         // the cloud against its own frames
   // The sparse stage (COLMAP features, matches, triangulation with the known poses), which
   // checks the poses by its reprojection error: "auto" runs it when COLMAP is installed,
   // "colmap" requires it, "none" skips it.
@@ -45,11 +49,14 @@ struct ReconOptions {
 
 using ReconProgress = std::function<void(const std::string& stage, double fraction)>;
 
-// Keeps the plant's largest connected piece (points within `link_m` of each other) and every
-// piece within `max_gap_m` of what is kept (a leaf tip that carving parted from its leaf); drops
-// the rest: bits of hull far from the plant that speckles of sensor noise on a dark backdrop
-// held up in every view. Returns how many points went.
-size_t RemoveStrayPieces(traits::Cloud& plant, double link_m, double max_gap_m);
+// Keeps the plant's largest connected piece (points within `link_m` of each other), every piece
+// within `max_gap_m` of what is kept (a leaf tip that carving parted from its leaf) and every
+// farther piece `confirmed` vouches for (the frames show plant where it projects: a stem broken
+// where it vanished from a few views, and the pods above the break); drops the rest: bits of hull
+// that speckles of sensor noise on a dark backdrop held up in every view. Returns how many
+// points went.
+using PieceConfirmed = std::function<bool(const std::vector<Eigen::Vector3f>& piece)>;
+size_t RemoveStrayPieces(traits::Cloud& plant, double link_m, double max_gap_m, const PieceConfirmed& confirmed = {});
 
 // Returns recon.json's content (also written to out_dir/recon.json).
 Result<nlohmann::ordered_json> ReconstructScan(const std::string& scan_dir, const std::string& out_dir,

@@ -18,10 +18,20 @@ cv::Mat ClassifyPixels(const cv::Mat& rgb, const SegmentationOptions& o) {
       const double mx = std::max({r, g, b}), mn = std::min({r, g, b});
       const double value = mx / 255, saturation = mx > 0 ? (mx - mn) / mx : 0;
       uint8_t c = kUnknown;
+      const double d = mx - mn;
+      double hue = 0;  // degrees, HSV
+      if (d > 0) {
+        if (mx == r) hue = 60 * std::fmod((g - b) / d + 6, 6);
+        else if (mx == g) hue = 60 * ((b - r) / d + 2);
+        else hue = 60 * ((r - g) / d + 4);
+      }
       if (value < o.dark_value_max) {
         c = kBackground;
       } else if (sum > 0 && (2 * g - r - b) / sum > o.excess_green_min) {
         c = kPlant;
+      } else if (hue >= o.pale_plant_hue_min_deg && hue <= o.pale_plant_hue_max_deg && saturation >= o.pale_plant_saturation_min &&
+                 value >= o.pale_plant_value_min) {
+        c = kPlant;  // a pale plant colour: a glaucous stem, pods and leaves yellowing, flowers
       } else {
         // Compare chromaticity with the reference: shading scales all three channels alike.
         const double k = ref_sum / std::max(sum, 1.0);
@@ -31,11 +41,6 @@ cv::Mat ClassifyPixels(const cv::Mat& rgb, const SegmentationOptions& o) {
         } else if (saturation < o.background_saturation_max) {
           c = kBackground;
         } else {
-          double hue = 0;  // degrees, HSV
-          const double d = mx - mn;
-          if (mx == r) hue = 60 * std::fmod((g - b) / d + 6, 6);
-          else if (mx == g) hue = 60 * ((b - r) / d + 2);
-          else hue = 60 * ((r - g) / d + 4);
           double dh = std::abs(hue - o.backdrop_hue_deg);
           dh = std::min(dh, 360 - dh);
           if (dh < o.backdrop_hue_tolerance_deg) c = kBackground;

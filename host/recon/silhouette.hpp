@@ -13,6 +13,14 @@ enum PixelClass : uint8_t { kBackground = 0, kPlant = 1, kReference = 2, kUnknow
 
 struct SegmentationOptions {
   double excess_green_min = 0.08;       // (2g - r - b) / (r + g + b)
+  // Real plants are not all leaf-green: glaucous stems, yellowing pods and leaves, yellow flowers
+  // have little excess green and a saturation the grey table shares (0.1-0.2), and were taken for
+  // background and carved. A pixel of a yellow-to-cyan hue that is saturated and bright enough
+  // for noise not to make it is plant. (The backdrop's blue and the soil's and pot's browns lie
+  // outside the hues; the grey table's saturation under 0.1.)
+  double pale_plant_hue_min_deg = 50, pale_plant_hue_max_deg = 175;
+  double pale_plant_saturation_min = 0.10;
+  double pale_plant_value_min = 0.12;
   std::array<double, 3> reference_rgb = {230, 40, 40};
   double reference_distance_max = 70;   // Euclidean RGB distance, after brightness normalisation
   double background_saturation_max = 0.22;

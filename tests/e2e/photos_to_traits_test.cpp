@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "plant-synth/ground_truth.hpp"
 #include "recon/colmap_sfm.hpp"
@@ -91,6 +92,85 @@ TEST(PhotosToTraits, HarderPhotographsWithApproximatePositionsGiveAMetricPlant) 
   near_m("plant_height_m", 0.008);
   near_m("plant_length_m", 0.002);
   near_m("plant_width_m", 0.002);
+}
+
+// The hard case of real photographs: a rosette of broad leaves under a flowering stem 2.5 mm
+// thick with side branches and pods 1 mm wide, 38 cm tall, in its pale real colours (a glaucous
+// stem, yellowing pods); JPEG photographs from one horizontal ring (camera tilt 0) at the height
+// of the rosette, on a dark backdrop, with the cameras' centres known to 4 mm, and no reference
+// object. The plant must be whole: the cloud explains 95 % of the plant's pixels in its own
+// frames, its height is within 2 %, and its stem is continuous from the rosette to its top.
+TEST(PhotosToTraits, AFloweringRosetteOnAHorizontalRingIsWholeWithItsThinStem) {
+  rig::RigFile rig = rig::LoadRigFile(PHENORIG_SOURCE_DIR "/rigs/sim.toml");
+  rig.camera.width = 1440, rig.camera.height = 1080, rig.camera.focal_px = 1250;
+  rig.camera.distance_m = 0.8, rig.camera.look_at_height_m = 0.08;  // the plant fills the frame's height
+  synth::PlantSpec spec;
+  spec.species = "brassica";
+  spec.stage = "R6";
+  spec.reference = false;
+  auto plant = synth::GeneratePlant(spec);
+  ASSERT_TRUE(plant) << plant.error().message;
+  rigsim::RenderOptions hard;
+  hard.backdrop_rgb = {12, 12, 14};
+  hard.noise_sigma = 3;
+  hard.blur_px = 0.7;
+  hard.vignetting = 0.25;
+  hard.exposure_jitter = 0.1;
+  rigsim::ViewSetOptions views;
+  views.views = 30;
+  views.elevations_deg = {0};
+  views.positions_noise_m = 0.004;
+  views.format = "jpg";
+  const std::string dir = testing::TempDir() + "/photos_rosette";
+  fs::remove_all(dir);
+  ASSERT_TRUE(rigsim::RenderViewSet(*plant, rig, hard, views, dir));
+  const nlohmann::ordered_json truth = synth::GroundTruth(*plant);
+
+  auto report = recon::ReconstructImages(dir + "/images", dir + "/recon", dir + "/positions.txt", Options());
+  ASSERT_TRUE(report) << report.error().message;
+  const auto& r = *report;
+  EXPECT_GE(r["images_registered"].get<int>(), 0.9 * 30);
+  EXPECT_EQ(r["volume"]["source"], "the cameras' extent");
+  EXPECT_GT(r["volume"]["z_max_m"].get<double>(), truth["plant_height_m"].get<double>()) << "the volume reaches the plant's top";
+  const auto& check = r["self_check"];
+  std::printf("self-check: coverage %.1f %%, outside %.1f %%\n", 100 * check["coverage"].get<double>(),
+              100 * check["outside_share"].get<double>());
+  EXPECT_GE(check["coverage"].get<double>(), 0.95) << check["reason"];
+  EXPECT_FALSE(check["suspect"].get<bool>());
+
+  auto cloud = traits::ReadCloud(dir + "/recon/plant.ply");
+  ASSERT_TRUE(cloud) << cloud.error().message;
+  double z_min = 1e9, z_max = -1e9;
+  for (const auto& p : cloud->xyz) z_min = std::min<double>(z_min, p.z()), z_max = std::max<double>(z_max, p.z());
+  const double height = truth["plant_height_m"].get<double>();
+  std::printf("height: %+.2f %%\n", 100 * ((z_max - z_min) - height) / height);
+  EXPECT_NEAR(z_max - z_min, height, 0.02 * height);
+  // The main stem, continuous: along its centre line (the mesh's stem tube, instance 0), every
+  // 5 mm of height has a cloud point within 4 mm (two voxels) of it.
+  std::map<int, Eigen::Vector3d> axis;  // 5 mm height bin -> the stem's centre there
+  std::map<int, int> in_bin;
+  for (const synth::Face& f : plant->plant.faces) {
+    if (f.organ != synth::Organ::kStem || f.instance != 0) continue;
+    for (uint32_t v : f.v) {
+      const Eigen::Vector3d& q = plant->plant.vertices[v];
+      const int bin = static_cast<int>(std::floor(q.z() / 0.005));
+      axis[bin] += q, ++in_bin[bin];
+    }
+  }
+  int bins = 0, covered = 0;
+  std::vector<int> missing;
+  for (auto& [bin, sum] : axis) {
+    const Eigen::Vector3d centre = sum / in_bin[bin];
+    if (centre.z() < 0.02) continue;  // the rosette's leaves hide the stem's foot
+    ++bins;
+    bool near = false;
+    for (const auto& p : cloud->xyz) near = near || (p.cast<double>() - centre).norm() < 0.004;
+    covered += near;
+    if (!near) missing.push_back(bin * 5);
+  }
+  std::string gaps;
+  for (int mm : missing) gaps += std::to_string(mm) + " ";
+  EXPECT_EQ(covered, bins) << "the stem has gaps at heights (mm): " << gaps;
 }
 
 TEST(PhotosToTraits, WithoutPositionsTheSparseModelIsMadeAndSaidToBeUnscaled) {

@@ -13,11 +13,12 @@ const char* OrganName(Organ o) {
     case Organ::kLeaf: return "leaf";
     case Organ::kReference: return "reference";
     case Organ::kTable: return "table";
+    case Organ::kPod: return "pod";
   }
   return "?";
 }
 
-bool IsPlant(Organ o) { return o == Organ::kStem || o == Organ::kPetiole || o == Organ::kLeaf; }
+bool IsPlant(Organ o) { return o == Organ::kStem || o == Organ::kPetiole || o == Organ::kLeaf || o == Organ::kPod; }
 
 double Mesh::FaceArea(size_t f) const {
   const auto& v = faces[f].v;

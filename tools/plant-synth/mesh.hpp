@@ -10,7 +10,7 @@
 
 namespace phenorig::synth {
 
-enum class Organ : uint8_t { kSoil = 0, kPot = 1, kStem = 2, kPetiole = 3, kLeaf = 4, kReference = 5, kTable = 6 };
+enum class Organ : uint8_t { kSoil = 0, kPot = 1, kStem = 2, kPetiole = 3, kLeaf = 4, kReference = 5, kTable = 6, kPod = 7 };
 const char* OrganName(Organ organ);
 bool IsPlant(Organ organ);
 

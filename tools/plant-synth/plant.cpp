@@ -1,6 +1,7 @@
 #include "plant.hpp"
 
 #include <cmath>
+#include <optional>
 
 #include "shapes.hpp"
 
@@ -46,8 +47,10 @@ struct Builder {
     p.leaves.push_back(t);
     p.plant.Append(leaf.mesh);
   }
-  // A straight-ish stem from `from` to `to` with a slight bow, as a tube.
-  void AddStem(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double r0, double r1, Organ organ, int instance) {
+  // A straight-ish stem from `from` to `to` with a slight bow, as a tube (its colour: the
+  // species' stem colour, else a grey-green).
+  void AddStem(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double r0, double r1, Organ organ, int instance,
+               std::optional<std::array<uint8_t, 3>> rgb = std::nullopt) {
     std::vector<Eigen::Vector3d> path;
     std::vector<double> radius;
     const Eigen::Vector3d bow(Jitter(0.004), Jitter(0.004), 0);
@@ -56,15 +59,17 @@ struct Builder {
       path.push_back(from + (to - from) * t + bow * std::sin(M_PI * t));
       radius.push_back(r0 + (r1 - r0) * t);
     }
-    p.plant.Append(Tube(path, radius, organ, instance, organ == Organ::kStem ? std::array<uint8_t, 3>{110, 130, 60}
-                                                                             : std::array<uint8_t, 3>{100, 150, 60}));
+    const std::array<uint8_t, 3> colour = rgb ? *rgb : organ == Organ::kStem ? std::array<uint8_t, 3>{110, 130, 60}
+                                                                              : std::array<uint8_t, 3>{100, 150, 60};
+    p.plant.Append(Tube(path, radius, organ, instance, colour, organ == Organ::kPod ? 6 : 8));
   }
 };
 
 Result<int> StageNumber(const PlantSpec& s, bool* reproductive) {
   const std::string& st = s.stage;
   *reproductive = false;
-  if (st.size() >= 2 && (st[0] == 'V' || (st[0] == 'R' && s.species == "soybean"))) {
+  const bool has_r = s.species == "soybean" || s.species == "brassica";
+  if (st.size() >= 2 && (st[0] == 'V' || (st[0] == 'R' && has_r))) {
     try {
       size_t used = 0;
       const int n = std::stoi(st.substr(1), &used);
@@ -76,7 +81,7 @@ Result<int> StageNumber(const PlantSpec& s, bool* reproductive) {
     }
   }
   return Fail(ErrorCode::kInvalidArgument, "stage '" + st + "' for " + s.species +
-                                               ": use V1 to V12" + (s.species == "soybean" ? " or R1 to R6" : ""));
+                                               ": use V1 to V12" + (has_r ? " or R1 to R6" : ""));
 }
 
 void Soybean(Builder& b, int n_nodes) {
@@ -171,11 +176,56 @@ void Wheat(Builder& b, int n_leaves) {
   }
 }
 
+// A rosette plant that has bolted (rapeseed, Arabidopsis, other brassicas): broad leaves flat on
+// the soil, then (R stages) a thin flowering stem with side branches carrying pods. The hard case
+// for reconstruction from photographs: a stem 2.5 mm thick and pods 1 mm wide, some 35 cm tall
+// above a rosette of leaves twenty times as wide; colours a renderer's greens do not have (a
+// glaucous stem, pods turning yellow).
+void Brassica(Builder& b, int rosette_leaves, int flowering) {
+  for (int k = 0; k < rosette_leaves; ++k) {  // a 137.5 degree spiral, older leaves longer and flatter
+    LeafSpec s;
+    s.base = {0, 0, 0.004 + 0.001 * k};
+    s.azimuth_rad = k * 2.39996 + b.Jitter(0.15);
+    s.elevation_rad = 0.25 + 0.03 * k + b.Jitter(0.05);
+    s.droop_rad = 0.45 + b.Jitter(0.1);
+    s.twist_rad = b.Jitter(0.15);
+    s.length_m = std::max(0.035, 0.11 - 0.006 * k) + b.Jitter(0.005);
+    s.width_m = 0.45 * s.length_m;
+    b.AddLeaf(s, 0);
+  }
+  if (flowering == 0) return;
+  const std::array<uint8_t, 3> stem_rgb = {126, 138, 120}, pod_rgb = {160, 165, 118};
+  const double height = 0.08 + 0.05 * flowering;  // R6: 0.38 m
+  const Eigen::Vector3d top(b.Jitter(0.01), b.Jitter(0.01), height);
+  b.AddStem({0, 0, 0.005}, top, 0.00135, 0.0009, Organ::kStem, 0, stem_rgb);
+  // Pods: slender cylinders on short stalks, rising from a stem's upper part.
+  auto pods = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& to, int count) {
+    for (int i = 0; i < count; ++i) {
+      const double t = 0.45 + 0.5 * (i + 0.5) / count, azimuth = i * 2.39996 + b.Jitter(0.3);
+      const Eigen::Vector3d base = from + (to - from) * t, axis = (to - from).normalized();
+      const Eigen::Vector3d out(std::cos(azimuth), std::sin(azimuth), 0);
+      const Eigen::Vector3d dir = (0.55 * axis + 0.45 * out).normalized();
+      const double length = 0.03 + 0.015 * (1 - t) + b.Jitter(0.005);
+      b.AddStem(base, base + length * dir, 0.0005, 0.0004, Organ::kPod, -1, pod_rgb);
+    }
+  };
+  const int branches = std::min(4, 1 + flowering / 2);
+  for (int k = 0; k < branches; ++k) {
+    const double z = height * (0.4 + 0.12 * k), azimuth = k * 2.39996 + 0.7 + b.Jitter(0.3);
+    const Eigen::Vector3d start = top * (z / height);
+    const double length = 0.07 + 0.02 * (branches - k) + b.Jitter(0.01), rise = 0.7 + b.Jitter(0.1);
+    const Eigen::Vector3d end = start + length * Eigen::Vector3d(std::cos(azimuth) * std::cos(rise), std::sin(azimuth) * std::cos(rise), std::sin(rise));
+    b.AddStem(start, end, 0.0009, 0.0006, Organ::kStem, k + 1, stem_rgb);
+    if (flowering >= 3) pods(start, end, 2 + flowering);
+  }
+  if (flowering >= 3) pods({0, 0, 0.005}, top, 3 + 2 * flowering);
+}
+
 }  // namespace
 
 Result<Plant> GeneratePlant(const PlantSpec& spec) {
-  if (spec.species != "soybean" && spec.species != "cotton" && spec.species != "wheat")
-    return Fail(ErrorCode::kInvalidArgument, "species must be soybean, cotton or wheat, not '" + spec.species + "'");
+  if (spec.species != "soybean" && spec.species != "cotton" && spec.species != "wheat" && spec.species != "brassica")
+    return Fail(ErrorCode::kInvalidArgument, "species must be soybean, cotton, wheat or brassica, not '" + spec.species + "'");
   if (spec.setting != "table" && spec.setting != "soil")
     return Fail(ErrorCode::kInvalidArgument, "setting must be table or soil, not '" + spec.setting + "'");
   bool reproductive = false;
@@ -186,6 +236,7 @@ Result<Plant> GeneratePlant(const PlantSpec& spec) {
   Builder b{p, std::mt19937_64(spec.seed)};
   if (spec.species == "soybean") Soybean(b, reproductive ? 6 + *stage + (*stage + 1) / 2 : *stage);
   else if (spec.species == "cotton") Cotton(b, *stage);
+  else if (spec.species == "brassica") Brassica(b, reproductive ? 12 : *stage, reproductive ? *stage : 0);
   else Wheat(b, *stage);
 
   const double pot_height = 0.15;

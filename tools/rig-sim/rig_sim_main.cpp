@@ -37,8 +37,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--genicam", xml, "GenICam XML of the simulated camera")->capture_default_str();
   app.add_option("--camera-serial", o.camera_serial, "Serial of the simulated camera")->capture_default_str();
-  app.add_option("--plant", spec.species, "soybean, cotton or wheat")->capture_default_str();
-  app.add_option("--stage", spec.stage, "Growth stage: V1.., or R1..R6 for soybean")->capture_default_str();
+  app.add_option("--plant", spec.species, "soybean, cotton, wheat or brassica")->capture_default_str();
+  app.add_option("--stage", spec.stage, "Growth stage: V1.., or R1..R6 for soybean and brassica")->capture_default_str();
   app.add_option("--seed", spec.seed, "Seed of the plant's random choices")->capture_default_str();
   app.add_option("--ground-truth", truth_path, "Write the plant's ground_truth.json here");
   app.add_option("--truth-dir", truth_dir, "Write each frame's label mask and true pose into this folder");
@@ -68,6 +68,11 @@ int main(int argc, char** argv) {
   app.add_option("--views", views.views, "With --render-views: how many")->capture_default_str()->check(CLI::Range(3, 1000));
   app.add_option("--view-elevations", views.elevations_deg, "With --render-views: rings at these elevations, degrees (default: the rig's)")
       ->delimiter(',');
+  app.add_option("--positions-noise-mm", [&views](const CLI::results_t& r) { views.positions_noise_m = std::stod(r[0]) / 1000; return true; },
+                 "With --render-views: each written camera centre off by this much per axis (Gaussian), as measured by hand");
+  app.add_option("--view-format", views.format, "With --render-views: png or jpg")->check(CLI::IsMember({"png", "jpg"}))->capture_default_str();
+  bool no_reference = false;
+  app.add_flag("--no-reference", no_reference, "Leave the reference sphere out of the scene");
   app.add_option("--drop-pulse", o.drop_pulses, "Fault: the camera misses this trigger pulse (1 = first; repeatable)");
   app.add_option("--frame-delay-s", o.frame_delay_s, "Fault: every frame leaves the camera this late");
   app.add_option("--disconnect-at-pulse", o.disconnect_at_pulse, "Fault: the camera leaves the network at this pulse");
@@ -93,6 +98,7 @@ int main(int argc, char** argv) {
   if (backdrop.size() == 3)
     render.backdrop_rgb = {static_cast<uint8_t>(backdrop[0]), static_cast<uint8_t>(backdrop[1]), static_cast<uint8_t>(backdrop[2])};
   spec.reference_diameter_m = rig.reference.size_m;
+  spec.reference = !no_reference;
 
   std::unique_ptr<rigsim::PlantScene> scene;
   std::unique_ptr<rigsim::BoardScene> board_scene;

@@ -6,12 +6,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 namespace phenorig::rigsim {
 namespace fs = std::filesystem;
 
 Result<void> RenderViewSet(const synth::Plant& plant, const rig::RigFile& rig, const RenderOptions& render,
                            const ViewSetOptions& o, const std::string& dir) {
+  if (o.format != "png" && o.format != "jpg") return Fail(ErrorCode::kInvalidArgument, "view format must be png or jpg, not '" + o.format + "'");
   std::error_code ec;
   fs::create_directories(fs::path(dir) / "images", ec);
   if (ec) return Fail(ErrorCode::kIo, dir + ": cannot create (" + ec.message() + ")");
@@ -21,6 +23,8 @@ Result<void> RenderViewSet(const synth::Plant& plant, const rig::RigFile& rig, c
   std::ofstream positions(fs::path(dir) / "positions.txt");
   positions << "# camera centres in the table frame, metres: NAME X Y Z\n";
   positions.precision(9);
+  std::mt19937 rng(1234);
+  std::normal_distribution<double> off(0, o.positions_noise_m > 0 ? o.positions_noise_m : 1e-300);
   for (int k = 0; k < o.views; ++k) {
     const size_t ring = static_cast<size_t>(k) % rings.size();
     const int per_ring = (o.views + static_cast<int>(rings.size()) - 1) / static_cast<int>(rings.size());
@@ -32,12 +36,13 @@ Result<void> RenderViewSet(const synth::Plant& plant, const rig::RigFile& rig, c
     const rig::CameraRig camera = rig::CameraRigFromFile(at);
     const RenderedFrame f = renderer.Render(camera, angle, static_cast<uint32_t>(k + 1));
     char name[32];
-    std::snprintf(name, sizeof name, "view_%03d.png", k);
+    std::snprintf(name, sizeof name, "view_%03d.%s", k, o.format == "jpg" ? "jpg" : "png");
     cv::Mat rgb(f.height, f.width, CV_8UC3, const_cast<uint8_t*>(f.rgb.data())), bgr;
     cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
     const std::string path = (fs::path(dir) / "images" / name).string();
-    if (!cv::imwrite(path, bgr)) return Fail(ErrorCode::kIo, path + ": cannot write");
-    const Eigen::Vector3d c = camera.TableToCamera(angle).inverse().translation();
+    if (!cv::imwrite(path, bgr, {cv::IMWRITE_JPEG_QUALITY, 90})) return Fail(ErrorCode::kIo, path + ": cannot write");
+    Eigen::Vector3d c = camera.TableToCamera(angle).inverse().translation();
+    if (o.positions_noise_m > 0) c += Eigen::Vector3d(off(rng), off(rng), off(rng));
     positions << name << " " << c.x() << " " << c.y() << " " << c.z() << "\n";
   }
   if (!positions) return Fail(ErrorCode::kIo, dir + "/positions.txt: cannot write");

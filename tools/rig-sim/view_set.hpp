@@ -16,6 +16,10 @@ namespace phenorig::rigsim {
 struct ViewSetOptions {
   int views = 36;
   std::vector<double> elevations_deg;  // rings of views, split evenly; empty: the rig's elevation
+  // positions.txt as a person would measure it: each centre off by this much (Gaussian, per
+  // axis, seeded), as with a tape measure or a phone's own estimate.
+  double positions_noise_m = 0;
+  std::string format = "png";  // or "jpg" (quality 90, as a camera or phone saves photographs)
 };
 
 Result<void> RenderViewSet(const synth::Plant& plant, const rig::RigFile& rig, const RenderOptions& render,

@@ -75,6 +75,34 @@ json ScanJson(const store::ScanRecord& s) {
           {"images_taken", s.images_taken}, {"created_utc", s.created_utc}, {"updated_utc", s.updated_utc}};
 }
 
+// The figures that say how far a scan's reconstruction can be trusted, from its recon.json:
+// frames registered, the reference object's agreement with the calibration, COLMAP's
+// reprojection error, and the self-check against the frames (coverage, suspect and why).
+json QualityOf(const json& recon) {
+  if (!recon.is_object()) return nullptr;
+  json q = json::object();
+  auto copy = [&](const char* key, const json& from, const char* name) {
+    if (from.is_object() && from.contains(name)) q[key] = from[name];
+  };
+  copy("images_registered", recon, "images_registered");
+  copy("images_total", recon, "images_total");
+  if (recon.contains("scale")) {
+    copy("reference_disagreement", recon["scale"], "disagreement");
+    copy("scale_warning", recon["scale"], "warning");
+  }
+  if (recon.contains("colmap")) copy("reprojection_error_px", recon["colmap"], "mean_reprojection_error_px");
+  if (recon.contains("self_check")) {
+    const json& c = recon["self_check"];
+    copy("silhouette_coverage", c, "coverage");
+    copy("outside_share", c, "outside_share");
+    copy("suspect", c, "suspect");
+    copy("suspect_reason", c, "reason");
+    copy("warnings", c, "warnings");
+  }
+  if (recon.contains("failure")) q["failure"] = recon["failure"];
+  return q;
+}
+
 // A JSON body, or a 400 naming what is wrong with it.
 std::optional<json> Body(const httplib::Request& req, httplib::Response& res) {
   if (req.body.size() > kMaxJsonBodyBytes) {
@@ -173,6 +201,7 @@ void InstallRoutes(httplib::Server& server, RigService& service, const std::stri
     if (!(*scan)->folder.empty() && fs::exists(recon)) {
       std::ifstream in(recon);
       out["recon"] = json::parse(in, nullptr, false);
+      out["quality"] = QualityOf(out["recon"]);
     }
     Reply(res, 200, out);
   });

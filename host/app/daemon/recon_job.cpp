@@ -27,6 +27,10 @@ std::vector<std::string> ReconFlags(const recon::ReconOptions& o) {
           "--photo-consistency", o.carving.photo.enabled ? "on" : "off",
           "--min-empty-views",  std::to_string(o.carving.min_empty_views),
           "--photo-ncc-min",    Number(o.carving.photo.ncc_min),
+          "--volume-radius-m",  Number(o.carving.radius_m),
+          "--volume-z-min-m",   Number(o.carving.z_min_m),
+          "--volume-z-max-m",   Number(o.carving.z_max_m),
+          "--min-coverage",     Number(o.self_check.min_coverage),
           "--threads",          std::to_string(o.colmap.threads),
           "--max-features",     std::to_string(o.colmap.max_features)};
 }
