@@ -31,6 +31,8 @@ enum class Fault : uint16_t {
   kWatchdog = 5,         // the host went silent while the table moved
 };
 inline constexpr uint16_t kFaultCount = 5;
+// A fault's bit in IR FAULT_MASK: fault k is bit k - 1.
+constexpr uint16_t FaultBit(Fault f) { return static_cast<uint16_t>(1u << (static_cast<uint16_t>(f) - 1)); }
 
 // Why a write was refused with exception 6 (IR LAST_REFUSAL).
 enum class Refusal : uint16_t { kNone = 0, kMoving = 1, kFaultLatched = 2, kNotHomed = 3, kEstopActive = 4 };

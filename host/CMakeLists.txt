@@ -31,13 +31,18 @@ target_include_directories(phenorig_camera PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(phenorig_camera PUBLIC phenorig_util PkgConfig::ARAVIS PRIVATE PkgConfig::LIBCAMERA opencv_imgproc
   opencv_imgcodecs)
 
+# Schedules: weekly and one-off slots (below the store, which keeps them).
+add_library(phenorig_sched STATIC sched/schedule.cpp)
+target_include_directories(phenorig_sched PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(phenorig_sched PUBLIC phenorig_util)
+
 # The store: scan folders (and, with the daemon, the SQLite database).
-add_library(phenorig_store STATIC store/scan_folder.cpp store/plant_fields.cpp store/database.cpp sched/schedule.cpp)
-target_link_libraries(phenorig_store PUBLIC phenorig_rig phenorig_util nlohmann_json::nlohmann_json PRIVATE SQLiteCpp)
+add_library(phenorig_store STATIC store/scan_folder.cpp store/plant_fields.cpp store/database.cpp)
+target_link_libraries(phenorig_store PUBLIC phenorig_rig phenorig_sched phenorig_util nlohmann_json::nlohmann_json PRIVATE SQLiteCpp)
 
 # Acquisition: a turn of the table with the camera on its trigger line, frames paired with pulses,
 # written into a scan folder.
-add_library(phenorig_acquire STATIC acquire/frame_png.cpp acquire/frame_pairing.cpp acquire/turn_acquisition.cpp acquire/scan_writer.cpp
+add_library(phenorig_acquire STATIC acquire/frame_png.cpp acquire/frame_pairing.cpp acquire/turn_acquisition.cpp acquire/scan_writer.cpp acquire/scan_sequence.cpp
   acquire/rig_devices.cpp)
 target_link_libraries(phenorig_acquire PUBLIC phenorig_camera phenorig_plc phenorig_rig phenorig_store
   PRIVATE opencv_imgcodecs opencv_imgproc)

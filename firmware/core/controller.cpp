@@ -230,9 +230,8 @@ void Controller::LatchFault(Fault fault) {
   motion_.Halt();
   plan_.Disarm();
   SetDrive(false);
-  const uint16_t bit = static_cast<uint16_t>(1u << (static_cast<uint16_t>(fault) - 1));
   if (fault_mask_ == 0) first_fault_ = fault;
-  fault_mask_ |= bit;
+  fault_mask_ |= FaultBit(fault);
   state_ = State::kFault;
 }
 

@@ -5,9 +5,7 @@
 #include <memory>
 
 #include "imaging_commands.hpp"
-#include "acquire/rig_devices.hpp"
-#include "acquire/scan_writer.hpp"
-#include "acquire/turn_acquisition.hpp"
+#include "acquire/scan_sequence.hpp"
 
 namespace phenorig::app {
 namespace {
@@ -26,43 +24,34 @@ int Fail(const std::string& message) {
 
 int Run(const AcquireArgs& a) {
   const rig::RigFile rig = rig::LoadRigFile(a.rig);
-  acquire::TurnOptions turn;
-  turn.images = a.images > 0 ? a.images : rig.acquisition.ImagesFor(a.stage);
-  turn.rpm = a.rpm > 0 ? a.rpm : rig.turntable.rpm;
-  turn.settle_s = rig.acquisition.settle_s;
-  turn.reshoot_missing = !a.no_reshoot;
-  turn.shot = acquire::ShotFor(rig);
-
-  auto table = acquire::ConnectTurntable(rig);
-  if (!table) return Fail("turntable: " + table.error().message);
-  auto cam = acquire::OpenRigCamera(rig, a.camera, acquire::CameraTriggerFor(rig));
-  if (!cam) return Fail("camera: " + cam.error().message);
-  auto status = (*table)->ReadStatus();
-  if (!status) return Fail("turntable: " + status.error().message);
-  if (!status->homed()) {
-    std::fprintf(stderr, "homing the turntable...\n");
-    if (auto ok = (*table)->Home(); !ok) return Fail("homing: " + ok.error().message);
-    if (auto ok = (*table)->WaitUntilIdle(std::chrono::seconds(300), {}); !ok) return Fail("homing: " + ok.error().message);
-  }
-  if (auto ok = (*cam)->Start(); !ok) return Fail("camera: " + ok.error().message);
-  acquire::ScanInfo info{a.plant, a.stage, store::UtcNowIso(), (*cam)->Info()};
-  std::fprintf(stderr, "scanning %s (%s): %d frames at %.2f rpm\n", a.plant.c_str(), a.stage.c_str(), turn.images, turn.rpm);
+  acquire::ScanRequest request;
+  request.folder = a.out;
+  request.plant_id = a.plant;
+  request.stage = a.stage;
+  request.camera_id = a.camera;
+  request.images = a.images;
+  request.rpm = a.rpm;
+  request.reshoot_missing = !a.no_reshoot;
+  request.on_note = [](const std::string& what) { std::fprintf(stderr, "%s\n", what.c_str()); };
+  request.on_step = [&](acquire::ScanStep step, int) {
+    if (step == acquire::ScanStep::kAcquiring)
+      std::fprintf(stderr, "scanning %s (%s): %d frames at %.2f rpm\n", a.plant.c_str(), a.stage.c_str(),
+                   a.images > 0 ? a.images : rig.acquisition.ImagesFor(a.stage), a.rpm > 0 ? a.rpm : rig.turntable.rpm);
+  };
   int last_reported = -1;
-  auto report = [&](const acquire::TurnProgress& p) {
+  request.on_progress = [&](const acquire::TurnProgress& p) {
     if (p.frames == last_reported && p.stage == "turning") return;
     last_reported = p.frames;
     std::fprintf(stderr, "  %s: %d/%d frames, table at %.1f deg\n", p.stage.c_str(), p.frames, p.planned, p.angle_deg);
   };
-  auto result = acquire::StopAndShoot(rig) ? acquire::AcquireStopAndShoot(**cam, **table, turn, report)
-                                           : acquire::AcquireTurn(**cam, **table, turn, report);
-  (void)(*cam)->Stop();
-  if (!result) return Fail(result.error().message);
-  if (auto ok = acquire::WriteScanFolder(a.out, *result, info, rig, turn.images); !ok) return Fail(ok.error().message);
-  std::printf("%s: %zu of %d frames (%d re-shot, %d extra dropped), turn %.1f s, worst pairing residual %.1f ms\n",
-              a.out.c_str(), result->frames.size(), turn.images, result->reshot, result->extra_frames, result->turn_s,
-              result->worst_residual_s * 1e3);
-  if (!result->failure.empty()) return Fail("the turn ended early: " + result->failure + " (frames taken are kept in " + a.out + ")");
-  if (!result->missing.empty()) return Fail(std::to_string(result->missing.size()) + " planned frames are missing");
+  const acquire::ScanOutcome outcome = acquire::RunScan(rig, request);
+  const acquire::TurnResult& turn = outcome.turn;
+  if (!turn.frames.empty() || outcome.state == acquire::ScanOutcome::State::kStored)
+    std::printf("%s: %zu of %d frames (%d re-shot, %d extra dropped), turn %.1f s, worst pairing residual %.1f ms\n",
+                a.out.c_str(), turn.frames.size(), outcome.images_planned, turn.reshot, turn.extra_frames, turn.turn_s,
+                turn.worst_residual_s * 1e3);
+  if (outcome.state != acquire::ScanOutcome::State::kStored) return Fail(outcome.reason);
+  if (!turn.missing.empty()) return Fail(std::to_string(turn.missing.size()) + " planned frames are missing");
   return 0;
 }
 

@@ -141,6 +141,9 @@ int Scan(const ClientArgs& a) {
         for (const auto& [k, v] : scan["traits"].items()) std::printf("%-32s %.6g\n", k.c_str(), v.get<double>());
         std::printf("scan folder: %s\n", scan["folder"].get<std::string>().c_str());
       }
+      // A reconstruction that does not explain its own frames is said so, whatever the format.
+      if (scan.contains("quality") && scan["quality"].is_object() && scan["quality"].value("suspect", false))
+        std::fprintf(stderr, "phenorig scan: suspect reconstruction: %s\n", scan["quality"].value("suspect_reason", "").c_str());
       return state == "stored" && job_state == "done" ? 0 : 1;
     }
     if (std::chrono::steady_clock::now() > deadline) return Report("scan", "still " + now + " after " + std::to_string(a.timeout_s) + " s");

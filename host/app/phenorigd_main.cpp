@@ -2,7 +2,8 @@
 // and serves the HTTP API on loopback (a bearer token is required on any other address).
 // Logs one line per event to stderr (journald keeps them under systemd, with "<N>" priorities);
 // tells systemd it is ready (Type=notify); SIGTERM or SIGINT stop it cleanly: the current turn
-// is cancelled with its frames kept, the current job finishes.
+// is cancelled with its frames kept, the running job is ended with its processes and runs again
+// at the next start.
 // The daemon's headers (Eigen among them) before httplib's <resolv.h> and its `_res` macro.
 #include "daemon/barcode_reader.hpp"
 #include "daemon/http_api.hpp"

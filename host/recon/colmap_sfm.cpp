@@ -74,12 +74,19 @@ Result<SfmResult> ReconstructUnknownPoses(const std::string& images_dir, const s
     return tl::unexpected(ok.error());
   model.timings_s["matching"] = colmap::Lap(t);
 
-  if (auto ok = colmap::Run(*binary, "mapper",
-                            {"--database_path", db, "--image_path", images_dir, "--output_path", (work / "sparse").string(),
-                             "--Mapper.num_threads", threads},
-                            model.log_path, progress);
-      !ok)
-    return tl::unexpected(ok.error());
+  std::vector<std::string> mapper = {"--database_path", db, "--image_path", images_dir, "--output_path",
+                                     (work / "sparse").string(), "--Mapper.num_threads", threads};
+  if (auto ok = colmap::Run(*binary, "mapper", mapper, model.log_path, progress); !ok) {
+    // COLMAP starts from a pair of images 16 degrees apart or more; a ring of photographs 12
+    // degrees apart, whose texture is on the plant's few broad parts, may have no such pair with
+    // enough matches. Then it starts from a narrower one, and bundle adjustment widens the base.
+    if (ok.error().message.find("No good initial image pair") == std::string::npos) return tl::unexpected(ok.error());
+    fs::remove_all(work / "sparse", ec);
+    fs::create_directories(work / "sparse", ec);
+    mapper.insert(mapper.end(), {"--Mapper.init_min_tri_angle", "6", "--Mapper.init_min_num_inliers", "50"});
+    if (auto again = colmap::Run(*binary, "mapper", mapper, model.log_path, progress); !again) return tl::unexpected(again.error());
+    r.narrow_initial_pair = true;
+  }
   model.timings_s["mapping"] = colmap::Lap(t);
 
   // The mapper may split the images into several models: keep the largest.

@@ -17,6 +17,7 @@ struct SfmResult {
   SparseModel model;               // of the largest model the mapper made
   int images_total = 0;
   int models = 0;                  // how many separate models the mapper made
+  bool narrow_initial_pair = false;  // the mapper had to start from a pair under 16 degrees apart
   bool aligned = false;            // to the given positions: metric, in their frame
   double alignment_rms_m = 0;      // the registered cameras' distance from their given positions
   int alignment_images = 0;

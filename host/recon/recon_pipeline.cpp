@@ -505,7 +505,8 @@ Result<nlohmann::ordered_json> ReconstructImages(const std::string& images_dir, 
   if (!sfm) return run.Finish(sfm.error().message);
   const SparseModel& m = sfm->model;
   report["images_registered"] = m.images_registered;
-  report["colmap"] = {{"models", sfm->models}, {"images_registered", m.images_registered}, {"points", m.points},
+  report["colmap"] = {{"models", sfm->models}, {"narrow_initial_pair", sfm->narrow_initial_pair},
+                      {"images_registered", m.images_registered}, {"points", m.points},
                       {"mean_track_length", m.mean_track_length}, {"mean_reprojection_error_px", m.mean_reprojection_px},
                       {"timings_s", m.timings_s}, {"log", m.log_path}};
   run.timings["colmap"] = m.timings_s;

@@ -18,7 +18,7 @@ struct SegmentationOptions {
   // background and carved. A pixel of a yellow-to-cyan hue that is saturated and bright enough
   // for noise not to make it is plant. (The backdrop's blue and the soil's and pot's browns lie
   // outside the hues; the grey table's saturation under 0.1.)
-  double pale_plant_hue_min_deg = 50, pale_plant_hue_max_deg = 175;
+  double pale_plant_hue_min_deg = 50, pale_plant_hue_max_deg = 190;
   double pale_plant_saturation_min = 0.10;
   double pale_plant_value_min = 0.12;
   std::array<double, 3> reference_rgb = {230, 40, 40};

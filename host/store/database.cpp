@@ -143,11 +143,20 @@ std::optional<ScanState> ParseScanState(const std::string& name) {
 bool IsFinal(ScanState s) { return s == ScanState::kStored || s == ScanState::kFailed || s == ScanState::kCancelled; }
 
 Database::Database(std::unique_ptr<SQLite::Database> db, std::string path) : db_(std::move(db)), path_(std::move(path)) {}
+
+template <class F>
+auto Database::Locked(const std::string& what, F&& f) -> decltype(auto) {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  return Guard(what, std::forward<F>(f));
+}
 Database::~Database() = default;
 
 int Database::LatestSchemaVersion() { return static_cast<int>(kMigrations.size()); }
 
-int Database::schema_version() const { return db_->execAndGet("PRAGMA user_version").getInt(); }
+int Database::schema_version() const {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  return db_->execAndGet("PRAGMA user_version").getInt();
+}
 
 Result<std::unique_ptr<Database>> Database::Open(const std::string& path) {
   auto db = Guard(path, [&] {
@@ -165,7 +174,7 @@ Result<std::unique_ptr<Database>> Database::Open(const std::string& path) {
 }
 
 Result<void> Database::Migrate() {
-  return Guard(path_, [&]() -> void {
+  return Locked(path_, [&]() -> void {
     const int version = schema_version();
     if (version > LatestSchemaVersion())
       throw SQLite::Exception("schema version " + std::to_string(version) + " is newer than this phenorig's " +
@@ -184,13 +193,13 @@ Result<void> Database::AddPlant(const Plant& p) {
   auto existing = FindPlant(p.id);
   if (!existing) return tl::unexpected(existing.error());
   if (*existing) return Fail(ErrorCode::kInvalidArgument, "plant " + p.id + " is already registered");
-  return Guard(path_ + ": adding plant " + p.id, [&] {
+  return Locked(path_ + ": adding plant " + p.id, [&] {
     InsertPlant(*db_, p);
   });
 }
 
 Result<std::optional<Plant>> Database::FindPlant(const std::string& key) {
-  return Guard(path_, [&]() -> std::optional<Plant> {
+  return Locked(path_, [&]() -> std::optional<Plant> {
     SQLite::Statement q(*db_, std::string("SELECT ") + kPlantColumns + " FROM plants WHERE id = ? OR barcode = ?");
     q.bind(1, key);
     q.bind(2, key);
@@ -200,7 +209,7 @@ Result<std::optional<Plant>> Database::FindPlant(const std::string& key) {
 }
 
 Result<std::vector<Plant>> Database::ListPlants() {
-  return Guard(path_, [&] {
+  return Locked(path_, [&] {
     std::vector<Plant> out;
     SQLite::Statement q(*db_, std::string("SELECT ") + kPlantColumns + " FROM plants ORDER BY id");
     while (q.executeStep()) out.push_back(ReadPlant(q));
@@ -209,7 +218,7 @@ Result<std::vector<Plant>> Database::ListPlants() {
 }
 
 Result<void> Database::SetPlantStage(const std::string& id, const std::string& stage) {
-  return Guard(path_, [&]() -> void {
+  return Locked(path_, [&]() -> void {
     SQLite::Statement q(*db_, "UPDATE plants SET stage = ? WHERE id = ?");
     q.bind(1, stage);
     q.bind(2, id);
@@ -236,6 +245,7 @@ Result<int> Database::ImportPlants(const std::vector<Plant>& plants, const std::
   for (const Plant& p : plants)
     if (auto ok = CheckPlant(p); !ok) return Fail(ErrorCode::kInvalidArgument, path + ": " + ok.error().message);
   // All or nothing: a plant already registered (a constraint) names the plant; anything else is the store's.
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
   const Plant* inserting = nullptr;
   try {
     SQLite::Transaction t(*db_);
@@ -254,7 +264,7 @@ Result<int> Database::ImportPlants(const std::vector<Plant>& plants, const std::
 
 Result<int64_t> Database::CreateScan(const std::string& plant_id, const std::string& stage, const std::string& folder,
                                      int images_planned, ScanState initial, const std::string& reason) {
-  return Guard(path_ + ": creating a scan of " + plant_id, [&] {
+  return Locked(path_ + ": creating a scan of " + plant_id, [&] {
     SQLite::Statement q(*db_, "INSERT INTO scans (plant_id, stage, folder, state, reason, images_planned, images_taken, "
                               "created_utc, updated_utc) VALUES (?, ?, ?, ?, ?, ?, 0, ?, ?)");
     const std::string now = UtcNowIso();
@@ -272,7 +282,7 @@ Result<int64_t> Database::CreateScan(const std::string& plant_id, const std::str
 }
 
 Result<void> Database::SetScanState(int64_t id, ScanState state, const std::string& reason, int images_taken) {
-  return Guard(path_ + ": scan " + std::to_string(id), [&]() -> void {
+  return Locked(path_ + ": scan " + std::to_string(id), [&]() -> void {
     SQLite::Statement q(*db_, "UPDATE scans SET state = ?, reason = ?, images_taken = CASE WHEN ? >= 0 THEN ? ELSE images_taken "
                               "END, updated_utc = ? WHERE id = ?");
     q.bind(1, ScanStateName(state));
@@ -286,7 +296,7 @@ Result<void> Database::SetScanState(int64_t id, ScanState state, const std::stri
 }
 
 Result<void> Database::SetScanFolder(int64_t id, const std::string& folder) {
-  return Guard(path_ + ": scan " + std::to_string(id), [&]() -> void {
+  return Locked(path_ + ": scan " + std::to_string(id), [&]() -> void {
     SQLite::Statement q(*db_, "UPDATE scans SET folder = ? WHERE id = ?");
     q.bind(1, folder);
     q.bind(2, static_cast<int64_t>(id));
@@ -295,7 +305,7 @@ Result<void> Database::SetScanFolder(int64_t id, const std::string& folder) {
 }
 
 Result<std::optional<ScanRecord>> Database::GetScan(int64_t id) {
-  return Guard(path_, [&]() -> std::optional<ScanRecord> {
+  return Locked(path_, [&]() -> std::optional<ScanRecord> {
     SQLite::Statement q(*db_, std::string("SELECT ") + kScanColumns + " FROM scans WHERE id = ?");
     q.bind(1, static_cast<int64_t>(id));
     if (!q.executeStep()) return std::nullopt;
@@ -304,7 +314,7 @@ Result<std::optional<ScanRecord>> Database::GetScan(int64_t id) {
 }
 
 Result<std::vector<ScanRecord>> Database::ListScans(const std::string& plant_id) {
-  return Guard(path_, [&] {
+  return Locked(path_, [&] {
     SQLite::Statement q(*db_, std::string("SELECT ") + kScanColumns + " FROM scans WHERE ? = '' OR plant_id = ? ORDER BY id");
     q.bind(1, plant_id);
     q.bind(2, plant_id);
@@ -315,7 +325,7 @@ Result<std::vector<ScanRecord>> Database::ListScans(const std::string& plant_id)
 }
 
 Result<int> Database::FailInterruptedScans(const std::string& reason) {
-  return Guard(path_, [&] {
+  return Locked(path_, [&] {
     SQLite::Statement q(*db_, "UPDATE scans SET state = 'failed', reason = ?, updated_utc = ? WHERE state IN "
                               "('homing', 'acquiring', 'verifying')");
     q.bind(1, reason);
@@ -325,7 +335,7 @@ Result<int> Database::FailInterruptedScans(const std::string& reason) {
 }
 
 Result<int64_t> Database::EnqueueJob(const std::string& kind, int64_t scan_id, const std::string& spec) {
-  return Guard(path_ + ": queueing a " + kind + " job", [&] {
+  return Locked(path_ + ": queueing a " + kind + " job", [&] {
     SQLite::Statement q(*db_, "INSERT INTO jobs (kind, scan_id, state, spec, created_utc, updated_utc) VALUES (?, ?, 'queued', ?, ?, ?)");
     const std::string now = UtcNowIso();
     q.bind(1, kind);
@@ -339,7 +349,7 @@ Result<int64_t> Database::EnqueueJob(const std::string& kind, int64_t scan_id, c
 }
 
 Result<std::optional<Job>> Database::ClaimJob() {
-  return Guard(path_, [&]() -> std::optional<Job> {
+  return Locked(path_, [&]() -> std::optional<Job> {
     SQLite::Transaction t(*db_, SQLite::TransactionBehavior::IMMEDIATE);
     SQLite::Statement q(*db_, std::string("SELECT ") + kJobColumns + " FROM jobs WHERE state = 'queued' ORDER BY id LIMIT 1");
     if (!q.executeStep()) return std::nullopt;
@@ -357,7 +367,7 @@ Result<std::optional<Job>> Database::ClaimJob() {
 }
 
 Result<void> Database::FinishJob(int64_t id, bool ok, const std::string& error) {
-  return Guard(path_ + ": job " + std::to_string(id), [&]() -> void {
+  return Locked(path_ + ": job " + std::to_string(id), [&]() -> void {
     SQLite::Statement q(*db_, "UPDATE jobs SET state = ?, error = ?, updated_utc = ? WHERE id = ? AND state = 'running'");
     q.bind(1, ok ? "done" : "failed");
     q.bind(2, error);
@@ -368,7 +378,7 @@ Result<void> Database::FinishJob(int64_t id, bool ok, const std::string& error) 
 }
 
 Result<std::vector<Job>> Database::ListJobs() {
-  return Guard(path_, [&] {
+  return Locked(path_, [&] {
     SQLite::Statement q(*db_, std::string("SELECT ") + kJobColumns + " FROM jobs ORDER BY id");
     std::vector<Job> out;
     while (q.executeStep()) out.push_back(ReadJob(q));
@@ -377,7 +387,7 @@ Result<std::vector<Job>> Database::ListJobs() {
 }
 
 Result<int> Database::RequeueInterruptedJobs(const std::string& reattaching_backend) {
-  return Guard(path_, [&] {
+  return Locked(path_, [&] {
     SQLite::Statement q(*db_, "UPDATE jobs SET state = 'queued', backend_id = '', reason = 'the daemon stopped while it ran' "
                               "WHERE state = 'running' AND (backend = '' OR backend != ? OR backend_id = '')");
     q.bind(1, reattaching_backend);
@@ -386,7 +396,7 @@ Result<int> Database::RequeueInterruptedJobs(const std::string& reattaching_back
 }
 
 Result<void> Database::SetJobSpec(int64_t id, const std::string& spec) {
-  return Guard(path_ + ": job " + std::to_string(id), [&] {
+  return Locked(path_ + ": job " + std::to_string(id), [&] {
     SQLite::Statement q(*db_, "UPDATE jobs SET spec = ?, updated_utc = ? WHERE id = ?");
     q.bind(1, spec);
     q.bind(2, UtcNowIso());
@@ -396,7 +406,7 @@ Result<void> Database::SetJobSpec(int64_t id, const std::string& spec) {
 }
 
 Result<void> Database::SetJobSubmitted(int64_t id, const std::string& backend, const std::string& backend_id) {
-  return Guard(path_ + ": job " + std::to_string(id), [&] {
+  return Locked(path_ + ": job " + std::to_string(id), [&] {
     SQLite::Statement q(*db_, "UPDATE jobs SET backend = ?, backend_id = ?, reason = '', updated_utc = ? WHERE id = ?");
     q.bind(1, backend);
     q.bind(2, backend_id);
@@ -407,7 +417,7 @@ Result<void> Database::SetJobSubmitted(int64_t id, const std::string& backend, c
 }
 
 Result<void> Database::SetJobReason(int64_t id, const std::string& reason) {
-  return Guard(path_ + ": job " + std::to_string(id), [&] {
+  return Locked(path_ + ": job " + std::to_string(id), [&] {
     SQLite::Statement q(*db_, "UPDATE jobs SET reason = ?, updated_utc = ? WHERE id = ?");
     q.bind(1, reason);
     q.bind(2, UtcNowIso());
@@ -417,7 +427,7 @@ Result<void> Database::SetJobReason(int64_t id, const std::string& reason) {
 }
 
 Result<void> Database::RequeueJob(int64_t id, const std::string& reason) {
-  return Guard(path_ + ": job " + std::to_string(id), [&]() -> void {
+  return Locked(path_ + ": job " + std::to_string(id), [&]() -> void {
     SQLite::Statement q(*db_, "UPDATE jobs SET state = 'queued', backend_id = '', reason = ?, updated_utc = ? "
                               "WHERE id = ? AND state = 'running'");
     q.bind(1, reason);
@@ -429,7 +439,7 @@ Result<void> Database::RequeueJob(int64_t id, const std::string& reason) {
 
 Result<void> Database::StoreTraits(int64_t scan_id,
                                    const std::vector<std::pair<std::string, std::pair<double, std::string>>>& traits) {
-  return Guard(path_ + ": traits of scan " + std::to_string(scan_id), [&]() -> void {
+  return Locked(path_ + ": traits of scan " + std::to_string(scan_id), [&]() -> void {
     SQLite::Transaction t(*db_);
     SQLite::Statement d(*db_, "DELETE FROM traits WHERE scan_id = ?");
     d.bind(1, static_cast<int64_t>(scan_id));
@@ -447,7 +457,7 @@ Result<void> Database::StoreTraits(int64_t scan_id,
 }
 
 Result<std::vector<TraitRow>> Database::QueryTraits(const TraitFilter& f) {
-  return Guard(path_, [&] {
+  return Locked(path_, [&] {
     SQLite::Statement q(*db_,
                         "SELECT t.scan_id, s.plant_id, p.genotype, s.created_utc, t.name, t.value, t.unit FROM traits t "
                         "JOIN scans s ON s.id = t.scan_id JOIN plants p ON p.id = s.plant_id "
@@ -482,7 +492,7 @@ std::vector<std::string> Split(const std::string& s) {
 }  // namespace
 
 Result<std::vector<std::string>> Database::PlantsInGroup(const std::string& group) {
-  return Guard(path_, [&] {
+  return Locked(path_, [&] {
     SQLite::Statement q(*db_, "SELECT id FROM plants WHERE plant_group = ? ORDER BY id");
     q.bind(1, group);
     std::vector<std::string> out;
@@ -516,7 +526,7 @@ Result<int64_t> Database::AddSchedule(const sched::Schedule& s) {
     if (!members) return tl::unexpected(members.error());
     if (members->empty()) return Fail(ErrorCode::kInvalidArgument, "no plant is in group '" + g + "' (set it with `phenorig plants add --group`)");
   }
-  return Guard(path_ + ": adding a schedule", [&] {
+  return Locked(path_ + ": adding a schedule", [&] {
     SQLite::Statement q(*db_, "INSERT INTO schedules (name, plants, weekday, minute_of_day, once_local, checked_utc, created_utc, "
                               "plant_groups) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
     const std::string now = sched::UtcIso(now_t);
@@ -536,7 +546,7 @@ Result<int64_t> Database::AddSchedule(const sched::Schedule& s) {
 }
 
 Result<std::vector<sched::Schedule>> Database::ListSchedules() {
-  return Guard(path_, [&] {
+  return Locked(path_, [&] {
     SQLite::Statement q(*db_, "SELECT id, name, plants, weekday, minute_of_day, once_local, checked_utc, plant_groups FROM schedules "
                               "ORDER BY id");
     std::vector<sched::Schedule> out;
@@ -557,7 +567,7 @@ Result<std::vector<sched::Schedule>> Database::ListSchedules() {
 }
 
 Result<void> Database::DeleteSchedule(int64_t id) {
-  return Guard(path_, [&]() -> void {
+  return Locked(path_, [&]() -> void {
     SQLite::Statement q(*db_, "DELETE FROM schedules WHERE id = ?");
     q.bind(1, static_cast<int64_t>(id));
     if (q.exec() == 0) throw SQLite::Exception("no schedule " + std::to_string(id));
@@ -565,7 +575,7 @@ Result<void> Database::DeleteSchedule(int64_t id) {
 }
 
 Result<void> Database::SetScheduleChecked(int64_t id, const std::string& utc) {
-  return Guard(path_, [&]() -> void {
+  return Locked(path_, [&]() -> void {
     SQLite::Statement q(*db_, "UPDATE schedules SET checked_utc = ? WHERE id = ?");
     q.bind(1, utc);
     q.bind(2, static_cast<int64_t>(id));

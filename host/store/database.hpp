@@ -1,11 +1,14 @@
 // The rig's database (SQLite in WAL mode, through SQLiteCpp): plants, scans, jobs and traits,
 // with numbered schema migrations. Every write is one transaction, so a crash or a full disk
-// leaves the database as it was before the write. Scan folders hold the frames; the database
+// leaves the database as it was before the write. Safe from any thread by construction: every
+// call holds the store's lock for its whole transaction, so one thread's writes can never land
+// inside, or be rolled back with, another's. Scan folders hold the frames; the database
 // holds what is known about them.
 #pragma once
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -127,7 +130,11 @@ class Database {
  private:
   explicit Database(std::unique_ptr<SQLite::Database> db, std::string path);
   Result<void> Migrate();
+  // Guard (database.cpp) under the lock: the one way a member reaches the connection.
+  template <class F>
+  auto Locked(const std::string& what, F&& f) -> decltype(auto);
 
+  mutable std::recursive_mutex mutex_;  // recursive: a call may build on another (AddPlant on FindPlant)
   std::unique_ptr<SQLite::Database> db_;
   std::string path_;
 };

@@ -117,7 +117,7 @@ TEST(PhotosToTraits, AFloweringRosetteOnAHorizontalRingIsWholeWithItsThinStem) {
   hard.vignetting = 0.25;
   hard.exposure_jitter = 0.1;
   rigsim::ViewSetOptions views;
-  views.views = 30;
+  views.views = 36;  // 10 degrees apart: COLMAP needs the overlap on so little texture
   views.elevations_deg = {0};
   views.positions_noise_m = 0.004;
   views.format = "jpg";
@@ -126,10 +126,12 @@ TEST(PhotosToTraits, AFloweringRosetteOnAHorizontalRingIsWholeWithItsThinStem) {
   ASSERT_TRUE(rigsim::RenderViewSet(*plant, rig, hard, views, dir));
   const nlohmann::ordered_json truth = synth::GroundTruth(*plant);
 
-  auto report = recon::ReconstructImages(dir + "/images", dir + "/recon", dir + "/positions.txt", Options());
+  recon::ReconOptions options = Options();
+  options.colmap.max_features = 4000;  // the plant's thin parts and a dark backdrop leave few features
+  auto report = recon::ReconstructImages(dir + "/images", dir + "/recon", dir + "/positions.txt", options);
   ASSERT_TRUE(report) << report.error().message;
   const auto& r = *report;
-  EXPECT_GE(r["images_registered"].get<int>(), 0.9 * 30);
+  EXPECT_GE(r["images_registered"].get<int>(), 0.9 * 36);
   EXPECT_EQ(r["volume"]["source"], "the cameras' extent");
   EXPECT_GT(r["volume"]["z_max_m"].get<double>(), truth["plant_height_m"].get<double>()) << "the volume reaches the plant's top";
   const auto& check = r["self_check"];
@@ -145,31 +147,34 @@ TEST(PhotosToTraits, AFloweringRosetteOnAHorizontalRingIsWholeWithItsThinStem) {
   const double height = truth["plant_height_m"].get<double>();
   std::printf("height: %+.2f %%\n", 100 * ((z_max - z_min) - height) / height);
   EXPECT_NEAR(z_max - z_min, height, 0.02 * height);
-  // The main stem, continuous: along its centre line (the mesh's stem tube, instance 0), every
-  // 5 mm of height has a cloud point within 4 mm (two voxels) of it.
-  std::map<int, Eigen::Vector3d> axis;  // 5 mm height bin -> the stem's centre there
-  std::map<int, int> in_bin;
+  // The main stem, continuous: along its centre line (the centres of its tube's rings, the
+  // mesh's stem instance 0), every 5 mm has a cloud point within 4 mm (two voxels).
+  std::map<int, Eigen::Vector3d> ring_sum;  // a ring's vertices share a height: 1 mm bins
+  std::map<int, int> ring_count;
   for (const synth::Face& f : plant->plant.faces) {
     if (f.organ != synth::Organ::kStem || f.instance != 0) continue;
     for (uint32_t v : f.v) {
       const Eigen::Vector3d& q = plant->plant.vertices[v];
-      const int bin = static_cast<int>(std::floor(q.z() / 0.005));
-      axis[bin] += q, ++in_bin[bin];
+      const int bin = static_cast<int>(std::lround(q.z() * 1000));
+      ring_sum.try_emplace(bin, Eigen::Vector3d::Zero()).first->second += q;
+      ++ring_count[bin];
     }
   }
+  std::vector<Eigen::Vector3d> centres;
+  for (const auto& [bin, sum] : ring_sum) centres.push_back(sum / ring_count[bin]);
   int bins = 0, covered = 0;
-  std::vector<int> missing;
-  for (auto& [bin, sum] : axis) {
-    const Eigen::Vector3d centre = sum / in_bin[bin];
-    if (centre.z() < 0.02) continue;  // the rosette's leaves hide the stem's foot
-    ++bins;
-    bool near = false;
-    for (const auto& p : cloud->xyz) near = near || (p.cast<double>() - centre).norm() < 0.004;
-    covered += near;
-    if (!near) missing.push_back(bin * 5);
-  }
   std::string gaps;
-  for (int mm : missing) gaps += std::to_string(mm) + " ";
+  for (size_t k = 0; k + 1 < centres.size(); ++k)
+    for (double t = 0; t < 1; t += 0.005 / (centres[k + 1] - centres[k]).norm()) {
+      const Eigen::Vector3d c = centres[k] + t * (centres[k + 1] - centres[k]);
+      if (c.z() < 0.02) continue;  // the rosette's leaves hide the stem's foot
+      ++bins;
+      bool near = false;
+      for (const auto& p : cloud->xyz) near = near || (p.cast<double>() - c).norm() < 0.004;
+      covered += near;
+      if (!near) gaps += std::to_string(static_cast<int>(std::lround(c.z() * 1000))) + " ";
+    }
+  EXPECT_GT(bins, 60) << "the stem's centre line was sampled";
   EXPECT_EQ(covered, bins) << "the stem has gaps at heights (mm): " << gaps;
 }
 

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "sched/schedule.hpp"
 #include "store/database.hpp"
@@ -128,6 +130,70 @@ TEST(Database, PlantFieldsAreBoundedAndCheckedEveryWayIn) {
   EXPECT_EQ(csv(many), "up.csv: more than 200000 lines; split it");
 }
 
+// The daemon's threads share one store: the HTTP workers add plants, import CSVs and make
+// schedules while the job thread claims and finishes jobs in IMMEDIATE transactions. Every write
+// must land, once, and the file stay whole.
+TEST(Database, WritesFromManyThreadsAtOnceAllLandAndTheFileStaysWhole) {
+  const std::string path = FreshPath("threads");
+  auto db = Database::Open(path);
+  ASSERT_TRUE(db);
+  Database& store = **db;
+  ASSERT_TRUE(store.AddPlant({"seed"}));
+  auto scan = store.CreateScan("seed", "V1", "", 36, ScanState::kStored);
+  ASSERT_TRUE(scan);
+  constexpr int kEach = 150;
+  for (int i = 0; i < kEach; ++i) ASSERT_TRUE(store.EnqueueJob("recon", *scan));
+  std::atomic<int> failures{0}, jobs_done{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 3; ++t)  // three HTTP workers adding plants
+    threads.emplace_back([&, t] {
+      for (int i = 0; i < kEach; ++i)
+        if (!store.AddPlant({"p" + std::to_string(t) + "_" + std::to_string(i), "", "G" + std::to_string(t)})) ++failures;
+    });
+  threads.emplace_back([&] {  // a worker importing CSV uploads
+    for (int i = 0; i < 30; ++i) {
+      std::vector<Plant> batch;
+      for (int k = 0; k < 5; ++k) batch.push_back({"csv" + std::to_string(i) + "_" + std::to_string(k)});
+      if (!store.ImportPlants(batch, "upload")) ++failures;
+    }
+  });
+  threads.emplace_back([&] {  // a worker making schedules
+    for (int i = 0; i < 50; ++i)
+      if (!store.AddSchedule({0, "s" + std::to_string(i), {"seed"}, {}, 1, 9 * 60})) ++failures;
+  });
+  threads.emplace_back([&] {  // the job thread
+    while (jobs_done < kEach) {
+      auto job = store.ClaimJob();
+      if (!job) {
+        ++failures;
+        break;
+      }
+      if (!*job) continue;
+      if (!store.FinishJob((*job)->id, true)) ++failures;
+      ++jobs_done;
+    }
+  });
+  for (auto& th : threads) th.join();
+  EXPECT_EQ(failures.load(), 0);
+  auto plants = store.ListPlants();
+  ASSERT_TRUE(plants);
+  EXPECT_EQ(plants->size(), 1u + 3 * kEach + 30 * 5);
+  auto schedules = store.ListSchedules();
+  ASSERT_TRUE(schedules);
+  EXPECT_EQ(schedules->size(), 50u);
+  auto jobs = store.ListJobs();
+  ASSERT_TRUE(jobs);
+  for (const Job& j : *jobs) EXPECT_EQ(j.state, JobState::kDone) << "job " << j.id;
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+  sqlite3_stmt* q = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(raw, "PRAGMA integrity_check", -1, &q, nullptr), SQLITE_OK);
+  ASSERT_EQ(sqlite3_step(q), SQLITE_ROW);
+  EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(q, 0)), "ok");
+  sqlite3_finalize(q);
+  sqlite3_close(raw);
+}
+
 TEST(Database, AVersion2DatabaseIsMigratedKeepingItsPlants) {
   const std::string path = FreshPath("v2");
   {
@@ -136,10 +202,12 @@ TEST(Database, AVersion2DatabaseIsMigratedKeepingItsPlants) {
     ASSERT_TRUE((*db)->AddPlant({"OLD1", "", "Williams 82"}));
   }
   {
-    // Undo migration 3 by hand: what a rig that ran the version before groups has on disk.
+    // Undo migrations 4 and 3 by hand: what a rig that ran the version before groups has on disk.
     sqlite3* raw = nullptr;
     ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
-    ASSERT_EQ(sqlite3_exec(raw, "DROP INDEX plants_by_group; ALTER TABLE plants DROP COLUMN plant_group; "
+    ASSERT_EQ(sqlite3_exec(raw, "ALTER TABLE jobs DROP COLUMN spec; ALTER TABLE jobs DROP COLUMN backend; "
+                                "ALTER TABLE jobs DROP COLUMN backend_id; ALTER TABLE jobs DROP COLUMN reason; "
+                                "DROP INDEX plants_by_group; ALTER TABLE plants DROP COLUMN plant_group; "
                                 "ALTER TABLE schedules DROP COLUMN plant_groups; PRAGMA user_version = 2",
                            nullptr, nullptr, nullptr), SQLITE_OK);
     sqlite3_close(raw);

@@ -4,8 +4,13 @@ info:
   version: "1"
   description: >
     The rig daemon's HTTP JSON API. Bound to 127.0.0.1 by default; bound elsewhere, every
-    request needs "Authorization: Bearer <token>". Errors are {"error": "..."} with a 4xx or
-    5xx status.
+    request needs "Authorization: Bearer <token>". Errors are {"error": "..."} (one printable
+    line) with a 4xx or 5xx status: 400 for a malformed body, id or field, 404 for what does not
+    exist, 409 for what the rig refuses now, 413 for a body over 1 MiB (a CSV import over 16 MiB),
+    408 for a request whose header did not arrive within 10 s, 503 when too many connections are
+    open. A plant id is 1-64 of A-Z a-z 0-9 . _ - (not starting with '.'); a barcode at most 64
+    printable ASCII characters; the other fields at most 256 bytes of UTF-8 without control
+    characters.
 servers:
   - url: http://127.0.0.1:8750
 components:
@@ -55,6 +60,19 @@ components:
         traits: {type: object, additionalProperties: {type: number}}
         jobs: {type: array, items: {$ref: "#/components/schemas/Job"}}
         recon: {type: object, description: the reconstruction's recon.json}
+        quality:
+          type: object
+          description: How far the reconstruction can be trusted (from recon.json).
+          properties:
+            images_registered: {type: integer}
+            images_total: {type: integer}
+            reference_disagreement: {type: number, description: the reference object against the calibration, as a fraction}
+            reprojection_error_px: {type: number}
+            silhouette_coverage: {type: number, description: share of the frames' plant pixels the cloud explains}
+            outside_share: {type: number, description: share of the cloud's projections off the plant silhouettes}
+            suspect: {type: boolean}
+            suspect_reason: {type: string}
+            warnings: {type: array, items: {type: string}}
     Job:
       type: object
       properties:
@@ -64,6 +82,9 @@ components:
         state: {type: string, enum: [queued, running, done, failed]}
         attempts: {type: integer}
         error: {type: string}
+        backend: {type: string, enum: [local, slurm], description: where it was last submitted}
+        backend_id: {type: string, description: the backend's id for it (a process id, a Slurm job id)}
+        reason: {type: string, description: the backend's last word on it}
 security:
   - bearer: []
 paths:

@@ -6,9 +6,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "acquire/rig_devices.hpp"
-#include "acquire/scan_writer.hpp"
-#include "acquire/turn_acquisition.hpp"
+#include "acquire/scan_sequence.hpp"
 #include "sched/schedule.hpp"
 #include "store/scan_folder.hpp"
 #include "jobs/local_runner.hpp"
@@ -257,58 +255,22 @@ void RigService::RunScan(int64_t id) {
   const std::string folder_rel =
       (fs::path("scans") / scan.plant_id / (scan.created_utc.substr(0, 10) + "_" + std::to_string(id))).string();
   const std::string folder = (fs::path(options_.data_dir) / folder_rel).string();
-
-  // Frames that cannot be stored are not worth turning the plant for: refuse before homing when
-  // the data folder cannot hold the turn uncompressed (PNG is smaller; the margin is the store's).
-  {
-    const unsigned long long needed = static_cast<unsigned long long>(scan.images_planned) * options_.rig.camera.width *
-                                          options_.rig.camera.height * 3 + (16ull << 20);
-    auto free_bytes = FreeBytes(options_.data_dir);
-    if (free_bytes && *free_bytes < needed)
-      return (void)set_state(store::ScanState::kFailed,
-                             "the data folder " + options_.data_dir + " has " + std::to_string(*free_bytes >> 20) +
-                                 " MiB free; a scan of " + std::to_string(scan.images_planned) + " frames needs up to " +
-                                 std::to_string(needed >> 20) + " MiB (free some space, then scan again)");
-  }
-
-  set_state(store::ScanState::kHoming);
-  auto table = acquire::ConnectTurntable(options_.rig);
-  if (!table) return (void)set_state(store::ScanState::kFailed, "turntable: " + table.error().message);
-  auto cam = acquire::OpenRigCamera(options_.rig, options_.camera_id, acquire::CameraTriggerFor(options_.rig));
-  if (!cam) return (void)set_state(store::ScanState::kFailed, "camera: " + cam.error().message);
-  auto status = (*table)->ReadStatus();
-  if (!status) return (void)set_state(store::ScanState::kFailed, "turntable: " + status.error().message);
-  // A watchdog fault means a host (this daemon, before a crash or restart) went silent mid-turn:
-  // the table stopped as it should, and clearing it is safe. Any other fault (e-stop, a jam,
-  // homing) needs the operator.
-  if (status->state == State::kFault && status->fault_mask == (1u << (static_cast<int>(Fault::kWatchdog) - 1))) {
-    Emit({{"event", "turntable"}, {"cleared", "watchdog fault left by a host that went silent"}});
-    if (auto ok = (*table)->ClearFaults(); !ok) return (void)set_state(store::ScanState::kFailed, "turntable: " + ok.error().message);
-    status = (*table)->ReadStatus();
-    if (!status) return (void)set_state(store::ScanState::kFailed, "turntable: " + status.error().message);
-  }
-  if (status->state == State::kFault)
-    return (void)set_state(store::ScanState::kFailed, std::string("the turntable has a fault latched: ") +
-                                                          plc::FaultName(status->fault) +
-                                                          " (check the table, then `phenorig turntable clear`)");
-  if (!status->homed()) {
-    if (auto ok = (*table)->Home(); !ok) return (void)set_state(store::ScanState::kFailed, "homing: " + ok.error().message);
-    if (auto ok = (*table)->WaitUntilIdle(std::chrono::seconds(300), {}); !ok)
-      return (void)set_state(store::ScanState::kFailed, "homing: " + ok.error().message);
-  }
-  if (cancel_scan_ == id) return (void)set_state(store::ScanState::kCancelled, "cancelled before the turn (no frames taken)");
-  if (auto ok = (*cam)->Start(); !ok) return (void)set_state(store::ScanState::kFailed, "camera: " + ok.error().message);
-
-  set_state(store::ScanState::kAcquiring);
-  acquire::TurnOptions turn;
-  turn.images = scan.images_planned;
-  turn.rpm = options_.rig.turntable.rpm;
-  turn.settle_s = options_.rig.acquisition.settle_s;
-  turn.cancelled = [&] { return cancel_scan_ == id; };
-  turn.shot = acquire::ShotFor(options_.rig);
-  const std::string started = store::UtcNowIso();
-  auto acquire_fn = acquire::StopAndShoot(options_.rig) ? &acquire::AcquireStopAndShoot : &acquire::AcquireTurn;
-  auto result = acquire_fn(**cam, **table, turn, [&](const acquire::TurnProgress& p) {
+  acquire::ScanRequest request;
+  request.folder = folder;
+  request.plant_id = scan.plant_id;
+  request.stage = scan.stage;
+  request.camera_id = options_.camera_id;
+  request.images = scan.images_planned;
+  request.cancelled = [&] { return cancel_scan_ == id; };
+  request.on_note = [&](const std::string& what) { Emit({{"event", "turntable"}, {"note", what}}); };
+  request.on_step = [&](acquire::ScanStep step, int frames) {
+    if (step == acquire::ScanStep::kHoming) return (void)set_state(store::ScanState::kHoming);
+    if (step == acquire::ScanStep::kAcquiring) return (void)set_state(store::ScanState::kAcquiring);
+    set_state(store::ScanState::kVerifying, "", frames);
+    std::lock_guard<std::mutex> db_lock(db_mutex_);
+    (void)db_->SetScanFolder(id, folder_rel);
+  };
+  request.on_progress = [&](const acquire::TurnProgress& p) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       current_progress_ = {{"id", id}, {"plant", scan.plant_id}, {"state", "acquiring"}, {"stage", p.stage},
@@ -316,28 +278,12 @@ void RigService::RunScan(int64_t id) {
     }
     Emit({{"event", "progress"}, {"scan", id}, {"stage", p.stage}, {"frames", p.frames}, {"planned", p.planned},
           {"angle_deg", p.angle_deg}});
-  });
-  (void)(*cam)->Stop();
-  if (!result) return (void)set_state(store::ScanState::kFailed, result.error().message);
-
-  // Whatever was taken is written, also when the turn failed: nothing taken is lost.
-  set_state(store::ScanState::kVerifying, "", static_cast<int>(result->frames.size()));
-  {
-    std::lock_guard<std::mutex> db_lock(db_mutex_);
-    (void)db_->SetScanFolder(id, folder_rel);
-  }
-  auto written = acquire::WriteScanFolder(folder, *result, {scan.plant_id, scan.stage, started, (*cam)->Info()}, options_.rig,
-                                          scan.images_planned);
-  if (!written) return (void)set_state(store::ScanState::kFailed, written.error().message);
-  if (result->failure == "cancelled")
-    return (void)set_state(store::ScanState::kCancelled, "cancelled during the turn (" + std::to_string(result->frames.size()) +
-                                                             " frames kept in " + folder_rel + ")");
-  if (!result->failure.empty())
-    return (void)set_state(store::ScanState::kFailed, result->failure + " (" + std::to_string(result->frames.size()) +
-                                                          " frames kept in " + folder_rel + ")");
-  auto verified = store::ReadScanFolder(folder);
-  if (!verified) return (void)set_state(store::ScanState::kFailed, "verification: " + verified.error().message);
-  set_state(store::ScanState::kStored, "", static_cast<int>(verified->frames.size()));
+  };
+  const acquire::ScanOutcome outcome = acquire::RunScan(options_.rig, request);
+  using Outcome = acquire::ScanOutcome::State;
+  if (outcome.state == Outcome::kCancelled) return (void)set_state(store::ScanState::kCancelled, outcome.reason);
+  if (outcome.state == Outcome::kFailed) return (void)set_state(store::ScanState::kFailed, outcome.reason);
+  set_state(store::ScanState::kStored, "", outcome.frames);
   {
     std::lock_guard<std::mutex> db_lock(db_mutex_);
     const jobs::JobSpec spec = ReconJobSpec(options_.phenorig, folder, id, options_.recon, options_.job_resources);
