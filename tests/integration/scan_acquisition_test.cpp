@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <thread>
 
 #include "acquire/scan_writer.hpp"
 #include "acquire/turn_acquisition.hpp"
@@ -86,6 +87,27 @@ void ExpectEveryFrameShowsItsAngle(const acquire::TurnResult& turn) {
     // A frame paired with the wrong pulse is off by a whole period.
     EXPECT_LT(AngleDiff(ShownAngle(f.frame), f.angle_deg), 0.2) << "frame " << k << (f.reshot ? " (re-shot)" : "");
   }
+}
+
+// Frames that come later than a turn waits for (a camera, or this simulator on a loaded
+// machine, falling behind) stay in the camera's queue. A re-shot must take its own frame, not
+// the oldest one waiting: seen on a busy machine as 25 re-shots each showing another angle.
+TEST(ScanAcquisition, AFrameLeftInTheQueueIsNotTakenForAReShot) {
+  SimScan s = Start({});
+  ASSERT_TRUE(s.table && s.camera);
+  acquire::TurnOptions t;
+  t.settle_s = 0.2;
+  // A frame at 100 degrees that nobody takes: it waits in the camera's queue.
+  ASSERT_TRUE(s.table->Goto(100, false, 1.2));
+  ASSERT_TRUE(s.table->WaitUntilIdle(std::chrono::seconds(30), {}));
+  ASSERT_TRUE(s.table->WriteCoil(reg::CO_TRIGGER_TEST, true));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  uint32_t next_pulse = s.table->ReadStatus()->trigger_count;
+  std::vector<plc::TriggerPulse> log;
+  auto shot = acquire::ShootAt(*s.camera, *s.table, 200, 20, t, next_pulse, log);
+  ASSERT_TRUE(shot) << shot.error().message;
+  EXPECT_LT(AngleDiff(shot->angle_deg, 200), 0.05);
+  EXPECT_LT(AngleDiff(ShownAngle(shot->frame), 200), 0.2) << "the re-shot shows " << ShownAngle(shot->frame) << " deg";
 }
 
 TEST(ScanAcquisition, AFrameTheCameraMissedIsReshotAtItsAngle) {
