@@ -54,7 +54,7 @@ target_link_libraries(phenorig_recon PUBLIC phenorig_traits phenorig_rig phenori
   PRIVATE opencv_imgproc opencv_imgcodecs opencv_calib3d SQLite::SQLite3)
 
 # Jobs: what a job is and where it runs (a local child process, or Slurm).
-add_library(phenorig_jobs STATIC jobs/job_spec.cpp jobs/local_runner.cpp)
+add_library(phenorig_jobs STATIC jobs/job_spec.cpp jobs/local_runner.cpp jobs/slurm_runner.cpp)
 target_link_libraries(phenorig_jobs PUBLIC phenorig_util nlohmann_json::nlohmann_json)
 
 # phenorig (the trait engine, the turntable, the daemon client) and phenorig-imaging (the image

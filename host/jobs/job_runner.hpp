@@ -2,6 +2,8 @@
 // process per job, in a process group of its own) and a Slurm backend (sbatch, scontrol,
 // scancel). Both run the same `phenorig job exec SPEC` for a job, so a job means the same
 // wherever it runs; the daemon, never the job, writes the database.
+//
+// The specification file of a job is WORKDIR/job.json.
 #pragma once
 #include <string>
 
@@ -24,8 +26,9 @@ class JobRunner {
  public:
   virtual ~JobRunner() = default;
   virtual std::string Name() const = 0;  // "local" or "slurm"
-  // Starts the job described by the spec file at `spec_path`; returns the backend's id for it.
-  virtual Result<std::string> Submit(const JobSpec& spec, const std::string& spec_path) = 0;
+  // Writes the job's specification into its folder (as the machine that runs it sees the paths)
+  // and starts it; returns the backend's id for it.
+  virtual Result<std::string> Submit(const JobSpec& spec) = 0;
   virtual Result<RunStatus> Status(const std::string& id) = 0;
   // Ends the job: its processes get SIGTERM, then SIGKILL after a grace period.
   virtual Result<void> Cancel(const std::string& id) = 0;

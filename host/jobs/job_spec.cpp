@@ -1,5 +1,6 @@
 #include "job_spec.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -51,6 +52,8 @@ Result<void> JobSpec::Check() const {
   if (workdir.empty() || log.empty()) return Fail(ErrorCode::kInvalidArgument, "a " + kind + " job needs a folder and a log");
   return resources.Check();
 }
+
+std::string SpecPath(const JobSpec& spec) { return (std::filesystem::path(spec.workdir) / "job.json").string(); }
 
 Result<std::string> WriteSpecFile(const JobSpec& spec, const std::string& path) {
   if (auto ok = WriteFileAtomically(path, spec.ToJson().dump(2) + "\n"); !ok) return tl::unexpected(ok.error());

@@ -37,7 +37,9 @@ struct JobSpec {
   Result<void> Check() const;
 };
 
-// Writes the spec beside its log (atomically) and returns the path, for `phenorig job exec`.
+// Where a job's specification is written: WORKDIR/job.json.
+std::string SpecPath(const JobSpec& spec);
+// Writes the spec (atomically) and returns the path, for `phenorig job exec`.
 Result<std::string> WriteSpecFile(const JobSpec& spec, const std::string& path);
 Result<JobSpec> ReadSpecFile(const std::string& path);
 

@@ -37,7 +37,10 @@ LocalRunner::~LocalRunner() {
   for (pid_t pid : running) (void)Cancel(std::to_string(pid));
 }
 
-Result<std::string> LocalRunner::Submit(const JobSpec& spec, const std::string& spec_path) {
+Result<std::string> LocalRunner::Submit(const JobSpec& spec) {
+  auto written = WriteSpecFile(spec, SpecPath(spec));
+  if (!written) return tl::unexpected(written.error());
+  const std::string spec_path = *written;
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) return Fail(ErrorCode::kIo, "cannot start a job process: " + std::string(std::strerror(errno)));

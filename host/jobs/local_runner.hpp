@@ -20,7 +20,7 @@ class LocalRunner : public JobRunner {
   ~LocalRunner() override;  // cancels what still runs
 
   std::string Name() const override { return "local"; }
-  Result<std::string> Submit(const JobSpec& spec, const std::string& spec_path) override;
+  Result<std::string> Submit(const JobSpec& spec) override;
   Result<RunStatus> Status(const std::string& id) override;
   Result<void> Cancel(const std::string& id) override;
   bool Reattaches() const override { return false; }

@@ -70,3 +70,14 @@ target_compile_definitions(daemon_jobs_tests PRIVATE PHENORIG_BIN_DIR="${CMAKE_B
 add_dependencies(daemon_jobs_tests phenorigd phenorig rig-sim)
 gtest_discover_tests(daemon_jobs_tests TEST_PREFIX "integration." DISCOVERY_TIMEOUT 30
                      PROPERTIES TIMEOUT 300 RESOURCE_LOCK gige_loopback)
+
+# The job runner's contract on the local backend and on a real single-node Slurm cluster that
+# the tests start (tests/support/slurm_cluster.sh); the cluster's ports are the lock.
+add_executable(job_runner_tests job_runner_test.cpp)
+target_link_libraries(job_runner_tests PRIVATE phenorig_jobs PkgConfig::HTTPLIB nlohmann_json::nlohmann_json GTest::gtest_main)
+target_include_directories(job_runner_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+target_compile_definitions(job_runner_tests PRIVATE PHENORIG_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                                                    PHENORIG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(job_runner_tests phenorig)
+gtest_discover_tests(job_runner_tests TEST_PREFIX "integration." DISCOVERY_TIMEOUT 30
+                     PROPERTIES TIMEOUT 300 RESOURCE_LOCK slurm_cluster)

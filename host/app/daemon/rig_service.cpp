@@ -374,9 +374,7 @@ std::optional<RigService::ActiveJob> RigService::StartNextJob() {
   }
   std::error_code ec;
   a.log_offset = fs::exists(a.spec.log, ec) ? fs::file_size(a.spec.log, ec) : 0;
-  auto spec_file = jobs::WriteSpecFile(a.spec, (fs::path(folder) / "job.json").string());
-  if (!spec_file) return fail(spec_file.error().message);
-  auto id = runner_->Submit(a.spec, *spec_file);
+  auto id = runner_->Submit(a.spec);
   if (!id) return fail(runner_->Name() + ": " + id.error().message);
   a.backend_id = *id;
   {
