@@ -20,6 +20,7 @@ packages=(
   mbpoll python3-pymodbus python3-serial-asyncio  # Modbus peers (Debian's pymodbus 3.0 imports serial_asyncio
                                                 # without depending on it)
   socat wrk                                     # the RTU pty pair, the API load test
+  slurmctld slurmd slurm-client munge           # the single-node Slurm cluster the job tests run on
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -44,6 +44,6 @@ camera::TriggerSettings CameraTriggerFor(const rig::RigFile& rig) {
 
 Shot ShotFor(const rig::RigFile& rig) { return OnTriggerLine(rig) ? Shot::kLinePulse : Shot::kNextFrame; }
 
-bool StopAndShoot(const rig::RigFile& rig) { return rig.acquisition.trigger == "stop-and-shoot" || !OnTriggerLine(rig); }
+bool StopAndShoot(const rig::RigFile& rig) { return rig.acquisition.trigger == rig::AcquisitionOptions::Trigger::kStopAndShoot || !OnTriggerLine(rig); }
 
 }  // namespace phenorig::acquire

@@ -9,7 +9,10 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <set>
 #include <thread>
+
+#include "util/toml_reader.hpp"
 
 namespace phenorig::app {
 namespace {
@@ -25,6 +28,8 @@ struct ClientArgs {
   std::string code;
   bool wait = false, json_out = false;
   int timeout_s = 1800;
+  std::vector<int64_t> scans;
+  std::string since, options_file, backend;
 };
 
 std::string BaseUrl(const ClientArgs& a) {
@@ -214,6 +219,60 @@ int ExportTraits(const ClientArgs& a) {
   return 0;
 }
 
+// One line per job: where it runs, its id there, its state and the backend's last word.
+int Jobs(const ClientArgs& a) {
+  const Reply r = Call(a, "GET", "/api/jobs");
+  if (!r.error.empty()) return Report("jobs", r.error);
+  const json jobs = json::parse(r.body);
+  if (a.json_out) return std::cout << jobs.dump(2) << "\n", 0;
+  std::printf("%-6s %-6s %-8s %-8s %-7s %-10s %s\n", "job", "scan", "state", "backend", "id", "attempts", "reason");
+  for (const auto& j : jobs) {
+    const std::string why = !j.value("error", "").empty() ? j.value("error", "") : j.value("reason", "");
+    std::printf("%-6lld %-6lld %-8s %-8s %-7s %-10d %s\n", static_cast<long long>(j.value("id", 0LL)),
+                static_cast<long long>(j.value("scan", 0LL)), j.value("state", "").c_str(), j.value("backend", "").c_str(),
+                j.value("backend_id", "").c_str(), j.value("attempts", 0), why.c_str());
+  }
+  return 0;
+}
+
+// Queues the re-runs, then (with --wait) follows them to the end: "12/20 done, 1 failed".
+int Reprocess(const ClientArgs& a) {
+  json body = {{"since", a.since}, {"plants", a.plants}, {"genotype", a.genotype_filter}, {"backend", a.backend}};
+  if (!a.scans.empty()) body["scans"] = a.scans;
+  if (!a.options_file.empty()) {
+    try {
+      json options = json::parse(TomlDocument(a.options_file).JsonText());
+      if (options.contains("resources")) body["resources"] = options["resources"], options.erase("resources");
+      body["options"] = options;
+    } catch (const ConfigError& e) {
+      return Report("reprocess", e.what());
+    }
+  }
+  const Reply r = Call(a, "POST", "/api/reprocess", body.dump());
+  if (!r.error.empty()) return Report("reprocess", r.error);
+  const json queued = json::parse(r.body);
+  std::set<int64_t> ids;
+  for (const auto& q : queued["jobs"]) ids.insert(q["job"].get<int64_t>());
+  std::printf("queued %zu re-runs on %s (jobs %lld to %lld)\n", ids.size(), queued.value("backend", "").c_str(),
+              static_cast<long long>(*ids.begin()), static_cast<long long>(*ids.rbegin()));
+  if (!a.wait) return 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(a.timeout_s);
+  std::string last;
+  for (;;) {
+    const Reply j = Call(a, "GET", "/api/jobs");
+    if (!j.error.empty()) return Report("reprocess", j.error);
+    size_t done = 0, failed = 0;
+    for (const auto& job : json::parse(j.body))
+      if (ids.count(job.value("id", 0LL))) done += job["state"] == "done", failed += job["state"] == "failed";
+    const std::string line = std::to_string(done + failed) + "/" + std::to_string(ids.size()) + " finished, " +
+                             std::to_string(failed) + " failed";
+    if (line != last) std::printf("%s\n", line.c_str()), std::fflush(stdout), last = line;
+    if (done + failed == ids.size()) return failed == 0 ? 0 : 1;
+    if (std::chrono::steady_clock::now() > deadline) return Report("reprocess", "still running after --timeout; `phenorig jobs` follows them");
+    std::this_thread::sleep_for(std::chrono::seconds(2));
+  }
+}
+
 }  // namespace
 
 void AddClientCommands(CLI::App& app, int* exit_code) {
@@ -291,6 +350,28 @@ void AddClientCommands(CLI::App& app, int* exit_code) {
   traits->add_option("--out", a->out, "Write here instead of standard output");
   url(traits);
   traits->callback([a, exit_code] { *exit_code = ExportTraits(*a); });
+
+  CLI::App* jobs = app.add_subcommand("jobs", "phenorigd's jobs: backend (local or slurm), its id there, state and reason");
+  jobs->add_flag("--json", a->json_out, "Print the jobs as JSON");
+  url(jobs);
+  jobs->callback([a, exit_code] { *exit_code = Jobs(*a); });
+
+  CLI::App* rerun = app.add_subcommand(
+      "reprocess", "Reconstruct and measure stored scans again (new settings, a cluster); earlier results are kept beside the new");
+  rerun->add_option("--scan", a->scans, "These scans (ids; repeat or give several)");
+  rerun->add_option("--since", a->since, "Scans taken on or after this UTC date or time (ISO 8601)");
+  rerun->add_option("--plants", a->plants, "These plants (ids)")->delimiter(',');
+  rerun->add_option("--genotype", a->genotype_filter, "Plants of this genotype");
+  rerun->add_option("--options", a->options_file,
+                    "A TOML file of `phenorig recon` options to change, named as the flags (voxel_mm = 1.5, "
+                    "photo_consistency = false, reference_rgb = [40, 40, 230]) and, in a [resources] table, what each "
+                    "job asks the cluster for (cpus, memory_mb, time_limit_min, partition, account)");
+  rerun->add_option("--backend", a->backend, "Where the jobs run: local or slurm (default: the rig file's [jobs] backend)")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  rerun->add_flag("--wait", a->wait, "Follow the jobs until all have finished");
+  rerun->add_option("--timeout", a->timeout_s, "With --wait: give up following after this many seconds")->capture_default_str();
+  url(rerun);
+  rerun->callback([a, exit_code] { *exit_code = Reprocess(*a); });
 }
 
 }  // namespace phenorig::app

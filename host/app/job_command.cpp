@@ -1,5 +1,6 @@
 #include "job_command.hpp"
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -29,6 +30,7 @@ int Exec(const std::string& spec_path) {
   }
   std::fprintf(stderr, "job: %s of scan %lld, %zu commands\n", spec->kind.c_str(), static_cast<long long>(spec->scan_id),
                spec->commands.size());
+  const auto started = std::chrono::steady_clock::now();
   for (const auto& argv : spec->commands) {
     auto run = RunProcess(argv, spec->log);
     if (!run) {
@@ -45,7 +47,8 @@ int Exec(const std::string& spec_path) {
       std::fprintf(stderr, "job: finished without its result %s\n", result.c_str());
       return kResultsMissing;
     }
-  std::fprintf(stderr, "job: done\n");
+  // Its own time, so the time around it (a scheduler's, the daemon's) can be told apart.
+  std::fprintf(stderr, "job: done in %.2f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
   return 0;
 }
 

@@ -15,9 +15,11 @@ struct ReconArgs {
   std::string scan, images, poses, out;
   recon::ReconOptions options;
   bool json = false;
+  bool check_options = false;
 };
 
 int Run(const ReconArgs& a) {
+  if (a.check_options) return 0;  // the command line parsed: every value is in its range
   if (a.scan.empty() == a.images.empty()) {
     std::cerr << "phenorig recon: give --scan DIR (a turntable scan) or --images DIR --out DIR (photographs from elsewhere)\n";
     return 2;
@@ -93,7 +95,8 @@ void AddReconCommand(CLI::App& app, int* exit_code) {
                 "rim, the plant's axis at x = y = 0); the model is aligned to them and carved. Without: sparse model only");
   c->add_option("--out", a->out, "Output folder (default for --scan: SCAN/recon)");
   c->add_option("--voxel-mm", [a](const CLI::results_t& r) { a->options.carving.voxel_m = std::stod(r[0]) / 1000; return true; },
-                "Final carving resolution in mm (default 2; 1 is about 8 times the voxels and twice the carving time)");
+                "Final carving resolution in mm (default 2; 1 is about 8 times the voxels and twice the carving time)")
+      ->check(CLI::Range(0.25, 50.0));
   c->add_option("--photo-consistency",
                 [a](const CLI::results_t& r) { a->options.carving.photo.enabled = r[0] == "on"; return true; },
                 "Carve the hull's surface further where the views disagree on its texture: on (default) or off "
@@ -131,6 +134,7 @@ void AddReconCommand(CLI::App& app, int* exit_code) {
          return true;
        },
        "The reference sphere's colour R,G,B (each 0-255), as the rig file's [reference] colour_rgb (default 230,40,40)")
+      ->check(CLI::Range(0.0, 255.0))
       ->delimiter(',')
       ->expected(3);
   c->add_option("--sparse", a->options.sparse,
@@ -147,6 +151,7 @@ void AddReconCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   c->add_flag("--keep-scene", a->options.keep_scene, "Also write scene.ply: everything carved, before the plant is picked out");
   c->add_flag("--json", a->json, "Print recon.json");
+  c->add_flag("--check-options", a->check_options, "Only check the options (phenorigd does before it queues re-runs)");
   c->callback([a, exit_code] { *exit_code = Run(*a); });
 }
 

@@ -80,7 +80,7 @@ RunStatus StatusFromSlurm(const std::string& state_text, const std::string& reas
     return {RunState::kFailed, signal ? 128 + signal : code,
             (signal ? "killed by signal " + std::to_string(signal) : "exit status " + std::to_string(code)) + why, launch};
   }
-  if (state == "CANCELLED") return {RunState::kCancelled, -1, "cancelled on the cluster (scancel)" + why, true};
+  if (state == "CANCELLED") return {RunState::kCancelled, -1, "cancelled on the cluster (CANCELLED: scancel, or its administrator)" + why, true};
   if (state == "TIMEOUT") return {RunState::kFailed, -1, "ran past its time limit (TIMEOUT)" + why, true};
   if (state == "NODE_FAIL" || state == "BOOT_FAIL" || state == "PREEMPTED" || state == "OUT_OF_MEMORY" || state == "DEADLINE")
     return {RunState::kFailed, -1, "lost on the cluster: " + state + why, true};
@@ -105,7 +105,7 @@ Result<std::string> SlurmRunner::Submit(const JobSpec& local) {
   // sbatch reads the script here and sends it; the folder and the log are the node's paths.
   std::vector<std::string> argv = {options_.sbatch, "--parsable", "--no-requeue",
                                    "-J", "phenorig-" + local.kind + "-" + std::to_string(local.scan_id),
-                                   "-D", spec.workdir, "-o", spec.log, "-e", spec.log,
+                                   "-D", spec.workdir, "-o", spec.log, "-e", spec.log, "--open-mode=append",  // a retry keeps the log
                                    "--time=" + std::to_string(local.resources.time_limit_min),
                                    "-c", std::to_string(local.resources.cpus),
                                    "--mem=" + std::to_string(local.resources.memory_mb) + "M"};

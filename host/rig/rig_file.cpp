@@ -47,8 +47,6 @@ void AcquisitionOptions::Check(const std::string& where) const {
   if (images_reproductive < 1 || images_reproductive > 720) Bad(where, "acquisition.images_reproductive must be 1 to 720");
   if (!(camera_elevation_deg >= -90 && camera_elevation_deg <= 90))
     Bad(where, "acquisition.camera_elevation_deg must be -90 to 90");
-  if (trigger != "hardware" && trigger != "stop-and-shoot")
-    Bad(where, "acquisition.trigger must be \"hardware\" or \"stop-and-shoot\", not \"" + trigger + "\"");
   if (!(settle_s >= 0 && settle_s <= 60)) Bad(where, "acquisition.settle_s must be 0 to 60");
 }
 
@@ -77,6 +75,15 @@ void ReferenceObject::Check(const std::string& where) const {
   if (colour_rgb.size() != 3) Bad(where, "reference.colour_rgb must be three numbers 0-255");
   for (double c : colour_rgb)
     if (c < 0 || c > 255) Bad(where, "reference.colour_rgb values must be 0-255");
+}
+
+void JobsOptions::Check(const std::string& where) const {
+  if (cpus < 1 || cpus > 1024) Bad(where, "jobs.cpus must be 1 to 1024");
+  if (memory_mb < 64 || memory_mb > (1 << 24)) Bad(where, "jobs.memory_mb must be 64 to 16777216");
+  if (time_limit_min < 1 || time_limit_min > 43200) Bad(where, "jobs.time_limit_min must be 1 to 43200 (30 days)");
+  if (max_attempts < 1 || max_attempts > 20) Bad(where, "jobs.max_attempts must be 1 to 20");
+  if (slots < 1 || slots > 100000) Bad(where, "jobs.slots must be 1 to 100000");
+  if (cluster_phenorig.empty()) Bad(where, "jobs.cluster_phenorig must name the CLI on the nodes");
 }
 
 Calibration LoadCalibrationFile(const std::string& path) {
@@ -155,7 +162,7 @@ RigFile RigFromToml(const std::string& path, const TomlDocument& doc) {
     a->Read("images_vegetative", rig.acquisition.images_vegetative);
     a->Read("images_reproductive", rig.acquisition.images_reproductive);
     a->Read("camera_elevation_deg", rig.acquisition.camera_elevation_deg);
-    a->Read("trigger", rig.acquisition.trigger);
+    a->ReadChoice("trigger", rig.acquisition.trigger, AcquisitionOptions::kTriggerNames);
     a->Read("settle_s", rig.acquisition.settle_s);
     a->Finish();
   }
@@ -187,7 +194,21 @@ RigFile RigFromToml(const std::string& path, const TomlDocument& doc) {
     r->Read("colour_rgb", rig.reference.colour_rgb);
     r->Finish();
   }
+  if (auto j = root.Table("jobs")) {
+    j->ReadChoice("backend", rig.jobs.backend, JobsOptions::kBackendNames);
+    j->Read("cpus", rig.jobs.cpus);
+    j->Read("memory_mb", rig.jobs.memory_mb);
+    j->Read("time_limit_min", rig.jobs.time_limit_min);
+    j->Read("partition", rig.jobs.partition);
+    j->Read("account", rig.jobs.account);
+    j->Read("max_attempts", rig.jobs.max_attempts);
+    j->Read("slots", rig.jobs.slots);
+    j->Read("cluster_phenorig", rig.jobs.cluster_phenorig);
+    j->Read("cluster_data_path", rig.jobs.cluster_data_path);
+    j->Finish();
+  }
   root.Finish();
+  rig.jobs.Check(path);
   rig.turntable.Check(path);
   rig.acquisition.Check(path);
   rig.camera.Check(path);

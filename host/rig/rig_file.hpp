@@ -2,6 +2,7 @@
 // defaults and a Check() that names the bad value; LoadRigFile() throws ConfigError with the
 // file, line and column of anything wrong, including keys it does not know.
 #pragma once
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,7 +29,9 @@ struct AcquisitionOptions {
   int images_vegetative = 36;   // per turn, V stages (soybean rig paper)
   int images_reproductive = 48; // per turn, R stages
   double camera_elevation_deg = 30;
-  std::string trigger = "hardware";  // hardware line from the controller, or "stop-and-shoot"
+  enum class Trigger { kHardware, kStopAndShoot };
+  static constexpr std::array<const char*, 2> kTriggerNames = {"hardware", "stop-and-shoot"};
+  Trigger trigger = Trigger::kHardware;  // the controller's trigger line, or stop at each angle and shoot
   double settle_s = 0.5;             // stop-and-shoot: wait after each move
 
   void Check(const std::string& where) const;
@@ -88,6 +91,25 @@ struct ReferenceObject {
   void Check(const std::string& where) const;
 };
 
+// [jobs]: where the daemon's reconstruction jobs run. "local": a process of its own on this
+// machine, one at a time. "slurm": a Slurm cluster, the scan folders on storage it sees
+// (`cluster_data_path`: the daemon's data folder as the nodes mount it; empty: the same path).
+struct JobsOptions {
+  enum class Backend { kLocal, kSlurm };
+  static constexpr std::array<const char*, 2> kBackendNames = {"local", "slurm"};
+  Backend backend = Backend::kLocal;
+  int cpus = 2;
+  int memory_mb = 4096;
+  int time_limit_min = 60;
+  std::string partition, account;   // Slurm's; empty: the cluster's defaults
+  int max_attempts = 3;             // a job the cluster lost (scancel, node failure, time limit) runs again until this many
+  int slots = 64;                   // Slurm: jobs in flight at once
+  std::string cluster_phenorig = "phenorig";  // the CLI as the nodes find it
+  std::string cluster_data_path;
+
+  void Check(const std::string& where) const;
+};
+
 struct RigFile {
   std::string path;
   std::string name;
@@ -95,6 +117,7 @@ struct RigFile {
   AcquisitionOptions acquisition;
   CameraOptions camera;
   ReferenceObject reference;
+  JobsOptions jobs;
 };
 
 RigFile LoadRigFile(const std::string& path);

@@ -52,6 +52,30 @@ const std::vector<const char*> kMigrations = {
     ALTER TABLE jobs ADD COLUMN backend_id TEXT NOT NULL DEFAULT '';
     ALTER TABLE jobs ADD COLUMN reason TEXT NOT NULL DEFAULT '';
     )sql",
+    // v5: traits keep their provenance. Each measurement of a scan (one job's traits) is kept
+    // beside earlier ones with the program version and the job's specification; `traits`
+    // becomes a view of each scan's latest measurement, so readers of the old table go on.
+    R"sql(
+    CREATE TABLE measurements (
+      id INTEGER PRIMARY KEY AUTOINCREMENT, scan_id INTEGER NOT NULL REFERENCES scans(id),
+      job_id INTEGER UNIQUE REFERENCES jobs(id), program_version TEXT NOT NULL DEFAULT '',
+      options TEXT NOT NULL DEFAULT '', created_utc TEXT);
+    CREATE INDEX measurements_scan ON measurements(scan_id);
+    INSERT INTO measurements (scan_id, options, created_utc)
+      SELECT DISTINCT scan_id, 'stored before measurements kept their provenance', '' FROM traits;
+    CREATE TABLE trait_values (
+      measurement_id INTEGER NOT NULL REFERENCES measurements(id), name TEXT NOT NULL, value REAL, unit TEXT,
+      PRIMARY KEY (measurement_id, name));
+    INSERT INTO trait_values SELECT m.id, t.name, t.value, t.unit FROM traits t JOIN measurements m ON m.scan_id = t.scan_id;
+    DROP TABLE traits;
+    CREATE VIEW traits AS
+      SELECT m.scan_id, v.name, v.value, v.unit, m.id AS measurement_id FROM trait_values v
+      JOIN measurements m ON m.id = v.measurement_id
+      WHERE m.id = (SELECT max(l.id) FROM measurements l WHERE l.scan_id = m.scan_id);
+    -- A scheduled scan nobody served in time is marked missed (it was known by its reason's words).
+    ALTER TABLE scans ADD COLUMN missed INTEGER NOT NULL DEFAULT 0;
+    UPDATE scans SET missed = 1 WHERE state = 'failed' AND reason LIKE 'missed%';
+    )sql",
 };
 
 constexpr const char* kJobColumns = "id, kind, scan_id, state, attempts, error, spec, backend, backend_id, reason";
@@ -85,6 +109,7 @@ ScanRecord ReadScan(SQLite::Statement& q) {
   s.reason = Text(q.getColumn(5));
   s.images_planned = q.getColumn(6).getInt();
   s.images_taken = q.getColumn(7).getInt();
+  s.missed = q.getColumn(10).getInt() != 0;
   s.created_utc = Text(q.getColumn(8));
   s.updated_utc = Text(q.getColumn(9));
   return s;
@@ -129,7 +154,7 @@ void InsertPlant(SQLite::Database& db, const Plant& p) {
 }
 
 constexpr const char* kScanColumns =
-    "id, plant_id, stage, folder, state, reason, images_planned, images_taken, created_utc, updated_utc";
+    "id, plant_id, stage, folder, state, reason, images_planned, images_taken, created_utc, updated_utc, missed";
 
 }  // namespace
 
@@ -295,6 +320,16 @@ Result<void> Database::SetScanState(int64_t id, ScanState state, const std::stri
   });
 }
 
+Result<void> Database::MarkScanMissed(int64_t id, const std::string& reason) {
+  return Locked(path_ + ": scan " + std::to_string(id), [&]() -> void {
+    SQLite::Statement q(*db_, "UPDATE scans SET state = 'failed', missed = 1, reason = ?, updated_utc = ? WHERE id = ?");
+    q.bind(1, reason);
+    q.bind(2, UtcNowIso());
+    q.bind(3, static_cast<int64_t>(id));
+    if (q.exec() == 0) throw SQLite::Exception("no such scan");
+  });
+}
+
 Result<void> Database::SetScanFolder(int64_t id, const std::string& folder) {
   return Locked(path_ + ": scan " + std::to_string(id), [&]() -> void {
     SQLite::Statement q(*db_, "UPDATE scans SET folder = ? WHERE id = ?");
@@ -334,24 +369,35 @@ Result<int> Database::FailInterruptedScans(const std::string& reason) {
   });
 }
 
-Result<int64_t> Database::EnqueueJob(const std::string& kind, int64_t scan_id, const std::string& spec) {
+Result<int64_t> Database::EnqueueJob(const std::string& kind, int64_t scan_id, const std::string& spec,
+                                     const std::string& backend) {
   return Locked(path_ + ": queueing a " + kind + " job", [&] {
-    SQLite::Statement q(*db_, "INSERT INTO jobs (kind, scan_id, state, spec, created_utc, updated_utc) VALUES (?, ?, 'queued', ?, ?, ?)");
+    SQLite::Statement q(*db_, "INSERT INTO jobs (kind, scan_id, state, spec, backend, created_utc, updated_utc) "
+                              "VALUES (?, ?, 'queued', ?, ?, ?, ?)");
     const std::string now = UtcNowIso();
     q.bind(1, kind);
     q.bind(2, static_cast<int64_t>(scan_id));
     q.bind(3, spec);
-    q.bind(4, now);
+    q.bind(4, backend);
     q.bind(5, now);
+    q.bind(6, now);
     q.exec();
     return db_->getLastInsertRowid();
   });
 }
 
-Result<std::optional<Job>> Database::ClaimJob() {
+Result<std::optional<Job>> Database::ClaimJob(const std::optional<std::vector<std::string>>& backends) {
   return Locked(path_, [&]() -> std::optional<Job> {
     SQLite::Transaction t(*db_, SQLite::TransactionBehavior::IMMEDIATE);
-    SQLite::Statement q(*db_, std::string("SELECT ") + kJobColumns + " FROM jobs WHERE state = 'queued' ORDER BY id LIMIT 1");
+    std::string where = "state = 'queued'";
+    if (backends) {
+      where += " AND backend IN (";
+      for (size_t i = 0; i < backends->size(); ++i) where += i == 0 ? "?" : ", ?";
+      where += ")";
+    }
+    SQLite::Statement q(*db_, std::string("SELECT ") + kJobColumns + " FROM jobs WHERE " + where + " ORDER BY id LIMIT 1");
+    if (backends)
+      for (size_t i = 0; i < backends->size(); ++i) q.bind(static_cast<int>(i + 1), (*backends)[i]);
     if (!q.executeStep()) return std::nullopt;
     Job j = ReadJob(q);
     q.reset();
@@ -437,41 +483,68 @@ Result<void> Database::RequeueJob(int64_t id, const std::string& reason) {
   });
 }
 
-Result<void> Database::StoreTraits(int64_t scan_id,
-                                   const std::vector<std::pair<std::string, std::pair<double, std::string>>>& traits) {
-  return Locked(path_ + ": traits of scan " + std::to_string(scan_id), [&]() -> void {
+Result<int64_t> Database::StoreTraits(int64_t scan_id, const Provenance& provenance,
+                                      const std::vector<std::pair<std::string, std::pair<double, std::string>>>& traits) {
+  return Locked(path_ + ": traits of scan " + std::to_string(scan_id), [&]() -> int64_t {
     SQLite::Transaction t(*db_);
-    SQLite::Statement d(*db_, "DELETE FROM traits WHERE scan_id = ?");
-    d.bind(1, static_cast<int64_t>(scan_id));
-    d.exec();
+    if (provenance.job_id != 0) {
+      SQLite::Statement seen(*db_, "SELECT id FROM measurements WHERE job_id = ?");
+      seen.bind(1, static_cast<int64_t>(provenance.job_id));
+      if (seen.executeStep()) return seen.getColumn(0).getInt64();  // stored once per job
+    }
+    SQLite::Statement m(*db_, "INSERT INTO measurements (scan_id, job_id, program_version, options, created_utc) VALUES (?, ?, ?, ?, ?)");
+    m.bind(1, static_cast<int64_t>(scan_id));
+    if (provenance.job_id != 0) m.bind(2, static_cast<int64_t>(provenance.job_id));
+    m.bind(3, provenance.program_version);
+    m.bind(4, provenance.options);
+    m.bind(5, UtcNowIso());
+    m.exec();
+    const int64_t id = db_->getLastInsertRowid();
     for (const auto& [name, vu] : traits) {
-      SQLite::Statement q(*db_, "INSERT INTO traits VALUES (?, ?, ?, ?)");
-      q.bind(1, static_cast<int64_t>(scan_id));
+      SQLite::Statement q(*db_, "INSERT INTO trait_values VALUES (?, ?, ?, ?)");
+      q.bind(1, static_cast<int64_t>(id));
       q.bind(2, name);
       q.bind(3, vu.first);
       q.bind(4, vu.second);
       q.exec();
     }
     t.commit();
+    return id;
+  });
+}
+
+Result<std::vector<Measurement>> Database::ListMeasurements(int64_t scan_id) {
+  return Locked(path_, [&] {
+    SQLite::Statement q(*db_, "SELECT id, scan_id, job_id, program_version, options, created_utc FROM measurements "
+                              "WHERE scan_id = ? ORDER BY id");
+    q.bind(1, static_cast<int64_t>(scan_id));
+    std::vector<Measurement> out;
+    while (q.executeStep())
+      out.push_back({q.getColumn(0).getInt64(), q.getColumn(1).getInt64(), q.getColumn(2).isNull() ? 0 : q.getColumn(2).getInt64(),
+                     Text(q.getColumn(3)), Text(q.getColumn(4)), Text(q.getColumn(5))});
+    return out;
   });
 }
 
 Result<std::vector<TraitRow>> Database::QueryTraits(const TraitFilter& f) {
   return Locked(path_, [&] {
     SQLite::Statement q(*db_,
-                        "SELECT t.scan_id, s.plant_id, p.genotype, s.created_utc, t.name, t.value, t.unit FROM traits t "
-                        "JOIN scans s ON s.id = t.scan_id JOIN plants p ON p.id = s.plant_id "
+                        "SELECT m.scan_id, s.plant_id, p.genotype, s.created_utc, v.name, v.value, v.unit, m.id FROM trait_values v "
+                        "JOIN measurements m ON m.id = v.measurement_id "
+                        "JOIN scans s ON s.id = m.scan_id JOIN plants p ON p.id = s.plant_id "
                         "WHERE (?1 = '' OR s.plant_id = ?1) AND (?2 = '' OR p.genotype = ?2) "
                         "AND (?3 = '' OR s.created_utc >= ?3) AND (?4 = '' OR s.created_utc <= ?4) "
-                        "ORDER BY s.plant_id, s.created_utc, t.name");
+                        "AND (?5 OR m.id = (SELECT max(l.id) FROM measurements l WHERE l.scan_id = m.scan_id)) "
+                        "ORDER BY s.plant_id, s.created_utc, m.id, v.name");
     q.bind(1, f.plant_id);
     q.bind(2, f.genotype);
     q.bind(3, f.from_utc);
     q.bind(4, f.to_utc);
+    q.bind(5, f.every_measurement ? 1 : 0);
     std::vector<TraitRow> out;
     while (q.executeStep())
       out.push_back({q.getColumn(0).getInt64(), Text(q.getColumn(1)), Text(q.getColumn(2)), Text(q.getColumn(3)),
-                     Text(q.getColumn(4)), q.getColumn(5).getDouble(), Text(q.getColumn(6))});
+                     Text(q.getColumn(4)), q.getColumn(5).getDouble(), Text(q.getColumn(6)), q.getColumn(7).getInt64()});
     return out;
   });
 }
@@ -518,7 +591,7 @@ Result<int64_t> Database::AddSchedule(const sched::Schedule& s) {
   for (const auto& p : s.plants) {
     auto plant = FindPlant(p);
     if (!plant) return tl::unexpected(plant.error());
-    if (!*plant) return Fail(ErrorCode::kInvalidArgument, "unknown plant " + p + " in the schedule");
+    if (!*plant) return Fail(ErrorCode::kInvalidArgument, "unknown plant " + p + " in the schedule");  // a bad request, not a missing resource
   }
   // An empty group is almost always a typo; a group may grow after the schedule is made.
   for (const auto& g : s.groups) {

@@ -38,6 +38,7 @@ struct ScanRecord {
   std::string reason;  // why it failed or was cancelled
   int images_planned = 0, images_taken = 0;
   std::string created_utc, updated_utc;
+  bool missed = false;  // failed because a scheduled slot passed unserved
 };
 
 enum class JobState { kQueued, kRunning, kDone, kFailed };
@@ -61,10 +62,25 @@ struct TraitRow {
   std::string plant_id, genotype, date_utc, name;
   double value = 0;
   std::string unit;
+  int64_t measurement_id = 0;
+};
+
+// Where a scan's traits came from: the job that measured them, the program that ran it and
+// the job's specification (its commands with every reconstruction and trait option).
+struct Provenance {
+  int64_t job_id = 0;  // 0: not a job's (an import, a test)
+  std::string program_version;
+  std::string options;
+};
+
+struct Measurement {
+  int64_t id = 0, scan_id = 0, job_id = 0;
+  std::string program_version, options, created_utc;
 };
 
 struct TraitFilter {
   std::string plant_id, genotype, from_utc, to_utc;  // empty: any
+  bool every_measurement = false;                    // false: each scan's latest measurement only
 };
 
 class Database {
@@ -92,7 +108,9 @@ class Database {
   Result<int64_t> CreateScan(const std::string& plant_id, const std::string& stage, const std::string& folder,
                              int images_planned, ScanState initial = ScanState::kQueued, const std::string& reason = "");
   Result<void> SetScanState(int64_t scan_id, ScanState state, const std::string& reason = "", int images_taken = -1);
-  Result<void> SetScanFolder(int64_t scan_id, const std::string& folder);  // relative to the data folder
+  Result<void> SetScanFolder(int64_t scan_id, const std::string& folder);
+  // A scheduled scan whose slot passed unserved: failed, and marked missed.
+  Result<void> MarkScanMissed(int64_t scan_id, const std::string& reason);  // relative to the data folder
   Result<std::optional<ScanRecord>> GetScan(int64_t scan_id);
   Result<std::vector<ScanRecord>> ListScans(const std::string& plant_id = "");
   // After a restart: scans the rig was working on (homing, acquiring, verifying) when the daemon
@@ -100,9 +118,12 @@ class Database {
   // ones wait on. Returns how many failed.
   Result<int> FailInterruptedScans(const std::string& reason);
 
-  // Jobs: a persisted queue. Claim marks the oldest queued job running and counts the attempt.
-  Result<int64_t> EnqueueJob(const std::string& kind, int64_t scan_id, const std::string& spec = "");
-  Result<std::optional<Job>> ClaimJob();
+  // Jobs: a persisted queue. `backend` is where the job is to run ("": wherever the daemon
+  // runs jobs by default). Claim marks the oldest queued job running and counts the attempt;
+  // given `backends` (those with room; "" for jobs queued without one), only a job for one of them.
+  Result<int64_t> EnqueueJob(const std::string& kind, int64_t scan_id, const std::string& spec = "",
+                             const std::string& backend = "");
+  Result<std::optional<Job>> ClaimJob(const std::optional<std::vector<std::string>>& backends = std::nullopt);
   Result<void> SetJobSpec(int64_t job_id, const std::string& spec);
   Result<void> SetJobSubmitted(int64_t job_id, const std::string& backend, const std::string& backend_id);
   Result<void> SetJobReason(int64_t job_id, const std::string& reason);
@@ -123,8 +144,12 @@ class Database {
   Result<void> DeleteSchedule(int64_t id);
   Result<void> SetScheduleChecked(int64_t id, const std::string& utc);
 
-  // Traits of a scan (replacing any stored before for it), and queries across scans.
-  Result<void> StoreTraits(int64_t scan_id, const std::vector<std::pair<std::string, std::pair<double, std::string>>>& traits);
+  // Traits of a scan as a new measurement, beside those stored before (a scan re-measured with
+  // other settings keeps both; queries give the latest unless asked for all). A job stores once:
+  // storing again for the same job id changes nothing and returns the first measurement's id.
+  Result<int64_t> StoreTraits(int64_t scan_id, const Provenance& provenance,
+                              const std::vector<std::pair<std::string, std::pair<double, std::string>>>& traits);
+  Result<std::vector<Measurement>> ListMeasurements(int64_t scan_id);
   Result<std::vector<TraitRow>> QueryTraits(const TraitFilter& filter);
 
  private:

@@ -11,6 +11,7 @@ const char* ErrorCodeName(ErrorCode code) {
     case ErrorCode::kRefused: return "refused";
     case ErrorCode::kDeviceFault: return "device fault";
     case ErrorCode::kIo: return "i/o";
+    case ErrorCode::kNotFound: return "not found";
   }
   return "error";
 }

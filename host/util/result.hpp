@@ -16,6 +16,7 @@ enum class ErrorCode {
   kRefused,          // the device understood and said no (busy, not homed, fault latched)
   kDeviceFault,      // the device latched a fault while working
   kIo,               // a file could not be read or written
+  kNotFound,         // what was asked for does not exist (a plant, a scan, a schedule)
 };
 
 struct Error {

@@ -51,6 +51,8 @@ void TomlReader::Fail(const std::string& key, const std::string& message) const 
   throw ConfigError(Where(node) + ": " + name + ": " + message);
 }
 
+bool TomlReader::Has(const char* key) const { return table_.get(key) != nullptr; }
+
 const toml::node* TomlReader::Get(const char* key) {
   used_.insert(key);
   return table_.get(key);
@@ -181,6 +183,12 @@ void TomlDocument::Parse(std::string_view content) {
 }
 
 bool TomlDocument::Empty() const { return table_->empty(); }
+
+std::string TomlDocument::JsonText() const {
+  std::ostringstream out;
+  out << toml::json_formatter{*table_};
+  return out.str();
+}
 
 TomlDocument::~TomlDocument() { delete table_; }
 

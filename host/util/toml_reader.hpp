@@ -2,6 +2,7 @@
 // Finish() rejects whatever was not read, so a typo in a rig file is an error with its line and
 // column (and the nearest known key), never a silently ignored setting.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <set>
@@ -36,6 +37,20 @@ class TomlReader {
   void Read(const char* key, int& out);
   void Read(const char* key, bool& out);
   void Read(const char* key, std::vector<double>& out);
+  // One of a fixed set of names, stored as its enum value; any other name is an error at its
+  // line that lists the choices. `names[i]` is the name of enum value i.
+  template <class Enum, size_t N>
+  void ReadChoice(const char* key, Enum& out, const std::array<const char*, N>& names) {
+    std::string text;
+    Read(key, text);
+    if (text.empty() && !Has(key)) return;
+    for (size_t i = 0; i < N; ++i)
+      if (text == names[i]) return (void)(out = static_cast<Enum>(i));
+    std::string choices;
+    for (size_t i = 0; i < N; ++i) choices += std::string(i == 0 ? "" : i + 1 == N ? " or " : ", ") + "\"" + names[i] + "\"";
+    Fail(key, "must be " + choices + ", not \"" + text + "\"");
+  }
+  bool Has(const char* key) const;
   // A sub-table, or nullopt when absent.
   std::optional<TomlReader> Table(const char* key);
   // Every key of this table (for free-form tables such as a register profile).
@@ -69,6 +84,7 @@ class TomlDocument {
   TomlDocument& operator=(const TomlDocument&) = delete;
   TomlReader Root() const;
   bool Empty() const;  // no keys at all (an empty or comment-only file)
+  std::string JsonText() const;  // the whole document as JSON (for options passed on to an API)
 
  private:
   static ConfigError TooLarge(const std::string& name, size_t size);

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "daemon_harness.hpp"
+#include "shell.hpp"
 
 namespace phenorig {
 namespace {
@@ -88,6 +89,32 @@ TEST(DaemonJobs, SigtermEndsARunningJobAndEveryChildAndTheJobRunsAgainAfterResta
   EXPECT_EQ(job.value("attempts", 0), 2) << "run again after the restart, once: " << job;
   const json traits = json::parse(c2.Get("/api/traits?plant=soy-9")->body);
   EXPECT_GT(traits.size(), 20u) << "its traits are stored";
+
+  // Re-run with other options through the CLI: a typo and a value out of range are refused
+  // before anything is queued, naming the option; a good file re-measures the scan beside the
+  // first measurement, in a folder of its own.
+  std::ofstream(dir + "/typo.toml") << "voxl_mm = 3\n";
+  std::ofstream(dir + "/range.toml") << "voxel_mm = 0.01\n";
+  std::ofstream(dir + "/coarse.toml") << "voxel_mm = 3\nphoto_consistency = false\n";
+  const std::string cli = "PHENORIG_URL=" + d->url() + " " PHENORIG_BIN_DIR "/phenorig reprocess --backend local ";
+  const auto typo = testing::Shell(cli + "--options " + dir + "/typo.toml");
+  EXPECT_EQ(typo.status, 1) << typo.text;
+  EXPECT_NE(typo.text.find("unknown reconstruction option 'voxl_mm'"), std::string::npos) << typo.text;
+  const auto range = testing::Shell(cli + "--options " + dir + "/range.toml");
+  EXPECT_EQ(range.status, 1) << range.text;
+  EXPECT_NE(range.text.find("--voxel-mm"), std::string::npos) << range.text;
+  const auto rerun = testing::Shell(cli + "--plants soy-9 --options " + dir + "/coarse.toml --wait --timeout 300");
+  EXPECT_EQ(rerun.status, 0) << rerun.text;
+  EXPECT_NE(rerun.text.find("queued 1 re-runs on local"), std::string::npos) << rerun.text;
+  EXPECT_NE(rerun.text.find("1/1 finished, 0 failed"), std::string::npos) << rerun.text;
+  const json scan_now = json::parse(c2.Get("/api/scans/" + std::to_string(scan))->body);
+  ASSERT_EQ(scan_now["measurements"].size(), 2u) << scan_now["measurements"].dump();
+  const json second = scan_now["measurements"][1];
+  EXPECT_NE(second["options"].dump().find("\"--voxel-mm\",\"3\""), std::string::npos) << "its options are kept with it";
+  EXPECT_NE(second["options"].dump().find("reprocess-"), std::string::npos) << "in a folder of its own";
+  EXPECT_TRUE(fs::exists(folder + "/recon/plant.ply")) << "the first run's results are kept";
+  const json every = json::parse(c2.Get("/api/traits?plant=soy-9&measurements=all")->body);
+  EXPECT_EQ(every.size(), 2 * json::parse(c2.Get("/api/traits?plant=soy-9")->body).size());
 }
 
 }  // namespace

@@ -211,6 +211,16 @@ TEST(DaemonApi, ACodeFromAKeyboardWedgeReaderServesItsPlantsWaitingScan) {
 TEST(DaemonScan, ScansReconstructsAndMeasuresAPlantThroughTheCli) {
   const std::string dir = TempDir("scan");
   const std::string rig = RigFile(dir, 15633);
+  {
+    // A blue reference sphere (rig-sim paints it the rig file's colour): the rig file's colour
+    // must reach the job's reconstruction, or the sphere is not found and the scale goes unchecked.
+    std::ifstream in(rig);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const size_t at = text.find("colour_rgb = [230, 40, 40]");
+    ASSERT_NE(at, std::string::npos) << "rigs/sim.toml's reference colour moved";
+    text.replace(at, std::string("colour_rgb = [230, 40, 40]").size(), "colour_rgb = [40, 70, 220]");
+    std::ofstream(rig) << text;
+  }
   // The camera misses the 12th trigger: the daemon must re-shoot that angle and still store 36.
   RigSimProcess sim(rig, dir + "/truth.json", {"--drop-pulse", "12"});
   Daemon d(rig, dir + "/data", 18763);
@@ -236,6 +246,12 @@ TEST(DaemonScan, ScansReconstructsAndMeasuresAPlantThroughTheCli) {
   // One or two more frames lost on their own on a loaded 2-core machine (an incomplete frame, a
   // pulse that found the camera busy) are weather, and re-shot too; more would be a fault.
   EXPECT_LE(reshot.size(), 3u) << recorded["pairing"].dump();
+  // The blue sphere found and measured: the scale within 0.5 % (the e2e test's limb-fit bound).
+  std::ifstream recon_json(dir + "/data/" + scan["folder"].get<std::string>() + "/recon/recon.json");
+  ASSERT_TRUE(recon_json.good());
+  const json recon = json::parse(recon_json);
+  ASSERT_TRUE(recon["scale"].contains("reference_factor")) << recon["scale"].dump();
+  EXPECT_NEAR(recon["scale"]["reference_factor"].get<double>(), 1.0, 0.005) << recon["scale"].dump();
   const std::string csv = Cli(d, "export traits --plant soy-1", &rc);
   EXPECT_EQ(rc, 0);
   EXPECT_NE(csv.find(",soy-1,W82,"), std::string::npos) << csv.substr(0, 200);

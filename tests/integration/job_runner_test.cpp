@@ -14,31 +14,16 @@
 #include "jobs/local_runner.hpp"
 #include "jobs/slurm_runner.hpp"
 #include "shell.hpp"
+#include "slurm_test_cluster.hpp"
 
 namespace phenorig::jobs {
 namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-// The test cluster: one per test binary, short paths (sockets), its own ports.
-struct Cluster {
-  std::string dir = "/tmp/phenorig-slurm-" + std::to_string(getpid());
-  bool up = false;
-  std::string error;
-  Cluster() {
-    const auto r = testing::Shell("bash " PHENORIG_SOURCE_DIR "/tests/support/slurm_cluster.sh start " + dir + " 16917");
-    up = r.status == 0;
-    error = r.text;
-    if (up) setenv("SLURM_CONF", (dir + "/slurm.conf").c_str(), 1);
-  }
-  ~Cluster() {
-    testing::Shell("bash " PHENORIG_SOURCE_DIR "/tests/support/slurm_cluster.sh stop " + dir);
-    fs::remove_all(dir);
-  }
-};
-
-Cluster& TheCluster() {
-  static Cluster cluster;
+// The test cluster: one per test binary, on its own ports.
+testing::SlurmTestCluster& TheCluster() {
+  static testing::SlurmTestCluster cluster(16917);
   return cluster;
 }
 

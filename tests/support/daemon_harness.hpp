@@ -62,7 +62,8 @@ struct Daemon {
 };
 
 inline std::string TempDir(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "/daemon_" + name;
+  // Normalised (TempDir ends in '/'), as the daemon names its folders in jobs' command lines.
+  const std::string dir = fs::path(::testing::TempDir() + "/daemon_" + name).lexically_normal().string();
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -194,6 +194,52 @@ TEST(Database, WritesFromManyThreadsAtOnceAllLandAndTheFileStaysWhole) {
   sqlite3_close(raw);
 }
 
+// Migration 5 undone: the traits table as versions 1 to 4 had it.
+constexpr const char* kUndoMeasurements =
+    "DROP VIEW traits; DROP TABLE trait_values; DROP TABLE measurements; ALTER TABLE scans DROP COLUMN missed; "
+    "CREATE TABLE traits (scan_id INTEGER NOT NULL REFERENCES scans(id), name TEXT NOT NULL, value REAL, unit TEXT, "
+    "PRIMARY KEY (scan_id, name)); PRAGMA user_version = 4";
+
+TEST(Database, AVersion4DatabaseKeepsItsTraitsAsTheFirstMeasurementOfEachScan) {
+  const std::string path = FreshPath("v4");
+  int64_t scan = 0;
+  {
+    auto db = Database::Open(path);
+    ASSERT_TRUE(db);
+    ASSERT_TRUE((*db)->AddPlant({"OLD1", "", "Williams 82"}));
+    auto id = (*db)->CreateScan("OLD1", "V3", "a", 36);
+    ASSERT_TRUE(id);
+    scan = *id;
+  }
+  {
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(raw, kUndoMeasurements, nullptr, nullptr, nullptr), SQLITE_OK);
+    const std::string rows = "INSERT INTO traits VALUES (" + std::to_string(scan) + ", 'plant_height_m', 0.27, 'm'), (" +
+                             std::to_string(scan) + ", 'convex_hull_volume_m3', 0.0025, 'm3')";
+    ASSERT_EQ(sqlite3_exec(raw, rows.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(raw);
+  }
+  auto db = Database::Open(path);
+  ASSERT_TRUE(db) << db.error().message;
+  auto rows = (*db)->QueryTraits({});
+  ASSERT_TRUE(rows);
+  ASSERT_EQ(rows->size(), 2u);
+  auto m = (*db)->ListMeasurements(scan);
+  ASSERT_TRUE(m);
+  ASSERT_EQ(m->size(), 1u);
+  EXPECT_EQ((*m)[0].job_id, 0);
+  EXPECT_EQ((*m)[0].options, "stored before measurements kept their provenance");
+  // The old table's name still reads, now as the view of each scan's latest measurement.
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+  int count = 0;
+  ASSERT_EQ(sqlite3_exec(raw, "SELECT count(*) FROM traits", [](void* c, int, char** v, char**) { *static_cast<int*>(c) = std::atoi(v[0]); return 0; },
+                         &count, nullptr), SQLITE_OK);
+  sqlite3_close(raw);
+  EXPECT_EQ(count, 2);
+}
+
 TEST(Database, AVersion2DatabaseIsMigratedKeepingItsPlants) {
   const std::string path = FreshPath("v2");
   {
@@ -202,9 +248,10 @@ TEST(Database, AVersion2DatabaseIsMigratedKeepingItsPlants) {
     ASSERT_TRUE((*db)->AddPlant({"OLD1", "", "Williams 82"}));
   }
   {
-    // Undo migrations 4 and 3 by hand: what a rig that ran the version before groups has on disk.
+    // Undo migrations 5, 4 and 3 by hand: what a rig that ran the version before groups has on disk.
     sqlite3* raw = nullptr;
     ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(raw, kUndoMeasurements, nullptr, nullptr, nullptr), SQLITE_OK);
     ASSERT_EQ(sqlite3_exec(raw, "ALTER TABLE jobs DROP COLUMN spec; ALTER TABLE jobs DROP COLUMN backend; "
                                 "ALTER TABLE jobs DROP COLUMN backend_id; ALTER TABLE jobs DROP COLUMN reason; "
                                 "DROP INDEX plants_by_group; ALTER TABLE plants DROP COLUMN plant_group; "
@@ -325,19 +372,52 @@ TEST(Database, TraitsAreQueriedByPlantGenotypeAndDate) {
   auto sa = (*db)->CreateScan("A", "V3", "a", 36);
   auto sb = (*db)->CreateScan("B", "V3", "b", 36);
   ASSERT_TRUE(sa && sb);
-  ASSERT_TRUE((*db)->StoreTraits(*sa, {{"plant_height_m", {0.27, "m"}}, {"convex_hull_volume_m3", {0.0025, "m3"}}}));
-  ASSERT_TRUE((*db)->StoreTraits(*sb, {{"plant_height_m", {0.31, "m"}}}));
-  ASSERT_TRUE((*db)->StoreTraits(*sa, {{"plant_height_m", {0.28, "m"}}})) << "a re-run replaces the scan's traits";
+  ASSERT_TRUE((*db)->StoreTraits(*sa, {}, {{"plant_height_m", {0.27, "m"}}, {"convex_hull_volume_m3", {0.0025, "m3"}}}));
+  ASSERT_TRUE((*db)->StoreTraits(*sb, {}, {{"plant_height_m", {0.31, "m"}}}));
+  ASSERT_TRUE((*db)->StoreTraits(*sa, {0, "0.1.0", "--voxel-mm 2"}, {{"plant_height_m", {0.28, "m"}}}));
   auto g1 = (*db)->QueryTraits({"", "G1", "", ""});
   ASSERT_TRUE(g1);
-  ASSERT_EQ(g1->size(), 1u);
+  ASSERT_EQ(g1->size(), 1u) << "the latest measurement of the scan";
   EXPECT_DOUBLE_EQ((*g1)[0].value, 0.28);
+  TraitFilter every;
+  every.genotype = "G1";
+  every.every_measurement = true;
+  auto both = (*db)->QueryTraits(every);
+  ASSERT_TRUE(both);
+  ASSERT_EQ(both->size(), 3u) << "a re-measured scan keeps its earlier values beside the new";
+  EXPECT_DOUBLE_EQ((*both)[0].value, 0.0025);
+  EXPECT_DOUBLE_EQ((*both)[1].value, 0.27);
+  EXPECT_NE((*both)[0].measurement_id, (*both)[2].measurement_id);
+  auto m = (*db)->ListMeasurements(*sa);
+  ASSERT_TRUE(m && m->size() == 2u);
+  EXPECT_EQ((*m)[1].options, "--voxel-mm 2");
+  EXPECT_EQ((*m)[1].program_version, "0.1.0");
   auto all = (*db)->QueryTraits({});
   ASSERT_TRUE(all);
   EXPECT_EQ(all->size(), 2u);
   auto future = (*db)->QueryTraits({"", "", "2999-01-01", ""});
   ASSERT_TRUE(future);
   EXPECT_TRUE(future->empty());
+}
+
+TEST(Database, AJobsTraitsAreStoredOnceHoweverOftenItIsFinished) {
+  auto db = Database::Open(FreshPath("traits_once"));
+  ASSERT_TRUE(db);
+  ASSERT_TRUE((*db)->AddPlant({"A", "", "G1"}));
+  auto scan = (*db)->CreateScan("A", "V3", "a", 36);
+  ASSERT_TRUE(scan);
+  auto job = (*db)->EnqueueJob("recon", *scan);
+  ASSERT_TRUE(job);
+  auto first = (*db)->StoreTraits(*scan, {*job, "0.1.0", "spec"}, {{"plant_height_m", {0.27, "m"}}});
+  auto again = (*db)->StoreTraits(*scan, {*job, "0.1.0", "spec"}, {{"plant_height_m", {0.99, "m"}}});
+  ASSERT_TRUE(first && again);
+  EXPECT_EQ(*first, *again) << "a daemon that re-attached to a finished job stores nothing twice";
+  TraitFilter every;
+  every.every_measurement = true;
+  auto rows = (*db)->QueryTraits(every);
+  ASSERT_TRUE(rows);
+  ASSERT_EQ(rows->size(), 1u);
+  EXPECT_DOUBLE_EQ((*rows)[0].value, 0.27);
 }
 
 }  // namespace

@@ -51,6 +51,30 @@ TEST(RigFile, WrongTypeAndRangeAreNamed) {
             ": camera.driver must be sim, aravis, v4l2 or libcamera, not \"gige\"");
 }
 
+TEST(RigFile, JobsSectionChoosesTheBackendAndItsResources) {
+  const std::string path = WriteTemp(
+      "[turntable]\nconnect = \"tcp://127.0.0.1:1502\"\n[camera]\ndriver = \"sim\"\n[acquisition]\n"
+      "trigger = \"stop-and-shoot\"\n[jobs]\nbackend = \"slurm\"\ncpus = 8\nmemory_mb = 16000\n"
+      "time_limit_min = 30\npartition = \"phenotyping\"\nmax_attempts = 2\ncluster_data_path = \"/cluster/rig1\"\n");
+  const RigFile rig = LoadRigFile(path);
+  std::remove(path.c_str());
+  EXPECT_EQ(rig.jobs.backend, JobsOptions::Backend::kSlurm);
+  EXPECT_EQ(rig.acquisition.trigger, AcquisitionOptions::Trigger::kStopAndShoot);
+  EXPECT_EQ(rig.jobs.cpus, 8);
+  EXPECT_EQ(rig.jobs.memory_mb, 16000);
+  EXPECT_EQ(rig.jobs.partition, "phenotyping");
+  EXPECT_EQ(rig.jobs.max_attempts, 2);
+  EXPECT_EQ(rig.jobs.cluster_data_path, "/cluster/rig1");
+  EXPECT_EQ(LoadRigFile(PHENORIG_SOURCE_DIR "/rigs/sim.toml").jobs.backend, JobsOptions::Backend::kLocal);
+}
+
+TEST(RigFile, AChoiceOutsideItsSetIsNamedWithTheChoices) {
+  EXPECT_EQ(LoadError("[jobs]\nbackend = \"pbs\"\n"), ":2:11: jobs.backend: must be \"local\" or \"slurm\", not \"pbs\"");
+  EXPECT_EQ(LoadError("[acquisition]\ntrigger = \"soft\"\n"),
+            ":2:11: acquisition.trigger: must be \"hardware\" or \"stop-and-shoot\", not \"soft\"");
+  EXPECT_EQ(LoadError("[jobs]\ncpus = 0\n"), ": jobs.cpus must be 1 to 1024");
+}
+
 TEST(RigFile, SyntaxErrorsAndUnknownSectionsAreNamed) {
   EXPECT_NE(LoadError("[turntable\n").find(":1:"), std::string::npos);
   EXPECT_EQ(LoadError("[turntabel]\n"), ":1:2: unknown key 'turntabel' (did you mean 'turntable'?)");

@@ -252,7 +252,7 @@ Result<Plant> GeneratePlant(const PlantSpec& spec) {
     p.reference_centre = {0.2, -0.15, floor + r};
     // Finely tessellated: the scale check measures this sphere's image to 0.1 %, and a 32-sided
     // outline would be 0.3-0.6 % smaller than the sphere it stands for.
-    p.scene.Append(Sphere(p.reference_centre, r, Organ::kReference, {230, 40, 40}, 64));
+    p.scene.Append(Sphere(p.reference_centre, r, Organ::kReference, spec.reference_rgb, 64));
   }
   return p;
 }

@@ -1,6 +1,7 @@
 // Deterministic synthetic plants (soybean, cotton, wheat, brassica) at a growth stage, in a pot on a table
 // or in soil, with the rig's reference object; a seed fixes every random choice.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -18,6 +19,7 @@ struct PlantSpec {
   std::string setting = "table";    // table: pot on a table; soil: planted in a soil plane
   bool reference = true;            // the coloured reference sphere beside the plant
   double reference_diameter_m = 0.05;
+  std::array<uint8_t, 3> reference_rgb = {230, 40, 40};  // its colour (a rig file's [reference] colour_rgb)
 };
 
 struct LeafTruth {

@@ -98,6 +98,7 @@ int main(int argc, char** argv) {
   if (backdrop.size() == 3)
     render.backdrop_rgb = {static_cast<uint8_t>(backdrop[0]), static_cast<uint8_t>(backdrop[1]), static_cast<uint8_t>(backdrop[2])};
   spec.reference_diameter_m = rig.reference.size_m;
+  for (int c = 0; c < 3; ++c) spec.reference_rgb[c] = static_cast<uint8_t>(rig.reference.colour_rgb[c]);
   spec.reference = !no_reference;
 
   std::unique_ptr<rigsim::PlantScene> scene;

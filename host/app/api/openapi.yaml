@@ -57,7 +57,18 @@ components:
         images_taken: {type: integer}
         created_utc: {type: string}
         updated_utc: {type: string}
-        traits: {type: object, additionalProperties: {type: number}}
+        traits: {type: object, additionalProperties: {type: number}, description: the latest measurement's}
+        measurements:
+          type: array
+          description: Every measurement of the scan, oldest first, with where it came from.
+          items:
+            type: object
+            properties:
+              id: {type: integer}
+              job: {type: integer, description: "the job that measured it (0: from before measurements kept their provenance)"}
+              program_version: {type: string}
+              created_utc: {type: string}
+              options: {description: "the job's specification: its commands with every reconstruction and trait option"}
         jobs: {type: array, items: {$ref: "#/components/schemas/Job"}}
         recon: {type: object, description: the reconstruction's recon.json}
         quality:
@@ -142,8 +153,28 @@ paths:
       responses: {"200": {description: image/png}, "400": {description: not a file name}, "404": {description: no such frame}}
   /api/jobs:
     get:
-      summary: The job queue (reconstruction and traits after each stored scan).
+      summary: "The job queue (reconstruction and traits after each stored scan, and re-runs): each with id, kind, scan, state (queued, running, done, failed), attempts, error, backend (local or slurm), backend_id (the Slurm job id) and reason (the backend's last word)."
       responses: {"200": {description: jobs}}
+  /api/reprocess:
+    post:
+      summary: "Reconstruct and measure stored scans again, one job each; every filter given must hold. Each job writes to reprocess-JOB/ in its scan's folder and stores its traits as a new measurement beside the earlier ones."
+      requestBody:
+        content:
+          application/json:
+            schema:
+              type: object
+              properties:
+                scans: {type: array, items: {type: integer}}
+                since: {type: string, description: "ISO 8601 UTC date or time: scans taken then or later"}
+                plants: {type: array, items: {type: string}}
+                genotype: {type: string}
+                options: {type: object, description: "phenorig recon options to change, named as its flags without dashes (voxel_mm: 1.5, photo_consistency: false)"}
+                resources: {type: object, description: "cpus, memory_mb, time_limit_min, partition, account: what each job asks the cluster for"}
+                backend: {type: string, enum: [local, slurm], description: "default: the rig file's [jobs] backend"}
+      responses:
+        "202": {description: "{jobs: [{job, scan}], count, backend}"}
+        "400": {description: "an unknown or out-of-range option, named (as phenorig recon says it)", content: {application/json: {schema: {$ref: "#/components/schemas/Error"}}}}
+        "404": {description: no stored scan matches}
   /api/traits:
     get:
       summary: Stored traits, one row per scan and trait.
@@ -153,6 +184,7 @@ paths:
         - {name: from, in: query, schema: {type: string}, description: ISO 8601 UTC}
         - {name: to, in: query, schema: {type: string}}
         - {name: format, in: query, schema: {type: string, enum: [json, csv]}}
+        - {name: measurements, in: query, schema: {type: string, enum: [latest, all]}, description: "latest (default): each scan's latest measurement; all: every one, with a measurement key (a measurement column in CSV)"}
       responses: {"200": {description: rows}}
   /api/schedules:
     get:

@@ -54,6 +54,7 @@ int StatusFor(const Error& e) {
   switch (e.code) {
     case ErrorCode::kInvalidArgument: return 400;
     case ErrorCode::kRefused: return 409;
+    case ErrorCode::kNotFound: return 404;
     default: return 500;
   }
 }
@@ -72,7 +73,8 @@ json JobJson(const store::Job& j) {
 json ScanJson(const store::ScanRecord& s) {
   return {{"id", s.id}, {"plant", s.plant_id}, {"stage", s.stage}, {"state", store::ScanStateName(s.state)},
           {"reason", s.reason}, {"folder", s.folder}, {"images_planned", s.images_planned},
-          {"images_taken", s.images_taken}, {"created_utc", s.created_utc}, {"updated_utc", s.updated_utc}};
+          {"images_taken", s.images_taken}, {"created_utc", s.created_utc}, {"updated_utc", s.updated_utc},
+          {"missed", s.missed}};
 }
 
 // The figures that say how far a scan's reconstruction can be trusted, from its recon.json:
@@ -194,6 +196,15 @@ void InstallRoutes(httplib::Server& server, RigService& service, const std::stri
         if (row.scan_id == id) t[row.name] = row.value;
       out["traits"] = t;
     }
+    // Every measurement of the scan, latest last: which job, program and options made each.
+    if (auto measured = service.db().ListMeasurements(id)) {
+      json m = json::array();
+      for (const auto& row : *measured)
+        m.push_back({{"id", row.id}, {"job", row.job_id}, {"program_version", row.program_version},
+                     {"created_utc", row.created_utc}, {"options", json::parse(row.options, nullptr, false).is_discarded()
+                                                                      ? json(row.options) : json::parse(row.options)}});
+      out["measurements"] = m;
+    }
     if (auto jobs = service.db().ListJobs())
       for (const auto& j : *jobs)
         if (j.scan_id == id) out["jobs"].push_back(JobJson(j));
@@ -217,7 +228,7 @@ void InstallRoutes(httplib::Server& server, RigService& service, const std::stri
     }
     if (plant.empty()) return SendError(res, 400, "say which plant: {\"plant\": \"ID\"}");
     auto id = service.StartScan(plant, stage);
-    if (!id) return SendError(res, id.error().message.rfind("unknown plant", 0) == 0 ? 404 : StatusFor(id.error()), id.error().message);
+    if (!id) return SendError(res, StatusFor(id.error()), id.error().message);
     Reply(res, 202, {{"id", *id}, {"state", "queued"}});
   });
   server.Post(R"(/api/scans/(\d+)/cancel)", [&](const httplib::Request& req, httplib::Response& res) {
@@ -225,7 +236,7 @@ void InstallRoutes(httplib::Server& server, RigService& service, const std::stri
     if (!path_id) return;
     const int64_t id = *path_id;
     if (auto ok = service.CancelScan(id); !ok)
-      return SendError(res, ok.error().message.rfind("no scan", 0) == 0 ? 404 : StatusFor(ok.error()), ok.error().message);
+      return SendError(res, StatusFor(ok.error()), ok.error().message);
     Reply(res, 202, {{"id", id}, {"cancelling", true}});
   });
   server.Get(R"(/api/scans/(\d+)/frames/([^/]*))", [&](const httplib::Request& req, httplib::Response& res) {
@@ -304,8 +315,33 @@ void InstallRoutes(httplib::Server& server, RigService& service, const std::stri
       return SendError(res, 400, e.what());
     }
     auto id = service.PlantPlaced(code);
-    if (!id) return SendError(res, id.error().message.rfind("unknown plant", 0) == 0 ? 404 : StatusFor(id.error()), id.error().message);
+    if (!id) return SendError(res, StatusFor(id.error()), id.error().message);
     Reply(res, 202, {{"id", *id}, {"state", "queued"}});
+  });
+
+  // Stored scans reconstructed and measured again, one job each: {"scans": [ids], "since":
+  // "DATE", "plants": [ids], "genotype": "G", "options": {"voxel_mm": 1.5, ...}, "backend":
+  // "local"|"slurm", "resources": {"time_limit_min": 30, ...}}, every part optional.
+  server.Post("/api/reprocess", [&](const httplib::Request& req, httplib::Response& res) {
+    auto body = Body(req, res);
+    if (!body) return;
+    ReprocessRequest r;
+    try {
+      r.since_utc = Field(*body, "since");
+      r.genotype = Field(*body, "genotype");
+      r.backend = Field(*body, "backend");
+      if (body->contains("scans")) r.scans = body->at("scans").get<std::vector<int64_t>>();
+      if (body->contains("plants")) r.plants = body->at("plants").get<std::vector<std::string>>();
+      if (body->contains("options")) r.options = body->at("options");
+      if (body->contains("resources")) r.resources = body->at("resources");
+    } catch (const json::exception& e) {
+      return SendError(res, 400, e.what());
+    }
+    auto queued = service.Reprocess(r);
+    if (!queued) return SendError(res, StatusFor(queued.error()), queued.error().message);
+    json jobs = json::array();
+    for (const auto& q : *queued) jobs.push_back({{"job", q.job}, {"scan", q.scan}});
+    Reply(res, 202, {{"jobs", jobs}, {"count", queued->size()}, {"backend", r.backend.empty() ? service.DefaultBackend() : r.backend}});
   });
 
   server.Get("/api/jobs", [&](const httplib::Request&, httplib::Response& res) {
@@ -319,23 +355,27 @@ void InstallRoutes(httplib::Server& server, RigService& service, const std::stri
   server.Get("/api/traits", [&](const httplib::Request& req, httplib::Response& res) {
     store::TraitFilter f{req.get_param_value("plant"), req.get_param_value("genotype"), req.get_param_value("from"),
                          req.get_param_value("to")};
+    const bool every = req.get_param_value("measurements") == "all";  // earlier measurements too, each with its id
+    f.every_measurement = every;
     auto rows = service.db().QueryTraits(f);
     if (!rows) return SendError(res, 500, rows.error().message);
     if (req.get_param_value("format") == "csv") {
-      std::string csv = "scan,plant,genotype,date_utc,trait,value,unit\n";
+      std::string csv = std::string("scan,plant,genotype,date_utc,trait,value,unit") + (every ? ",measurement\n" : "\n");
       for (const auto& r : *rows) {
         char v[32];
         std::snprintf(v, sizeof v, "%.9g", r.value);
         csv += std::to_string(r.scan_id) + "," + r.plant_id + "," + r.genotype + "," + r.date_utc + "," + r.name + "," + v +
-               "," + r.unit + "\n";
+               "," + r.unit + (every ? "," + std::to_string(r.measurement_id) : "") + "\n";
       }
       res.set_content(csv, "text/csv");
       return;
     }
     json out = json::array();
-    for (const auto& r : *rows)
+    for (const auto& r : *rows) {
       out.push_back({{"scan", r.scan_id}, {"plant", r.plant_id}, {"genotype", r.genotype}, {"date_utc", r.date_utc},
                      {"trait", r.name}, {"value", r.value}, {"unit", r.unit}});
+      if (every) out.back()["measurement"] = r.measurement_id;
+    }
     Reply(res, 200, out);
   });
 

@@ -1,5 +1,6 @@
 #include "recon_job.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -35,25 +36,57 @@ std::vector<std::string> ReconFlags(const recon::ReconOptions& o) {
           "--max-features",     std::to_string(o.colmap.max_features)};
 }
 
-jobs::JobSpec ReconJobSpec(const std::string& phenorig, const std::string& folder, int64_t scan_id,
-                           const recon::ReconOptions& options, const jobs::Resources& resources) {
+Result<std::vector<std::string>> ReconFlagsWith(const recon::ReconOptions& options, const nlohmann::json& changes) {
+  std::vector<std::string> flags = ReconFlags(options);
+  if (changes.is_null()) return flags;
+  if (!changes.is_object()) return Fail(ErrorCode::kInvalidArgument, "reconstruction options must be an object of names and values");
+  for (const auto& [name, value] : changes.items()) {
+    std::string flag = "--" + name;
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    std::string text;
+    if (value.is_boolean()) text = value.get<bool>() ? "on" : "off";
+    else if (value.is_number()) text = Number(value.get<double>());
+    else if (value.is_string()) text = value.get<std::string>();
+    else if (value.is_array())
+      for (const auto& v : value) text += (text.empty() ? "" : ",") + (v.is_number() ? Number(v.get<double>()) : v.dump());
+    else return Fail(ErrorCode::kInvalidArgument, "reconstruction option '" + name + "': expected a number, text, true/false or a list");
+    auto at = std::find(flags.begin(), flags.end(), flag);
+    if (at == flags.end() || (at - flags.begin()) % 2 != 0) {
+      std::string known;
+      for (size_t i = 0; i < flags.size(); i += 2) known += (known.empty() ? "" : ", ") + flags[i].substr(2);
+      return Fail(ErrorCode::kInvalidArgument, "unknown reconstruction option '" + name + "' (known: " + known + ")");
+    }
+    *(at + 1) = text;
+  }
+  return flags;
+}
+
+jobs::JobSpec ReconJobSpec(const std::string& phenorig, const std::string& folder, const std::string& out_name,
+                           int64_t scan_id, const std::vector<std::string>& recon_flags, const jobs::Resources& resources) {
   jobs::JobSpec spec;
   spec.kind = "recon";
   spec.scan_id = scan_id;
-  spec.workdir = folder;
-  spec.log = (fs::path(folder) / "job.log").string();
-  std::vector<std::string> recon = {phenorig, "recon", "--scan", folder};
-  for (std::string& flag : ReconFlags(options)) recon.push_back(std::move(flag));
-  const std::string out = (fs::path(folder) / "recon").string();
+  const std::string out = (fs::path(folder) / out_name).string();
+  spec.workdir = out;
+  spec.log = (fs::path(out) / "job.log").string();
+  std::vector<std::string> recon = {phenorig, "recon", "--scan", folder, "--out", out};
+  recon.insert(recon.end(), recon_flags.begin(), recon_flags.end());
   spec.commands = {recon,
                    {phenorig, "traits", out + "/plant.ply", "--format", "json", "--out", out + "/traits.json"}};
-  spec.results = {"recon/recon.json", "recon/plant.ply", "recon/traits.json"};
+  spec.results = {"recon.json", "plant.ply", "traits.json"};
   spec.resources = resources;
   return spec;
 }
 
-Result<std::vector<MeasuredTrait>> ReadJobTraits(const std::string& folder) {
-  const std::string path = (fs::path(folder) / "recon" / "traits.json").string();
+std::string ReprocessFolderName(int64_t job_id) { return "reprocess-" + std::to_string(job_id); }
+
+Result<std::vector<MeasuredTrait>> ReadJobTraits(const jobs::JobSpec& spec) {
+  // The results list names it (a job stored before each job had a folder of its own has it
+  // under recon/).
+  std::string relative = "traits.json";
+  for (const auto& r : spec.results)
+    if (fs::path(r).filename() == "traits.json") relative = r;
+  const std::string path = (fs::path(spec.workdir) / relative).string();
   std::ifstream in(path);
   if (!in) return Fail(ErrorCode::kIo, path + ": missing (the job did not measure the plant)");
   std::stringstream text;

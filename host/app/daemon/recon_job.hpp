@@ -15,16 +15,27 @@ namespace phenorig::daemon {
 // The flags of `phenorig recon` that reproduce `options` (the rig's reference object included).
 std::vector<std::string> ReconFlags(const recon::ReconOptions& options);
 
-// `phenorig`: the CLI the job runs; `folder`: the scan folder, absolute.
-jobs::JobSpec ReconJobSpec(const std::string& phenorig, const std::string& folder, int64_t scan_id,
-                           const recon::ReconOptions& options, const jobs::Resources& resources);
+// The same with some replaced: `changes` maps flag names, without the dashes and with '_' or '-'
+// between words ("voxel_mm"), to values: numbers, strings, true/false (on/off), or arrays (joined
+// with commas). A name that is not a flag of those is an error naming it; values are checked
+// by `phenorig recon --check-options` (RigService::Reprocess), so the CLI stays the one judge.
+Result<std::vector<std::string>> ReconFlagsWith(const recon::ReconOptions& options, const nlohmann::json& changes);
+
+// `phenorig`: the CLI the job runs; `folder`: the scan folder, absolute; `out`: the job's own
+// folder in it ("recon" for the scan's first job, another name for each re-run, so that the
+// results of every run are kept), which holds its log, specification and results.
+jobs::JobSpec ReconJobSpec(const std::string& phenorig, const std::string& folder, const std::string& out,
+                           int64_t scan_id, const std::vector<std::string>& recon_flags, const jobs::Resources& resources);
+
+// The folder of a re-run job of a scan: FOLDER/reprocess-JOBID.
+std::string ReprocessFolderName(int64_t job_id);
 
 struct MeasuredTrait {
   std::string name, unit;
   double value = 0;
 };
-// The traits a finished job left in FOLDER/recon/traits.json (those with a value); an error
-// when the file is missing or incomplete, so a job that did not finish its work is failed.
-Result<std::vector<MeasuredTrait>> ReadJobTraits(const std::string& folder);
+// The traits a finished job left in its traits.json (those with a value); an error when the
+// file is missing or incomplete, so a job that did not finish its work is failed.
+Result<std::vector<MeasuredTrait>> ReadJobTraits(const jobs::JobSpec& spec);
 
 }  // namespace phenorig::daemon

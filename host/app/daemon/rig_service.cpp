@@ -9,15 +9,15 @@
 #include "acquire/scan_sequence.hpp"
 #include "sched/schedule.hpp"
 #include "store/scan_folder.hpp"
-#include "jobs/local_runner.hpp"
-#include "recon_job.hpp"
 #include "util/atomic_file.hpp"
 
 namespace phenorig::daemon {
 namespace fs = std::filesystem;
 
-Result<std::unique_ptr<RigService>> RigService::Start(const ServiceOptions& options) {
+Result<std::unique_ptr<RigService>> RigService::Start(const ServiceOptions& options_in) {
   std::error_code ec;
+  ServiceOptions options = options_in;
+  options.data_dir = fs::absolute(options.data_dir, ec).lexically_normal().string();  // jobs run elsewhere
   fs::create_directories(fs::path(options.data_dir) / "scans", ec);
   if (ec) return Fail(ErrorCode::kIo, options.data_dir + ": cannot create the data folder (" + ec.message() + ")");
   std::unique_ptr<RigService> s(new RigService(options));
@@ -27,15 +27,14 @@ Result<std::unique_ptr<RigService>> RigService::Start(const ServiceOptions& opti
   // Where the last run left off: scans it was taking failed; jobs it was running run again.
   if (auto n = s->db_->FailInterruptedScans("the daemon stopped during the scan (frames taken are in its folder)"); !n)
     return tl::unexpected(n.error());
-  s->runner_ = std::make_unique<jobs::LocalRunner>(options.phenorig);
-  if (auto n = s->db_->RequeueInterruptedJobs(s->runner_->Reattaches() ? s->runner_->Name() : ""); !n)
-    return tl::unexpected(n.error());
+  s->jobs_ = std::make_unique<JobService>(JobServiceOptions{options.data_dir, options.phenorig, options.rig.jobs, options.recon},
+                                          *s->db_, [p = s.get()](nlohmann::json e) { p->Emit(std::move(e)); });
   auto queued = s->db_->ListScans();
   if (!queued) return tl::unexpected(queued.error());
   for (const auto& scan : *queued)
     if (scan.state == store::ScanState::kQueued) s->scan_queue_.push_back(scan.id);
   s->scan_thread_ = std::thread([p = s.get()] { p->ScanLoop(); });
-  s->job_thread_ = std::thread([p = s.get()] { p->JobLoop(); });
+  if (auto ok = s->jobs_->Start(); !ok) return tl::unexpected(ok.error());
   s->schedule_thread_ = std::thread([p = s.get()] { p->ScheduleLoop(); });
   return s;
 }
@@ -50,7 +49,7 @@ void RigService::Shutdown() {
   }
   wake_.notify_all();
   if (scan_thread_.joinable()) scan_thread_.join();
-  if (job_thread_.joinable()) job_thread_.join();
+  if (jobs_) jobs_->Stop();
   if (schedule_thread_.joinable()) schedule_thread_.join();
 }
 
@@ -58,7 +57,7 @@ Result<int64_t> RigService::StartScan(const std::string& plant_id, const std::st
   std::lock_guard<std::mutex> db_lock(db_mutex_);
   auto plant = db_->FindPlant(plant_id);
   if (!plant) return tl::unexpected(plant.error());
-  if (!*plant) return Fail(ErrorCode::kInvalidArgument, "unknown plant " + plant_id + " (register it with `phenorig plants add`)");
+  if (!*plant) return Fail(ErrorCode::kNotFound, "unknown plant " + plant_id + " (register it with `phenorig plants add`)");
   const std::string stage = stage_in.empty() ? ((*plant)->stage.empty() ? "V3" : (*plant)->stage) : stage_in;
   auto id = db_->CreateScan((*plant)->id, stage, "", options_.rig.acquisition.ImagesFor(stage));
   if (!id) return id;
@@ -75,7 +74,7 @@ Result<void> RigService::CancelScan(int64_t scan_id) {
   std::lock_guard<std::mutex> db_lock(db_mutex_);
   auto scan = db_->GetScan(scan_id);
   if (!scan) return tl::unexpected(scan.error());
-  if (!*scan) return Fail(ErrorCode::kInvalidArgument, "no scan " + std::to_string(scan_id));
+  if (!*scan) return Fail(ErrorCode::kNotFound, "no scan " + std::to_string(scan_id));
   if (store::IsFinal((*scan)->state))
     return Fail(ErrorCode::kRefused, "scan " + std::to_string(scan_id) + " is already " + store::ScanStateName((*scan)->state));
   std::lock_guard<std::mutex> lock(mutex_);
@@ -93,7 +92,7 @@ Result<int64_t> RigService::PlantPlaced(const std::string& code) {
     std::lock_guard<std::mutex> db_lock(db_mutex_);
     auto plant = db_->FindPlant(code);
     if (!plant) return tl::unexpected(plant.error());
-    if (!*plant) return Fail(ErrorCode::kInvalidArgument, "unknown plant " + code + " (no plant has that id or barcode)");
+    if (!*plant) return Fail(ErrorCode::kNotFound, "unknown plant " + code + " (no plant has that id or barcode)");
     plant_id = (*plant)->id;
     auto scans = db_->ListScans(plant_id);
     if (!scans) return tl::unexpected(scans.error());
@@ -130,7 +129,8 @@ void RigService::CheckSchedules() {
         const bool late = std::difftime(now, slot) > options_.missed_after_s;
         const std::string reason = late ? "missed: slot " + when + " of schedule '" + s.name + "' passed while phenorigd was not running"
                                         : "scheduled: slot " + when + " of schedule '" + s.name + "'";
-        auto id = db_->CreateScan(p, stage, "", options_.rig.acquisition.ImagesFor(stage), late ? store::ScanState::kFailed : store::ScanState::kWaiting, reason);
+        auto id = db_->CreateScan(p, stage, "", options_.rig.acquisition.ImagesFor(stage), store::ScanState::kWaiting, reason);
+        if (id && late) (void)db_->MarkScanMissed(*id, reason);
         if (id) Emit({{"event", "scan"}, {"scan", *id}, {"plant", p}, {"state", late ? "failed" : "waiting"}, {"reason", reason}});
       }
     }
@@ -145,7 +145,7 @@ void RigService::CheckSchedules() {
     if (created && std::difftime(now, *created) > options_.missed_after_s) {
       const std::string reason = "missed: the plant was not placed on the table within " +
                                  std::to_string(static_cast<int>(options_.missed_after_s / 3600)) + " h (" + scan.reason + ")";
-      (void)db_->SetScanState(scan.id, store::ScanState::kFailed, reason);
+      (void)db_->MarkScanMissed(scan.id, reason);
       Emit({{"event", "scan"}, {"scan", scan.id}, {"plant", scan.plant_id}, {"state", "failed"}, {"reason", reason}});
     }
   }
@@ -168,14 +168,15 @@ nlohmann::json RigService::Status() {
     std::lock_guard<std::mutex> lock(mutex_);
     s["current_scan"] = current_scan_ != 0 ? current_progress_ : nlohmann::json(nullptr);
     s["queued_scans"] = scan_queue_.size();
-    s["current_job"] = current_job_.empty() ? nlohmann::json(nullptr) : nlohmann::json(current_job_);
   }
+  const std::string current_job = jobs_->Current();
+  s["current_job"] = current_job.empty() ? nlohmann::json(nullptr) : nlohmann::json(current_job);
   std::lock_guard<std::mutex> db_lock(db_mutex_);
   if (auto scans = db_->ListScans()) {
     nlohmann::json waiting = nlohmann::json::array(), missed = nlohmann::json::array();
     for (const auto& sc : *scans) {
       if (sc.state == store::ScanState::kWaiting) waiting.push_back({{"id", sc.id}, {"plant", sc.plant_id}, {"reason", sc.reason}});
-      if (sc.state == store::ScanState::kFailed && sc.reason.rfind("missed", 0) == 0)
+      if (sc.missed)
         missed.push_back({{"id", sc.id}, {"plant", sc.plant_id}, {"reason", sc.reason}});
     }
     s["waiting_scans"] = waiting;  // the operator's queue: place each plant, scan its barcode
@@ -188,7 +189,7 @@ nlohmann::json RigService::Status() {
       running += j.state == store::JobState::kRunning;
       failed += j.state == store::JobState::kFailed;
     }
-    s["jobs"] = {{"queued", queued}, {"running", running}, {"failed", failed}};
+    s["jobs"] = {{"queued", queued}, {"running", running}, {"failed", failed}, {"backend", jobs_->DefaultBackend()}};
   }
   return s;
 }
@@ -284,161 +285,7 @@ void RigService::RunScan(int64_t id) {
   if (outcome.state == Outcome::kCancelled) return (void)set_state(store::ScanState::kCancelled, outcome.reason);
   if (outcome.state == Outcome::kFailed) return (void)set_state(store::ScanState::kFailed, outcome.reason);
   set_state(store::ScanState::kStored, "", outcome.frames);
-  {
-    std::lock_guard<std::mutex> db_lock(db_mutex_);
-    const jobs::JobSpec spec = ReconJobSpec(options_.phenorig, folder, id, options_.recon, options_.job_resources);
-    (void)db_->EnqueueJob("recon", id, spec.ToJson().dump());
-  }
-  wake_.notify_all();
-}
-
-// A job the loop follows: claimed, submitted, and read from its log as it goes.
-struct RigService::ActiveJob {
-  store::Job job;
-  jobs::JobSpec spec;
-  std::string backend_id;
-  size_t log_offset = 0;
-  std::string pending;  // a log line not yet ended
-};
-
-void RigService::JobLoop() {
-  std::vector<ActiveJob> active;
-  for (;;) {
-    while (!stopping_ && static_cast<int>(active.size()) < runner_->Slots()) {
-      auto started = StartNextJob();
-      if (!started) break;
-      active.push_back(std::move(*started));
-    }
-    for (auto it = active.begin(); it != active.end();) {
-      FollowLog(*it);
-      auto status = runner_->Status(it->backend_id);
-      if (status && !jobs::IsFinished(status->state)) {
-        ++it;
-        continue;
-      }
-      FinishJob(*it, status ? *status : jobs::RunStatus{jobs::RunState::kFailed, -1, status.error().message, false});
-      it = active.erase(it);
-    }
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      current_job_.clear();
-      for (const auto& a : active)
-        current_job_ += (current_job_.empty() ? "" : "; ") + a.job.kind + " of scan " + std::to_string(a.job.scan_id);
-    }
-    std::unique_lock<std::mutex> lock(mutex_);
-    wake_.wait_for(lock, std::chrono::milliseconds(250), [&] { return stopping_.load(); });
-    if (!stopping_) continue;
-    lock.unlock();
-    // Stopping: a local job is ended with its whole process group and stays "running" in the
-    // store, so the next start runs it again; a cluster job runs on and is followed again then.
-    if (!runner_->Reattaches())
-      for (const auto& a : active) (void)runner_->Cancel(a.backend_id);
-    return;
-  }
-}
-
-std::optional<RigService::ActiveJob> RigService::StartNextJob() {
-  std::optional<store::Job> job;
-  store::ScanRecord scan;
-  {
-    std::lock_guard<std::mutex> db_lock(db_mutex_);
-    auto claimed = db_->ClaimJob();
-    if (!claimed || !*claimed) return std::nullopt;
-    job = **claimed;
-    auto rec = db_->GetScan(job->scan_id);
-    if (!rec || !*rec) {
-      (void)db_->FinishJob(job->id, false, "no scan " + std::to_string(job->scan_id));
-      return std::nullopt;
-    }
-    scan = **rec;
-  }
-  ActiveJob a{*job, {}, "", 0, ""};
-  const std::string folder = (fs::path(options_.data_dir) / scan.folder).string();
-  auto fail = [&](const std::string& error) -> std::optional<ActiveJob> {
-    std::lock_guard<std::mutex> db_lock(db_mutex_);
-    (void)db_->FinishJob(job->id, false, error);
-    Emit({{"event", "job"}, {"job", job->id}, {"scan", job->scan_id}, {"kind", job->kind}, {"ok", false}, {"error", error}});
-    return std::nullopt;
-  };
-  if (job->kind != "recon") return fail("unknown job kind '" + job->kind + "'");
-  // A job queued before jobs kept their specification gets one now, and keeps it.
-  if (job->spec.empty()) {
-    a.spec = ReconJobSpec(options_.phenorig, folder, scan.id, options_.recon, options_.job_resources);
-    std::lock_guard<std::mutex> db_lock(db_mutex_);
-    (void)db_->SetJobSpec(job->id, a.spec.ToJson().dump());
-  } else {
-    const auto parsed = nlohmann::json::parse(job->spec, nullptr, false);
-    auto spec = jobs::JobSpec::FromJson(parsed);
-    if (!spec) return fail("its stored specification: " + spec.error().message);
-    a.spec = *spec;
-  }
-  std::error_code ec;
-  a.log_offset = fs::exists(a.spec.log, ec) ? fs::file_size(a.spec.log, ec) : 0;
-  auto id = runner_->Submit(a.spec);
-  if (!id) return fail(runner_->Name() + ": " + id.error().message);
-  a.backend_id = *id;
-  {
-    std::lock_guard<std::mutex> db_lock(db_mutex_);
-    (void)db_->SetJobSubmitted(job->id, runner_->Name(), *id);
-  }
-  Emit({{"event", "job"}, {"job", job->id}, {"scan", job->scan_id}, {"kind", job->kind}, {"state", "running"},
-        {"backend", runner_->Name()}, {"backend_id", *id}});
-  return a;
-}
-
-// The job's new log lines: progress ("  stage  40%") becomes events.
-void RigService::FollowLog(ActiveJob& a) {
-  std::ifstream in(a.spec.log, std::ios::binary);
-  if (!in) return;
-  in.seekg(static_cast<std::streamoff>(a.log_offset));
-  std::string chunk((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  a.log_offset += chunk.size();
-  a.pending += chunk;
-  for (size_t eol; (eol = a.pending.find('\n')) != std::string::npos;) {
-    const std::string line = a.pending.substr(0, eol);
-    a.pending.erase(0, eol + 1);
-    const size_t pct = line.rfind('%'), space = line.find_last_of(' ', pct == std::string::npos ? 0 : pct);
-    if (pct == std::string::npos || pct + 1 != line.size() || space == std::string::npos || line.rfind("  ", 0) != 0) continue;
-    const std::string stage = line.substr(2, line.find_last_not_of(' ', space) - 1);
-    try {
-      const double fraction = std::stod(line.substr(space + 1, pct - space - 1)) / 100;
-      Emit({{"event", "job_progress"}, {"job", a.job.id}, {"stage", stage}, {"fraction", fraction}});
-    } catch (const std::exception&) {
-    }
-  }
-}
-
-void RigService::FinishJob(const ActiveJob& a, const jobs::RunStatus& status) {
-  const std::string folder = a.spec.workdir;
-  auto finish = [&](bool ok, const std::string& error) {
-    std::lock_guard<std::mutex> db_lock(db_mutex_);
-    (void)db_->FinishJob(a.job.id, ok, error);
-    Emit({{"event", "job"}, {"job", a.job.id}, {"scan", a.job.scan_id}, {"kind", a.job.kind}, {"ok", ok}, {"error", error},
-          {"backend", runner_->Name()}, {"backend_id", a.backend_id}});
-  };
-  if (status.state != jobs::RunState::kSucceeded) {
-    // Its last lines say why, as the job's own commands put it.
-    std::string tail;
-    if (std::ifstream in(a.spec.log); in) {
-      std::deque<std::string> last;
-      for (std::string line; std::getline(in, line);)
-        if (line.rfind("job: ", 0) == 0) last.push_back(line.substr(5)), last.size() > 2 ? last.pop_front() : void();
-      for (const auto& l : last) tail += (tail.empty() ? "" : "; ") + l;
-    }
-    return finish(false, runner_->Name() + " job " + a.backend_id + ": " + status.reason + (tail.empty() ? "" : " (" + tail + ")"));
-  }
-  auto measured = ReadJobTraits(folder);
-  if (!measured) return finish(false, "the job's results: " + measured.error().message);
-  std::vector<std::pair<std::string, std::pair<double, std::string>>> rows;
-  for (const auto& t : *measured) rows.push_back({t.name, {t.value, t.unit}});
-  {
-    std::lock_guard<std::mutex> db_lock(db_mutex_);
-    if (auto ok = db_->StoreTraits(a.job.scan_id, rows); !ok) {
-      (void)db_->FinishJob(a.job.id, false, ok.error().message);
-      return;
-    }
-  }
-  finish(true, "");
+  (void)jobs_->QueueScanJob(id, folder);
 }
 
 }  // namespace phenorig::daemon

@@ -1,5 +1,5 @@
-// What phenorigd does, apart from HTTP: one scan at a time on the rig (its own thread), a
-// worker for the job queue (reconstruction, then traits), and a stream of progress events.
+// What phenorigd does, apart from HTTP: one scan at a time on the rig (its own thread), the
+// schedules (another), the jobs (job_service.hpp, a third), and a stream of progress events.
 // Every state change goes to the database first, so a restart knows where things stood.
 #pragma once
 #include <atomic>
@@ -14,7 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "jobs/job_runner.hpp"
+#include "job_service.hpp"
 #include "recon/recon_pipeline.hpp"
 #include "rig/rig_file.hpp"
 #include "store/database.hpp"
@@ -29,7 +29,6 @@ struct ServiceOptions {
   double schedule_tick_s = 20;           // how often schedules are checked for due slots
   double missed_after_s = 12 * 3600;     // a scheduled scan not started this long after its slot is missed
   std::string phenorig = "phenorig";     // the CLI a job runs (beside phenorigd, as installed)
-  jobs::Resources job_resources;         // what a job asks a cluster for
 };
 
 class RigService {
@@ -50,6 +49,8 @@ class RigService {
   // Makes the waiting scans of slots due by now, and marks the missed ones (also run by the
   // schedule thread every schedule_tick_s).
   void CheckSchedules();
+  Result<std::vector<QueuedJob>> Reprocess(const ReprocessRequest& request) { return jobs_->Reprocess(request); }
+  std::string DefaultBackend() const { return jobs_->DefaultBackend(); }
   nlohmann::json Status();
 
   // Progress events (JSON objects) to every subscriber, newest first kept for late readers.
@@ -63,17 +64,12 @@ class RigService {
   explicit RigService(ServiceOptions options) : options_(std::move(options)) {}
   void ScanLoop();
   void ScheduleLoop();
-  void JobLoop();
   void RunScan(int64_t scan_id);
-  struct ActiveJob;
-  std::optional<ActiveJob> StartNextJob();
-  void FollowLog(ActiveJob& job);
-  void FinishJob(const ActiveJob& job, const jobs::RunStatus& status);
   void Emit(nlohmann::json event);
 
   ServiceOptions options_;
   std::unique_ptr<store::Database> db_;
-  std::unique_ptr<jobs::JobRunner> runner_;
+  std::unique_ptr<JobService> jobs_;
   std::mutex db_mutex_;  // SQLiteCpp connections are not shared across threads unguarded
 
   std::mutex mutex_;
@@ -83,13 +79,12 @@ class RigService {
   nlohmann::json current_progress_ = nlohmann::json::object();
   std::atomic<int64_t> cancel_scan_{0};
   std::atomic<bool> stopping_{false};
-  std::string current_job_;
 
   std::mutex listeners_mutex_;
   std::map<int, Listener> listeners_;
   int next_listener_ = 1;
 
-  std::thread scan_thread_, job_thread_, schedule_thread_;
+  std::thread scan_thread_, schedule_thread_;
 };
 
 }  // namespace phenorig::daemon
