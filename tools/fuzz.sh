@@ -4,7 +4,7 @@
 # a third, the host's parsers (PLY, PCD, text clouds, rig files, the plant CSV) the rest.
 # A crash stops with the target's report; its input is kept as build/fuzz/crash-* to become a
 # regression file under tests/fuzz/regressions/<target>/. Longer runs by hand:
-#   tools/fuzz.sh 21600        # an hour for each of the six targets
+#   tools/fuzz.sh 21600        # two hours for the firmware, 48 min for each host parser
 #   tools/fuzz.sh build        # build only
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -35,6 +35,8 @@ Result<void> WriteScanFolder(const std::string& dir, const TurnResult& turn, con
   j["stage"] = info.stage;
   j["started_utc"] = info.started_utc;
   j["rig"] = {{"path", rig.path}, {"name", rig.name}, {"hash", store::FileHash(rig.path)}};
+  // The reference object the frames show, so that the scan is reconstructed by its own rig's.
+  j["reference"] = {{"shape", rig.reference.shape}, {"size_m", rig.reference.size_m}, {"colour_rgb", rig.reference.colour_rgb}};
   int width = rig.camera.width, height = rig.camera.height;
   if (!turn.frames.empty()) {
     width = turn.frames.front().frame.width;

@@ -85,9 +85,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   options.data_dir = data_dir;
-  options.recon.reference_size_m = options.rig.reference.size_m;
-  options.recon.reference_shape = options.rig.reference.shape;
-  for (int c = 0; c < 3; ++c) options.recon.segmentation.reference_rgb[c] = options.rig.reference.colour_rgb[c];
+  recon::UseReference(options.rig.reference, options.recon);
   // Jobs run the phenorig that sits beside this phenorigd.
   std::error_code ec;
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);

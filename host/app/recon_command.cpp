@@ -152,7 +152,13 @@ void AddReconCommand(CLI::App& app, int* exit_code) {
   c->add_flag("--keep-scene", a->options.keep_scene, "Also write scene.ply: everything carved, before the plant is picked out");
   c->add_flag("--json", a->json, "Print recon.json");
   c->add_flag("--check-options", a->check_options, "Only check the options (phenorigd does before it queues re-runs)");
-  c->callback([a, exit_code] { *exit_code = Run(*a); });
+  c->callback([a, c, exit_code] {
+    // A scan is reconstructed with its own rig's reference object (scan.json keeps it) unless
+    // the command line says otherwise.
+    if (!a->scan.empty() && c->count("--reference-size-m") == 0 && c->count("--reference-rgb") == 0)
+      if (auto reference = recon::ScanReference(a->scan)) recon::UseReference(*reference, a->options);
+    *exit_code = Run(*a);
+  });
 }
 
 }  // namespace phenorig::app

@@ -548,4 +548,26 @@ Result<nlohmann::ordered_json> ReconstructImages(const std::string& images_dir, 
   return CarveScaleAndCrop(views, run, photographed, progress, pose_source);
 }
 
+void UseReference(const rig::ReferenceObject& reference, ReconOptions& o) {
+  o.reference_shape = reference.shape;
+  o.reference_size_m = reference.size_m;
+  for (size_t c = 0; c < 3 && c < reference.colour_rgb.size(); ++c) o.segmentation.reference_rgb[c] = reference.colour_rgb[c];
+}
+
+std::optional<rig::ReferenceObject> ScanReference(const std::string& scan_dir) {
+  auto scan = store::ReadScanFolder(scan_dir, /*allow_missing=*/true);
+  if (!scan || !scan->meta.contains("reference")) return std::nullopt;
+  try {
+    const nlohmann::json& r = scan->meta["reference"];
+    rig::ReferenceObject ref;
+    ref.shape = r.at("shape").get<std::string>();
+    ref.size_m = r.at("size_m").get<double>();
+    ref.colour_rgb = r.at("colour_rgb").get<std::vector<double>>();
+    ref.Check(scan_dir + "/scan.json");
+    return ref;
+  } catch (const std::exception&) {
+    return std::nullopt;  // a record this phenorig cannot read: the command line's settings stand
+  }
+}
+
 }  // namespace phenorig::recon

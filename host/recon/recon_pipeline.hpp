@@ -5,6 +5,7 @@
 // failure leaves what was computed before it in the output folder and names the stage.
 #pragma once
 #include <functional>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -20,7 +21,7 @@ namespace phenorig::recon {
 struct ReconOptions {
   SegmentationOptions segmentation;
   CarveOptions carving;
-  double reference_size_m = 0.05;      // the rig's reference object ...
+  double reference_size_m = rig::ReferenceObject::kDefaultSizeM;  // the rig's reference object ...
   std::string reference_shape = "sphere";  // ... and its shape
   double plant_radius_m = 0.35;        // crop: the plant's cylinder about the table axis ...
   double plant_z_min_m = -0.005;       // ... from just below the pot rim
@@ -57,6 +58,11 @@ using ReconProgress = std::function<void(const std::string& stage, double fracti
 // points went.
 using PieceConfirmed = std::function<bool(const std::vector<Eigen::Vector3f>& piece)>;
 size_t RemoveStrayPieces(traits::Cloud& plant, double link_m, double max_gap_m, const PieceConfirmed& confirmed = {});
+
+// The rig's reference object as reconstruction looks for it (shape, size, colour).
+void UseReference(const rig::ReferenceObject& reference, ReconOptions& options);
+// The reference object a scan folder's scan.json records (from its rig file), if it does.
+std::optional<rig::ReferenceObject> ScanReference(const std::string& scan_dir);
 
 // Returns recon.json's content (also written to out_dir/recon.json).
 Result<nlohmann::ordered_json> ReconstructScan(const std::string& scan_dir, const std::string& out_dir,

@@ -7,6 +7,8 @@
 
 #include <array>
 
+#include "rig/reference_object.hpp"
+
 namespace phenorig::recon {
 
 enum PixelClass : uint8_t { kBackground = 0, kPlant = 1, kReference = 2, kUnknown = 3 };
@@ -21,7 +23,7 @@ struct SegmentationOptions {
   double pale_plant_hue_min_deg = 50, pale_plant_hue_max_deg = 190;
   double pale_plant_saturation_min = 0.10;
   double pale_plant_value_min = 0.12;
-  std::array<double, 3> reference_rgb = {230, 40, 40};
+  std::array<double, 3> reference_rgb = rig::ReferenceObject::kDefaultRgb;
   double reference_distance_max = 70;   // Euclidean RGB distance, after brightness normalisation
   double background_saturation_max = 0.22;
   double backdrop_hue_deg = 228;        // the blue-grey cloth behind the table

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "reference_object.hpp"
 #include "plc/endpoint.hpp"
 #include "plc/register_profile.hpp"
 #include "plc/turntable_client.hpp"
@@ -79,14 +80,6 @@ struct CameraOptions {
   // A calibration file (relative to the rig file) replaces the nominal intrinsics and placement.
   std::string calibration;
   std::optional<Calibration> calibrated;
-
-  void Check(const std::string& where) const;
-};
-
-struct ReferenceObject {
-  std::string shape = "sphere";  // sphere | cube | cylinder
-  double size_m = 0.05;          // diameter or edge
-  std::vector<double> colour_rgb = {230, 40, 40};
 
   void Check(const std::string& where) const;
 };

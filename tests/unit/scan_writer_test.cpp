@@ -13,6 +13,7 @@
 #include <random>
 
 #include "acquire/scan_writer.hpp"
+#include "recon/recon_pipeline.hpp"
 
 namespace phenorig::acquire {
 namespace {
@@ -64,6 +65,27 @@ TEST(ScanWriter, AFullDiskStopsWithOneMessageAndLeavesNoScanRecord) {
   }
   EXPECT_EQ(whole, 2) << "the two frames written before the disk filled stay";
   EXPECT_FALSE(store::ReadScanFolder(dir)) << "the folder does not verify";
+}
+
+// The rig's reference object travels with the scan: `phenorig recon --scan` without reference
+// flags looks for the sphere the rig file describes, not for the defaults.
+TEST(ScanWriter, TheRigsReferenceObjectIsRecordedAndReadBackForReconstruction) {
+  const std::string dir = ::testing::TempDir() + "/scan_reference";
+  fs::remove_all(dir);
+  rig::RigFile rig = rig::LoadRigFile(PHENORIG_SOURCE_DIR "/rigs/sim.toml");
+  rig.reference.colour_rgb = {40, 70, 220};
+  rig.reference.size_m = 0.08;
+  ASSERT_TRUE(WriteScanFolder(dir, Frames(2), {"P1", "V3", "", {}}, rig, 2));
+  const auto reference = recon::ScanReference(dir);
+  ASSERT_TRUE(reference);
+  EXPECT_EQ(reference->colour_rgb, (std::vector<double>{40, 70, 220}));
+  EXPECT_DOUBLE_EQ(reference->size_m, 0.08);
+  recon::ReconOptions options;
+  EXPECT_EQ(options.segmentation.reference_rgb, rig::ReferenceObject::kDefaultRgb) << "one set of defaults";
+  recon::UseReference(*reference, options);
+  EXPECT_EQ(options.segmentation.reference_rgb, (std::array<double, 3>{40, 70, 220}));
+  EXPECT_DOUBLE_EQ(options.reference_size_m, 0.08);
+  EXPECT_FALSE(recon::ScanReference(dir + "/nowhere")) << "no scan, no reference: the command line's settings stand";
 }
 
 }  // namespace
