@@ -7,7 +7,6 @@
 #include <iostream>
 
 #include "acquire/scan_sequence.hpp"
-#include "sched/schedule.hpp"
 #include "store/scan_folder.hpp"
 #include "util/atomic_file.hpp"
 
@@ -28,14 +27,16 @@ Result<std::unique_ptr<RigService>> RigService::Start(const ServiceOptions& opti
   if (auto n = s->db_->FailInterruptedScans("the daemon stopped during the scan (frames taken are in its folder)"); !n)
     return tl::unexpected(n.error());
   s->jobs_ = std::make_unique<JobService>(JobServiceOptions{options.data_dir, options.phenorig, options.rig.jobs, options.recon},
-                                          *s->db_, [p = s.get()](nlohmann::json e) { p->Emit(std::move(e)); });
+                                          *s->db_, [p = s.get()](nlohmann::json e) { p->events_.Emit(std::move(e)); });
   auto queued = s->db_->ListScans();
   if (!queued) return tl::unexpected(queued.error());
   for (const auto& scan : *queued)
     if (scan.state == store::ScanState::kQueued) s->scan_queue_.push_back(scan.id);
   s->scan_thread_ = std::thread([p = s.get()] { p->ScanLoop(); });
   if (auto ok = s->jobs_->Start(); !ok) return tl::unexpected(ok.error());
-  s->schedule_thread_ = std::thread([p = s.get()] { p->ScheduleLoop(); });
+  s->schedules_ = std::make_unique<ScheduleService>(
+      ScheduleOptions{options.schedule_tick_s, options.missed_after_s, options.rig.acquisition}, *s->db_, s->db_mutex_, s->events_);
+  s->schedules_->Start();
   return s;
 }
 
@@ -50,7 +51,7 @@ void RigService::Shutdown() {
   wake_.notify_all();
   if (scan_thread_.joinable()) scan_thread_.join();
   if (jobs_) jobs_->Stop();
-  if (schedule_thread_.joinable()) schedule_thread_.join();
+  if (schedules_) schedules_->Stop();
 }
 
 Result<int64_t> RigService::StartScan(const std::string& plant_id, const std::string& stage_in) {
@@ -66,7 +67,7 @@ Result<int64_t> RigService::StartScan(const std::string& plant_id, const std::st
     scan_queue_.push_back(*id);
   }
   wake_.notify_all();
-  Emit({{"event", "scan"}, {"scan", *id}, {"plant", (*plant)->id}, {"state", "queued"}});
+  events_.Emit({{"event", "scan"}, {"scan", *id}, {"plant", (*plant)->id}, {"state", "queued"}});
   return *id;
 }
 
@@ -104,60 +105,11 @@ Result<int64_t> RigService::PlantPlaced(const std::string& code) {
           scan_queue_.push_back(scan.id);
         }
         wake_.notify_all();
-        Emit({{"event", "scan"}, {"scan", scan.id}, {"plant", plant_id}, {"state", "queued"}, {"reason", "placed on the table"}});
+        events_.Emit({{"event", "scan"}, {"scan", scan.id}, {"plant", plant_id}, {"state", "queued"}, {"reason", "placed on the table"}});
         return scan.id;
       }
   }
   return StartScan(plant_id, "");
-}
-
-void RigService::CheckSchedules() {
-  std::lock_guard<std::mutex> db_lock(db_mutex_);
-  const std::time_t now = std::time(nullptr);
-  auto schedules = db_->ListSchedules();
-  if (!schedules) return;
-  for (const auto& s : *schedules) {
-    const std::time_t from = sched::ParseUtcIso(s.checked_utc).value_or(now);
-    auto plants = db_->ScheduledPlants(s);
-    if (!plants) continue;  // the store's error; the slot stays unchecked and is tried again
-    for (std::time_t slot : sched::SlotsBetween(s, from, now)) {
-      const std::string when = sched::UtcIso(slot);
-      for (const auto& p : *plants) {
-        auto plant = db_->FindPlant(p);
-        if (!plant || !*plant) continue;
-        const std::string stage = (*plant)->stage.empty() ? "V3" : (*plant)->stage;
-        const bool late = std::difftime(now, slot) > options_.missed_after_s;
-        const std::string reason = late ? "missed: slot " + when + " of schedule '" + s.name + "' passed while phenorigd was not running"
-                                        : "scheduled: slot " + when + " of schedule '" + s.name + "'";
-        auto id = db_->CreateScan(p, stage, "", options_.rig.acquisition.ImagesFor(stage), store::ScanState::kWaiting, reason);
-        if (id && late) (void)db_->MarkScanMissed(*id, reason);
-        if (id) Emit({{"event", "scan"}, {"scan", *id}, {"plant", p}, {"state", late ? "failed" : "waiting"}, {"reason", reason}});
-      }
-    }
-    (void)db_->SetScheduleChecked(s.id, sched::UtcIso(now));
-  }
-  // Scheduled scans nobody served in time are missed.
-  auto scans = db_->ListScans();
-  if (!scans) return;
-  for (const auto& scan : *scans) {
-    if (scan.state != store::ScanState::kWaiting) continue;
-    const auto created = sched::ParseUtcIso(scan.created_utc);
-    if (created && std::difftime(now, *created) > options_.missed_after_s) {
-      const std::string reason = "missed: the plant was not placed on the table within " +
-                                 std::to_string(static_cast<int>(options_.missed_after_s / 3600)) + " h (" + scan.reason + ")";
-      (void)db_->MarkScanMissed(scan.id, reason);
-      Emit({{"event", "scan"}, {"scan", scan.id}, {"plant", scan.plant_id}, {"state", "failed"}, {"reason", reason}});
-    }
-  }
-}
-
-void RigService::ScheduleLoop() {
-  for (;;) {
-    CheckSchedules();
-    std::unique_lock<std::mutex> lock(mutex_);
-    wake_.wait_for(lock, std::chrono::duration<double>(options_.schedule_tick_s), [&] { return stopping_.load(); });
-    if (stopping_) return;
-  }
 }
 
 nlohmann::json RigService::Status() {
@@ -194,23 +146,6 @@ nlohmann::json RigService::Status() {
   return s;
 }
 
-int RigService::Subscribe(Listener listener) {
-  std::lock_guard<std::mutex> lock(listeners_mutex_);
-  listeners_[next_listener_] = std::move(listener);
-  return next_listener_++;
-}
-
-void RigService::Unsubscribe(int id) {
-  std::lock_guard<std::mutex> lock(listeners_mutex_);
-  listeners_.erase(id);
-}
-
-void RigService::Emit(nlohmann::json event) {
-  event["time_utc"] = store::UtcNowIso();
-  std::lock_guard<std::mutex> lock(listeners_mutex_);
-  for (auto& [id, l] : listeners_) l(event);
-}
-
 void RigService::ScanLoop() {
   for (;;) {
     int64_t id = 0;
@@ -243,7 +178,7 @@ void RigService::RunScan(int64_t id) {
       std::lock_guard<std::mutex> lock(mutex_);
       current_progress_["state"] = store::ScanStateName(state);
     }
-    Emit({{"event", "scan"}, {"scan", id}, {"state", store::ScanStateName(state)}, {"reason", reason}});
+    events_.Emit({{"event", "scan"}, {"scan", id}, {"state", store::ScanStateName(state)}, {"reason", reason}});
     return true;
   };
   store::ScanRecord scan;
@@ -263,7 +198,7 @@ void RigService::RunScan(int64_t id) {
   request.camera_id = options_.camera_id;
   request.images = scan.images_planned;
   request.cancelled = [&] { return cancel_scan_ == id; };
-  request.on_note = [&](const std::string& what) { Emit({{"event", "turntable"}, {"note", what}}); };
+  request.on_note = [&](const std::string& what) { events_.Emit({{"event", "turntable"}, {"note", what}}); };
   request.on_step = [&](acquire::ScanStep step, int frames) {
     if (step == acquire::ScanStep::kHoming) return (void)set_state(store::ScanState::kHoming);
     if (step == acquire::ScanStep::kAcquiring) return (void)set_state(store::ScanState::kAcquiring);
@@ -277,7 +212,7 @@ void RigService::RunScan(int64_t id) {
       current_progress_ = {{"id", id}, {"plant", scan.plant_id}, {"state", "acquiring"}, {"stage", p.stage},
                            {"frames", p.frames}, {"planned", p.planned}, {"angle_deg", p.angle_deg}};
     }
-    Emit({{"event", "progress"}, {"scan", id}, {"stage", p.stage}, {"frames", p.frames}, {"planned", p.planned},
+    events_.Emit({{"event", "progress"}, {"scan", id}, {"stage", p.stage}, {"frames", p.frames}, {"planned", p.planned},
           {"angle_deg", p.angle_deg}});
   };
   const acquire::ScanOutcome outcome = acquire::RunScan(options_.rig, request);

@@ -14,7 +14,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "event_bus.hpp"
 #include "job_service.hpp"
+#include "schedule_service.hpp"
 #include "recon/recon_pipeline.hpp"
 #include "rig/rig_file.hpp"
 #include "store/database.hpp"
@@ -48,29 +50,30 @@ class RigService {
   Result<int64_t> PlantPlaced(const std::string& code);
   // Makes the waiting scans of slots due by now, and marks the missed ones (also run by the
   // schedule thread every schedule_tick_s).
-  void CheckSchedules();
+  void CheckSchedules() { schedules_->CheckNow(); }
   Result<std::vector<QueuedJob>> Reprocess(const ReprocessRequest& request) { return jobs_->Reprocess(request); }
   std::string DefaultBackend() const { return jobs_->DefaultBackend(); }
   nlohmann::json Status();
 
-  // Progress events (JSON objects) to every subscriber, newest first kept for late readers.
-  using Listener = std::function<void(const nlohmann::json&)>;
-  int Subscribe(Listener listener);
-  void Unsubscribe(int id);
+  // Progress events (JSON objects) to every subscriber.
+  int Subscribe(EventBus::Listener listener) { return events_.Subscribe(std::move(listener)); }
+  void Unsubscribe(int id) { events_.Unsubscribe(id); }
 
   void Shutdown();
 
  private:
   explicit RigService(ServiceOptions options) : options_(std::move(options)) {}
   void ScanLoop();
-  void ScheduleLoop();
   void RunScan(int64_t scan_id);
-  void Emit(nlohmann::json event);
 
   ServiceOptions options_;
   std::unique_ptr<store::Database> db_;
+  EventBus events_;
   std::unique_ptr<JobService> jobs_;
-  std::mutex db_mutex_;  // SQLiteCpp connections are not shared across threads unguarded
+  // Held across the rig's sequences of several store calls on a scan (queueing, placing,
+  // cancelling, marking missed), so that two of them never interleave on one scan.
+  std::mutex db_mutex_;
+  std::unique_ptr<ScheduleService> schedules_;
 
   std::mutex mutex_;
   std::condition_variable wake_;
@@ -80,11 +83,7 @@ class RigService {
   std::atomic<int64_t> cancel_scan_{0};
   std::atomic<bool> stopping_{false};
 
-  std::mutex listeners_mutex_;
-  std::map<int, Listener> listeners_;
-  int next_listener_ = 1;
-
-  std::thread scan_thread_, schedule_thread_;
+  std::thread scan_thread_;
 };
 
 }  // namespace phenorig::daemon
