@@ -3,7 +3,7 @@
 // job: one cancelled with scancel is run again, then failed with Slurm's word for it; one past
 // its time limit likewise; the daemon killed with -9 while a job runs re-attaches to it by its
 // Slurm id after a restart and stores its result once; slurmd killed mid-job and started again
-// is survived. The jobs' COLMAP is a stand-in that waits until the test releases its job, so
+// is survived, and so is the controller stopped and started again. The jobs' COLMAP is a stand-in that waits until the test releases its job, so
 // each case happens when the test says.
 #include <gtest/gtest.h>
 #include <httplib.h>
@@ -148,6 +148,20 @@ TEST(DaemonSlurm, ClusterJobsAreRetriedReattachedAndStoredOnce) {
   const json node_back = WaitForJob(c2, node_lost, Finished, 240);
   EXPECT_EQ(node_back.value("state", ""), "done") << node_back;
 
+  // The controller stopped (as for an upgrade) and back 5 s later: the daemon cannot read the
+  // job's state meanwhile, follows it on, and stores it when it ends. (A controller killed with
+  // -9 can lose the jobs it had not saved yet; Slurm then ends them itself, and the daemon runs
+  // them again as it does any job the cluster lost.)
+  const int64_t controller_lost = Reprocess(c2, {{"scans", {scan}}});
+  ASSERT_GT(controller_lost, 0);
+  ASSERT_TRUE(RunningOnTheCluster(WaitForJob(c2, controller_lost, RunningOnTheCluster, 120)));
+  const auto restarted = cluster.Do("restart-slurmctld", "5");
+  ASSERT_EQ(restarted.status, 0) << restarted.text;
+  std::ofstream(dir + "/release-reprocess-" + std::to_string(controller_lost));
+  const json controller_back = WaitForJob(c2, controller_lost, Finished, 240);
+  EXPECT_EQ(controller_back.value("state", ""), "done") << controller_back;
+  EXPECT_EQ(controller_back.value("attempts", 0), 1) << controller_back;
+
   // The time limit, reported as such after its second attempt.
   const json timed_out = WaitForJob(c2, late, Finished, 300);
   EXPECT_EQ(timed_out.value("state", ""), "failed") << timed_out;
@@ -156,11 +170,11 @@ TEST(DaemonSlurm, ClusterJobsAreRetriedReattachedAndStoredOnce) {
 
   // Every job that finished measured the scan once, beside the others; none that failed did.
   const auto measured = MeasurementsByJob(c2, scan);
-  const std::map<int64_t, int> expected = {{first["id"].get<int64_t>(), 1}, {survived, 1}, {node_lost, 1}};
+  const std::map<int64_t, int> expected = {{first["id"].get<int64_t>(), 1}, {survived, 1}, {node_lost, 1}, {controller_lost, 1}};
   EXPECT_EQ(measured, expected);
   const json all = json::parse(c2.Get("/api/traits?plant=soy-7&measurements=all")->body);
   const json latest = json::parse(c2.Get("/api/traits?plant=soy-7")->body);
-  EXPECT_EQ(all.size(), 3 * latest.size()) << "three measurements kept, the latest shown by default";
+  EXPECT_EQ(all.size(), 4 * latest.size()) << "four measurements kept, the latest shown by default";
   unsetenv("PHENORIG_COLMAP");
 }
 

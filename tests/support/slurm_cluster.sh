@@ -5,6 +5,9 @@
 #   slurm_cluster.sh stop DIR                cancels every job, shuts the cluster down, stops munged
 #   slurm_cluster.sh kill-slurmd DIR         kills slurmd with -9 (a node that dies mid-job)
 #   slurm_cluster.sh start-slurmd DIR        starts it again
+#   slurm_cluster.sh restart-slurmctld DIR [DOWN_S]   stops the controller (SIGTERM: it saves its
+#                                            state, as for an upgrade) and starts it again after
+#                                            DOWN_S seconds (3); its jobs run on meanwhile
 # DIR must be short (socket paths stay under 108 characters). Ports PORT_BASE (slurmctld) and
 # PORT_BASE + 1 (slurmd); default 16817.
 set -euo pipefail
@@ -17,6 +20,11 @@ wait_for() {  # seconds command...
   local t=$1; shift
   for _ in $(seq $((t * 10))); do "$@" > /dev/null 2>&1 && return 0; sleep 0.1; done
   return 1
+}
+
+start_slurmctld() {
+  slurmctld -D -f "$conf" >> "$dir/slurmctld.out" 2>&1 &
+  echo $! > "$dir/slurmctld.pid"
 }
 
 start_slurmd() {
@@ -68,8 +76,7 @@ SlurmdTimeout=30
 $node
 PartitionName=test Nodes=$host Default=YES MaxTime=INFINITE State=UP
 EOF
-    slurmctld -D -f "$conf" > "$dir/slurmctld.out" 2>&1 &
-    echo $! > "$dir/slurmctld.pid"
+    start_slurmctld
     start_slurmd
     wait_for 30 sh -c "sinfo -h -n $host -o %T | grep -q idle" || {
       echo "the node did not come up: $(sinfo -h -o '%N %T' 2>&1) $(tail -3 "$dir/log/slurmctld.log" 2>/dev/null)" >&2
@@ -96,8 +103,16 @@ EOF
   start-slurmd)
     start_slurmd
     ;;
+  restart-slurmctld)
+    pid=$(cat "$dir/slurmctld.pid")
+    kill "$pid" 2> /dev/null || true
+    wait_for 20 sh -c "! kill -0 $pid" || kill -9 "$pid" 2> /dev/null || true
+    sleep "${3:-3}"
+    start_slurmctld
+    wait_for 30 scontrol ping || { echo "slurmctld did not come back: $(tail -3 "$dir/log/slurmctld.log")" >&2; exit 1; }
+    ;;
   *)
-    echo "usage: $0 start|stop|kill-slurmd|start-slurmd DIR [PORT_BASE]" >&2
+    echo "usage: $0 start|stop|kill-slurmd|start-slurmd|restart-slurmctld DIR [PORT_BASE|DOWN_S]" >&2
     exit 2
     ;;
 esac

@@ -26,8 +26,10 @@ struct SlurmTestCluster {
     Shell("bash " PHENORIG_SOURCE_DIR "/tests/support/slurm_cluster.sh stop " + dir);
     std::filesystem::remove_all(dir);
   }
-  // slurm_cluster.sh's other verbs: kill-slurmd, start-slurmd.
-  Output Do(const std::string& verb) const { return Shell("bash " PHENORIG_SOURCE_DIR "/tests/support/slurm_cluster.sh " + verb + " " + dir); }
+  // slurm_cluster.sh's other verbs: kill-slurmd, start-slurmd, restart-slurmctld [DOWN_S].
+  Output Do(const std::string& verb, const std::string& arg = "") const {
+    return Shell("bash " PHENORIG_SOURCE_DIR "/tests/support/slurm_cluster.sh " + verb + " " + dir + " " + arg);
+  }
 };
 
 }  // namespace phenorig::testing

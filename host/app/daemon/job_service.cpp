@@ -144,7 +144,15 @@ struct JobService::ActiveJob {
   std::string backend_id;
   size_t log_offset = 0;
   std::string pending;  // a log line not yet ended
+  // Since when its backend cannot say how it is (a cluster's controller restarting), if it cannot.
+  std::optional<std::chrono::steady_clock::time_point> unknown_since;
 };
+
+namespace {
+// How long a cluster job whose state cannot be read is still followed: a controller restarts in
+// seconds, and its jobs run on meanwhile.
+constexpr std::chrono::minutes kUnknownFor{10};
+}  // namespace
 
 void JobService::Wake() {
   {
@@ -177,7 +185,7 @@ void JobService::Reattach(std::vector<ActiveJob>& active) {
     if (!spec) continue;
     std::error_code ec;
     const size_t offset = fs::exists(spec->log, ec) ? fs::file_size(spec->log, ec) : 0;
-    active.push_back({j, runner, *spec, j.backend_id, offset, ""});
+    active.push_back({j, runner, *spec, j.backend_id, offset, "", std::nullopt});
     emit_({{"event", "job"}, {"job", j.id}, {"scan", j.scan_id}, {"kind", j.kind}, {"state", "running"},
           {"backend", runner->Name()}, {"backend_id", j.backend_id}, {"reattached", true}});
   }
@@ -196,8 +204,21 @@ void JobService::Loop() {
       FollowLog(*it);
       auto status = it->runner->Status(it->backend_id);
       if (status && !jobs::IsFinished(status->state)) {
+        it->unknown_since.reset();
         ++it;
         continue;
+      }
+      if (!status && it->runner->Reattaches()) {
+        const auto now = std::chrono::steady_clock::now();
+        if (!it->unknown_since) {
+          it->unknown_since = now;
+          emit_({{"event", "job"}, {"job", it->job.id}, {"scan", it->job.scan_id}, {"state", "unknown"},
+                 {"reason", status.error().message + "; following it on"}});
+        }
+        if (now - *it->unknown_since < kUnknownFor) {
+          ++it;
+          continue;
+        }
       }
       Finish(*it, status ? *status : jobs::RunStatus{jobs::RunState::kFailed, -1, status.error().message, false});
       it = active.erase(it);
@@ -244,7 +265,7 @@ std::optional<JobService::ActiveJob> JobService::StartNext(const std::vector<Act
     }
     scan = **rec;
   }
-  ActiveJob a{*job, Runner(job->backend), {}, "", 0, ""};
+  ActiveJob a{*job, Runner(job->backend), {}, "", 0, "", std::nullopt};
   const std::string folder = (fs::path(options_.data_dir) / scan.folder).string();
   auto fail = [&](const std::string& error) -> std::optional<ActiveJob> {
     (void)db_.FinishJob(job->id, false, error);
