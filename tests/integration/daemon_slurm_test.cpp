@@ -148,14 +148,15 @@ TEST(DaemonSlurm, ClusterJobsAreRetriedReattachedAndStoredOnce) {
   const json node_back = WaitForJob(c2, node_lost, Finished, 240);
   EXPECT_EQ(node_back.value("state", ""), "done") << node_back;
 
-  // The controller stopped (as for an upgrade) and back 5 s later: the daemon cannot read the
-  // job's state meanwhile, follows it on, and stores it when it ends. (A controller killed with
+  // The controller stopped (as for an upgrade) and back 20 s later: scontrol gives up after some
+  // 18 s without it, so the daemon cannot read the job's state for a while; it follows it on and
+  // stores it when it ends. (A controller killed with
   // -9 can lose the jobs it had not saved yet; Slurm then ends them itself, and the daemon runs
   // them again as it does any job the cluster lost.)
   const int64_t controller_lost = Reprocess(c2, {{"scans", {scan}}});
   ASSERT_GT(controller_lost, 0);
   ASSERT_TRUE(RunningOnTheCluster(WaitForJob(c2, controller_lost, RunningOnTheCluster, 120)));
-  const auto restarted = cluster.Do("restart-slurmctld", "5");
+  const auto restarted = cluster.Do("restart-slurmctld", "20");
   ASSERT_EQ(restarted.status, 0) << restarted.text;
   std::ofstream(dir + "/release-reprocess-" + std::to_string(controller_lost));
   const json controller_back = WaitForJob(c2, controller_lost, Finished, 240);
