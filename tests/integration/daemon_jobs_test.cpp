@@ -22,13 +22,6 @@ using nlohmann::json;
 using namespace daemon_harness;
 using Clock = std::chrono::steady_clock;
 
-json JobOfScan(httplib::Client& c, int64_t scan) {
-  auto r = c.Get("/api/jobs");
-  for (const auto& j : json::parse(r ? r->body : "[]"))
-    if (j["scan"] == scan) return j;
-  return json();
-}
-
 // A scanned plant whose job is running: the stand-in COLMAP it starts sleeps until killed.
 TEST(DaemonJobs, SigtermEndsARunningJobAndEveryChildAndTheJobRunsAgainAfterRestart) {
   const std::string dir = TempDir("sigterm");

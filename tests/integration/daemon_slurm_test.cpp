@@ -88,11 +88,7 @@ TEST(DaemonSlurm, ClusterJobsAreRetriedReattachedAndStoredOnce) {
   const json stored = json::parse(WaitForScan(c, scan, [](const json& s) { return s["state"] == "stored" || s["state"] == "failed"; }, 180));
   ASSERT_EQ(stored["state"], "stored") << stored;
   json first;
-  for (int i = 0; i < 100 && first.empty(); ++i) {
-    for (const auto& j : json::parse(c.Get("/api/jobs")->body))
-      if (j["scan"] == scan) first = j;
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
+  for (int i = 0; i < 100 && (first = JobOfScan(c, scan)).empty(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   ASSERT_FALSE(first.empty()) << "no job for the stored scan";
   first = WaitForJob(c, first["id"].get<int64_t>(), Finished, 240);
   ASSERT_EQ(first.value("state", ""), "done") << first;

@@ -121,6 +121,14 @@ inline std::vector<int> ProcessesMentioning(const std::string& text) {
   return out;
 }
 
+// The (first) job of a scan from GET /api/jobs, or an empty object.
+inline json JobOfScan(httplib::Client& c, int64_t scan) {
+  auto r = c.Get("/api/jobs");
+  for (const auto& j : json::parse(r ? r->body : "[]", nullptr, false))
+    if (j.is_object() && j.value("scan", 0LL) == scan) return j;
+  return json::object();
+}
+
 inline int64_t StartScanOf(httplib::Client& c, const std::string& plant) {
   auto started = c.Post("/api/scans", json{{"plant", plant}}.dump(), "application/json");
   return started && started->status == 202 ? json::parse(started->body)["id"].get<int64_t>() : -1;

@@ -199,10 +199,12 @@ void InstallRoutes(httplib::Server& server, RigService& service, const std::stri
     // Every measurement of the scan, latest last: which job, program and options made each.
     if (auto measured = service.db().ListMeasurements(id)) {
       json m = json::array();
-      for (const auto& row : *measured)
+      for (const auto& row : *measured) {
+        json options = json::parse(row.options, nullptr, false);  // a job's specification; older rows hold a sentence
+        if (options.is_discarded()) options = row.options;
         m.push_back({{"id", row.id}, {"job", row.job_id}, {"program_version", row.program_version},
-                     {"created_utc", row.created_utc}, {"options", json::parse(row.options, nullptr, false).is_discarded()
-                                                                      ? json(row.options) : json::parse(row.options)}});
+                     {"created_utc", row.created_utc}, {"options", options}});
+      }
       out["measurements"] = m;
     }
     if (auto jobs = service.db().ListJobs())
