@@ -48,7 +48,7 @@ target_link_libraries(phenorig_acquire PUBLIC phenorig_camera phenorig_plc pheno
   PRIVATE opencv_imgcodecs opencv_imgproc)
 
 # Reconstruction: a scan folder to a metric plant cloud.
-add_library(phenorig_recon STATIC recon/silhouette.cpp recon/space_carving.cpp recon/voxel_surface.cpp recon/photo_consistency.cpp recon/self_check.cpp recon/recon_pipeline.cpp
+add_library(phenorig_recon STATIC recon/silhouette.cpp recon/space_carving.cpp recon/voxel_surface.cpp recon/photo_consistency.cpp recon/patch_agreement.cpp recon/surface_refine.cpp recon/recon_options.cpp recon/self_check.cpp recon/recon_pipeline.cpp
   recon/colmap_cli.cpp recon/colmap_runner.cpp recon/colmap_sfm.cpp recon/colmap_dense.cpp recon/calibration.cpp)
 target_link_libraries(phenorig_recon PUBLIC phenorig_traits phenorig_rig phenorig_store opencv_core
   PRIVATE opencv_imgproc opencv_imgcodecs opencv_calib3d SQLite::SQLite3)
@@ -75,7 +75,7 @@ target_link_libraries(phenorig-imaging PRIVATE phenorig_allocator phenorig_rig p
 add_dependencies(phenorig phenorig-imaging)
 
 # phenorigd: the daemon.
-add_library(phenorig_daemon STATIC app/daemon/rig_service.cpp app/daemon/job_service.cpp app/daemon/schedule_service.cpp app/daemon/http_api.cpp app/daemon/guarded_server.cpp app/daemon/recon_job.cpp app/daemon/barcode_reader.cpp
+add_library(phenorig_daemon STATIC app/daemon/rig_service.cpp app/daemon/scan_service.cpp app/daemon/job_service.cpp app/daemon/schedule_service.cpp app/daemon/http_api.cpp app/daemon/http_util.cpp app/daemon/routes_plants.cpp app/daemon/routes_scans.cpp app/daemon/routes_jobs.cpp app/daemon/guarded_server.cpp app/daemon/recon_job.cpp app/daemon/barcode_reader.cpp
             app/daemon/barcode_decoder.cpp)
 target_include_directories(phenorig_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
 target_compile_definitions(phenorig_daemon PRIVATE PHENORIG_VERSION="${PROJECT_VERSION}")  # a measurement's provenance
@@ -83,3 +83,52 @@ target_link_libraries(phenorig_daemon PUBLIC phenorig_acquire phenorig_recon phe
   nlohmann_json::nlohmann_json Threads::Threads PkgConfig::HTTPLIB)
 add_executable(phenorigd app/phenorigd_main.cpp)
 target_link_libraries(phenorigd PRIVATE phenorig_allocator phenorig_daemon CLI11::CLI11 PkgConfig::SYSTEMD)
+
+# The layering, enforced as part of the build: a library's sources may include only their own
+# folder and the folders of the libraries it links (directly or through them), checked again
+# whenever one of its sources changes. The folder of each library:
+set_target_properties(phenorig_util phenorig_allocator PROPERTIES PHENORIG_FOLDER util)
+foreach(name plc rig traits camera sched store acquire recon jobs)
+  set_target_properties(phenorig_${name} PROPERTIES PHENORIG_FOLDER ${name})
+endforeach()
+set_target_properties(phenorig_daemon PROPERTIES PHENORIG_FOLDER app/daemon)
+function(phenorig_enforce_layering target)
+  get_target_property(folder ${target} PHENORIG_FOLDER)
+  set(allowed "")
+  set(queue ${target})
+  set(seen "")
+  while(queue)
+    list(POP_FRONT queue t)
+    if(t IN_LIST seen)
+      continue()
+    endif()
+    list(APPEND seen ${t})
+    get_target_property(links ${t} LINK_LIBRARIES)
+    foreach(link IN LISTS links)
+      string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" link "${link}")
+      if(link MATCHES "^phenorig_" AND TARGET ${link})
+        get_target_property(linked_folder ${link} PHENORIG_FOLDER)
+        if(linked_folder)
+          get_filename_component(top ${linked_folder} NAME)
+          list(APPEND allowed ${top})
+          list(APPEND queue ${link})
+        endif()
+      endif()
+    endforeach()
+  endwhile()
+  get_filename_component(own ${folder} NAME)
+  list(APPEND allowed ${own})
+  list(REMOVE_DUPLICATES allowed)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.hpp)
+  set(stamp ${CMAKE_CURRENT_BINARY_DIR}/layering/${target}.stamp)
+  set(script ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_layering.cmake)
+  add_custom_command(OUTPUT ${stamp}
+    COMMAND ${CMAKE_COMMAND} -DFOLDER=${CMAKE_CURRENT_SOURCE_DIR}/${folder} "-DALLOWED=${allowed}" -DSTAMP=${stamp} -P ${script}
+    DEPENDS ${sources} ${script} COMMENT "Checking the layering of host/${folder}" VERBATIM)
+  add_custom_target(${target}_layering DEPENDS ${stamp})
+  add_dependencies(${target} ${target}_layering)
+endfunction()
+foreach(target phenorig_util phenorig_plc phenorig_rig phenorig_traits phenorig_camera phenorig_sched phenorig_store
+               phenorig_acquire phenorig_recon phenorig_jobs phenorig_daemon)
+  phenorig_enforce_layering(${target})
+endforeach()

@@ -26,7 +26,7 @@ Result<void> ApplyRigCameraSettings(camera::Camera& c, const rig::CameraOptions&
 Result<std::unique_ptr<camera::Camera>> OpenRigCamera(const rig::RigFile& rig, const std::string& id_override,
                                                      const camera::TriggerSettings& trigger) {
   const std::string id = id_override.empty() ? rig.camera.id : id_override;
-  auto cam = camera::OpenCamera(rig.camera.driver, id);
+  auto cam = camera::OpenCamera(rig.camera.driver_name(), id);
   if (!cam) return cam;
   if (auto ok = ApplyRigCameraSettings(**cam, rig.camera); !ok) return tl::unexpected(ok.error());
   if (auto ok = (*cam)->SetTrigger(trigger); !ok) return tl::unexpected(ok.error());
@@ -34,7 +34,8 @@ Result<std::unique_ptr<camera::Camera>> OpenRigCamera(const rig::RigFile& rig, c
 }
 
 namespace {
-bool OnTriggerLine(const rig::RigFile& rig) { return rig.camera.driver == "aravis" || rig.camera.driver == "sim"; }
+bool OnTriggerLine(const rig::RigFile& rig) { using Driver = rig::CameraOptions::Driver;
+  return rig.camera.driver == Driver::kAravis || rig.camera.driver == Driver::kSim; }
 }  // namespace
 
 camera::TriggerSettings CameraTriggerFor(const rig::RigFile& rig) {

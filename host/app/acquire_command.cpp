@@ -23,7 +23,12 @@ int Fail(const std::string& message) {
 }
 
 int Run(const AcquireArgs& a) {
-  const rig::RigFile rig = rig::LoadRigFile(a.rig);
+  auto loaded = rig::ReadRigFile(a.rig);
+  if (!loaded) {
+    std::cerr << "phenorig acquire: " << loaded.error().message << "\n";
+    return 2;
+  }
+  const rig::RigFile& rig = *loaded;
   acquire::ScanRequest request;
   request.folder = a.out;
   request.plant_id = a.plant;

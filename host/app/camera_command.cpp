@@ -25,10 +25,12 @@ struct CameraArgs {
   bool simulate = false;
 };
 
-int Report(const std::string& message) {
-  std::cerr << "phenorig camera: " << message << "\n";
-  return 1;
+// Exit status 2 for what the user gave wrong (a rig file, an option), 1 for the rest.
+int Report(const Error& error) {
+  std::cerr << "phenorig camera: " << error.message << "\n";
+  return error.code == ErrorCode::kInvalidArgument ? 2 : 1;
 }
+int Report(const std::string& message) { return Report(Error{ErrorCode::kIo, message}); }
 
 // PNG (or binary PPM when the name ends in .ppm).
 bool WriteImage(const std::string& path, const camera::Frame& f) {
@@ -49,8 +51,10 @@ Result<std::unique_ptr<camera::Camera>> Open(const CameraArgs& a, std::unique_pt
   std::string id = a.camera, driver = a.driver;
   std::optional<rig::RigFile> rig;
   if (!a.rig.empty()) {
-    rig = rig::LoadRigFile(a.rig);
-    driver = rig->camera.driver;
+    auto loaded = rig::ReadRigFile(a.rig);
+    if (!loaded) return tl::unexpected(loaded.error());
+    rig = std::move(*loaded);
+    driver = rig->camera.driver_name();
     if (id.empty()) id = rig->camera.id;
   }
   if (a.simulate) {
@@ -81,7 +85,7 @@ int RunList() {
 int RunGrab(const CameraArgs& a) {
   std::unique_ptr<camera::SimGigECamera> sim;
   auto cam = Open(a, sim);
-  if (!cam) return Report(cam.error().message);
+  if (!cam) return Report(cam.error());
   if (a.exposure_us > 0)
     if (auto ok = (*cam)->SetExposureUs(a.exposure_us); !ok) return Report(ok.error().message);
   // Software trigger where the camera has one; free-running cameras (V4L2, libcamera) give the
@@ -111,7 +115,7 @@ int RunGrab(const CameraArgs& a) {
 int RunFeatures(const CameraArgs& a) {
   std::unique_ptr<camera::SimGigECamera> sim;
   auto cam = Open(a, sim);
-  if (!cam) return Report(cam.error().message);
+  if (!cam) return Report(cam.error());
   auto features = (*cam)->Features();
   if (!features) return Report(features.error().message);
   for (const auto& [name, value] : *features) std::printf("%-24s %s\n", name.c_str(), value.c_str());

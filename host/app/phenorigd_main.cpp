@@ -5,6 +5,7 @@
 // is cancelled with its frames kept, the running job is ended with its processes and runs again
 // at the next start.
 // The daemon's headers (Eigen among them) before httplib's <resolv.h> and its `_res` macro.
+#include "choice_option.hpp"
 #include "daemon/barcode_reader.hpp"
 #include "daemon/http_api.hpp"
 #include "daemon/rig_service.hpp"
@@ -33,9 +34,7 @@ int main(int argc, char** argv) {
   app.add_option("--listen", listen, "HOST:PORT to serve the API on")->capture_default_str();
   app.add_option("--token-file", token_file, "File holding the bearer token (required unless bound to loopback)");
   app.add_option("--camera", options.camera_id, "Camera id (default: the rig file's)");
-  app.add_option("--sparse", options.recon.sparse, "COLMAP's sparse stage in jobs: auto, colmap or none")
-      ->check(CLI::IsMember({"auto", "colmap", "none"}))
-      ->capture_default_str();
+  app::AddChoiceOption(&app, "--sparse", options.recon.sparse, recon::kSparseStageNames, "COLMAP's sparse stage in jobs");
   std::string barcode_device;
   app.add_option("--barcode-device", barcode_device,
                  "Barcode reader: serial (e.g. /dev/ttyACM0) or keyboard wedge (/dev/input/by-id/...-event-kbd); "
@@ -78,10 +77,10 @@ int main(int argc, char** argv) {
     std::cerr << "phenorigd: listening on " << host << " needs a bearer token (--token-file or PHENORIG_TOKEN)\n";
     return 2;
   }
-  try {
-    options.rig = rig::LoadRigFile(rig_path);
-  } catch (const ConfigError& e) {
-    std::cerr << "phenorigd: " << e.what() << "\n";
+  if (auto rig = rig::ReadRigFile(rig_path)) {
+    options.rig = std::move(*rig);
+  } else {
+    std::cerr << "phenorigd: " << rig.error().message << "\n";
     return 2;
   }
   options.data_dir = data_dir;

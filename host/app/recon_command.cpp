@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 
+#include "choice_option.hpp"
 #include "imaging_commands.hpp"
 #include "recon/recon_pipeline.hpp"
 
@@ -19,7 +20,11 @@ struct ReconArgs {
 };
 
 int Run(const ReconArgs& a) {
-  if (a.check_options) return 0;  // the command line parsed: every value is in its range
+  if (const std::string bad = a.options.Check(); !bad.empty()) {
+    std::cerr << "phenorig recon: " << bad << "\n";
+    return 2;
+  }
+  if (a.check_options) return 0;  // the command line parsed and every value is in its range
   if (a.scan.empty() == a.images.empty()) {
     std::cerr << "phenorig recon: give --scan DIR (a turntable scan) or --images DIR --out DIR (photographs from elsewhere)\n";
     return 2;
@@ -137,15 +142,15 @@ void AddReconCommand(CLI::App& app, int* exit_code) {
       ->check(CLI::Range(0.0, 255.0))
       ->delimiter(',')
       ->expected(3);
-  c->add_option("--sparse", a->options.sparse,
-                "COLMAP's sparse stage with the known poses: auto (when installed), colmap (required), none")
-      ->check(CLI::IsMember({"auto", "colmap", "none"}))
-      ->capture_default_str();
-  c->add_option("--dense", a->options.dense,
-                "The dense step: carving (space carving and photo-consistency, on the CPU) or colmap (COLMAP's "
-                "patch_match_stereo and stereo_fusion: needs a COLMAP built with CUDA, which `colmap -h` names)")
-      ->check(CLI::IsMember({"carving", "colmap"}))
-      ->capture_default_str();
+  AddChoiceOption(c, "--sparse", a->options.sparse, recon::kSparseStageNames,
+                  "COLMAP's sparse stage with the known poses: auto (when installed), colmap (required), none");
+  AddChoiceOption(c, "--dense", a->options.dense, recon::kDenseStepNames,
+                  "The dense step: carving (space carving and photo-consistency, on the CPU) or colmap (COLMAP's "
+                  "patch_match_stereo and stereo_fusion: needs a COLMAP built with CUDA, which `colmap -h` names)");
+  AddChoiceOption(c, "--surface", a->options.surface.mode, recon::kSurfaceModeNames,
+                  "After carving: refined (each surface voxel moved onto the surface its neighbours and views give, "
+                  "with its normal, its views' colour, and more points where the pixels are finer than the voxels) "
+                  "or voxels (the surface voxels' centres)");
   c->add_option("--threads", a->options.colmap.threads, "COLMAP's threads")->capture_default_str();
   c->add_option("--max-features", a->options.colmap.max_features, "SIFT features per image (matching time grows with their square)")
       ->capture_default_str();

@@ -85,7 +85,9 @@ Result<Session> Open(const TurntableArgs& a) {
   Session session;
   int watchdog_ms = 0;
   if (!a.rig.empty()) {
-    rig::RigFile rig = rig::LoadRigFile(a.rig);  // ConfigError is caught in main
+    auto loaded = rig::ReadRigFile(a.rig);
+    if (!loaded) return tl::unexpected(loaded.error());
+    const rig::RigFile& rig = *loaded;
     auto from_rig = rig::TurntableClientOptions(rig);
     if (!from_rig) return tl::unexpected(from_rig.error());
     opts = *from_rig;

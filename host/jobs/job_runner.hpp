@@ -6,6 +6,7 @@
 // The specification file of a job is WORKDIR/job.json.
 #pragma once
 #include <string>
+#include <vector>
 
 #include "job_spec.hpp"
 
@@ -29,6 +30,14 @@ class JobRunner {
   // Writes the job's specification into its folder (as the machine that runs it sees the paths)
   // and starts it; returns the backend's id for it.
   virtual Result<std::string> Submit(const JobSpec& spec) = 0;
+  // Starts several jobs at once; each one's id, or why it did not start, in order. Slurm makes
+  // them one job array (one submission, one entry in the queue, tasks ARRAY_0, ARRAY_1, ...);
+  // elsewhere it is one Submit each.
+  virtual std::vector<Result<std::string>> SubmitMany(const std::vector<JobSpec>& specs) {
+    std::vector<Result<std::string>> ids;
+    for (const JobSpec& s : specs) ids.push_back(Submit(s));
+    return ids;
+  }
   virtual Result<RunStatus> Status(const std::string& id) = 0;
   // Ends the job: its processes get SIGTERM, then SIGKILL after a grace period.
   virtual Result<void> Cancel(const std::string& id) = 0;

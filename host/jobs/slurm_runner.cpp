@@ -1,5 +1,6 @@
 #include "slurm_runner.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 #include <thread>
@@ -33,6 +34,32 @@ std::string Field(const std::string& record, const std::string& key) {
     if (w.rfind(key + "=", 0) == 0) return w.substr(key.size() + 1);
   return "";
 }
+
+}  // namespace
+
+bool IsTaskOf(const std::string& id, const std::string& array_job, const std::string& tasks) {
+  const size_t underscore = id.find('_');
+  if (underscore == std::string::npos || array_job.empty() || id.substr(0, underscore) != array_job) return false;
+  long task = -1;
+  try {
+    task = std::stol(id.substr(underscore + 1));
+  } catch (const std::exception&) {
+    return false;
+  }
+  // "4", "0-9", "1,3,5-7", any with a "%N" limit after it.
+  std::stringstream list(tasks.substr(0, tasks.find('%')));
+  for (std::string range; std::getline(list, range, ',');) {
+    try {
+      const size_t dash = range.find('-');
+      const long lo = std::stol(range.substr(0, dash)), hi = dash == std::string::npos ? lo : std::stol(range.substr(dash + 1));
+      if (task >= lo && task <= hi) return true;
+    } catch (const std::exception&) {
+    }
+  }
+  return false;
+}
+
+namespace {
 
 std::string Quoted(const std::string& s) {
   std::string out = "'";
@@ -87,9 +114,9 @@ RunStatus StatusFromSlurm(const std::string& state_text, const std::string& reas
   return {RunState::kFailed, -1, "Slurm says " + state_text + why, true};
 }
 
-Result<std::string> SlurmRunner::Submit(const JobSpec& local) {
-  // The spec as the node sees it: every path mapped, and the nodes' own phenorig.
-  JobSpec spec = local;
+Result<std::string> SlurmRunner::WriteNodeSpec(const JobSpec& local, JobSpec* on_node) const {
+  JobSpec& spec = *on_node;
+  spec = local;
   spec.workdir = OnCluster(local.workdir);
   spec.log = OnCluster(local.log);
   for (auto& argv : spec.commands) {
@@ -98,27 +125,85 @@ Result<std::string> SlurmRunner::Submit(const JobSpec& local) {
   }
   auto spec_file = WriteSpecFile(spec, SpecPath(local));
   if (!spec_file) return tl::unexpected(spec_file.error());
-  const std::string script = (fs::path(local.workdir) / "job.sh").string();
-  const std::string text = "#!/bin/sh\n# phenorig: the " + local.kind + " job of scan " + std::to_string(local.scan_id) + "\nexec " +
-                           Quoted(options_.phenorig) + " job exec " + Quoted(OnCluster(*spec_file)) + "\n";
-  if (auto ok = WriteFileAtomically(script, text); !ok) return tl::unexpected(ok.error());
-  // sbatch reads the script here and sends it; the folder and the log are the node's paths.
-  std::vector<std::string> argv = {options_.sbatch, "--parsable", "--no-requeue",
-                                   "-J", "phenorig-" + local.kind + "-" + std::to_string(local.scan_id),
-                                   "-D", spec.workdir, "-o", spec.log, "-e", spec.log, "--open-mode=append",  // a retry keeps the log
+  return OnCluster(*spec_file);
+}
+
+std::vector<std::string> SlurmRunner::SbatchArgs(const JobSpec& local, const std::string& name, const std::string& workdir,
+                                                 const std::string& log) const {
+  std::vector<std::string> argv = {options_.sbatch, "--parsable", "--no-requeue", "-J", name, "-D", workdir,
+                                   "-o", log, "-e", log, "--open-mode=append",  // a retry keeps the log
                                    "--time=" + std::to_string(local.resources.time_limit_min),
                                    "-c", std::to_string(local.resources.cpus),
                                    "--mem=" + std::to_string(local.resources.memory_mb) + "M"};
   if (!local.resources.partition.empty()) argv.insert(argv.end(), {"-p", local.resources.partition});
   if (!local.resources.account.empty()) argv.insert(argv.end(), {"-A", local.resources.account});
-  argv.push_back(script);
-  auto out = Output(argv);
+  return argv;
+}
+
+namespace {
+// sbatch --parsable's answer: "ID" or "ID;CLUSTER".
+Result<std::string> SubmittedId(const Result<std::vector<std::string>>& out) {
   if (!out) return tl::unexpected(out.error());
-  for (const std::string& line : *out) {  // "ID" or "ID;CLUSTER"
+  for (const std::string& line : *out) {
     const std::string id = line.substr(0, line.find(';'));
-    if (!id.empty() && id.find_first_not_of("0123456789_") == std::string::npos) return id;
+    if (!id.empty() && id.find_first_not_of("0123456789") == std::string::npos) return id;
   }
   return Fail(ErrorCode::kProtocol, "sbatch printed no job id");
+}
+
+bool SameResources(const Resources& a, const Resources& b) {
+  return a.cpus == b.cpus && a.memory_mb == b.memory_mb && a.time_limit_min == b.time_limit_min && a.partition == b.partition &&
+         a.account == b.account;
+}
+}  // namespace
+
+Result<std::string> SlurmRunner::Submit(const JobSpec& local) {
+  JobSpec spec;
+  auto spec_file = WriteNodeSpec(local, &spec);
+  if (!spec_file) return tl::unexpected(spec_file.error());
+  const std::string script = (fs::path(local.workdir) / "job.sh").string();
+  const std::string text = "#!/bin/sh\n# phenorig: the " + local.kind + " job of scan " + std::to_string(local.scan_id) + "\nexec " +
+                           Quoted(options_.phenorig) + " job exec " + Quoted(*spec_file) + "\n";
+  if (auto ok = WriteFileAtomically(script, text); !ok) return tl::unexpected(ok.error());
+  // sbatch reads the script here and sends it; the folder and the log are the node's paths.
+  std::vector<std::string> argv =
+      SbatchArgs(local, "phenorig-" + local.kind + "-" + std::to_string(local.scan_id), spec.workdir, spec.log);
+  argv.push_back(script);
+  return SubmittedId(Output(argv));
+}
+
+std::vector<Result<std::string>> SlurmRunner::SubmitMany(const std::vector<JobSpec>& specs) {
+  const bool one_array = specs.size() > 1 && std::all_of(specs.begin(), specs.end(), [&](const JobSpec& s) {
+                           return SameResources(s.resources, specs[0].resources);
+                         });
+  if (!one_array) return JobRunner::SubmitMany(specs);
+  std::vector<Result<std::string>> ids;
+  auto all_fail = [&](const Error& e) {
+    ids.assign(specs.size(), tl::unexpected(e));
+    return ids;
+  };
+  // The array's script: task N goes to the Nth job's folder and runs its spec into its log.
+  std::string text = "#!/bin/sh\n# phenorig: " + std::to_string(specs.size()) + " jobs as one array\ncase \"$SLURM_ARRAY_TASK_ID\" in\n";
+  for (size_t i = 0; i < specs.size(); ++i) {
+    JobSpec spec;
+    auto spec_file = WriteNodeSpec(specs[i], &spec);
+    if (!spec_file) return all_fail(spec_file.error());
+    text += std::to_string(i) + ") dir=" + Quoted(spec.workdir) + " spec=" + Quoted(*spec_file) + " log=" + Quoted(spec.log) + " ;;\n";
+  }
+  text += "*) echo \"phenorig: no job for array task $SLURM_ARRAY_TASK_ID\" >&2; exit 2 ;;\nesac\n"
+          "cd \"$dir\" || exit 2\nexec " + Quoted(options_.phenorig) + " job exec \"$spec\" >> \"$log\" 2>&1\n";
+  const std::string script = (fs::path(specs[0].workdir) / "job-array.sh").string();
+  if (auto ok = WriteFileAtomically(script, text); !ok) return all_fail(ok.error());
+  // Each task logs into its own job's log (the script sends it there); Slurm's own output of
+  // the array, which says nothing more, goes nowhere.
+  std::vector<std::string> argv =
+      SbatchArgs(specs[0], "phenorig-" + specs[0].kind + "-array", OnCluster(specs[0].workdir), "/dev/null");
+  argv.push_back("--array=0-" + std::to_string(specs.size() - 1));
+  argv.push_back(script);
+  auto array = SubmittedId(Output(argv));
+  if (!array) return all_fail(array.error());
+  for (size_t i = 0; i < specs.size(); ++i) ids.push_back(*array + "_" + std::to_string(i));
+  return ids;
 }
 
 Result<RunStatus> SlurmRunner::Status(const std::string& id) {
@@ -127,7 +212,7 @@ Result<RunStatus> SlurmRunner::Status(const std::string& id) {
                         [&](const std::string& line) { lines.push_back(line); });
   if (!run) return tl::unexpected(run.error());
   for (const std::string& line : lines)
-    if (Field(line, "JobId") == id)
+    if (Field(line, "JobId") == id || IsTaskOf(id, Field(line, "ArrayJobId"), Field(line, "ArrayTaskId")))
       return StatusFromSlurm(Field(line, "JobState"), Field(line, "Reason"), Field(line, "ExitCode"));
   // Slurm forgets a job MinJobAge after it ended; its completion record still says how.
   auto record = Output({options_.sacct, "-c", "-n", "-P", "-o", "jobid,state,exitcode", "-j", id});

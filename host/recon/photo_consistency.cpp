@@ -10,6 +10,7 @@
 #include <mutex>
 #include <unordered_map>
 
+#include "patch_agreement.hpp"
 #include "silhouette.hpp"
 #include "util/parallel.hpp"
 #include "voxel_surface.hpp"
@@ -17,93 +18,14 @@
 namespace phenorig::recon {
 namespace {
 
-struct ViewGeometry {
-  Eigen::Matrix3d rotation;             // table to camera
-  Eigen::Vector3d translation, centre;  // centre: the camera's, in the table frame
-};
-
-// Bilinear grey value at (x, y), or NaN outside the image.
-float Sample(const cv::Mat& grey, double x, double y) {
-  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
-  if (x0 < 0 || y0 < 0 || x0 + 1 >= grey.cols || y0 + 1 >= grey.rows) return std::nanf("");
-  const float fx = static_cast<float>(x - x0), fy = static_cast<float>(y - y0);
-  const uint8_t* r0 = grey.ptr<uint8_t>(y0) + x0;
-  const uint8_t* r1 = grey.ptr<uint8_t>(y0 + 1) + x0;
-  return (1 - fy) * ((1 - fx) * r0[0] + fx * r0[1]) + fy * ((1 - fx) * r1[0] + fx * r1[1]);
-}
-
-// The patch's grey values where its samples project in one view; false when the patch is not
-// usable there: outside the image, off the plant (a quarter of it may be, across a leaf's edge),
-// or without texture.
-bool SamplePatch(const CarveView& view, const cv::Mat& grey, const ViewGeometry& g, const std::vector<Eigen::Vector3d>& points,
-                 double texture_min, std::vector<float>& values) {
-  values.resize(points.size());
-  size_t plant = 0;
-  double sum = 0, sq = 0;
-  for (size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Vector3d c = g.rotation * points[i] + g.translation;
-    if (c.z() <= 1e-3) return false;
-    const double u = view.camera.fx * c.x() / c.z() + view.camera.cx, v = view.camera.fy * c.y() / c.z() + view.camera.cy;
-    const float value = Sample(grey, u, v);
-    if (std::isnan(value)) return false;
-    values[i] = value;
-    sum += value;
-    sq += double(value) * value;
-    plant += view.classes.at<uint8_t>(static_cast<int>(std::lround(v)), static_cast<int>(std::lround(u))) == kPlant;
-  }
-  const double n = static_cast<double>(points.size());
-  return plant * 4 >= points.size() * 3 && sq / n - (sum / n) * (sum / n) >= texture_min * texture_min;
-}
-
-double Ncc(const std::vector<float>& a, const std::vector<float>& b) {
-  const double n = static_cast<double>(a.size());
-  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    sa += a[i], sb += b[i];
-    saa += double(a[i]) * a[i], sbb += double(b[i]) * b[i], sab += double(a[i]) * b[i];
-  }
-  const double va = saa - sa * sa / n, vb = sbb - sb * sb / n;
-  if (va <= 0 || vb <= 0) return 0;
-  return (sab - sa * sb / n) / std::sqrt(va * vb);
-}
-
-// For each view, the two views nearest `angle_deg` round the table axis from it, one either side
-// (none on a side with no view between half and twice that angle).
-std::vector<std::vector<size_t>> Partners(const std::vector<ViewGeometry>& g, double angle_deg) {
-  std::vector<std::vector<size_t>> out(g.size());
-  for (size_t r = 0; r < g.size(); ++r) {
-    const Eigen::Vector2d a = g[r].centre.head<2>();
-    double best[2] = {1e9, 1e9};
-    size_t pick[2] = {g.size(), g.size()};
-    for (size_t v = 0; v < g.size(); ++v) {
-      if (v == r) continue;
-      const Eigen::Vector2d b = g[v].centre.head<2>();
-      const double angle = std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b)) * 180 / M_PI;  // signed, about +z
-      const int side = angle > 0;
-      const double off = std::abs(std::abs(angle) - angle_deg);
-      if (std::abs(angle) < angle_deg / 2 || std::abs(angle) > 2 * angle_deg || off >= best[side]) continue;
-      best[side] = off, pick[side] = v;
-    }
-    for (size_t p : pick)
-      if (p < g.size()) out[r].push_back(p);
-  }
-  return out;
-}
-
-struct RayScratch {
-  std::vector<Eigen::Vector3d> points;
-  std::vector<float> reference, other;
-};
-
 // The mean NCC between the reference and its partners of a patch centred at x (table frame), the
-// better of two orientations; -1 when a view cannot judge it.
+// best of three orientations; -1 when a view cannot judge it.
 double Agreement(const Eigen::Vector3d& x, double depth, const Eigen::Vector3d& hull_normal, size_t ref,
-                 const std::vector<size_t>& partners, const std::vector<CarveView>& views, const std::vector<cv::Mat>& grey,
-                 const std::vector<ViewGeometry>& g, const PhotoConsistencyOptions& o, RayScratch& s) {
-  const int r = o.patch_radius_px;
-  const double pixel_m = depth / views[ref].camera.fx;
-  const Eigen::Vector3d ex = g[ref].rotation.row(0).transpose(), ey = g[ref].rotation.row(1).transpose();
-  const Eigen::Vector3d to_camera = (g[ref].centre - x).normalized();
+                 const std::vector<size_t>& partners, const PatchViews& pv, const PhotoConsistencyOptions& o, PatchScratch& s) {
+  const ViewGeometry& g = pv.geometry[ref];
+  const double pixel_m = depth / pv.views[ref].camera.fx;
+  const Eigen::Vector3d ex = g.rotation.row(0).transpose(), ey = g.rotation.row(1).transpose();
+  const Eigen::Vector3d to_camera = (g.centre - x).normalized();
   // Level: stretched so that the patch still spans (2r+1) pixels each way in the reference.
   const double level_stretch = 1 / std::sqrt(std::max(0.25, std::abs(to_camera.z())));
   // Tangent to the hull where the ray entered it: where the hull is tight (a stem, a leaf's edge,
@@ -116,20 +38,7 @@ double Agreement(const Eigen::Vector3d& x, double depth, const Eigen::Vector3d& 
         Eigen::Vector3d(-ex.y(), ex.x(), 0).normalized() * pixel_m * level_stretch},
        {t1 * pixel_m * hull_stretch, t2 * pixel_m * hull_stretch}}};
   double best = -1;
-  for (const auto& [a, b] : planes) {
-    s.points.clear();
-    for (int dy = -r; dy <= r; ++dy)
-      for (int dx = -r; dx <= r; ++dx) s.points.push_back(x + dx * a + dy * b);
-    if (!SamplePatch(views[ref], grey[ref], g[ref], s.points, o.texture_min_grey, s.reference)) continue;
-    double sum = 0;
-    size_t judged = 0;
-    for (size_t p : partners) {
-      if (!SamplePatch(views[p], grey[p], g[p], s.points, o.texture_min_grey, s.other)) break;
-      sum += Ncc(s.reference, s.other);
-      ++judged;
-    }
-    if (judged == partners.size()) best = std::max(best, sum / static_cast<double>(judged));
-  }
+  for (const auto& [a, b] : planes) best = std::max(best, PlaneAgreement(x, a, b, o.patch_radius_px, ref, partners, pv, s));
   return best;
 }
 
@@ -194,18 +103,11 @@ void RefineByPhotoConsistency(const std::vector<CarveView>& views, const PhotoCo
   std::vector<ViewGeometry> geometry(n_views);
   ParallelDynamic(n_views, 1, [&](size_t b, size_t e) {
     for (size_t v = b; v < e; ++v) {
-      // High-passed: the texture less its local mean. The light's shading and a texture's coarse
-      // blotches change slowly across a patch and correlate under any small shift, so they are
-      // taken out; what is left moves with the surface.
-      cv::Mat g, smooth;
-      cv::cvtColor(views[v].rgb, g, cv::COLOR_RGB2GRAY);
-      g.convertTo(g, CV_16S);
-      cv::GaussianBlur(g, smooth, cv::Size(0, 0), o.high_pass_sigma_px);
-      cv::Mat(g - smooth + 128).convertTo(grey[v], CV_8U);
-      geometry[v] = {views[v].table_to_camera.linear(), views[v].table_to_camera.translation(),
-                     views[v].table_to_camera.inverse().translation()};
+      grey[v] = HighPassedGrey(views[v], o.high_pass_sigma_px);
+      geometry[v] = ViewGeometry::Of(views[v]);
     }
   });
+  const PatchViews pv{views, grey, geometry, o.texture_min_grey};
   const std::vector<std::vector<size_t>> partners = Partners(geometry, o.partner_angle_deg);
   const double size = voxels.size;
   // The hull's components before carving, to tell the crumbs carving leaves from small parts.
@@ -236,7 +138,7 @@ void RefineByPhotoConsistency(const std::vector<CarveView>& views, const PhotoCo
     std::mutex merge;
     ParallelDynamic(n_views, 1, [&](size_t b, size_t e) {
       std::vector<uint8_t> through(voxels.cells.size(), 0);  // this view saw through the voxel
-      RayScratch scratch;
+      PatchScratch scratch;
       std::vector<std::pair<double, double>> along;  // depth, agreement
       size_t rays = 0, carving = 0;
       for (size_t ref = b; ref < e; ++ref) {
@@ -272,7 +174,7 @@ void RefineByPhotoConsistency(const std::vector<CarveView>& views, const PhotoCo
                 continue;
               }
               outside = 0;
-              const double a = Agreement(at(d), d, hull_normal, ref, partners[ref], views, grey, geometry, o, scratch);
+              const double a = Agreement(at(d), d, hull_normal, ref, partners[ref], pv, o, scratch);
               along.emplace_back(d, a);
               if (a > best) best = a, best_depth = d;
               if (a >= o.ncc_min) break;  // the first depth that agrees: deeper ones may agree by chance
@@ -280,7 +182,7 @@ void RefineByPhotoConsistency(const std::vector<CarveView>& views, const PhotoCo
             if (best < o.ncc_min) continue;
             // Fine: a tenth of a voxel either side.
             for (double d = best_depth - 0.4 * size; d <= best_depth + 0.4 * size; d += 0.1 * size) {
-              const double a = Agreement(at(d), d, hull_normal, ref, partners[ref], views, grey, geometry, o, scratch);
+              const double a = Agreement(at(d), d, hull_normal, ref, partners[ref], pv, o, scratch);
               if (a > best) best = a, best_depth = d;
             }
             // The surface is no nearer than the first depth that agrees almost as well: where the
@@ -298,7 +200,7 @@ void RefineByPhotoConsistency(const std::vector<CarveView>& views, const PhotoCo
               if (!confirmed || partners[p].size() < 2) continue;
               const Eigen::Vector3d x = at(best_depth);
               const double depth_p = (geometry[p].rotation * x + geometry[p].translation).z();
-              confirmed = Agreement(x, depth_p, hull_normal, p, partners[p], views, grey, geometry, o, scratch) >=
+              confirmed = Agreement(x, depth_p, hull_normal, p, partners[p], pv, o, scratch) >=
                           o.ncc_min - o.cross_check_tolerance;
             }
             if (!confirmed) continue;

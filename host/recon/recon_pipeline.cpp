@@ -158,8 +158,12 @@ std::optional<double> ReferenceSphereDiameter(const std::vector<Eigen::Vector3d>
   return 2 * radii[radii.size() / 2];
 }
 
-Result<nlohmann::ordered_json> ScaleAndCrop(const traits::Cloud& scene, const std::vector<CarveView>& views, Report& run,
-                                            const ReconOptions& o, const ReconProgress& progress, const std::string& pose_source);
+// How the scene was made: carving gives surface voxels to refine; stereo points need none.
+enum class SceneKind { kVoxels, kStereo };
+
+Result<nlohmann::ordered_json> ScaleAndCrop(const traits::Cloud& scene, SceneKind kind, const std::vector<CarveView>& views,
+                                            Report& run, const ReconOptions& o, const ReconProgress& progress,
+                                            const std::string& pose_source);
 
 // The dense part by carving, from views whose poses are metric in the table frame (z up, z = 0
 // at the pot rim): carve, then scale and crop.
@@ -184,7 +188,7 @@ Result<nlohmann::ordered_json> CarveScaleAndCrop(const std::vector<CarveView>& v
                                               {"seconds", stats.photo.seconds}};
   if (o.keep_scene)
     if (auto ok = traits::WritePly((fs::path(out_dir) / "scene.ply").string(), *scene); !ok) return tl::unexpected(ok.error());
-  return ScaleAndCrop(*scene, views, run, o, progress, pose_source);
+  return ScaleAndCrop(*scene, SceneKind::kVoxels, views, run, o, progress, pose_source);
 }
 
 // The dense part by COLMAP's stereo (its result, failed or not), whose fused cloud is in the
@@ -202,13 +206,14 @@ Result<nlohmann::ordered_json> FusedScaleAndCrop(Result<traits::Cloud> stereo, c
   for (size_t i = 0; i < fused.size(); ++i) cls[i] = classes.at<uint8_t>(0, static_cast<int>(i));
   if (o.keep_scene)
     if (auto ok = traits::WritePly((fs::path(run.out_dir) / "scene.ply").string(), fused); !ok) return tl::unexpected(ok.error());
-  return ScaleAndCrop(fused, views, run, o, progress, pose_source);
+  return ScaleAndCrop(fused, SceneKind::kStereo, views, run, o, progress, pose_source);
 }
 
 // Check the scale by the reference object and pick out the plant into plant.ply, from a scene
 // cloud in the table frame whose points carry their pixel class ("class").
-Result<nlohmann::ordered_json> ScaleAndCrop(const traits::Cloud& scene, const std::vector<CarveView>& views, Report& run,
-                                            const ReconOptions& o, const ReconProgress& progress, const std::string& pose_source) {
+Result<nlohmann::ordered_json> ScaleAndCrop(const traits::Cloud& scene, SceneKind kind, const std::vector<CarveView>& views,
+                                            Report& run, const ReconOptions& o, const ReconProgress& progress,
+                                            const std::string& pose_source) {
   nlohmann::ordered_json& report = run.json;
   const std::string& out_dir = run.out_dir;
   // Scale: the calibrated poses are metric; the reference object checks them. Its points are
@@ -251,8 +256,16 @@ Result<nlohmann::ordered_json> ScaleAndCrop(const traits::Cloud& scene, const st
                                                      [&](const std::vector<Eigen::Vector3f>& piece) {
                                                        return silhouettes.Support(piece) >= o.min_piece_support;
                                                      });
-  report["points"] = plant.size();
   if (plant.empty()) return run.Finish("no plant-coloured points were carved (is the plant in the frames?)");
+  if (kind == SceneKind::kVoxels && o.surface.mode == SurfaceMode::kRefined) {
+    if (progress) progress("surface", 0);
+    SurfaceStats surface;
+    RefineSurface(views, o.carving, o.surface, plant, &surface);
+    report["surface"] = surface.ToJson();
+    report["surface"]["voxel_points"] = plant.size() - surface.added;
+    run.timer.Done("surface");
+  }
+  report["points"] = plant.size();
   const std::string ply = (fs::path(out_dir) / "plant.ply").string();
   if (auto ok = traits::WritePly(ply, plant); !ok) return tl::unexpected(ok.error());
   report["cloud"] = ply;
@@ -308,7 +321,7 @@ Result<std::vector<CarveView>> LoadViews(const std::vector<ViewSource>& sources,
 
 // The COLMAP that runs the dense step "colmap", or why none can: asked before any work is done.
 Result<std::string> ColmapForStereo(const ReconOptions& o, const std::string& out_dir) {
-  if (o.sparse == "none") return Fail(ErrorCode::kInvalidArgument, "the dense step \"colmap\" works from the sparse stage: not with --sparse none");
+  if (o.sparse == SparseStage::kNone) return Fail(ErrorCode::kInvalidArgument, "the dense step \"colmap\" works from the sparse stage: not with --sparse none");
   auto colmap = FindColmap(o.colmap.binary);
   if (!colmap) return tl::unexpected(colmap.error());
   const fs::path dir = fs::path(out_dir) / "colmap";
@@ -414,7 +427,7 @@ Result<nlohmann::ordered_json> ReconstructScan(const std::string& scan_dir, cons
   report["images_total"] = scan->images_planned > 0 ? scan->images_planned : static_cast<int>(scan->frames.size());
   if (scan->frames.size() < 3) return run.Finish(scan_dir + ": " + std::to_string(scan->frames.size()) + " frames: carving needs at least 3");
   std::string stereo_colmap;
-  if (o.dense == "colmap") {
+  if (o.dense == DenseStep::kColmap) {
     auto colmap = ColmapForStereo(o, out_dir);
     if (!colmap) return run.Finish(colmap.error().message);
     stereo_colmap = *colmap;
@@ -437,9 +450,9 @@ Result<nlohmann::ordered_json> ReconstructScan(const std::string& scan_dir, cons
 
   // The sparse stage: COLMAP with the known poses, kept beside the output as colmap/. COLMAP's
   // dense step needs it.
-  const bool colmap_required = o.sparse == "colmap" || !stereo_colmap.empty();
+  const bool colmap_required = o.sparse == SparseStage::kColmap || !stereo_colmap.empty();
   std::optional<SparseModel> sparse_model;
-  if (o.sparse != "none") {
+  if (o.sparse != SparseStage::kNone) {
     auto colmap = FindColmap(o.colmap.binary);
     if (!colmap && colmap_required) return run.Finish(colmap.error().message);
     if (!colmap) {
@@ -493,7 +506,7 @@ Result<nlohmann::ordered_json> ReconstructImages(const std::string& images_dir, 
   report["images_total"] = names.size();
   if (names.size() < 3) return run.Finish(images_dir + ": " + std::to_string(names.size()) + " images (PNG, JPEG or TIFF); structure from motion needs at least 3");
   std::string stereo_colmap;
-  if (o.dense == "colmap" && !positions_file.empty()) {
+  if (o.dense == DenseStep::kColmap && !positions_file.empty()) {
     auto colmap = ColmapForStereo(o, out_dir);
     if (!colmap) return run.Finish(colmap.error().message);
     stereo_colmap = *colmap;

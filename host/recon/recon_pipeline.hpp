@@ -4,6 +4,7 @@
 // cylinder -> plant.ply and recon.json in the output folder. Each stage reports its time; a
 // failure leaves what was computed before it in the output folder and names the stage.
 #pragma once
+#include <array>
 #include <functional>
 #include <optional>
 #include <string>
@@ -14,9 +15,15 @@
 #include "self_check.hpp"
 #include "silhouette.hpp"
 #include "space_carving.hpp"
+#include "surface_refine.hpp"
 #include "util/result.hpp"
 
 namespace phenorig::recon {
+
+enum class SparseStage { kAuto, kColmap, kNone };
+inline constexpr std::array<const char*, 3> kSparseStageNames = {"auto", "colmap", "none"};
+enum class DenseStep { kCarving, kColmap };
+inline constexpr std::array<const char*, 2> kDenseStepNames = {"carving", "colmap"};
 
 struct ReconOptions {
   SegmentationOptions segmentation;
@@ -40,12 +47,16 @@ struct ReconOptions {
   // The sparse stage (COLMAP features, matches, triangulation with the known poses), which
   // checks the poses by its reprojection error: "auto" runs it when COLMAP is installed,
   // "colmap" requires it, "none" skips it.
-  std::string sparse = "auto";
+  SparseStage sparse = SparseStage::kAuto;
   // The dense step: "carving" (space carving then photo-consistency, on the CPU) or "colmap"
   // (COLMAP's patch_match_stereo and stereo_fusion, which need a COLMAP built with CUDA; after
   // the sparse stage, so not with sparse "none").
-  std::string dense = "carving";
+  DenseStep dense = DenseStep::kCarving;
+  // After carving, the plant's surface from its voxels and views (surface_refine.hpp).
+  SurfaceOptions surface;
   ColmapOptions colmap;
+  // Empty, or the first option out of its range, named as its command-line flag.
+  std::string Check() const;
 };
 
 using ReconProgress = std::function<void(const std::string& stage, double fraction)>;

@@ -51,8 +51,6 @@ void AcquisitionOptions::Check(const std::string& where) const {
 }
 
 void CameraOptions::Check(const std::string& where) const {
-  if (driver != "sim" && driver != "aravis" && driver != "v4l2" && driver != "libcamera")
-    Bad(where, "camera.driver must be sim, aravis, v4l2 or libcamera, not \"" + driver + "\"");
   static const char* const kFormats[] = {"RGB8", "Mono8", "BayerRG8", "BayerGR8", "BayerGB8", "BayerBG8", "YUYV"};
   if (std::find(std::begin(kFormats), std::end(kFormats), pixel_format) == std::end(kFormats))
     Bad(where, "camera.pixel_format must be RGB8, Mono8, BayerRG8, BayerGR8, BayerGB8, BayerBG8 or YUYV, not \"" +
@@ -140,6 +138,14 @@ RigFile LoadRigFile(const std::string& path) {
   return RigFromToml(path, doc);
 }
 
+Result<RigFile> ReadRigFile(const std::string& path) {
+  try {
+    return LoadRigFile(path);
+  } catch (const ConfigError& e) {
+    return Fail(ErrorCode::kInvalidArgument, e.what());
+  }
+}
+
 RigFile ParseRigFile(const std::string& path, std::string_view text) {
   const TomlDocument doc(path, text);
   return RigFromToml(path, doc);
@@ -167,7 +173,7 @@ RigFile RigFromToml(const std::string& path, const TomlDocument& doc) {
     a->Finish();
   }
   if (auto c = root.Table("camera")) {
-    c->Read("driver", rig.camera.driver);
+    c->ReadChoice("driver", rig.camera.driver, CameraOptions::kDriverNames);
     c->Read("id", rig.camera.id);
     c->Read("width", rig.camera.width);
     c->Read("height", rig.camera.height);

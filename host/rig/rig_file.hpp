@@ -1,6 +1,6 @@
 // A rig file (rigs/*.toml) maps one to one onto these option structs. Each has the papers'
-// defaults and a Check() that names the bad value; LoadRigFile() throws ConfigError with the
-// file, line and column of anything wrong, including keys it does not know.
+// defaults and a Check() that names the bad value; ReadRigFile() returns the file, line and
+// column of anything wrong, including keys it does not know.
 #pragma once
 #include <array>
 #include <optional>
@@ -11,6 +11,7 @@
 #include "plc/endpoint.hpp"
 #include "plc/register_profile.hpp"
 #include "plc/turntable_client.hpp"
+#include "util/result.hpp"
 #include "util/toml_reader.hpp"
 
 namespace phenorig::rig {
@@ -62,7 +63,12 @@ Calibration LoadCalibrationFile(const std::string& path);
 Result<void> WriteCalibrationFile(const std::string& path, const Calibration& calibration);
 
 struct CameraOptions {
-  std::string driver = "sim";  // sim | aravis | v4l2 | libcamera
+  // The camera's driver: sim and aravis are GigE Vision (Aravis; sim its fake camera), v4l2 and
+  // libcamera local cameras.
+  enum class Driver { kSim, kAravis, kV4l2, kLibcamera };
+  static constexpr std::array<const char*, 4> kDriverNames = {"sim", "aravis", "v4l2", "libcamera"};
+  Driver driver = Driver::kSim;
+  const char* driver_name() const { return kDriverNames[static_cast<size_t>(driver)]; }
   std::string id;              // device id, serial or address; empty takes the first found
   int width = 1280;
   int height = 1024;
@@ -113,6 +119,10 @@ struct RigFile {
   JobsOptions jobs;
 };
 
+// A rig file read and checked, or the first thing wrong with it in one line naming the file,
+// line and column (ErrorCode::kInvalidArgument): what every program calls.
+Result<RigFile> ReadRigFile(const std::string& path);
+// The same, throwing ConfigError instead (for tests, whose failures print it).
 RigFile LoadRigFile(const std::string& path);
 // The same for a rig file's text in memory (`path` names it and anchors a relative calibration).
 RigFile ParseRigFile(const std::string& path, std::string_view text);

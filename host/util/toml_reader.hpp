@@ -11,6 +11,8 @@
 #include <string_view>
 #include <vector>
 
+#include "choice.hpp"
+
 namespace toml {
 inline namespace v3 {
 class table;
@@ -44,11 +46,8 @@ class TomlReader {
     std::string text;
     Read(key, text);
     if (text.empty() && !Has(key)) return;
-    for (size_t i = 0; i < N; ++i)
-      if (text == names[i]) return (void)(out = static_cast<Enum>(i));
-    std::string choices;
-    for (size_t i = 0; i < N; ++i) choices += std::string(i == 0 ? "" : i + 1 == N ? " or " : ", ") + "\"" + names[i] + "\"";
-    Fail(key, "must be " + choices + ", not \"" + text + "\"");
+    if (const auto value = ChoiceOf<Enum>(names, text)) return (void)(out = *value);
+    Fail(key, "must be " + ChoiceList(names) + ", not \"" + text + "\"");
   }
   bool Has(const char* key) const;
   // A sub-table, or nullopt when absent.

@@ -51,7 +51,7 @@ Photographs Photograph(const std::string& name, int views) {
 
 recon::ReconOptions Options() {
   recon::ReconOptions o;
-  o.sparse = "colmap";
+  o.sparse = recon::SparseStage::kColmap;
   o.colmap.max_features = 2000;  // enough on these textures; all-pairs matching stays quick
   return o;
 }

@@ -71,7 +71,7 @@ TEST(ScanToTraits, ASoybeanScannedReconstructedAndMeasuredMatchesItsGroundTruth)
   std::filesystem::remove_all(scan_dir);
   ASSERT_TRUE(acquire::WriteScanFolder(scan_dir, *turn, {"soy-1", "V5", "", (*cam)->Info()}, rig, 36));
   recon::ReconOptions recon_options;
-  recon_options.sparse = "colmap";  // installed by tools/install-deps.sh: required here
+  recon_options.sparse = recon::SparseStage::kColmap;  // installed by tools/install-deps.sh: required here
   auto report = recon::ReconstructScan(scan_dir, scan_dir + "/recon", recon_options);
   ASSERT_TRUE(report) << report.error().message;
   EXPECT_EQ((*report)["images_registered"].get<int>(), 36) << "every frame registered";

@@ -120,10 +120,58 @@ TEST_P(JobRunnerContract, ACancelledJobEndsWithEveryProcess) {
   EXPECT_TRUE(daemon_harness::ProcessesMentioning(marker).empty()) << "a process of the cancelled job lives on";
 }
 
+// Jobs submitted together (a season's re-run): on Slurm one job array. Each task runs its own
+// spec in its own folder, ends on its own, and is cancelled on its own.
+TEST_P(JobRunnerContract, JobsSubmittedTogetherEachRunEndAndCancelOnTheirOwn) {
+  const std::string marker = "phenorig-array-test-" + GetParam() + "-" + std::to_string(getpid());
+  std::vector<JobSpec> specs = {Spec({{"/bin/sh", "-c", "echo 1 > result.txt"}}, {"result.txt"}),
+                                Spec({{"/bin/sh", "-c", "echo failing; exit 5"}}),
+                                Spec({{"/bin/bash", "-c", "exec -a " + marker + " sleep 600"}})};
+  for (size_t i = 0; i < specs.size(); ++i) {
+    specs[i].scan_id = static_cast<int64_t>(i + 1);
+    specs[i].workdir = dir_ + "/job" + std::to_string(i);
+    specs[i].log = specs[i].workdir + "/job.log";
+    fs::create_directories(specs[i].workdir);
+  }
+  const std::vector<Result<std::string>> ids = runner_->SubmitMany(specs);
+  ASSERT_EQ(ids.size(), 3u);
+  for (const auto& id : ids) ASSERT_TRUE(id) << id.error().message;
+  if (GetParam() == "slurm") {
+    // One array: ARRAY_0, ARRAY_1, ARRAY_2.
+    const std::string array = ids[0]->substr(0, ids[0]->find('_'));
+    for (size_t i = 0; i < ids.size(); ++i) EXPECT_EQ(*ids[i], array + "_" + std::to_string(i));
+  }
+  EXPECT_EQ(Finished(*ids[0]).state, RunState::kSucceeded);
+  EXPECT_TRUE(fs::exists(dir_ + "/job0/result.txt")) << "task 0 ran in its own folder";
+  const RunStatus failed = Finished(*ids[1]);
+  EXPECT_EQ(failed.state, RunState::kFailed);
+  EXPECT_EQ(failed.exit_code, 5) << failed.reason;
+  std::ifstream log(dir_ + "/job1/job.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("failing"), std::string::npos) << "each task's output is in its own job's log: " << text;
+  for (int i = 0; i < 300 && daemon_harness::ProcessesMentioning(marker).empty(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(runner_->Status(*ids[2])->state, RunState::kRunning);
+  ASSERT_TRUE(runner_->Cancel(*ids[2]));
+  EXPECT_EQ(Finished(*ids[2], 20).state, RunState::kCancelled);
+  EXPECT_EQ(runner_->Status(*ids[0])->state, RunState::kSucceeded) << "cancelling one task leaves the others as they ended";
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, JobRunnerContract, ::testing::Values("local", "slurm"),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 
 // Slurm's words, as scontrol and sacct print them, and what each means for a job.
+TEST(SlurmStates, AnArrayTaskIsFoundInItsOwnRecordOrInTheSetOfThoseWaiting) {
+  EXPECT_TRUE(IsTaskOf("123_4", "123", "4"));
+  EXPECT_TRUE(IsTaskOf("123_4", "123", "0-9"));
+  EXPECT_TRUE(IsTaskOf("123_4", "123", "1,3,4-7%2"));
+  EXPECT_FALSE(IsTaskOf("123_4", "123", "0-3,5-9"));
+  EXPECT_FALSE(IsTaskOf("123_4", "124", "4"));
+  EXPECT_FALSE(IsTaskOf("123", "123", "0-9")) << "a plain job id is no task";
+  EXPECT_FALSE(IsTaskOf("123_x", "123", "0-9"));
+  EXPECT_FALSE(IsTaskOf("123_4", "", ""));
+}
+
 TEST(SlurmStates, EachEndingIsReadWithItsReasonAndWhetherToRetry) {
   EXPECT_EQ(StatusFromSlurm("PENDING", "Resources", "0:0").state, RunState::kPending);
   EXPECT_EQ(StatusFromSlurm("PENDING", "Resources", "0:0").reason, "pending (Resources)");

@@ -87,7 +87,7 @@ std::string BlankScan(const std::string& name) {
 TEST(ReconInput, ColmapRequiredButMissingIsNamedAndRecorded) {
   const std::string dir = BlankScan("nocolmap");
   ReconOptions o;
-  o.sparse = "colmap";
+  o.sparse = recon::SparseStage::kColmap;
   o.colmap.binary = "/nonexistent/colmap";
   auto r = ReconstructScan(dir, dir + "/recon", o);
   ASSERT_FALSE(r);
@@ -114,7 +114,7 @@ TEST(ReconInput, DenseStereoWithACOLMAPWithoutCudaIsRefusedWithTheReason) {
   if (!FindColmap()) FAIL() << "COLMAP is not installed (tools/install-deps.sh installs it)";
   const std::string dir = BlankScan("densenocuda");
   ReconOptions o;
-  o.dense = "colmap";
+  o.dense = recon::DenseStep::kColmap;
   auto r = ReconstructScan(dir, dir + "/recon", o);
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("was built without CUDA"), std::string::npos) << r.error().message;
@@ -124,7 +124,7 @@ TEST(ReconInput, DenseStereoWithACOLMAPWithoutCudaIsRefusedWithTheReason) {
   EXPECT_NE(j["failure"].get<std::string>().find("without CUDA"), std::string::npos);
   EXPECT_FALSE(j.contains("images_registered")) << "refused before the frames were read";
 
-  o.sparse = "none";
+  o.sparse = recon::SparseStage::kNone;
   auto none = ReconstructScan(dir, dir + "/recon", o);
   ASSERT_FALSE(none);
   EXPECT_NE(none.error().message.find("not with --sparse none"), std::string::npos) << none.error().message;

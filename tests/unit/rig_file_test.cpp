@@ -36,7 +36,8 @@ TEST(RigFile, CommittedRigFilesLoad) {
   const RigFile soy = LoadRigFile(PHENORIG_SOURCE_DIR "/rigs/soybean-turntable.toml");
   EXPECT_EQ(soy.acquisition.images_reproductive, 48);
   EXPECT_EQ(soy.acquisition.camera_elevation_deg, 30);
-  EXPECT_EQ(soy.camera.driver, "aravis");
+  EXPECT_EQ(soy.camera.driver, CameraOptions::Driver::kAravis);
+  EXPECT_STREQ(soy.camera.driver_name(), "aravis");
 }
 
 TEST(RigFile, TypoInAKeyNamesLineAndSuggestion) {
@@ -48,7 +49,7 @@ TEST(RigFile, WrongTypeAndRangeAreNamed) {
   EXPECT_EQ(LoadError("[turntable]\nrpm = \"fast\"\n"), ":2:7: turntable.rpm: expected a number");
   EXPECT_EQ(LoadError("[turntable]\nrpm = 9\n"), ": turntable.rpm must be 0.1 to 3.0 (the controller's range)");
   EXPECT_EQ(LoadError("[camera]\ndriver = \"gige\"\n"),
-            ": camera.driver must be sim, aravis, v4l2 or libcamera, not \"gige\"");
+            ":2:10: camera.driver: must be \"sim\", \"aravis\", \"v4l2\" or \"libcamera\", not \"gige\"");
 }
 
 TEST(RigFile, JobsSectionChoosesTheBackendAndItsResources) {

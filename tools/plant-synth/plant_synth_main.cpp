@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "ground_truth.hpp"
+#include "mesh_distance.hpp"
 #include "plant.hpp"
 #include "sample.hpp"
 #include "traits/io/cloud_io.hpp"
@@ -27,7 +28,11 @@ int main(int argc, char** argv) {
   app.add_option("--outliers", sample.outlier_fraction, "Extra uniform outliers, as a fraction of the points")->capture_default_str();
   app.add_option("--holes", sample.holes, "Occlusion holes (emptied spheres)")->capture_default_str();
   app.add_option("--hole-radius", sample.hole_radius_m, "Their radius, metres")->capture_default_str();
-  app.add_option("--out", out, "Folder for mesh.ply, scene_mesh.ply, plant.ply, scene.ply, ground_truth.json")->required();
+  app.add_option("--out", out, "Folder for mesh.ply, scene_mesh.ply, plant.ply, scene.ply, ground_truth.json");
+  std::string measured;
+  app.add_option("--distance-of", measured,
+                 "Instead of writing the plant: how far this cloud (a reconstruction of it) lies from its mesh, as "
+                 "JSON (points, median_m, p95_m, max_m, normal_median_deg)");
   app.footer("plant.ply holds the plant alone (for the trait engine); scene.ply adds pot, table or soil and the\n"
              "reference object. Every cloud carries per-point 'organ' and 'instance' fields and colours.");
   CLI11_PARSE(app, argc, argv);
@@ -37,6 +42,21 @@ int main(int argc, char** argv) {
   auto plant = GeneratePlant(spec);
   if (!plant) {
     std::cerr << "plant-synth: " << plant.error().message << "\n";
+    return 2;
+  }
+  if (!measured.empty()) {
+    auto cloud = phenorig::traits::ReadCloud(measured);
+    if (!cloud) {
+      std::cerr << "plant-synth: " << cloud.error().message << "\n";
+      return 2;
+    }
+    const DistanceSummary d = SummariseDistances(MeshDistance(plant->plant), cloud->xyz, cloud->normals);
+    std::cout << nlohmann::ordered_json{{"points", d.points}, {"median_m", d.median_m}, {"p95_m", d.p95_m},
+                                        {"max_m", d.max_m}, {"normal_median_deg", d.normal_median_deg}}.dump() << "\n";
+    return 0;
+  }
+  if (out.empty()) {
+    std::cerr << "plant-synth: --out FOLDER is needed (or --distance-of CLOUD)\n";
     return 2;
   }
   std::error_code ec;

@@ -4,6 +4,7 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "jobs/local_runner.hpp"
 #include "jobs/slurm_runner.hpp"
@@ -195,10 +196,7 @@ void JobService::Loop() {
   std::vector<ActiveJob> active;
   Reattach(active);
   for (;;) {
-    while (!stopping_) {
-      auto started = StartNext(active);
-      if (!started) break;
-      active.push_back(std::move(*started));
+    while (!stopping_ && StartNext(active) > 0) {
     }
     for (auto it = active.begin(); it != active.end();) {
       FollowLog(*it);
@@ -243,42 +241,79 @@ void JobService::Loop() {
   }
 }
 
-std::optional<JobService::ActiveJob> JobService::StartNext(const std::vector<ActiveJob>& active) {
+namespace {
+// Jobs submitted together at most: a Slurm job array of a season's scans is one entry in the
+// queue; a bound keeps one submission's script and its failure small.
+constexpr size_t kMaxBatch = 1000;
+}  // namespace
+
+size_t JobService::StartNext(std::vector<ActiveJob>& active) {
   // The backends with a free slot: a job waits for room on its own.
+  std::map<std::string, int> free;
   std::vector<std::string> room;
   for (const std::string name : {"local", "slurm"}) {
     const auto busy = std::count_if(active.begin(), active.end(), [&](const ActiveJob& a) { return a.runner->Name() == name; });
-    if (busy < Runner(name)->Slots()) room.push_back(name);
+    free[name] = Runner(name)->Slots() - static_cast<int>(busy);
+    if (free[name] > 0) room.push_back(name);
   }
   if (std::find(room.begin(), room.end(), DefaultBackend()) != room.end()) room.push_back("");  // queued without one
-  std::optional<store::Job> job;
-  store::ScanRecord scan;
+  std::vector<ActiveJob> batch;
+  size_t claimed = 0;
   {
     std::lock_guard<std::mutex> queue_lock(queue_mutex_);
-    auto claimed = db_.ClaimJob(room);
-    if (!claimed || !*claimed) return std::nullopt;
-    job = **claimed;
-    auto rec = db_.GetScan(job->scan_id);
-    if (!rec || !*rec) {
-      (void)db_.FinishJob(job->id, false, "no scan " + std::to_string(job->scan_id));
-      return std::nullopt;
+    auto first = db_.ClaimJob(room);
+    if (!first || !*first) return 0;
+    const std::string backend = (*first)->backend.empty() ? DefaultBackend() : (*first)->backend;
+    std::vector<std::string> same = {backend};
+    if (backend == DefaultBackend()) same.push_back("");
+    std::optional<store::Job> next = **first;
+    while (next) {
+      ++claimed;
+      if (auto ready = Prepare(*next)) batch.push_back(std::move(*ready));
+      if (claimed >= kMaxBatch || static_cast<int>(claimed) >= free[backend]) break;
+      auto more = db_.ClaimJob(same);
+      next = more && *more ? std::optional<store::Job>(**more) : std::nullopt;
     }
-    scan = **rec;
   }
-  ActiveJob a{*job, Runner(job->backend), {}, "", 0, "", std::nullopt};
-  const std::string folder = (fs::path(options_.data_dir) / scan.folder).string();
+  if (batch.empty()) return claimed;
+  std::vector<jobs::JobSpec> specs;
+  for (const ActiveJob& a : batch) specs.push_back(a.spec);
+  const std::vector<Result<std::string>> ids = batch[0].runner->SubmitMany(specs);
+  for (size_t i = 0; i < batch.size(); ++i) {
+    ActiveJob& a = batch[i];
+    if (i >= ids.size() || !ids[i]) {
+      const std::string error = a.runner->Name() + ": " + (i < ids.size() ? ids[i].error().message : "not submitted");
+      (void)db_.FinishJob(a.job.id, false, error);
+      emit_({{"event", "job"}, {"job", a.job.id}, {"scan", a.job.scan_id}, {"kind", a.job.kind}, {"ok", false}, {"error", error}});
+      continue;
+    }
+    a.backend_id = *ids[i];
+    (void)db_.SetJobSubmitted(a.job.id, a.runner->Name(), a.backend_id);
+    emit_({{"event", "job"}, {"job", a.job.id}, {"scan", a.job.scan_id}, {"kind", a.job.kind}, {"state", "running"},
+          {"backend", a.runner->Name()}, {"backend_id", a.backend_id}});
+    active.push_back(std::move(a));
+  }
+  return claimed;
+}
+
+std::optional<JobService::ActiveJob> JobService::Prepare(const store::Job& job) {
   auto fail = [&](const std::string& error) -> std::optional<ActiveJob> {
-    (void)db_.FinishJob(job->id, false, error);
-    emit_({{"event", "job"}, {"job", job->id}, {"scan", job->scan_id}, {"kind", job->kind}, {"ok", false}, {"error", error}});
+    (void)db_.FinishJob(job.id, false, error);
+    emit_({{"event", "job"}, {"job", job.id}, {"scan", job.scan_id}, {"kind", job.kind}, {"ok", false}, {"error", error}});
     return std::nullopt;
   };
-  if (job->kind != "recon") return fail("unknown job kind '" + job->kind + "'");
+  auto rec = db_.GetScan(job.scan_id);
+  if (!rec || !*rec) return fail("no scan " + std::to_string(job.scan_id));
+  const store::ScanRecord& scan = **rec;
+  ActiveJob a{job, Runner(job.backend), {}, "", 0, "", std::nullopt};
+  const std::string folder = (fs::path(options_.data_dir) / scan.folder).string();
+  if (job.kind != "recon") return fail("unknown job kind '" + job.kind + "'");
   // A job queued before jobs kept their specification gets one now, and keeps it.
-  if (job->spec.empty()) {
+  if (job.spec.empty()) {
     a.spec = ReconJobSpec(options_.phenorig, folder, "recon", scan.id, ReconFlags(options_.recon), resources_);
-    (void)db_.SetJobSpec(job->id, a.spec.ToJson().dump());
+    (void)db_.SetJobSpec(job.id, a.spec.ToJson().dump());
   } else {
-    const auto parsed = nlohmann::json::parse(job->spec, nullptr, false);
+    const auto parsed = nlohmann::json::parse(job.spec, nullptr, false);
     auto spec = jobs::JobSpec::FromJson(parsed);
     if (!spec) return fail("its stored specification: " + spec.error().message);
     a.spec = *spec;
@@ -286,12 +321,6 @@ std::optional<JobService::ActiveJob> JobService::StartNext(const std::vector<Act
   std::error_code ec;
   fs::create_directories(a.spec.workdir, ec);  // the job's own folder in the scan's
   a.log_offset = fs::exists(a.spec.log, ec) ? fs::file_size(a.spec.log, ec) : 0;
-  auto id = a.runner->Submit(a.spec);
-  if (!id) return fail(a.runner->Name() + ": " + id.error().message);
-  a.backend_id = *id;
-  (void)db_.SetJobSubmitted(job->id, a.runner->Name(), *id);
-  emit_({{"event", "job"}, {"job", job->id}, {"scan", job->scan_id}, {"kind", job->kind}, {"state", "running"},
-        {"backend", a.runner->Name()}, {"backend_id", *id}});
   return a;
 }
 

@@ -75,7 +75,12 @@ class JobService {
   void Wake();
   jobs::JobRunner* Runner(const std::string& backend);  // the thread's alone
   void Reattach(std::vector<ActiveJob>& active);
-  std::optional<ActiveJob> StartNext(const std::vector<ActiveJob>& active);
+  // Claims the queued jobs its backend has room for (at most one backend's at a time), submits
+  // them together (one Slurm job array) and follows them in `active`; returns how many it claimed.
+  size_t StartNext(std::vector<ActiveJob>& active);
+  // A claimed job made ready to submit: its specification and folder; nullopt (and the job
+  // failed, with why) where it cannot run.
+  std::optional<ActiveJob> Prepare(const store::Job& job);
   void FollowLog(ActiveJob& job);
   void Finish(const ActiveJob& job, const jobs::RunStatus& status);
 

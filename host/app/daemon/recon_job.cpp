@@ -22,8 +22,9 @@ std::vector<std::string> ReconFlags(const recon::ReconOptions& o) {
   const auto& rgb = o.segmentation.reference_rgb;
   return {"--reference-size-m", Number(o.reference_size_m),
           "--reference-rgb",    Number(rgb[0]) + "," + Number(rgb[1]) + "," + Number(rgb[2]),
-          "--sparse",           o.sparse,
-          "--dense",            o.dense,
+          "--sparse",           ChoiceName(recon::kSparseStageNames, o.sparse),
+          "--dense",            ChoiceName(recon::kDenseStepNames, o.dense),
+          "--surface",          ChoiceName(recon::kSurfaceModeNames, o.surface.mode),
           "--voxel-mm",         Number(o.carving.voxel_m * 1000),
           "--photo-consistency", o.carving.photo.enabled ? "on" : "off",
           "--min-empty-views",  std::to_string(o.carving.min_empty_views),

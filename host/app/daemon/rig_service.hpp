@@ -1,21 +1,17 @@
-// What phenorigd does, apart from HTTP: one scan at a time on the rig (its own thread), the
-// schedules (another), the jobs (job_service.hpp, a third), and a stream of progress events.
+// What phenorigd does, apart from HTTP, put together: the scans (scan_service.hpp, one at a time
+// on the rig, on its own thread), the schedules (schedule_service.hpp, another), the jobs
+// (job_service.hpp, a third), the status, and a stream of progress events.
 // Every state change goes to the database first, so a restart knows where things stood.
 #pragma once
-#include <atomic>
-#include <condition_variable>
-#include <deque>
-#include <functional>
 #include <memory>
 #include <mutex>
-#include <optional>
 #include <string>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 
 #include "event_bus.hpp"
 #include "job_service.hpp"
+#include "scan_service.hpp"
 #include "schedule_service.hpp"
 #include "recon/recon_pipeline.hpp"
 #include "rig/rig_file.hpp"
@@ -43,11 +39,11 @@ class RigService {
 
   // Queues a scan of a registered plant (its current stage unless given); the operator has put
   // it on the table, so it starts at once when the rig is free.
-  Result<int64_t> StartScan(const std::string& plant_id, const std::string& stage);
-  Result<void> CancelScan(int64_t scan_id);
+  Result<int64_t> StartScan(const std::string& plant_id, const std::string& stage) { return scans_->StartScan(plant_id, stage); }
+  Result<void> CancelScan(int64_t scan_id) { return scans_->CancelScan(scan_id); }
   // The barcode reader (or the API) says this plant is on the table: its oldest waiting
   // scheduled scan starts, or a new scan if none waits. Returns the scan's id.
-  Result<int64_t> PlantPlaced(const std::string& code);
+  Result<int64_t> PlantPlaced(const std::string& code) { return scans_->PlantPlaced(code); }
   // Makes the waiting scans of slots due by now, and marks the missed ones (also run by the
   // schedule thread every schedule_tick_s).
   void CheckSchedules() { schedules_->CheckNow(); }
@@ -63,8 +59,6 @@ class RigService {
 
  private:
   explicit RigService(ServiceOptions options) : options_(std::move(options)) {}
-  void ScanLoop();
-  void RunScan(int64_t scan_id);
 
   ServiceOptions options_;
   std::unique_ptr<store::Database> db_;
@@ -74,16 +68,7 @@ class RigService {
   // cancelling, marking missed), so that two of them never interleave on one scan.
   std::mutex db_mutex_;
   std::unique_ptr<ScheduleService> schedules_;
-
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  std::deque<int64_t> scan_queue_;
-  int64_t current_scan_ = 0;
-  nlohmann::json current_progress_ = nlohmann::json::object();
-  std::atomic<int64_t> cancel_scan_{0};
-  std::atomic<bool> stopping_{false};
-
-  std::thread scan_thread_;
+  std::unique_ptr<ScanService> scans_;
 };
 
 }  // namespace phenorig::daemon
