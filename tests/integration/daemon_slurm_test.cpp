@@ -3,7 +3,8 @@
 // job: one cancelled with scancel is run again, then failed with Slurm's word for it; one past
 // its time limit likewise; the daemon killed with -9 while a job runs re-attaches to it by its
 // Slurm id after a restart and stores its result once; slurmd killed mid-job and started again
-// is survived, and so is the controller stopped and started again. The jobs' COLMAP is a stand-in that waits until the test releases its job, so
+// is survived, and so is the controller stopped and started again; two plants re-run together go
+// as one job array. The jobs' COLMAP is a stand-in that waits until the test releases its job, so
 // each case happens when the test says.
 #include <gtest/gtest.h>
 #include <httplib.h>
@@ -14,6 +15,7 @@
 #include <chrono>
 #include <fstream>
 #include <functional>
+#include <set>
 #include <thread>
 
 #include "daemon_harness.hpp"
@@ -87,6 +89,12 @@ TEST(DaemonSlurm, ClusterJobsAreRetriedReattachedAndStoredOnce) {
   ASSERT_GT(scan, 0);
   const json stored = json::parse(WaitForScan(c, scan, [](const json& s) { return s["state"] == "stored" || s["state"] == "failed"; }, 180));
   ASSERT_EQ(stored["state"], "stored") << stored;
+  // A second plant, scanned while the cluster runs the first's jobs: the two are re-run together
+  // at the end, as one job array.
+  Cli(*d, "plants add soy-8 --stage V5", &rc);
+  ASSERT_EQ(rc, 0);
+  const int64_t second_scan = StartScanOf(c, "soy-8");
+  ASSERT_GT(second_scan, 0);
   json first;
   for (int i = 0; i < 100 && (first = JobOfScan(c, scan)).empty(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   ASSERT_FALSE(first.empty()) << "no job for the stored scan";
@@ -116,6 +124,12 @@ TEST(DaemonSlurm, ClusterJobsAreRetriedReattachedAndStoredOnce) {
   EXPECT_EQ(gave_up.value("state", ""), "failed") << gave_up;
   EXPECT_EQ(gave_up.value("attempts", 0), 2) << gave_up;
   EXPECT_NE(gave_up.value("error", "").find("CANCELLED"), std::string::npos) << "Slurm's reason: " << gave_up;
+
+  // The second plant's scan ends before the daemon is killed (a scan the daemon was taking fails
+  // when it stops: its frames stay, but the turn is not finished).
+  ASSERT_EQ(json::parse(WaitForScan(c, second_scan, [](const json& s) { return s["state"] == "stored" || s["state"] == "failed"; },
+                                    180))["state"],
+            "stored");
 
   // The daemon killed outright while a job runs; the job finishes on the cluster meanwhile.
   const int64_t survived = Reprocess(c, {{"scans", {scan}}});
@@ -165,13 +179,31 @@ TEST(DaemonSlurm, ClusterJobsAreRetriedReattachedAndStoredOnce) {
   EXPECT_EQ(timed_out.value("attempts", 0), 2) << timed_out;
   EXPECT_NE(timed_out.value("error", "").find("TIMEOUT"), std::string::npos) << timed_out;
 
+  // Both plants re-run in one request: one job array, a task for each, both stored.
+  auto both = c2.Post("/api/reprocess", json{{"plants", {"soy-7", "soy-8"}}}.dump(), "application/json");
+  ASSERT_TRUE(both && both->status == 202) << (both ? both->body : "no answer");
+  const json together = json::parse(both->body)["jobs"];
+  ASSERT_EQ(together.size(), 2u) << together;
+  for (const auto& j : together) std::ofstream(dir + "/release-reprocess-" + std::to_string(j["job"].get<int64_t>()));
+  std::set<std::string> arrays;
+  for (const auto& j : together) {
+    const json done = WaitForJob(c2, j["job"].get<int64_t>(), Finished, 240);
+    EXPECT_EQ(done.value("state", ""), "done") << done;
+    const std::string id = done.value("backend_id", "");
+    EXPECT_NE(id.find('_'), std::string::npos) << "a task of an array: " << done;
+    arrays.insert(id.substr(0, id.find('_')));
+  }
+  EXPECT_EQ(arrays.size(), 1u) << "one array for both";
+
   // Every job that finished measured the scan once, beside the others; none that failed did.
   const auto measured = MeasurementsByJob(c2, scan);
-  const std::map<int64_t, int> expected = {{first["id"].get<int64_t>(), 1}, {survived, 1}, {node_lost, 1}, {controller_lost, 1}};
+  std::map<int64_t, int> expected = {{first["id"].get<int64_t>(), 1}, {survived, 1}, {node_lost, 1}, {controller_lost, 1}};
+  for (const auto& j : together)
+    if (j["scan"].get<int64_t>() == scan) expected[j["job"].get<int64_t>()] = 1;
   EXPECT_EQ(measured, expected);
   const json all = json::parse(c2.Get("/api/traits?plant=soy-7&measurements=all")->body);
   const json latest = json::parse(c2.Get("/api/traits?plant=soy-7")->body);
-  EXPECT_EQ(all.size(), 4 * latest.size()) << "four measurements kept, the latest shown by default";
+  EXPECT_EQ(all.size(), 5 * latest.size()) << "five measurements kept, the latest shown by default";
   unsetenv("PHENORIG_COLMAP");
 }
 

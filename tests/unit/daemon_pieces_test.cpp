@@ -7,6 +7,7 @@
 
 #include "daemon/event_bus.hpp"
 #include "daemon/schedule_service.hpp"
+#include "schedule_now.hpp"
 
 namespace phenorig::daemon {
 namespace {
@@ -33,19 +34,7 @@ std::unique_ptr<store::Database> FreshStore(const std::string& name) {
   return db ? std::move(*db) : nullptr;
 }
 
-// A one-off slot of this second: due at the next check.
-sched::Schedule OnceNow(const std::vector<std::string>& plants) {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  localtime_r(&now, &tm);
-  char local[32];
-  std::strftime(local, sizeof local, "%Y-%m-%dT%H:%M:%S", &tm);
-  sched::Schedule s;
-  s.name = "now";
-  s.plants = plants;
-  s.once_local = local;
-  return s;
-}
+using phenorig::testing::OnceNow;
 
 TEST(ScheduleService, ADueSlotMakesAWaitingScanPerPlantWithItsStagesFrames) {
   auto db = FreshStore("due");

@@ -10,13 +10,14 @@
 
 #include "sched/schedule.hpp"
 #include "store/database.hpp"
+#include "schedule_now.hpp"
 
 namespace phenorig::store {
 namespace {
 namespace fs = std::filesystem;
 
 std::string FreshPath(const std::string& name) {
-  const std::string path = testing::TempDir() + "/phenorig_db_" + name + ".sqlite";
+  const std::string path = ::testing::TempDir() + "/phenorig_db_" + name + ".sqlite";
   for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path + suffix);
   return path;
 }
@@ -70,21 +71,21 @@ TEST(Database, PlantsAreFoundByIdOrBarcodeAndNotRegisteredTwice) {
 TEST(Database, CsvImportIsAllOrNothingAndNamesTheBadLine) {
   auto db = Database::Open(FreshPath("csv"));
   ASSERT_TRUE(db);
-  const std::string good = testing::TempDir() + "/plants_good.csv";
+  const std::string good = ::testing::TempDir() + "/plants_good.csv";
   std::ofstream(good) << "id,genotype,treatment,sowing_date,stage\nS1,\"Zhonghuang 13, line 2\",drought,2026-10-01,V1\nS2,Williams 82,control,2026-10-01,V1\n";
   auto n = (*db)->ImportPlantsCsv(good);
   ASSERT_TRUE(n) << n.error().message;
   EXPECT_EQ(*n, 2);
   EXPECT_EQ((*(*db)->FindPlant("S1"))->genotype, "Zhonghuang 13, line 2") << "quoted commas stay in the field";
 
-  const std::string bad_date = testing::TempDir() + "/plants_bad.csv";
+  const std::string bad_date = ::testing::TempDir() + "/plants_bad.csv";
   std::ofstream(bad_date) << "id,sowing_date\nS3,2026-10-01\nS4,01/10/2026\n";
   auto bad = (*db)->ImportPlantsCsv(bad_date);
   ASSERT_FALSE(bad);
   EXPECT_EQ(bad.error().message, bad_date + ":3: sowing_date '01/10/2026' is not YYYY-MM-DD");
   EXPECT_FALSE((*(*db)->FindPlant("S3")).has_value()) << "nothing of a bad file is imported";
 
-  const std::string dup = testing::TempDir() + "/plants_dup.csv";
+  const std::string dup = ::testing::TempDir() + "/plants_dup.csv";
   std::ofstream(dup) << "id\nS5\nS1\n";
   auto d = (*db)->ImportPlantsCsv(dup);
   ASSERT_FALSE(d);
@@ -92,7 +93,7 @@ TEST(Database, CsvImportIsAllOrNothingAndNamesTheBadLine) {
   EXPECT_EQ(d.error().code, ErrorCode::kInvalidArgument) << "the operator's mistake, not the store's";
   EXPECT_FALSE((*(*db)->FindPlant("S5")).has_value()) << "the transaction rolled back";
 
-  const std::string typo = testing::TempDir() + "/plants_typo.csv";
+  const std::string typo = ::testing::TempDir() + "/plants_typo.csv";
   std::ofstream(typo) << "id,genotpye\nS6,x\n";
   auto t = (*db)->ImportPlantsCsv(typo);
   ASSERT_FALSE(t);
@@ -274,14 +275,8 @@ TEST(Database, AOneOffSlotOfTheSecondTheScheduleIsMadeInStillComes) {
   auto db = Database::Open(FreshPath("once_now"));
   ASSERT_TRUE(db);
   ASSERT_TRUE((*db)->AddPlant({"N1", "", "", "", "", "", "V1", ""}));
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  localtime_r(&now, &tm);
-  char local[32];
-  std::strftime(local, sizeof local, "%Y-%m-%dT%H:%M:%S", &tm);
-  sched::Schedule s;
-  s.plants = {"N1"};
-  s.once_local = local;
+  const sched::Schedule s = phenorig::testing::OnceNow({"N1"}, "");
+  const std::string& local = s.once_local;
   ASSERT_TRUE((*db)->AddSchedule(s));
   auto stored = (*db)->ListSchedules();
   ASSERT_TRUE(stored && stored->size() == 1u);
@@ -295,7 +290,7 @@ TEST(Database, AOneOffSlotOfTheSecondTheScheduleIsMadeInStillComes) {
 TEST(Database, ASchedulesGroupsResolveToTheirMembersWhenTheSlotComes) {
   auto db = Database::Open(FreshPath("groups"));
   ASSERT_TRUE(db);
-  const std::string csv = testing::TempDir() + "/plants_groups.csv";
+  const std::string csv = ::testing::TempDir() + "/plants_groups.csv";
   std::ofstream(csv) << "id,group\nG1,drought\nG2,drought\nC1,control\n";
   ASSERT_TRUE((*db)->ImportPlantsCsv(csv));
   sched::Schedule s;
