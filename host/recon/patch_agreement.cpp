@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "silhouette.hpp"
+#include "util/parallel.hpp"
 
 namespace phenorig::recon {
 namespace {
@@ -43,6 +44,17 @@ cv::Mat HighPassedGrey(const CarveView& view, double sigma_px) {
   g.convertTo(g, CV_16S);
   cv::GaussianBlur(g, smooth, cv::Size(0, 0), sigma_px);
   cv::Mat(g - smooth + 128).convertTo(out, CV_8U);
+  return out;
+}
+
+PreparedViews PrepareViews(const std::vector<CarveView>& views, double high_pass_sigma_px) {
+  PreparedViews out{std::vector<cv::Mat>(views.size()), std::vector<ViewGeometry>(views.size())};
+  ParallelDynamic(views.size(), 1, [&](size_t b, size_t e) {
+    for (size_t v = b; v < e; ++v) {
+      out.grey[v] = HighPassedGrey(views[v], high_pass_sigma_px);
+      out.geometry[v] = ViewGeometry::Of(views[v]);
+    }
+  });
   return out;
 }
 

@@ -27,6 +27,13 @@ struct ViewGeometry {
 // The view's grey image less its Gaussian blur of sigma_px, offset to 128 (CV_8U).
 cv::Mat HighPassedGrey(const CarveView& view, double sigma_px);
 
+// The views made ready for comparing patches, in parallel: each one's HighPassedGrey and geometry.
+struct PreparedViews {
+  std::vector<cv::Mat> grey;
+  std::vector<ViewGeometry> geometry;
+};
+PreparedViews PrepareViews(const std::vector<CarveView>& views, double high_pass_sigma_px);
+
 // For each view, the two views nearest `angle_deg` round the table axis from it, one either side
 // (none on a side with no view between half and twice that angle).
 std::vector<std::vector<size_t>> Partners(const std::vector<ViewGeometry>& geometry, double angle_deg);

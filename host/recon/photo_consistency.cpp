@@ -99,15 +99,9 @@ void RefineByPhotoConsistency(const std::vector<CarveView>& views, const PhotoCo
     if (stats != nullptr) *stats = s;
     return;
   }
-  std::vector<cv::Mat> grey(n_views);
-  std::vector<ViewGeometry> geometry(n_views);
-  ParallelDynamic(n_views, 1, [&](size_t b, size_t e) {
-    for (size_t v = b; v < e; ++v) {
-      grey[v] = HighPassedGrey(views[v], o.high_pass_sigma_px);
-      geometry[v] = ViewGeometry::Of(views[v]);
-    }
-  });
-  const PatchViews pv{views, grey, geometry, o.texture_min_grey};
+  const PreparedViews prepared = PrepareViews(views, o.high_pass_sigma_px);
+  const std::vector<ViewGeometry>& geometry = prepared.geometry;
+  const PatchViews pv{views, prepared.grey, geometry, o.texture_min_grey};
   const std::vector<std::vector<size_t>> partners = Partners(geometry, o.partner_angle_deg);
   const double size = voxels.size;
   // The hull's components before carving, to tell the crumbs carving leaves from small parts.

@@ -147,12 +147,10 @@ void RefineSurface(const std::vector<CarveView>& views, const CarveOptions& carv
   // Which views see each point (their depth buffers of the voxel centres), and how squarely.
   const size_t n_views = views.size();
   std::vector<std::vector<float>> facing(n_views, std::vector<float>(n, 0.f));  // |cos| where seen, else 0
-  std::vector<cv::Mat> grey(n_views);
-  std::vector<ViewGeometry> geometry(n_views);
+  const PreparedViews prepared = PrepareViews(views, o.high_pass_sigma_px);
+  const std::vector<ViewGeometry>& geometry = prepared.geometry;
   ParallelDynamic(n_views, 1, [&](size_t b, size_t e) {
     for (size_t v = b; v < e; ++v) {
-      grey[v] = HighPassedGrey(views[v], o.high_pass_sigma_px);
-      geometry[v] = ViewGeometry::Of(views[v]);
       std::vector<Projected> proj;
       const cv::Mat zbuf = DepthBuffer(views[v], centres, voxel_m, &proj);
       for (size_t i = 0; i < n; ++i) {
@@ -163,7 +161,7 @@ void RefineSurface(const std::vector<CarveView>& views, const CarveOptions& carv
     }
   });
   const std::vector<std::vector<size_t>> partners = Partners(geometry, o.partner_angle_deg);
-  const PatchViews pv{views, grey, geometry, o.texture_min_grey};
+  const PatchViews pv{views, prepared.grey, geometry, o.texture_min_grey};
 
   // 1. The silhouettes at sub-voxel steps: each centre moved in along its voxel normal until the
   // views hold it as carving does (fewer than min_empty_views see nothing there). Never out:

@@ -8,6 +8,7 @@
 #include "recon/silhouette.hpp"
 #include "recon/space_carving.hpp"
 #include "rig-sim/render/scene_renderer.hpp"
+#include "ring_of_views.hpp"
 
 namespace phenorig {
 namespace {
@@ -32,20 +33,7 @@ rig::CameraRig Rig(int width, int height, double distance_m = 1.4) {
   return c;
 }
 
-// The rig's 36 frames, 10 degrees apart (each seeded by its number), as carving takes them.
-std::vector<recon::CarveView> RingOfViews(const rigsim::SceneRenderer& renderer, const rig::CameraRig& rig) {
-  std::vector<recon::CarveView> views;
-  for (int k = 0; k < 36; ++k) {
-    const rigsim::RenderedFrame f = renderer.Render(rig, k * 10.0, static_cast<uint32_t>(k));
-    recon::CarveView v;
-    v.camera = rig.intrinsics;
-    v.table_to_camera = rig.TableToCamera(k * 10.0);
-    v.rgb = cv::Mat(f.height, f.width, CV_8UC3, const_cast<uint8_t*>(f.rgb.data())).clone();
-    v.classes = recon::ClassifyPixels(v.rgb, {});
-    views.push_back(v);
-  }
-  return views;
-}
+using phenorig::testing::RingOfViews;
 
 TEST(SceneRenderer, ThePlantsPixelsAreTheMeshProjectedThroughTheRigCamera) {
   const synth::Plant scene = BallScene();

@@ -13,6 +13,7 @@
 #include "recon/space_carving.hpp"
 #include "recon/surface_refine.hpp"
 #include "rig-sim/render/scene_renderer.hpp"
+#include "ring_of_views.hpp"
 
 namespace phenorig {
 namespace {
@@ -40,17 +41,7 @@ std::vector<recon::CarveView> Views(const synth::Plant& scene) {
   rig::CameraRig rig;
   rig.intrinsics = rig::Pinhole{1280, 1024, 1500, 1500, 639.5, 511.5};
   rig.world_to_camera = rig::LookAtAxis(1.4, 30, 0.12);
-  std::vector<recon::CarveView> views;
-  for (int k = 0; k < 36; ++k) {
-    const rigsim::RenderedFrame f = renderer.Render(rig, k * 10.0, static_cast<uint32_t>(k));
-    recon::CarveView v;
-    v.camera = rig.intrinsics;
-    v.table_to_camera = rig.TableToCamera(k * 10.0);
-    v.rgb = cv::Mat(f.height, f.width, CV_8UC3, const_cast<uint8_t*>(f.rgb.data())).clone();
-    v.classes = recon::ClassifyPixels(v.rgb, {});
-    views.push_back(v);
-  }
-  return views;
+  return phenorig::testing::RingOfViews(renderer, rig);
 }
 
 TEST(SurfaceRefinement, PointsMoveOntoTheLeafAndStemWithTheirNormalsAndMorePointsWhereThePixelsAreFiner) {
