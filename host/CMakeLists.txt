@@ -17,7 +17,9 @@ add_library(phenorig_traits STATIC traits/cloud.cpp traits/io/cloud_io.cpp trait
   traits/filter/voxel_grid.cpp traits/filter/kdtree.cpp traits/filter/morton.cpp traits/filter/outliers.cpp
   traits/segment/clustering.cpp traits/filter/colour.cpp traits/filter/transform.cpp traits/filter/level.cpp
   traits/filter/reference_scale.cpp traits/filter/crop.cpp traits/measure/platform_traits.cpp
-  traits/stats/validation.cpp traits/measure/presets.cpp)
+  traits/stats/validation.cpp traits/measure/presets.cpp
+  traits/organs/plant_graph.cpp traits/organs/level_set_tree.cpp traits/organs/organ_segmentation.cpp
+  traits/organs/leaf_geometry.cpp traits/organs/organ_traits.cpp traits/organs/organ_evaluation.cpp)
 target_include_directories(phenorig_traits PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PCL_INCLUDE_DIRS})
 find_package(Threads REQUIRED)
 target_link_libraries(phenorig_traits PUBLIC phenorig_util Eigen3::Eigen Threads::Threads
@@ -65,7 +67,7 @@ add_library(phenorig_allocator OBJECT util/jemalloc_config.cpp)
 target_link_libraries(phenorig_allocator PUBLIC PkgConfig::JEMALLOC)
 
 add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp app/traits_command.cpp app/cloud_commands.cpp
-  app/client_commands.cpp app/job_command.cpp)
+  app/client_commands.cpp app/job_command.cpp app/organs_command.cpp app/organs_report.cpp)
 target_link_libraries(phenorig PRIVATE phenorig_allocator phenorig_rig phenorig_plc phenorig_traits phenorig_jobs PkgConfig::HTTPLIB CLI11::CLI11
   nlohmann_json::nlohmann_json)
 add_executable(phenorig-imaging app/phenorig_imaging_main.cpp app/camera_command.cpp app/acquire_command.cpp

@@ -8,6 +8,7 @@
 
 #include <fstream>
 
+#include "apply_settings.hpp"
 #include "traits/io/cloud_io.hpp"
 #include "traits/measure/canopy_parameters.hpp"
 #include "traits/measure/platform_traits.hpp"
@@ -43,29 +44,6 @@ int Emit(const TraitsArgs& a, const std::string& text) {
   }
   if (auto ok = WriteFileAtomically(a.out, text); !ok) return Fail(ok.error().message);
   return 0;
-}
-
-// Applies each --set name=value through options.Set; false (after one message) on a bad one.
-template <class Options>
-bool ApplySettings(const char* command, const std::vector<std::string>& settings, Options& options) {
-  for (const std::string& s : settings) {
-    const auto eq = s.find('=');
-    double value = 0;
-    try {
-      if (eq == std::string::npos) throw std::invalid_argument(s);
-      size_t used = 0;
-      value = std::stod(s.substr(eq + 1), &used);
-      if (used != s.size() - eq - 1) throw std::invalid_argument(s);
-    } catch (const std::exception&) {
-      std::cerr << "phenorig " << command << ": --set '" << s << "': expected name=number, e.g. voxel_size_m=0.01\n";
-      return false;
-    }
-    if (auto ok = options.Set(s.substr(0, eq), value); !ok) {
-      std::cerr << "phenorig " << command << ": --set: " << ok.error().message << "\n";
-      return false;
-    }
-  }
-  return true;
 }
 
 Result<traits::Cloud> Load(const char* command, const TraitsArgs& a, traits::ReadReport& report) {

@@ -2,7 +2,9 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <cmath>
 #include <limits>
+#include <map>
 
 #include "traits/measure/cgal_geometry.hpp"
 
@@ -58,12 +60,30 @@ nlohmann::ordered_json GroundTruth(const Plant& p) {
   j["tiller_count"] = p.tiller_count;
   double leaf_area = 0;
   nlohmann::ordered_json leaves = nlohmann::ordered_json::array();
+  std::map<int, double> longest_by_rank;  // main stem
+  double pulled = 0, lowest_insertion = std::numeric_limits<double>::infinity();
   for (const LeafTruth& l : p.leaves) {
     leaf_area += l.area_m2;
-    leaves.push_back({{"instance", l.instance}, {"tiller", l.tiller}, {"leaf_length_m", l.length_m},
-                      {"leaf_width_m", l.width_m}, {"leaf_area_m2", l.area_m2}, {"leaf_angle_deg", l.angle_deg},
-                      {"base_m", {l.base.x(), l.base.y(), l.base.z()}}, {"tip_m", {l.tip.x(), l.tip.y(), l.tip.z()}}});
+    const double azimuth = std::fmod(std::atan2(l.tip.y() - l.base.y(), l.tip.x() - l.base.x()) * 180 / M_PI + 360, 360);
+    leaves.push_back({{"instance", l.instance}, {"tiller", l.tiller}, {"rank", l.rank}, {"length_m", l.length_m},
+                      {"width_m", l.width_m}, {"area_m2", l.area_m2}, {"mesh_area_m2", l.area_m2}, {"angle_deg", l.angle_deg},
+                      {"azimuth_deg", azimuth}, {"insertion_height_m", l.insertion_height_m},
+                      {"base", {l.base.x(), l.base.y(), l.base.z()}}, {"tip", {l.tip.x(), l.tip.y(), l.tip.z()}}});
+    pulled = std::max(pulled, l.insertion_height_m + l.length_m);
+    if (l.tiller == 0) {
+      longest_by_rank[l.rank] = std::max(longest_by_rank[l.rank], l.length_m);
+      lowest_insertion = std::min(lowest_insertion, l.insertion_height_m);
+    }
   }
+  // Haun (1973) over the main stem's ranks, as phenorig organs computes it.
+  double haun = std::numeric_limits<double>::quiet_NaN();
+  if (longest_by_rank.size() >= 2) {
+    const double last = std::prev(longest_by_rank.end())->second, before = std::prev(longest_by_rank.end(), 2)->second;
+    haun = static_cast<double>(longest_by_rank.size()) - 1 + std::min(1.0, last / before);
+  }
+  j["haun_stage"] = haun;
+  j["plant_height_pulled_m"] = std::max(pulled, z_max - z_min);
+  j["cotyledon_node_height_m"] = std::isfinite(lowest_insertion) ? lowest_insertion : std::numeric_limits<double>::quiet_NaN();
   j["leaf_area_total_m2"] = leaf_area;
   j["leaves"] = leaves;
   if (p.spec.reference)

@@ -19,13 +19,16 @@ struct Builder {
     const int g = 120 + static_cast<int>(Jitter(25)), r = 50 + static_cast<int>(Jitter(15));
     return {static_cast<uint8_t>(r), static_cast<uint8_t>(g), static_cast<uint8_t>(40 + Jitter(10))};
   }
-  void AddLeaf(LeafSpec s, int tiller) {
+  // rank: the leaf's node on its stem, 1 the lowest; insertion: where it (or its petiole) leaves the stem.
+  void AddLeaf(LeafSpec s, int tiller, int rank, const Eigen::Vector3d& insertion) {
     s.instance = next_leaf++;
     s.rgb = Green();
     Leaf leaf = MakeLeaf(s);
     LeafTruth t;
     t.instance = s.instance;
     t.tiller = tiller;
+    t.rank = rank;
+    t.insertion_height_m = insertion.z();
     for (size_t i = 1; i < leaf.midrib.size(); ++i) t.length_m += (leaf.midrib[i] - leaf.midrib[i - 1]).norm();
     t.width_m = 2 * leaf.half_width_max_m;
     for (size_t f = 0; f < leaf.mesh.faces.size(); ++f) t.area_m2 += leaf.mesh.FaceArea(f);
@@ -97,7 +100,7 @@ void Soybean(Builder& b, int n_nodes) {
     s.droop_rad = 0.5;
     s.length_m = 0.035;
     s.width_m = 0.025;
-    b.AddLeaf(s, 0);
+    b.AddLeaf(s, 0, 1, s.base);
   }
   // Alternate trifoliates: a petiole rising at about 45 degrees, three leaflets at its tip.
   for (int k = 1; k <= n_nodes; ++k) {
@@ -117,7 +120,7 @@ void Soybean(Builder& b, int n_nodes) {
       s.twist_rad = b.Jitter(0.2);
       s.length_m = leaflet * (offset == 0.0 ? 1.0 : 0.85);
       s.width_m = 0.6 * s.length_m;
-      b.AddLeaf(s, 0);
+      b.AddLeaf(s, 0, k + 1, start);
     }
   }
 }
@@ -133,7 +136,7 @@ void Cotton(Builder& b, int n_leaves) {
     s.droop_rad = 0.3;
     s.length_m = 0.03;
     s.width_m = 0.035;
-    b.AddLeaf(s, 0);
+    b.AddLeaf(s, 0, 1, s.base);
   }
   for (int k = 1; k <= n_leaves; ++k) {  // true leaves on a 3/8 spiral (135 degrees apart)
     const double z = 0.05 + 0.04 * k, azimuth = k * 3 * M_PI / 4 + b.Jitter(0.2);
@@ -148,7 +151,7 @@ void Cotton(Builder& b, int n_leaves) {
     s.droop_rad = 0.5;
     s.length_m = std::min(0.12, 0.05 + 0.008 * k);
     s.width_m = s.length_m;
-    b.AddLeaf(s, 0);
+    b.AddLeaf(s, 0, k + 1, start);
   }
 }
 
@@ -171,7 +174,7 @@ void Wheat(Builder& b, int n_leaves) {
       s.length_m = std::min(0.25, 0.08 + 0.02 * k);
       s.width_m = 0.008 + 0.001 * k;
       s.shape = 0;
-      b.AddLeaf(s, t);
+      b.AddLeaf(s, t, k, s.base);
     }
   }
 }
@@ -191,7 +194,7 @@ void Brassica(Builder& b, int rosette_leaves, int flowering) {
     s.twist_rad = b.Jitter(0.15);
     s.length_m = std::max(0.035, 0.11 - 0.006 * k) + b.Jitter(0.005);
     s.width_m = 0.45 * s.length_m;
-    b.AddLeaf(s, 0);
+    b.AddLeaf(s, 0, k + 1, s.base);
   }
   if (flowering == 0) return;
   const std::array<uint8_t, 3> stem_rgb = {126, 138, 120}, pod_rgb = {160, 165, 118};

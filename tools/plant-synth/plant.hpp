@@ -25,6 +25,8 @@ struct PlantSpec {
 struct LeafTruth {
   int instance = 0;
   int tiller = 0;            // 0 main stem
+  int rank = 0;              // its node on its stem, 1 the lowest; leaves of one node share it
+  double insertion_height_m = 0;  // where it (or its petiole) leaves its stem
   double length_m = 0;       // midrib arc length
   double width_m = 0;        // widest extent across the midrib
   double area_m2 = 0;        // one side of the blade

@@ -5,7 +5,8 @@
 
 namespace phenorig::traits {
 
-std::vector<Eigen::Vector3d> VoxelCentroids(const std::vector<Eigen::Vector3f>& points, double size) {
+std::vector<Eigen::Vector3d> VoxelCentroids(const std::vector<Eigen::Vector3f>& points, double size,
+                                            std::vector<uint32_t>* cell_of_point) {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   for (const auto& p : points) lo = lo.cwiseMin(p.cast<double>());
   struct Sum {
@@ -15,10 +16,12 @@ std::vector<Eigen::Vector3d> VoxelCentroids(const std::vector<Eigen::Vector3f>& 
   std::unordered_map<uint64_t, size_t> index;
   std::vector<Sum> sums;
   index.reserve(points.size() / 4 + 16);
+  if (cell_of_point) cell_of_point->clear(), cell_of_point->reserve(points.size());
   for (const auto& p : points) {
     const Eigen::Vector3d q = p.cast<double>();
     const auto [it, inserted] = index.try_emplace(CellKey(CellOf(q, lo, size)), sums.size());
     if (inserted) sums.emplace_back();
+    if (cell_of_point) cell_of_point->push_back(static_cast<uint32_t>(it->second));
     sums[it->second].total += q;
     ++sums[it->second].count;
   }

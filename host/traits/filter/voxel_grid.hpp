@@ -17,8 +17,10 @@ inline uint64_t CellKey(const Eigen::Vector3i& c) {
          ((static_cast<uint64_t>(c.z()) & 0x1FFFFF) << 42);
 }
 
-// The centroid of the points in each occupied cell of edge `size`, anchored at the lowest corner.
-std::vector<Eigen::Vector3d> VoxelCentroids(const std::vector<Eigen::Vector3f>& points, double size);
+// The centroid of the points in each occupied cell of edge `size`, anchored at the lowest corner;
+// with cell_of_point, also which centroid each point went into.
+std::vector<Eigen::Vector3d> VoxelCentroids(const std::vector<Eigen::Vector3f>& points, double size,
+                                            std::vector<uint32_t>* cell_of_point = nullptr);
 // The same for 2D points.
 std::vector<Eigen::Vector2d> PixelCentroids(const std::vector<Eigen::Vector2d>& points, double size);
 

@@ -127,17 +127,19 @@ Result<void> WriteCloud(const std::string& path, const Cloud& cloud) {
   return ext == ".csv" || ext == ".xyz" || ext == ".txt" ? WriteCsv(path, cloud) : WritePly(path, cloud);
 }
 
-Result<void> WritePly(const std::string& path, const Cloud& cloud) {
+Result<void> WritePly(const std::string& path, const Cloud& cloud, const PlyExtras& extras) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) return Fail(ErrorCode::kIo, path + ": cannot write (" + std::strerror(errno) + ")");
     out << "ply\nformat binary_little_endian 1.0\ncomment written by phenorig\n";
+    for (const std::string& c : extras.comments) out << "comment " << c << "\n";
     out << "element vertex " << cloud.size() << "\n";
     out << "property float x\nproperty float y\nproperty float z\n";
     if (cloud.has_normals()) out << "property float nx\nproperty float ny\nproperty float nz\n";
     if (cloud.has_rgb()) out << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
-    for (const auto& [name, values] : cloud.scalars) out << "property float " << name << "\n";
+    for (const auto& [name, values] : cloud.scalars)
+      out << "property " << (extras.integer_fields.count(name) ? "int " : "float ") << name << "\n";
     out << "end_header\n";
     // Records are little-endian: this host is (x86-64 and the usual ARM boards). Packed a block
     // of records at a time into one reused buffer: a write per point costs more than the data,
@@ -145,7 +147,8 @@ Result<void> WritePly(const std::string& path, const Cloud& cloud) {
     const size_t stride = 12 + (cloud.has_normals() ? 12 : 0) + (cloud.has_rgb() ? 3 : 0) + 4 * cloud.scalars.size();
     const size_t block = std::max<size_t>(1, (1u << 20) / stride);
     std::vector<const std::vector<float>*> scalars;
-    for (const auto& [name, values] : cloud.scalars) scalars.push_back(&values);
+    std::vector<bool> integer;
+    for (const auto& [name, values] : cloud.scalars) scalars.push_back(&values), integer.push_back(extras.integer_fields.count(name) > 0);
     std::vector<char> buffer(stride * block);
     for (size_t begin = 0; begin < cloud.size() && out; begin += block) {
       const size_t end = std::min(cloud.size(), begin + block);
@@ -154,7 +157,11 @@ Result<void> WritePly(const std::string& path, const Cloud& cloud) {
         std::memcpy(w, cloud.xyz[i].data(), 12), w += 12;
         if (cloud.has_normals()) std::memcpy(w, cloud.normals[i].data(), 12), w += 12;
         if (cloud.has_rgb()) std::memcpy(w, cloud.rgb[i].data(), 3), w += 3;
-        for (const std::vector<float>* values : scalars) std::memcpy(w, &(*values)[i], 4), w += 4;
+        for (size_t f = 0; f < scalars.size(); ++f) {
+          const float v = (*scalars[f])[i];
+          const int32_t whole = static_cast<int32_t>(std::lround(v));
+          std::memcpy(w, integer[f] ? static_cast<const void*>(&whole) : static_cast<const void*>(&v), 4), w += 4;
+        }
       }
       out.write(buffer.data(), static_cast<std::streamsize>(w - buffer.data()));
     }

@@ -7,6 +7,7 @@
 // names (CloudCompare and Open3D open it), written atomically. Text clouds (.xyz, .csv, .txt)
 // are read by text_cloud.hpp.
 #pragma once
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -39,8 +40,14 @@ Result<Cloud> ReadCloud(const std::string& path, const ReadOptions& options = {}
 // The same for a file's bytes already in memory; the format is taken from `name`'s extension.
 Result<Cloud> ParseCloud(const std::string& name, std::string_view bytes, const ReadOptions& options = {},
                          ReadReport* report = nullptr);
-// Binary little-endian PLY: x y z (float), nx ny nz, red green blue, then each scalar as float.
-Result<void> WritePly(const std::string& path, const Cloud& cloud);
+// What else a PLY carries: scalars written as 32-bit integers (labels), and header comments.
+struct PlyExtras {
+  std::set<std::string> integer_fields;
+  std::vector<std::string> comments;
+};
+// Binary little-endian PLY: x y z (float), nx ny nz, red green blue, then each scalar as float
+// (or int, for the extras' integer fields).
+Result<void> WritePly(const std::string& path, const Cloud& cloud, const PlyExtras& extras = {});
 // CSV with a header line: x,y,z[,nx,ny,nz][,r,g,b][,scalar...]; readable back by ReadCloud.
 Result<void> WriteCsv(const std::string& path, const Cloud& cloud);
 // By extension: .csv, .xyz or .txt as CSV, anything else as binary PLY.

@@ -26,6 +26,8 @@ Result<Agreement> Compare(const std::vector<double>& m, const std::vector<double
   a.rmse = std::sqrt(ss_res / n);
   a.mae = abs_err / n;
   a.pearson = var_m > 0 && var_r > 0 ? cov / std::sqrt(var_m * var_r) : 0;
+  a.bias = mean_m - mean_r;
+  a.rrmse = mean_r != 0 ? a.rmse / std::abs(mean_r) : 0;
   return a;
 }
 

@@ -14,6 +14,8 @@ struct Agreement {
   double rmse = 0;
   double mae = 0;
   double pearson = 0;
+  double bias = 0;   // mean of measured - reference
+  double rrmse = 0;  // rmse / |mean reference|; 0 when that mean is 0
 };
 
 Result<Agreement> Compare(const std::vector<double>& measured, const std::vector<double>& reference);

@@ -1,0 +1,223 @@
+// Organ segmentation and leaf traits: analytic plants with known answers, plant-synth's species
+// against their ground truth, the evaluation's scores on known mistakes, and bad input.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <map>
+#include <random>
+
+#include "plant-synth/ground_truth.hpp"
+#include "plant-synth/plant.hpp"
+#include "plant-synth/sample.hpp"
+#include "traits/organs/organ_evaluation.hpp"
+#include "traits/organs/organ_segmentation.hpp"
+#include "traits/organs/organ_traits.hpp"
+
+namespace phenorig::traits {
+namespace {
+
+// Points on a vertical cylinder's side, radius r, from z0 to z1, about 1 mm apart.
+void AddStem(Cloud& c, double r, double z0, double z1) {
+  const int around = std::max(6, static_cast<int>(2 * M_PI * r / 0.001));
+  for (double z = z0; z <= z1; z += 0.001)
+    for (int k = 0; k < around; ++k) {
+      const double a = 2 * M_PI * k / around;
+      c.xyz.emplace_back(r * std::cos(a), r * std::sin(a), z);
+    }
+}
+
+// A flat elliptical blade (pointed at base and tip, as leaves are), length L along azimuth az
+// rising at elev, width W, from base, on a 0.5 mm grid.
+void AddBlade(Cloud& c, const Eigen::Vector3d& base, double az, double elev, double length, double width) {
+  const Eigen::Vector3d along(std::cos(az) * std::cos(elev), std::sin(az) * std::cos(elev), std::sin(elev));
+  const Eigen::Vector3d across(-std::sin(az), std::cos(az), 0);
+  for (double s = 0; s <= length + 1e-9; s += 0.0005) {
+    const double u = 2 * s / length - 1, half = width / 2 * std::sqrt(std::max(0.0, 1 - u * u));
+    for (double t = -half; t <= half + 1e-9; t += 0.0005) c.xyz.push_back((base + s * along + t * across).cast<float>());
+  }
+}
+
+TEST(Organs, StemWithFourBladesHasTheirLengthsWidthsAndAngles) {
+  // A 3 mm stem 20 cm tall with four flat elliptical blades leaving it at 4, 8, 12 and 16 cm,
+  // alternately, rising at 30 degrees. The midrib is the blade's centre line, so the length is
+  // exact but for the tip's last half cell (2 mm nodes) and the stem's radius: 2 mm. The width:
+  // the widest tenth of an ellipse is within 1.2 % of its widest, and the 90th percentile over 0.9
+  // falls within a 0.5 mm column: 1 mm. The unrolled mesh is an ellipse's area, pi/4 L W, less
+  // the alpha shape's loss along its edge: 5 %.
+  Cloud c;
+  AddStem(c, 0.0015, 0, 0.20);
+  const double lengths[] = {0.06, 0.08, 0.10, 0.07}, widths[] = {0.02, 0.03, 0.025, 0.015};
+  for (int k = 0; k < 4; ++k)
+    AddBlade(c, {0.0015 * std::cos(k * M_PI), 0, 0.04 * (k + 1)}, k * M_PI, M_PI / 6, lengths[k], widths[k]);
+  auto seg = SegmentOrgans(c);
+  ASSERT_TRUE(seg) << seg.error().message;
+  const OrganTraits t = MeasureOrganTraits(c, *seg);
+  ASSERT_EQ(t.plant.leaf_count, 4);
+  EXPECT_EQ(t.plant.tiller_count, 1);
+  EXPECT_NEAR(t.plant.stem_height_m, 0.20, 0.003);
+  for (const LeafTraits& l : t.leaves) {
+    const int k = static_cast<int>(std::lround(l.insertion_height_m / 0.04)) - 1;
+    ASSERT_GE(k, 0);
+    ASSERT_LT(k, 4);
+    EXPECT_EQ(l.rank, k + 1);
+    EXPECT_NEAR(l.geometry.length_m, lengths[k], 0.002) << "blade " << k;
+    EXPECT_NEAR(l.geometry.width_m, widths[k], 0.001) << "blade " << k;
+    // The base is put on the stem's axis, up to a stem radius and half a cell off the blade's
+    // own line: 3 degrees, the goal for real leaves.
+    EXPECT_NEAR(l.geometry.angle_deg, 30, 3) << "blade " << k;
+    EXPECT_NEAR(l.geometry.mesh_area_m2, M_PI / 4 * lengths[k] * widths[k], M_PI / 4 * lengths[k] * widths[k] * 0.05) << "blade " << k;
+    EXPECT_NEAR(l.insertion_height_m, 0.04 * (k + 1), 0.004) << "blade " << k;
+  }
+  // Haun: four ranks, the last 0.07 of the one before's 0.10.
+  EXPECT_NEAR(t.plant.haun_stage, 3 + 0.07 / 0.10, 0.05);
+}
+
+// A plant-synth plant sampled evenly, segmented, and scored against its own labels.
+struct Scored {
+  OrganEvaluation evaluation;
+  OrganTraits traits;
+  std::vector<synth::LeafTruth> truth;
+  nlohmann::ordered_json ground;
+};
+
+Scored SegmentSynthetic(const char* species, const char* stage, double density, uint64_t sample_seed) {
+  synth::PlantSpec spec;
+  spec.species = species;
+  spec.stage = stage;
+  spec.seed = 3;
+  auto plant = synth::GeneratePlant(spec);
+  EXPECT_TRUE(plant);
+  synth::SampleOptions sample;
+  sample.density_per_m2 = density;
+  sample.seed = sample_seed;
+  const Cloud cloud = synth::SampleMesh(plant->plant, sample);
+  OrganOptions options;
+  if (std::string(species) == "wheat") options.petiole_min_length_m = 5;
+  auto seg = SegmentOrgans(cloud, options);
+  EXPECT_TRUE(seg);
+  Scored s;
+  s.traits = MeasureOrganTraits(cloud, *seg);
+  LabelledPoints predicted{cloud.xyz, seg->organ_of_point, seg->instance_of_point};
+  LabelledPoints truth{cloud.xyz, {}, {}};
+  for (float v : cloud.scalars.at("organ")) truth.organ.push_back(static_cast<int>(v));
+  for (float v : cloud.scalars.at("instance")) truth.instance.push_back(static_cast<int>(v));
+  s.evaluation = EvaluateOrgans(predicted, truth);
+  s.truth = plant->leaves;
+  s.ground = synth::GroundTruth(*plant);
+  return s;
+}
+
+struct Case {
+  const char* species;
+  const char* stage;
+};
+class SyntheticOrgans : public ::testing::TestWithParam<Case> {};
+
+// Plants with simple leaves (cotton's, wheat's), each sampled six ways: the leaves are found as
+// instances. The floors are today's method's, measured on these plants (mean F 0.88-1.0, mean
+// leaf IoU 0.84-0.98), held so that it does not get worse; they are not yet the goals (F 0.95 on
+// every plant). Compound leaves (soybean's trifoliates) are not yet split into their leaflets
+// (F 0.25) and are left out until they are.
+TEST_P(SyntheticOrgans, LeavesAreFoundAsInstances) {
+  double f = 0, iou = 0;
+  const int samplings = 6;
+  for (uint64_t seed = 1; seed <= samplings; ++seed) {
+    const Scored s = SegmentSynthetic(GetParam().species, GetParam().stage, 500000, seed);
+    f += s.evaluation.instances.f_score / samplings;
+    iou += s.evaluation.semantic_iou.at("leaf") / samplings;
+    EXPECT_NEAR(s.traits.plant.leaf_count, static_cast<double>(s.truth.size()), 2) << "sampling " << seed;
+  }
+  EXPECT_GE(f, 0.85);
+  EXPECT_GE(iou, 0.80);
+}
+
+INSTANTIATE_TEST_SUITE_P(Species, SyntheticOrgans,
+                         ::testing::Values(Case{"cotton", "V3"}, Case{"cotton", "V6"}, Case{"wheat", "V3"}, Case{"wheat", "V5"}),
+                         [](const auto& info) { return std::string(info.param.species) + "_" + info.param.stage; });
+
+// Three organs of 100 points each, 1 cm apart on a line: a stem and two leaves.
+LabelledPoints ThreeOrgans() {
+  LabelledPoints l;
+  for (int organ = 0; organ < 3; ++organ)
+    for (int i = 0; i < 100; ++i) {
+      l.xyz.emplace_back(0.01f * organ, 0.0001f * i, 0.0f);
+      l.organ.push_back(organ == 0 ? static_cast<int>(OrganClass::kStem) : static_cast<int>(OrganClass::kLeaf));
+      l.instance.push_back(organ == 0 ? 0 : organ - 1);
+    }
+  return l;
+}
+
+TEST(OrganEvaluation, RenumberedInstancesScorePerfectly) {
+  const LabelledPoints truth = ThreeOrgans();
+  LabelledPoints predicted = truth;
+  for (int& i : predicted.instance) i += 7;
+  const OrganEvaluation e = EvaluateOrgans(predicted, truth);
+  EXPECT_EQ(e.instances.truth, 2);
+  EXPECT_EQ(e.instances.matched, 2);
+  EXPECT_DOUBLE_EQ(e.instances.f_score, 1.0);
+  EXPECT_DOUBLE_EQ(e.instances.mean_iou, 1.0);
+  EXPECT_DOUBLE_EQ(e.semantic_iou.at("leaf"), 1.0);
+  EXPECT_DOUBLE_EQ(e.semantic_iou.at("stem"), 1.0);
+}
+
+TEST(OrganEvaluation, TwoLeavesMergedMatchOneAtHalfIou) {
+  // The merged prediction overlaps each true leaf by 100 of 200 points: IoU 0.5, which matches
+  // one of them; half the stem called a leaf of its own matches none. Precision 1/2, recall 1/2,
+  // F = 1/2. Stem IoU 50/100, leaf IoU 200/250.
+  const LabelledPoints truth = ThreeOrgans();
+  LabelledPoints predicted = truth;
+  for (size_t i = 100; i < 300; ++i) predicted.instance[i] = 5;
+  for (size_t i = 50; i < 100; ++i) predicted.organ[i] = static_cast<int>(OrganClass::kLeaf), predicted.instance[i] = 9;
+  const OrganEvaluation e = EvaluateOrgans(predicted, truth);
+  EXPECT_EQ(e.instances.predicted, 2);
+  EXPECT_EQ(e.instances.matched, 1);
+  EXPECT_NEAR(e.instances.f_score, 0.5, 1e-12);
+  EXPECT_NEAR(e.semantic_iou.at("stem"), 0.5, 1e-12);
+  EXPECT_NEAR(e.semantic_iou.at("leaf"), 200.0 / 250, 1e-12);
+}
+
+TEST(OrganEvaluation, TruthWithoutClassesIsComparedOnInstances) {
+  LabelledPoints truth = ThreeOrgans();
+  truth.organ.clear();
+  const LabelledPoints predicted = ThreeOrgans();
+  const OrganEvaluation e = EvaluateOrgans(predicted, truth);
+  EXPECT_TRUE(e.instances_only);
+  EXPECT_TRUE(e.semantic_iou.empty());
+  // The truth's stem (instance 0) and first leaf (instance 0) share a label: one instance of 200
+  // points, against the prediction's stem+leaf0 (instance 0) and leaf1 (instance 1).
+  EXPECT_EQ(e.instances.truth, 2);
+  EXPECT_EQ(e.instances.matched, 2);
+}
+
+TEST(OrganEvaluation, CloudsInDifferentFramesAreNamed) {
+  const LabelledPoints truth = ThreeOrgans();
+  LabelledPoints predicted = truth;
+  for (auto& p : predicted.xyz) p.x() += 1.0f;
+  const OrganEvaluation e = EvaluateOrgans(predicted, truth);
+  EXPECT_EQ(e.points_unmatched, predicted.xyz.size());
+  ASSERT_FALSE(e.notes.empty());
+  EXPECT_NE(e.notes.back().find("same frame"), std::string::npos) << e.notes.back();
+}
+
+TEST(Organs, BadInputIsNamed) {
+  EXPECT_NE(SegmentOrgans(Cloud{}).error().message.find("no points"), std::string::npos);
+  OrganOptions bad;
+  EXPECT_FALSE(bad.Set("slice_mm", 4));
+  EXPECT_NE(bad.Set("slice_mm", 4).error().message.find("slice_m"), std::string::npos) << "lists the settings";
+  EXPECT_FALSE(bad.Set("link_radius_m", 0.001)) << "no wider than the cells: nothing would be joined";
+  // A plant far from the origin is still measured, with a note on its base.
+  Cloud c;
+  AddStem(c, 0.0015, 0, 0.1);
+  AddBlade(c, {0.0015, 0, 0.05}, 0, 0.5, 0.05, 0.02);
+  for (auto& p : c.xyz) p.x() += 0.5f;
+  auto seg = SegmentOrgans(c);
+  ASSERT_TRUE(seg);
+  const OrganTraits t = MeasureOrganTraits(c, *seg);
+  EXPECT_EQ(t.plant.leaf_count, 1);
+  ASSERT_FALSE(t.notes.empty());
+  EXPECT_NE(t.notes.front().find("z axis"), std::string::npos) << t.notes.front();
+}
+
+}  // namespace
+}  // namespace phenorig::traits
