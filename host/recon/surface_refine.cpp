@@ -310,6 +310,12 @@ void RefineSurface(const std::vector<CarveView>& views, const CarveOptions& carv
   }
   std::nth_element(shifts.begin(), shifts.begin() + n / 2, shifts.end());
   st.median_shift_m = shifts[n / 2];
+  // Each point's share of the surface: a voxel's, split among its point and those added to it, so
+  // that what averages over points (a centroid, a principal axis) is not pulled towards the
+  // leaves the views saw squarely.
+  std::vector<float>& share = cloud.scalars["surface_weight"];
+  share.resize(n);
+  for (size_t i = 0; i < n; ++i) share[i] = 1.0f / static_cast<float>(1 + extra[i].size());
   // The added points, each a copy of its voxel's point (normal, colour, scalars) at its place.
   for (size_t i = 0; i < n; ++i) {
     for (const Eigen::Vector3d& q : extra[i]) {

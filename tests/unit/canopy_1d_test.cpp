@@ -55,5 +55,21 @@ TEST(Canopy1d, ConeSurfaceCentroidIsAThirdUp) {
   EXPECT_NEAR(m.plant_width_m, 2 * r, 0.005);
 }
 
+TEST(Canopy1d, CentroidWeighsEachPointsShareOfTheSurface) {
+  // Two equal 10 cm squares at z = 0 and z = 0.1 m, the upper one with 16 points where the lower
+  // has one (a reconstruction adds points on leaves a view saw squarely): the points' mean sits
+  // at 0.1 x 16/17 = 94 mm. With each upper point's share of the surface 1/16, the squares weigh
+  // alike and the centroid is half way up, to float rounding.
+  Cloud c;
+  std::vector<float>& share = c.scalars[kSurfaceWeight];
+  for (double x = 0; x < 0.1 - 1e-9; x += 0.004)
+    for (double y = 0; y < 0.1 - 1e-9; y += 0.004) c.xyz.emplace_back(x + 0.002, y + 0.002, 0.0f), share.push_back(1.0f);
+  for (double x = 0; x < 0.1 - 1e-9; x += 0.001)
+    for (double y = 0; y < 0.1 - 1e-9; y += 0.001) c.xyz.emplace_back(x + 0.0005, y + 0.0005, 0.1f), share.push_back(1.0f / 16);
+  EXPECT_NEAR(MeasureCanopy1d(c).centroid_height_m, 0.05, 1e-5);
+  c.scalars.clear();
+  EXPECT_NEAR(MeasureCanopy1d(c).centroid_height_m, 0.1 * 16 / 17, 1e-5);
+}
+
 }  // namespace
 }  // namespace phenorig::traits

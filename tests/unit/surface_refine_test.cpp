@@ -90,6 +90,10 @@ TEST(SurfaceRefinement, PointsMoveOntoTheLeafAndStemWithTheirNormalsAndMorePoint
   EXPECT_EQ(refined.rgb.size(), refined.size());
   EXPECT_EQ(refined.normals.size(), refined.size());
   EXPECT_EQ(refined.scalars.at("class").size(), refined.size());
+  // The points' shares of the surface add up to the voxels they stand for, one each.
+  double shares = 0;
+  for (float w : refined.scalars.at("surface_weight")) shares += w;
+  EXPECT_NEAR(shares, static_cast<double>(carved->size()), 1e-3 * static_cast<double>(carved->size()));
   // Nothing strays: every refined point still lies on the plant within a voxel.
   EXPECT_LT(after.max_m, 0.002 + before.max_m);
 }

@@ -10,24 +10,30 @@ namespace phenorig::traits {
 Canopy1d MeasureCanopy1d(const Cloud& cloud) {
   Canopy1d out;
   const size_t n = cloud.size();
+  const auto weights = cloud.scalars.find(kSurfaceWeight);
+  const bool weighted = weights != cloud.scalars.end();
+  auto weight = [&](size_t i) { return weighted ? std::max(0.0, static_cast<double>(weights->second[i])) : 1.0; };
   // Sums in double: a million float points summed in float lose millimetres.
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double total = 0;
   double z_min = std::numeric_limits<double>::infinity(), z_max = -z_min;
-  for (const Eigen::Vector3f& p : cloud.xyz) {
-    sum += p.cast<double>();
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3f& p = cloud.xyz[i];
+    sum += weight(i) * p.cast<double>();
+    total += weight(i);
     z_min = std::min<double>(z_min, p.z());
     z_max = std::max<double>(z_max, p.z());
   }
-  out.centroid_m = sum / static_cast<double>(n);
+  out.centroid_m = total > 0 ? Eigen::Vector3d(sum / total) : Eigen::Vector3d(sum / static_cast<double>(n));
   out.plant_height_m = z_max - z_min;
   out.centroid_height_m = out.centroid_m.z() - z_min;
   out.centroid_height_ratio = out.plant_height_m > 0 ? out.centroid_height_m / out.plant_height_m : 0;
 
   // The top view's principal axis: the leading eigenvector of the xy covariance.
   Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (const Eigen::Vector3f& p : cloud.xyz) {
-    const Eigen::Vector2d d = p.head<2>().cast<double>() - out.centroid_m.head<2>();
-    cov += d * d.transpose();
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d d = cloud.xyz[i].head<2>().cast<double>() - out.centroid_m.head<2>();
+    cov += weight(i) * d * d.transpose();
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
   const Eigen::Vector2d axis = eig.eigenvectors().col(1);  // eigenvalues ascend

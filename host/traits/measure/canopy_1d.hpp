@@ -17,7 +17,11 @@ struct Canopy1d {
   Eigen::Vector2d principal_axis_xy{1, 0};  // unit vector of the top view's principal axis
 };
 
-// Requires a non-empty cloud.
+// The centroid and the principal axis weigh each point by its share of the surface where the
+// cloud says (a scalar field kSurfaceWeight, as phenorig recon writes it: a voxel's share split
+// among the points standing for it), else alike. Requires a non-empty cloud.
 Canopy1d MeasureCanopy1d(const Cloud& cloud);
+
+inline constexpr const char* kSurfaceWeight = "surface_weight";
 
 }  // namespace phenorig::traits
