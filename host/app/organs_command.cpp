@@ -39,8 +39,10 @@ int Fail(const std::string& message) {
 }
 
 // Grasses have no petioles: a thin start off the stem is the leaf's sheath or its own base.
+// Soybean's leaves are trifoliate: a leaf with three tips is three leaflets.
 void ApplySpecies(const std::string& species, traits::OrganOptions& o) {
   if (species == "wheat" || species == "maize" || species == "sorghum") o.petiole_min_length_m = 5;
+  if (species == "soybean") o.split_leaflets = 1;
 }
 
 int RunOrgans(const OrgansArgs& a) {
@@ -74,7 +76,7 @@ int RunOrgans(const OrgansArgs& a) {
 
   std::cout << (a.format == "csv" ? LeavesCsv(t) : j.dump(2) + "\n");
   std::cerr << "phenorig organs: " << t.plant.leaf_count << " leaves, " << t.plant.tiller_count << " stem(s), "
-            << seg->organs.size() - t.leaves.size() - t.stems.size() << " petiole(s) in " << cloud->size() << " points; wrote "
+            << j["petioles"].size() << " petiole(s) in " << cloud->size() << " points; wrote "
             << (dir / "organs.ply").string() << " and organs.json\n";
   for (const std::string& n : t.notes) std::cerr << "phenorig organs: note: " << n << "\n";
   return 0;
@@ -227,7 +229,9 @@ void AddOrgansCommand(CLI::App& app, int* exit_code) {
   c->add_option("--set", args->settings,
                 "Change a setting, name=value: node_grid_m (0.002), link_radius_m (0.005), bridge_max_m (0.03), "
                 "base_radius_m (0.03), normal_penalty (3), slice_m (0.004), tube_max_radius_m (0.005), thin_radius_m "
-                "(0.0025), min_roundness (0.3), petiole_min_length_m (0.01), leaf_min_length_m (0.015), crown_height_m (0.04)");
+                "(0.0025), min_roundness (0.3), petiole_min_length_m (0.01), leaf_min_length_m (0.015), crown_height_m (0.04), "
+                "split_leaflets (0; 1 for soybean: a leaf with several tips, each standing 8 mm and a quarter of the "
+                "leaf's reach above where they part, is that many leaflets)");
   c->footer(
       "Method: the cloud's 2 mm cells joined to neighbours within 5 mm form a graph; the geodesic distance from the base "
       "(the lowest point nearest the z axis) cut into 4 mm level sets gives a tree of slices (Verroust and Lazarus 2000). "

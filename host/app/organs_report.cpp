@@ -59,7 +59,7 @@ nlohmann::ordered_json OrgansJson(const traits::OrganTraits& t, const traits::Or
   j["stems"] = stems;
   nlohmann::ordered_json petioles = nlohmann::ordered_json::array();
   for (const traits::OrganRecord& r : s.organs)
-    if (r.organ == traits::OrganClass::kPetiole) petioles.push_back({{"instance", r.instance}, {"stem", r.stem}});
+    if (r.organ == traits::OrganClass::kPetiole && !r.nodes.empty()) petioles.push_back({{"instance", r.instance}, {"stem", r.stem}});
   j["petioles"] = petioles;
   nlohmann::ordered_json parameters;
   for (const auto& [name, value] : options.Echo()) parameters[name] = {{"value", value}, {"unit", UnitOf(name)}};

@@ -73,6 +73,36 @@ TEST(Organs, StemWithFourBladesHasTheirLengthsWidthsAndAngles) {
   EXPECT_NEAR(t.plant.haun_stage, 3 + 0.07 / 0.10, 0.05);
 }
 
+TEST(Organs, ATrifoliateIsThreeLeaflets) {
+  // A 3 mm stem 15 cm tall; at 8 cm a 5 cm petiole rising at 45 degrees, at its end three flat
+  // elliptical leaflets (6 cm long, 3.5 cm wide) fanned 70 degrees apart, touching at their
+  // bases. With split_leaflets the leaf's three tips are three leaflets. Each leaflet's length
+  // is short by the shared base, whose cells go to the nearest leaflet: up to 5 mm, and the tip's
+  // half cell: 6 mm. The petiole leaves the stem through the junction's slices: 8 mm.
+  Cloud c;
+  AddStem(c, 0.0015, 0, 0.15);
+  const Eigen::Vector3d start(0, 0, 0.08), dir = Eigen::Vector3d(1, 0, 1).normalized();
+  for (double s = 0.002; s <= 0.05; s += 0.0005)
+    for (int k = 0; k < 8; ++k) {
+      const double a = 2 * M_PI * k / 8;
+      const Eigen::Vector3d side = Eigen::Vector3d(0, std::cos(a), 0) + std::sin(a) * Eigen::Vector3d(-1, 0, 1).normalized();
+      c.xyz.push_back((start + s * dir + 0.0008 * side).cast<float>());
+    }
+  const Eigen::Vector3d tip = start + 0.05 * dir;
+  for (double az : {-70.0, 0.0, 70.0}) AddBlade(c, tip, az * M_PI / 180, -0.1, 0.06, 0.035);
+  OrganOptions options;
+  options.split_leaflets = 1;
+  auto seg = SegmentOrgans(c, options);
+  ASSERT_TRUE(seg);
+  const OrganTraits t = MeasureOrganTraits(c, *seg);
+  ASSERT_EQ(t.plant.leaf_count, 3);
+  for (const LeafTraits& l : t.leaves) {
+    EXPECT_NEAR(l.geometry.length_m, 0.06, 0.006) << "leaflet " << l.instance;
+    EXPECT_EQ(l.rank, 1) << "one node";
+    EXPECT_NEAR(l.insertion_height_m, 0.08, 0.008) << "where the petiole leaves the stem";
+  }
+}
+
 // A plant-synth plant sampled evenly, segmented, and scored against its own labels.
 struct Scored {
   OrganEvaluation evaluation;
@@ -85,7 +115,7 @@ Scored SegmentSynthetic(const char* species, const char* stage, double density, 
   synth::PlantSpec spec;
   spec.species = species;
   spec.stage = stage;
-  spec.seed = 3;
+  spec.seed = sample_seed;  // a plant of its own each time, sampled its own way
   auto plant = synth::GeneratePlant(spec);
   EXPECT_TRUE(plant);
   synth::SampleOptions sample;
@@ -94,6 +124,7 @@ Scored SegmentSynthetic(const char* species, const char* stage, double density, 
   const Cloud cloud = synth::SampleMesh(plant->plant, sample);
   OrganOptions options;
   if (std::string(species) == "wheat") options.petiole_min_length_m = 5;
+  if (std::string(species) == "soybean") options.split_leaflets = 1;
   auto seg = SegmentOrgans(cloud, options);
   EXPECT_TRUE(seg);
   Scored s;
@@ -111,14 +142,14 @@ Scored SegmentSynthetic(const char* species, const char* stage, double density, 
 struct Case {
   const char* species;
   const char* stage;
+  double f_floor;  // mean leaf-instance F-score today's method reaches, less a margin
 };
 class SyntheticOrgans : public ::testing::TestWithParam<Case> {};
 
-// Plants with simple leaves (cotton's, wheat's), each sampled six ways: the leaves are found as
-// instances. The floors are today's method's, measured on these plants (mean F 0.88-1.0, mean
-// leaf IoU 0.84-0.98), held so that it does not get worse; they are not yet the goals (F 0.95 on
-// every plant). Compound leaves (soybean's trifoliates) are not yet split into their leaflets
-// (F 0.25) and are left out until they are.
+// Plants of three species, each sampled six ways: the leaves are found as instances. The floors
+// are today's method's, measured on these plants (mean F: soybean V3 0.98, V5 0.76, cotton V3
+// 0.97, V6 0.95, wheat V3 1.0, V5 0.97; mean leaf IoU 0.86-0.95), held so that it does not get
+// worse; they are not yet the goal (F 0.95 on every plant).
 TEST_P(SyntheticOrgans, LeavesAreFoundAsInstances) {
   double f = 0, iou = 0;
   const int samplings = 6;
@@ -126,14 +157,15 @@ TEST_P(SyntheticOrgans, LeavesAreFoundAsInstances) {
     const Scored s = SegmentSynthetic(GetParam().species, GetParam().stage, 500000, seed);
     f += s.evaluation.instances.f_score / samplings;
     iou += s.evaluation.semantic_iou.at("leaf") / samplings;
-    EXPECT_NEAR(s.traits.plant.leaf_count, static_cast<double>(s.truth.size()), 2) << "sampling " << seed;
+    EXPECT_NEAR(s.traits.plant.leaf_count, static_cast<double>(s.truth.size()), 2) << "plant " << seed;
   }
-  EXPECT_GE(f, 0.85);
+  EXPECT_GE(f, GetParam().f_floor);
   EXPECT_GE(iou, 0.80);
 }
 
 INSTANTIATE_TEST_SUITE_P(Species, SyntheticOrgans,
-                         ::testing::Values(Case{"cotton", "V3"}, Case{"cotton", "V6"}, Case{"wheat", "V3"}, Case{"wheat", "V5"}),
+                         ::testing::Values(Case{"soybean", "V3", 0.9}, Case{"soybean", "V5", 0.7}, Case{"cotton", "V3", 0.9},
+                                           Case{"cotton", "V6", 0.9}, Case{"wheat", "V3", 0.9}, Case{"wheat", "V5", 0.9}),
                          [](const auto& info) { return std::string(info.param.species) + "_" + info.param.stage; });
 
 // Three organs of 100 points each, 1 cm apart on a line: a stem and two leaves.

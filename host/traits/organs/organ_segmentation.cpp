@@ -1,5 +1,7 @@
 #include "organ_segmentation.hpp"
 
+#include "leaflets.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -28,6 +30,7 @@ constexpr OptionField kOptionFields[] = {
     {"petiole_min_length_m", &OrganOptions::petiole_min_length_m, nullptr},
     {"leaf_min_length_m", &OrganOptions::leaf_min_length_m, nullptr},
     {"crown_height_m", &OrganOptions::crown_height_m, nullptr},
+    {"split_leaflets", &OrganOptions::split_leaflets, nullptr},
 };
 
 double& Field(OrganOptions& o, const OptionField& f) { return f.member ? o.*f.member : o.graph.*f.graph_member; }
@@ -177,7 +180,7 @@ class Segmenter {
   // A leaf from slice `start`, or several that share a base (the leaflets of a compound leaf):
   // where the way on from `start` branches into sizeable parts, each part is a leaf, and the
   // slices before the branching go to the nearest of them (SettleJunctions).
-  void AddLeaves(int start, int stem, const Eigen::Vector3d& insertion, const Eigen::Vector3d& attachment) {
+  void AddLeaves(int start, int stem, const Eigen::Vector3d& insertion, const Eigen::Vector3d& attachment, int carrier = -1) {
     std::vector<int> shared;
     int k = start;
     std::vector<int> ways;
@@ -192,12 +195,13 @@ class Segmenter {
     if (ways.size() < 2) {
       const int leaf = NewOrgan(OrganClass::kLeaf, stem, insertion);
       out_.organs[leaf].attachment = attachment;
+      out_.organs[leaf].carrier = carrier;
       OwnSubtree(start, leaf);
       return;
     }
     shared.push_back(k);
     const size_t first_leaf = out_.organs.size();
-    for (int w : ways) AddLeaves(w, stem, insertion, attachment);
+    for (int w : ways) AddLeaves(w, stem, insertion, attachment, carrier);
     for (int sl : shared) {
       unsettled_.push_back(sl);
       Own(sl, static_cast<int>(first_leaf));
@@ -236,7 +240,7 @@ class Segmenter {
     for (int c : chain) Own(c, petiole);
     const int end = chain.back();
     if (k != end) {  // the chain stopped at a thick slice: the leaf, or leaflets
-      AddLeaves(k, stem, insertion, Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
+      AddLeaves(k, stem, insertion, Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()), petiole);
     } else {
       for (int c : t_.slices[end].children)
         if (owner_[c] < 0 && Substantial(c)) Hanging(c, stem, insertion);
@@ -262,7 +266,7 @@ void SettleJunctions(OrganSegmentation& s, const std::vector<int>& unsettled, st
   const PlantGraph& g = s.graph;
   const std::vector<int> before = organ_of_node;
   for (int k : unsettled)
-    for (uint32_t n : s.tree.slices[k].nodes) organ_of_node[n] = -2;
+    for (uint32_t n : s.tree.slices[k].nodes) organ_of_node[n] = kUnlabelled;
   for (const OrganRecord& stem : s.organs) {
     if (stem.organ != OrganClass::kStem) continue;
     std::vector<double> radii;
@@ -281,31 +285,12 @@ void SettleJunctions(OrganSegmentation& s, const std::vector<int>& unsettled, st
       for (uint32_t n : sl.nodes) {
         Eigen::Vector3d d = g.nodes[n].cast<double>() - on;
         d -= d.dot(dir) * dir;
-        if (d.norm() > keep) organ_of_node[n] = -2;
+        if (d.norm() > keep) organ_of_node[n] = kUnlabelled;
       }
     }
   }
-  using Item = std::pair<double, uint32_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-  std::vector<double> dist(g.nodes.size(), std::numeric_limits<double>::infinity());
-  for (uint32_t n = 0; n < g.nodes.size(); ++n)
-    if (organ_of_node[n] >= 0 && s.organs[organ_of_node[n]].organ != OrganClass::kStem) dist[n] = 0, open.emplace(0.0, n);
-  std::vector<int> settled = organ_of_node;
-  while (!open.empty()) {
-    const auto [d, i] = open.top();
-    open.pop();
-    if (d > dist[i]) continue;
-    for (const auto& [j, len] : g.edges[i]) {
-      if (organ_of_node[j] != -2 || d + len >= dist[j]) continue;
-      dist[j] = d + len;
-      settled[j] = settled[i];
-      open.emplace(d + len, j);
-    }
-  }
   // A junction node no organ reaches stays with the stem it was in.
-  for (uint32_t n = 0; n < g.nodes.size(); ++n)
-    if (settled[n] == -2) settled[n] = before[n];
-  organ_of_node = settled;
+  SpreadLabels(g, organ_of_node, [&](int organ) { return s.organs[organ].organ != OrganClass::kStem; }, before);
 }
 
 // The nearest point of a stem's axis (the polyline of its slices' centroids) to p.
@@ -375,7 +360,8 @@ Result<void> OrganOptions::Set(const std::string& name, double value) {
 Result<void> OrganOptions::Check() const {
   for (const OptionField& f : kOptionFields) {
     const double v = Field(*this, f);
-    const bool ratio = std::string(f.name) == "min_roundness" || std::string(f.name) == "normal_penalty";
+    const std::string name = f.name;
+    const bool ratio = name == "min_roundness" || name == "normal_penalty" || name == "split_leaflets";
     if (!(v >= 0 && v < (ratio ? 100 : 10)) || (!ratio && v == 0))
       return Fail(ErrorCode::kInvalidArgument, std::string(f.name) + " must be " + (ratio ? "0 or more" : "a length in metres above 0") +
                                                    ", not " + std::to_string(v));
@@ -407,6 +393,7 @@ Result<OrganSegmentation> SegmentOrgans(const Cloud& cloud, const OrganOptions& 
     for (int k : r.slices)
       for (uint32_t n : s.tree.slices[k].nodes) organ_of_node[n] = r.instance;
   SettleJunctions(s, segmenter.unsettled(), organ_of_node, o.graph.node_grid_m);
+  if (o.split_leaflets > 0) SplitLeaflets(s, organ_of_node, o);
   for (uint32_t n = 0; n < organ_of_node.size(); ++n)
     if (organ_of_node[n] >= 0) s.organs[organ_of_node[n]].nodes.push_back(n);
   PlaceInsertions(s);

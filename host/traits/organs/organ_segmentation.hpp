@@ -30,6 +30,7 @@ struct OrganOptions {
   double leaf_min_length_m = 0.015;    // a branch reaching less far is part of what it branches from
   double crown_height_m = 0.04;        // tillers start below this; the stem may be any shape here
   int junction_slices = 3;             // a stem may pass this many thick slices where organs leave it
+  double split_leaflets = 0;           // 1: a leaf with several tips is a compound leaf's leaflets
 
   Result<void> Set(const std::string& name, double value);
   Result<void> Check() const;
@@ -42,6 +43,7 @@ struct OrganRecord {
   bool tiller = false;         // a stem that is not the main one
   bool on_stem = false;        // a petiole, or a leaf without one: it leaves the stem itself
   int stem = -1;               // the stem instance it hangs off (a stem: itself)
+  int carrier = -1;            // a leaf on a petiole: the petiole's instance
   std::vector<int> slices;     // in order from the base
   std::vector<uint32_t> nodes;
   Eigen::Vector3d insertion{0, 0, 0};   // where it leaves its stem (a stem: its base)
@@ -51,7 +53,7 @@ struct OrganRecord {
 struct OrganSegmentation {
   PlantGraph graph;
   LevelSetTree tree;
-  std::vector<OrganRecord> organs;      // instance = index: stems (main first), then the rest by height
+  std::vector<OrganRecord> organs;      // instance = index: stems (main first), then the rest as found
   std::vector<int> organ_of_point;      // OrganClass code
   std::vector<int> instance_of_point;   // -1 for none
   std::vector<std::string> notes;       // what makes the result doubtful

@@ -68,7 +68,7 @@ OrganTraits MeasureOrganTraits(const Cloud& cloud, const OrganSegmentation& s, c
       }
       if (!r.tiller && main_stem < 0) main_stem = r.instance;
       out.stems.push_back(st);
-    } else if (r.organ == OrganClass::kLeaf) {
+    } else if (r.organ == OrganClass::kLeaf && !r.nodes.empty()) {  // (a leaf merged into another has none)
       LeafTraits l;
       l.instance = r.instance;
       l.stem = r.stem;

@@ -157,4 +157,28 @@ PlantGraph BuildPlantGraph(const Cloud& cloud, const GraphOptions& o) {
   return g;
 }
 
+void SpreadLabels(const PlantGraph& g, std::vector<int>& label, const std::function<bool(int)>& is_source,
+                  const std::vector<int>& fallback) {
+  using Item = std::pair<double, uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  std::vector<double> dist(g.nodes.size(), std::numeric_limits<double>::infinity());
+  for (uint32_t n = 0; n < g.nodes.size(); ++n)
+    if (label[n] >= 0 && is_source(label[n])) dist[n] = 0, open.emplace(0.0, n);
+  std::vector<int> spread = label;
+  while (!open.empty()) {
+    const auto [d, i] = open.top();
+    open.pop();
+    if (d > dist[i]) continue;
+    for (const auto& [j, len] : g.edges[i]) {
+      if (label[j] != kUnlabelled || d + len >= dist[j]) continue;
+      dist[j] = d + len;
+      spread[j] = spread[i];
+      open.emplace(d + len, j);
+    }
+  }
+  for (uint32_t n = 0; n < g.nodes.size(); ++n)
+    if (spread[n] == kUnlabelled) spread[n] = fallback[n];
+  label = spread;
+}
+
 }  // namespace phenorig::traits

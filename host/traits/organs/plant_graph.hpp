@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -40,5 +41,11 @@ struct PlantGraph {
 
 // Requires a non-empty cloud and valid options.
 PlantGraph BuildPlantGraph(const Cloud& cloud, const GraphOptions& options = {});
+
+// Gives each node labelled kUnlabelled the label of its nearest node along the graph whose label
+// is_source accepts; one that no source reaches takes fallback's label.
+inline constexpr int kUnlabelled = -2;
+void SpreadLabels(const PlantGraph& graph, std::vector<int>& label, const std::function<bool(int)>& is_source,
+                  const std::vector<int>& fallback);
 
 }  // namespace phenorig::traits
