@@ -21,8 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kSpecies[] = {"soybean", "cotton", "wheat", "maize", "sorghum", "generic"};
-
 struct OrgansArgs {
   std::string cloud, species = "generic", out, format = "json", columns;
   std::vector<std::string> settings;
@@ -38,16 +36,8 @@ int Fail(const std::string& message) {
   return 1;
 }
 
-// Grasses have no petioles: a thin start off the stem is the leaf's sheath or its own base.
-// Soybean's leaves are trifoliate: a leaf with three tips is three leaflets.
-void ApplySpecies(const std::string& species, traits::OrganOptions& o) {
-  if (species == "wheat" || species == "maize" || species == "sorghum") o.petiole_min_length_m = 5;
-  if (species == "soybean") o.split_leaflets = 1;
-}
-
 int RunOrgans(const OrgansArgs& a) {
-  traits::OrganOptions options;
-  ApplySpecies(a.species, options);
+  traits::OrganOptions options = traits::OrganOptionsFor(a.species);
   if (!ApplySettings("organs", a.settings, options)) return 2;
   const auto start = std::chrono::steady_clock::now();
   auto cloud = traits::ReadCloud(a.cloud, {.columns = a.columns});
@@ -217,8 +207,10 @@ void AddOrgansCommand(CLI::App& app, int* exit_code) {
                                    "Stems, petioles and leaves of one plant cloud (metric, levelled, z up, base at the origin), "
                                    "with each leaf's length, width, area, angle, insertion and rank; writes organs.ply and organs.json");
   c->add_option("cloud", args->cloud, "Point cloud: .ply, .pcd, .xyz, .csv or .txt");
-  std::vector<std::string> species(std::begin(kSpecies), std::end(kSpecies));
-  c->add_option("--species", args->species, "soybean, cotton, wheat, maize, sorghum or generic (grasses: no petioles)")
+  std::vector<std::string> species(std::begin(traits::kOrganSpecies), std::end(traits::kOrganSpecies));
+  c->add_option("--species", args->species,
+                "soybean (trifoliate leaves), cotton, wheat, maize, sorghum (grasses: no petioles; maize and sorghum: "
+                "stems up to 12 mm thick) or generic")
       ->check(CLI::IsMember(species))
       ->capture_default_str();
   c->add_option("--out", args->out, "Folder for organs.ply and organs.json (default: the cloud's folder)");

@@ -122,10 +122,7 @@ Scored SegmentSynthetic(const char* species, const char* stage, double density, 
   sample.density_per_m2 = density;
   sample.seed = sample_seed;
   const Cloud cloud = synth::SampleMesh(plant->plant, sample);
-  OrganOptions options;
-  if (std::string(species) == "wheat") options.petiole_min_length_m = 5;
-  if (std::string(species) == "soybean") options.split_leaflets = 1;
-  auto seg = SegmentOrgans(cloud, options);
+  auto seg = SegmentOrgans(cloud, OrganOptionsFor(species));
   EXPECT_TRUE(seg);
   Scored s;
   s.traits = MeasureOrganTraits(cloud, *seg);
@@ -146,10 +143,12 @@ struct Case {
 };
 class SyntheticOrgans : public ::testing::TestWithParam<Case> {};
 
-// Plants of three species, each sampled six ways: the leaves are found as instances. The floors
-// are today's method's, measured on these plants (mean F: soybean V3 0.98, V5 0.76, cotton V3
-// 0.97, V6 0.95, wheat V3 1.0, V5 0.97; mean leaf IoU 0.86-0.95), held so that it does not get
-// worse; they are not yet the goal (F 0.95 on every plant).
+// Plants of five species, six plants each: the leaves are found as instances. The floors are
+// today's method's, measured on these plants (mean F: soybean V3 0.98, V5 0.76, cotton V3 0.97,
+// V6 0.95, wheat V3 1.0, V5 0.97, maize V3 0.98, V5 0.92, sorghum V3 0.93, V8 0.95; mean leaf
+// IoU 0.86-0.97), held so that it does not get worse; they are not yet the goal (F 0.95 on
+// every plant). Maize at V8 (half-metre leaves arching over each other) is not held yet: F 0.84
+// with leaves cut in two.
 TEST_P(SyntheticOrgans, LeavesAreFoundAsInstances) {
   double f = 0, iou = 0;
   const int samplings = 6;
@@ -165,7 +164,9 @@ TEST_P(SyntheticOrgans, LeavesAreFoundAsInstances) {
 
 INSTANTIATE_TEST_SUITE_P(Species, SyntheticOrgans,
                          ::testing::Values(Case{"soybean", "V3", 0.9}, Case{"soybean", "V5", 0.7}, Case{"cotton", "V3", 0.9},
-                                           Case{"cotton", "V6", 0.9}, Case{"wheat", "V3", 0.9}, Case{"wheat", "V5", 0.9}),
+                                           Case{"cotton", "V6", 0.9}, Case{"wheat", "V3", 0.9}, Case{"wheat", "V5", 0.9},
+                                           Case{"maize", "V3", 0.9}, Case{"maize", "V5", 0.85}, Case{"sorghum", "V3", 0.85},
+                                           Case{"sorghum", "V8", 0.85}),
                          [](const auto& info) { return std::string(info.param.species) + "_" + info.param.stage; });
 
 // Three organs of 100 points each, 1 cm apart on a line: a stem and two leaves.

@@ -58,7 +58,7 @@ TEST_P(SyntheticPlant, TraitsMatchTheGroundTruth) {
 INSTANTIATE_TEST_SUITE_P(EverySpecies, SyntheticPlant,
                          ::testing::Values(Case{"soybean", "V2"}, Case{"soybean", "V5"}, Case{"soybean", "R4"},
                                            Case{"cotton", "V2"}, Case{"cotton", "V5"}, Case{"wheat", "V3"},
-                                           Case{"wheat", "V6"}),
+                                           Case{"wheat", "V6"}, Case{"maize", "V5"}, Case{"sorghum", "V6"}),
                          [](const auto& info) { return std::string(info.param.species) + "_" + info.param.stage; });
 
 TEST(PlantSynth, SameSeedSamePlantOtherSeedOtherPlant) {
@@ -82,6 +82,15 @@ TEST(PlantSynth, OrganCountsFollowTheStage) {
   wheat.stage = "V6";
   auto w = GeneratePlant(wheat);
   EXPECT_EQ(w->tiller_count, 4) << "tillers from the fourth leaf on";
+  PlantSpec maize;
+  maize.species = "maize";
+  maize.stage = "V6";
+  auto m = GeneratePlant(maize);
+  ASSERT_EQ(m->leaves.size(), 6u) << "one leaf a collar";
+  for (size_t k = 1; k < m->leaves.size(); ++k) {
+    EXPECT_EQ(m->leaves[k].rank, static_cast<int>(k) + 1);
+    EXPECT_GT(m->leaves[k].insertion_height_m, m->leaves[k - 1].insertion_height_m) << "ligules rise up the stem";
+  }
   PlantSpec bad;
   bad.stage = "R2";
   bad.species = "cotton";

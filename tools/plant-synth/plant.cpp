@@ -179,6 +179,46 @@ void Wheat(Builder& b, int n_leaves) {
   }
 }
 
+// Maize and sorghum: one stem, leaves alternating 180 degrees apart up it (distichous), each a
+// sheath wrapped round the stem from its node to the ligule, then a long strap-like blade that
+// arches out and down from the ligule. Blades lengthen up the plant; maize's are broader and
+// droop more, sorghum's narrower and more upright. The sheaths are the stem's (they are what a
+// scan sees as stem); a leaf's insertion is its ligule, where the blade leaves the stem.
+struct GrassForm {
+  double first_length_m, length_step_m, max_length_m;
+  double width_ratio;  // width / length
+  double elevation_rad, droop_rad;
+};
+void Grass(Builder& b, int n_leaves, const GrassForm& form) {
+  const double node_step = 0.018, sheath = 0.035;
+  const double top = 0.01 + node_step * n_leaves + sheath + 0.01;
+  const double r_stem = 0.003 + 0.0004 * n_leaves;
+  b.AddStem({0, 0, 0}, {0, 0, top}, r_stem, 0.6 * r_stem, Organ::kStem, 0);
+  for (int k = 1; k <= n_leaves; ++k) {
+    const double node = 0.01 + node_step * (k - 1), ligule = node + sheath;
+    const double azimuth = (k % 2) * M_PI + b.Jitter(0.15);
+    // The sheath: a thin tube just outside the stem from the node to the ligule.
+    std::vector<Eigen::Vector3d> path;
+    std::vector<double> radius;
+    for (int i = 0; i <= 6; ++i) {
+      path.emplace_back(0, 0, node + (ligule - node) * i / 6.0);
+      radius.push_back(r_stem * (1 - 0.4 * path.back().z() / top) + 0.0006);
+    }
+    b.p.plant.Append(Tube(path, radius, Organ::kStem, 0, {105, 140, 70}, 10));
+    LeafSpec s;
+    const double r_here = radius.back();
+    s.base = {r_here * std::cos(azimuth), r_here * std::sin(azimuth), ligule};
+    s.azimuth_rad = azimuth;
+    s.elevation_rad = form.elevation_rad + b.Jitter(0.1);
+    s.droop_rad = form.droop_rad + b.Jitter(0.2);
+    s.twist_rad = b.Jitter(0.3);
+    s.length_m = std::min(form.max_length_m, form.first_length_m + form.length_step_m * (k - 1)) * (1 + b.Jitter(0.05));
+    s.width_m = form.width_ratio * s.length_m;
+    s.shape = 0;
+    b.AddLeaf(s, 0, k, {0, 0, ligule});
+  }
+}
+
 // A rosette plant that has bolted (rapeseed, Arabidopsis, other brassicas): broad leaves flat on
 // the soil, then (R stages) a thin flowering stem with side branches carrying pods. The hard case
 // for reconstruction from photographs: a stem 2.5 mm thick and pods 1 mm wide, some 35 cm tall
@@ -227,8 +267,10 @@ void Brassica(Builder& b, int rosette_leaves, int flowering) {
 }  // namespace
 
 Result<Plant> GeneratePlant(const PlantSpec& spec) {
-  if (spec.species != "soybean" && spec.species != "cotton" && spec.species != "wheat" && spec.species != "brassica")
-    return Fail(ErrorCode::kInvalidArgument, "species must be soybean, cotton, wheat or brassica, not '" + spec.species + "'");
+  if (spec.species != "soybean" && spec.species != "cotton" && spec.species != "wheat" && spec.species != "maize" &&
+      spec.species != "sorghum" && spec.species != "brassica")
+    return Fail(ErrorCode::kInvalidArgument,
+                "species must be soybean, cotton, wheat, maize, sorghum or brassica, not '" + spec.species + "'");
   if (spec.setting != "table" && spec.setting != "soil")
     return Fail(ErrorCode::kInvalidArgument, "setting must be table or soil, not '" + spec.setting + "'");
   bool reproductive = false;
@@ -240,6 +282,8 @@ Result<Plant> GeneratePlant(const PlantSpec& spec) {
   if (spec.species == "soybean") Soybean(b, reproductive ? 6 + *stage + (*stage + 1) / 2 : *stage);
   else if (spec.species == "cotton") Cotton(b, *stage);
   else if (spec.species == "brassica") Brassica(b, reproductive ? 12 : *stage, reproductive ? *stage : 0);
+  else if (spec.species == "maize") Grass(b, *stage, {0.12, 0.07, 0.6, 0.09, 0.8, 1.4});
+  else if (spec.species == "sorghum") Grass(b, *stage, {0.10, 0.06, 0.5, 0.07, 1.0, 1.0});
   else Wheat(b, *stage);
 
   const double pot_height = 0.15;

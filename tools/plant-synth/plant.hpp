@@ -1,4 +1,4 @@
-// Deterministic synthetic plants (soybean, cotton, wheat, brassica) at a growth stage, in a pot on a table
+// Deterministic synthetic plants (soybean, cotton, wheat, maize, sorghum, brassica) at a growth stage, in a pot on a table
 // or in soil, with the rig's reference object; a seed fixes every random choice.
 #pragma once
 #include <array>
@@ -13,7 +13,7 @@
 namespace phenorig::synth {
 
 struct PlantSpec {
-  std::string species = "soybean";  // soybean | cotton | wheat | brassica
+  std::string species = "soybean";  // soybean | cotton | wheat | maize | sorghum | brassica
   std::string stage = "V3";         // V1.. (leaf nodes), and R1..R6 for soybean and brassica (a flowering stem)
   uint64_t seed = 1;
   std::string setting = "table";    // table: pot on a table; soil: planted in a soil plane

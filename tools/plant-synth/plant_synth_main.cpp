@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   SampleOptions sample;
   std::string out;
   CLI::App app{"Synthetic plants with ground truth: a labelled mesh, a sampled cloud, ground_truth.json"};
-  app.add_option("--species", spec.species, "soybean, cotton, wheat or brassica (a rosette with a flowering stem)")->capture_default_str();
+  app.add_option("--species", spec.species, "soybean, cotton, wheat, maize, sorghum or brassica (a rosette with a flowering stem)")->capture_default_str();
   app.add_option("--stage", spec.stage, "V1..V12 (leaf nodes); R1..R6 for soybean and brassica")->capture_default_str();
   app.add_option("--seed", spec.seed, "Every random choice follows from it")->capture_default_str();
   app.add_option("--setting", spec.setting, "table (pot on a table) or soil")->capture_default_str();

@@ -346,6 +346,14 @@ void PlaceInsertions(OrganSegmentation& s) {
 
 }  // namespace
 
+OrganOptions OrganOptionsFor(const std::string& species) {
+  OrganOptions o;
+  if (species == "wheat" || species == "maize" || species == "sorghum") o.petiole_min_length_m = 5;
+  if (species == "maize" || species == "sorghum") o.tube_max_radius_m = 0.012;
+  if (species == "soybean") o.split_leaflets = 1;
+  return o;
+}
+
 Result<void> OrganOptions::Set(const std::string& name, double value) {
   for (const OptionField& f : kOptionFields)
     if (name == f.name) {

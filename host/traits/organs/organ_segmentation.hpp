@@ -37,6 +37,12 @@ struct OrganOptions {
   std::vector<std::pair<std::string, double>> Echo() const;  // name (with its unit suffix), value
 };
 
+// The species' settings: grasses (wheat, maize, sorghum) have no petioles, a thin start off the
+// stem being the leaf's own base; maize's and sorghum's stems, wrapped in sheaths, are up to
+// 12 mm thick; soybean's leaves are trifoliate. generic (and any other name): the defaults.
+inline constexpr const char* kOrganSpecies[] = {"soybean", "cotton", "wheat", "maize", "sorghum", "generic"};
+OrganOptions OrganOptionsFor(const std::string& species);
+
 struct OrganRecord {
   OrganClass organ = OrganClass::kOther;
   int instance = -1;
