@@ -32,3 +32,8 @@ target_link_libraries(rig-sim PRIVATE phenorig_rigsim phenorig_render phenorig_r
 # Benchmarks (not tests): tools/bench/README.md.
 add_executable(bench_camera bench/bench_camera.cpp)
 target_link_libraries(bench_camera PRIVATE phenorig_camera phenorig_render phenorig_synth PkgConfig::ARAVIS)
+add_executable(bench_organs bench/bench_organs.cpp)
+# PCL's region growing, the peer: its segmentation and features libraries, by name (the build
+# needs no other part of them).
+target_link_libraries(bench_organs PRIVATE phenorig_traits ${PCL_LIBRARIES} pcl_segmentation pcl_features pcl_search pcl_kdtree)
+target_include_directories(bench_organs PRIVATE ${PCL_INCLUDE_DIRS})
