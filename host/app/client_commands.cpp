@@ -202,20 +202,20 @@ int Status(const ClientArgs& a) {
   return 0;
 }
 
-int ExportTraits(const ClientArgs& a) {
-  httplib::Params params;
-  std::string query = "/api/traits?format=" + a.format;
+// `what`: traits or organs, the route and the command's name alike.
+int Export(const ClientArgs& a, const std::string& what) {
+  std::string query = "/api/" + what + "?format=" + a.format;
   for (const auto& [k, v] : {std::pair{"plant", a.plant}, {"genotype", a.genotype_filter}, {"from", a.from}, {"to", a.to}})
     if (!v.empty()) query += std::string("&") + k + "=" + httplib::detail::encode_query_param(v);
   const Reply r = Call(a, "GET", query);
-  if (!r.error.empty()) return Report("export traits", r.error);
+  if (!r.error.empty()) return Report(("export " + what).c_str(), r.error);
   if (a.out.empty()) {
     std::cout << r.body;
     return 0;
   }
   std::ofstream out(a.out);
   out << r.body;
-  if (!out) return Report("export traits", a.out + ": cannot write");
+  if (!out) return Report(("export " + what).c_str(), a.out + ": cannot write");
   return 0;
 }
 
@@ -349,7 +349,16 @@ void AddClientCommands(CLI::App& app, int* exit_code) {
   traits->add_option("--to", a->to, "... up to this one");
   traits->add_option("--out", a->out, "Write here instead of standard output");
   url(traits);
-  traits->callback([a, exit_code] { *exit_code = ExportTraits(*a); });
+  traits->callback([a, exit_code] { *exit_code = Export(*a, "traits"); });
+  CLI::App* organs = exp->add_subcommand("organs", "Every stored organ trait (leaves, stems), one row per scan, organ and trait");
+  organs->add_option("--format", a->format, "csv or json")->check(CLI::IsMember({"csv", "json"}))->capture_default_str();
+  organs->add_option("--plant", a->plant, "Only this plant");
+  organs->add_option("--genotype", a->genotype_filter, "Only this genotype");
+  organs->add_option("--from", a->from, "Scans from this UTC date or time (ISO 8601)");
+  organs->add_option("--to", a->to, "... up to this one");
+  organs->add_option("--out", a->out, "Write here instead of standard output");
+  url(organs);
+  organs->callback([a, exit_code] { *exit_code = Export(*a, "organs"); });
 
   CLI::App* jobs = app.add_subcommand("jobs", "phenorigd's jobs: backend (local or slurm), its id there, state and reason");
   jobs->add_flag("--json", a->json_out, "Print the jobs as JSON");

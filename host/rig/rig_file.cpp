@@ -75,6 +75,16 @@ void ReferenceObject::Check(const std::string& where) const {
     if (c < 0 || c > 255) Bad(where, "reference.colour_rgb values must be 0-255");
 }
 
+void PlantOptions::Check(const std::string& where) const {
+  if (species.empty()) return;
+  std::string names;
+  for (const char* n : kSpeciesNames) {
+    if (species == n) return;
+    names += std::string(names.empty() ? "" : ", ") + n;
+  }
+  Bad(where, "plant.species '" + species + "' is not one of " + names);
+}
+
 void JobsOptions::Check(const std::string& where) const {
   if (cpus < 1 || cpus > 1024) Bad(where, "jobs.cpus must be 1 to 1024");
   if (memory_mb < 64 || memory_mb > (1 << 24)) Bad(where, "jobs.memory_mb must be 64 to 16777216");
@@ -200,6 +210,10 @@ RigFile RigFromToml(const std::string& path, const TomlDocument& doc) {
     r->Read("colour_rgb", rig.reference.colour_rgb);
     r->Finish();
   }
+  if (auto p = root.Table("plant")) {
+    p->Read("species", rig.plant.species);
+    p->Finish();
+  }
   if (auto j = root.Table("jobs")) {
     j->ReadChoice("backend", rig.jobs.backend, JobsOptions::kBackendNames);
     j->Read("cpus", rig.jobs.cpus);
@@ -215,6 +229,7 @@ RigFile RigFromToml(const std::string& path, const TomlDocument& doc) {
   }
   root.Finish();
   rig.jobs.Check(path);
+  rig.plant.Check(path);
   rig.turntable.Check(path);
   rig.acquisition.Check(path);
   rig.camera.Check(path);

@@ -109,9 +109,19 @@ struct JobsOptions {
   void Check(const std::string& where) const;
 };
 
+// [plant]: what grows on this rig. `species` names the organ settings the daemon's jobs measure
+// organs with (soybean, cotton, wheat, maize, sorghum or generic); empty: no organ step.
+struct PlantOptions {
+  static constexpr std::array<const char*, 6> kSpeciesNames = {"soybean", "cotton", "wheat", "maize", "sorghum", "generic"};
+  std::string species;
+
+  void Check(const std::string& where) const;
+};
+
 struct RigFile {
   std::string path;
   std::string name;
+  PlantOptions plant;
   TurntableOptions turntable;
   AcquisitionOptions acquisition;
   CameraOptions camera;

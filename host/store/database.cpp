@@ -76,6 +76,12 @@ const std::vector<const char*> kMigrations = {
     ALTER TABLE scans ADD COLUMN missed INTEGER NOT NULL DEFAULT 0;
     UPDATE scans SET missed = 1 WHERE state = 'failed' AND reason LIKE 'missed%';
     )sql",
+    // v6: organ-level traits, one row per organ and trait of a measurement.
+    R"sql(
+    CREATE TABLE organ_values (
+      measurement_id INTEGER NOT NULL REFERENCES measurements(id), instance INTEGER NOT NULL, organ TEXT NOT NULL,
+      name TEXT NOT NULL, value REAL, unit TEXT, PRIMARY KEY (measurement_id, instance, name));
+    )sql",
 };
 
 constexpr const char* kJobColumns = "id, kind, scan_id, state, attempts, error, spec, backend, backend_id, reason";
@@ -484,7 +490,8 @@ Result<void> Database::RequeueJob(int64_t id, const std::string& reason) {
 }
 
 Result<int64_t> Database::StoreTraits(int64_t scan_id, const Provenance& provenance,
-                                      const std::vector<std::pair<std::string, std::pair<double, std::string>>>& traits) {
+                                      const std::vector<std::pair<std::string, std::pair<double, std::string>>>& traits,
+                                      const std::vector<OrganValue>& organs) {
   return Locked(path_ + ": traits of scan " + std::to_string(scan_id), [&]() -> int64_t {
     SQLite::Transaction t(*db_);
     if (provenance.job_id != 0) {
@@ -506,6 +513,16 @@ Result<int64_t> Database::StoreTraits(int64_t scan_id, const Provenance& provena
       q.bind(2, name);
       q.bind(3, vu.first);
       q.bind(4, vu.second);
+      q.exec();
+    }
+    for (const OrganValue& o : organs) {
+      SQLite::Statement q(*db_, "INSERT INTO organ_values VALUES (?, ?, ?, ?, ?, ?)");
+      q.bind(1, static_cast<int64_t>(id));
+      q.bind(2, o.instance);
+      q.bind(3, o.organ);
+      q.bind(4, o.name);
+      q.bind(5, o.value);
+      q.bind(6, o.unit);
       q.exec();
     }
     t.commit();
@@ -545,6 +562,30 @@ Result<std::vector<TraitRow>> Database::QueryTraits(const TraitFilter& f) {
     while (q.executeStep())
       out.push_back({q.getColumn(0).getInt64(), Text(q.getColumn(1)), Text(q.getColumn(2)), Text(q.getColumn(3)),
                      Text(q.getColumn(4)), q.getColumn(5).getDouble(), Text(q.getColumn(6)), q.getColumn(7).getInt64()});
+    return out;
+  });
+}
+
+Result<std::vector<OrganRow>> Database::QueryOrgans(const TraitFilter& f) {
+  return Locked(path_, [&] {
+    SQLite::Statement q(*db_,
+                        "SELECT m.scan_id, s.plant_id, p.genotype, s.created_utc, o.instance, o.organ, o.name, o.value, o.unit, m.id "
+                        "FROM organ_values o JOIN measurements m ON m.id = o.measurement_id "
+                        "JOIN scans s ON s.id = m.scan_id JOIN plants p ON p.id = s.plant_id "
+                        "WHERE (?1 = '' OR s.plant_id = ?1) AND (?2 = '' OR p.genotype = ?2) "
+                        "AND (?3 = '' OR s.created_utc >= ?3) AND (?4 = '' OR s.created_utc <= ?4) "
+                        "AND (?5 OR m.id = (SELECT max(l.id) FROM measurements l WHERE l.scan_id = m.scan_id)) "
+                        "ORDER BY s.plant_id, s.created_utc, m.id, o.organ, o.instance, o.name");
+    q.bind(1, f.plant_id);
+    q.bind(2, f.genotype);
+    q.bind(3, f.from_utc);
+    q.bind(4, f.to_utc);
+    q.bind(5, f.every_measurement ? 1 : 0);
+    std::vector<OrganRow> out;
+    while (q.executeStep())
+      out.push_back({q.getColumn(0).getInt64(), Text(q.getColumn(1)), Text(q.getColumn(2)), Text(q.getColumn(3)),
+                     {q.getColumn(4).getInt(), Text(q.getColumn(5)), Text(q.getColumn(6)), q.getColumn(7).getDouble(), Text(q.getColumn(8))},
+                     q.getColumn(9).getInt64()});
     return out;
   });
 }

@@ -78,6 +78,23 @@ struct Measurement {
   std::string program_version, options, created_utc;
 };
 
+// One trait of one organ of a scan's plant (a leaf's length, a stem's height), stored with the
+// measurement it belongs to.
+struct OrganValue {
+  int instance = -1;     // the organ's instance id in the job's organs.json and organs.ply
+  std::string organ;     // leaf, stem
+  std::string name;      // the organs.json key: length_m, width_m, ...
+  double value = 0;
+  std::string unit;
+};
+
+struct OrganRow {
+  int64_t scan_id = 0;
+  std::string plant_id, genotype, date_utc;
+  OrganValue value;
+  int64_t measurement_id = 0;
+};
+
 struct TraitFilter {
   std::string plant_id, genotype, from_utc, to_utc;  // empty: any
   bool every_measurement = false;                    // false: each scan's latest measurement only
@@ -148,9 +165,12 @@ class Database {
   // other settings keeps both; queries give the latest unless asked for all). A job stores once:
   // storing again for the same job id changes nothing and returns the first measurement's id.
   Result<int64_t> StoreTraits(int64_t scan_id, const Provenance& provenance,
-                              const std::vector<std::pair<std::string, std::pair<double, std::string>>>& traits);
+                              const std::vector<std::pair<std::string, std::pair<double, std::string>>>& traits,
+                              const std::vector<OrganValue>& organs = {});
   Result<std::vector<Measurement>> ListMeasurements(int64_t scan_id);
   Result<std::vector<TraitRow>> QueryTraits(const TraitFilter& filter);
+  // Organ traits of each scan's latest measurement (or every one), by plant, scan, organ, trait.
+  Result<std::vector<OrganRow>> QueryOrgans(const TraitFilter& filter);
 
  private:
   explicit Database(std::unique_ptr<SQLite::Database> db, std::string path);

@@ -219,7 +219,8 @@ TEST(DaemonScan, ScansReconstructsAndMeasuresAPlantThroughTheCli) {
     const size_t at = text.find("colour_rgb = [230, 40, 40]");
     ASSERT_NE(at, std::string::npos) << "rigs/sim.toml's reference colour moved";
     text.replace(at, std::string("colour_rgb = [230, 40, 40]").size(), "colour_rgb = [40, 70, 220]");
-    std::ofstream(rig) << text;
+    // A soybean rig: the job finds the plant's organs after its canopy parameters.
+    std::ofstream(rig) << text << "\n[plant]\nspecies = \"soybean\"\n";
   }
   // The camera misses the 12th trigger: the daemon must re-shoot that angle and still store 36.
   RigSimProcess sim(rig, dir + "/truth.json", {"--drop-pulse", "12"});
@@ -256,6 +257,27 @@ TEST(DaemonScan, ScansReconstructsAndMeasuresAPlantThroughTheCli) {
   EXPECT_EQ(rc, 0);
   EXPECT_NE(csv.find(",soy-1,W82,"), std::string::npos) << csv.substr(0, 200);
   EXPECT_NE(csv.find("plant_height_m"), std::string::npos);
+  // The organ step: plant-level organ traits among the scan's traits, one row per leaf and trait
+  // in the organ export, and the labelled cloud to download. A V5 soybean has 17 leaflets; the
+  // reconstructed cloud's are found in part today (12 on the demo's plant), so the count is
+  // held to the plant's order, not yet to 17.
+  ASSERT_TRUE(scan["traits"].contains("leaf_count")) << scan["traits"].dump();
+  EXPECT_GE(scan["traits"]["leaf_count"].get<double>(), 5);
+  EXPECT_LE(scan["traits"]["leaf_count"].get<double>(), 30);
+  const std::string organs = Cli(d, "export organs --plant soy-1", &rc);
+  EXPECT_EQ(rc, 0);
+  EXPECT_EQ(organs.rfind("scan,plant,genotype,date_utc,organ,instance,trait,value,unit\n", 0), 0u) << organs.substr(0, 200);
+  EXPECT_NE(organs.find(",leaf,"), std::string::npos);
+  EXPECT_NE(organs.find(",length_m,"), std::string::npos);
+  httplib::Client c(d.url());
+  const auto listed = c.Get("/api/scans/" + std::to_string(scan["id"].get<int>()) + "/organs");
+  ASSERT_TRUE(listed && listed->status == 200) << (listed ? listed->body : "no reply");
+  const json o = json::parse(listed->body);
+  ASSERT_FALSE(o["organs"].empty());
+  const auto ply = c.Get(o["cloud"].get<std::string>());
+  ASSERT_TRUE(ply && ply->status == 200);
+  EXPECT_NE(ply->body.find("property int organ"), std::string::npos);
+  EXPECT_EQ(c.Get("/api/scans/99999/organs")->status, 404);
 }
 
 TEST(DaemonScan, AKilledDaemonFailsItsScanKeepsWhatWasStoredAndScansAgainAfterRestart) {

@@ -195,9 +195,9 @@ TEST(Database, WritesFromManyThreadsAtOnceAllLandAndTheFileStaysWhole) {
   sqlite3_close(raw);
 }
 
-// Migration 5 undone: the traits table as versions 1 to 4 had it.
+// Migrations 6 and 5 undone: no organ values, and the traits table as versions 1 to 4 had it.
 constexpr const char* kUndoMeasurements =
-    "DROP VIEW traits; DROP TABLE trait_values; DROP TABLE measurements; ALTER TABLE scans DROP COLUMN missed; "
+    "DROP TABLE organ_values; DROP VIEW traits; DROP TABLE trait_values; DROP TABLE measurements; ALTER TABLE scans DROP COLUMN missed; "
     "CREATE TABLE traits (scan_id INTEGER NOT NULL REFERENCES scans(id), name TEXT NOT NULL, value REAL, unit TEXT, "
     "PRIMARY KEY (scan_id, name)); PRAGMA user_version = 4";
 
@@ -357,6 +357,32 @@ TEST(Database, AfterARestartInterruptedScansFailAndRunningJobsRunAgainOnce) {
   auto none = (*db)->ClaimJob();
   ASSERT_TRUE(none);
   EXPECT_FALSE(none->has_value()) << "nothing left to run";
+}
+
+TEST(Database, OrganValuesGoWithTheirMeasurementAndTheLatestIsQueried) {
+  auto db = Database::Open(FreshPath("organs"));
+  ASSERT_TRUE(db);
+  ASSERT_TRUE((*db)->AddPlant({"A", "", "G1"}));
+  auto scan = (*db)->CreateScan("A", "V3", "a", 36);
+  ASSERT_TRUE(scan);
+  ASSERT_TRUE((*db)->StoreTraits(*scan, {}, {{"leaf_count", {2, "1"}}},
+                                 {{4, "leaf", "length_m", 0.061, "m"}, {4, "leaf", "width_m", 0.03, "m"}, {0, "stem", "height_m", 0.2, "m"}}));
+  auto first = (*db)->QueryOrgans({"A", "", "", ""});
+  ASSERT_TRUE(first);
+  ASSERT_EQ(first->size(), 3u);
+  EXPECT_EQ((*first)[0].value.organ, "leaf") << "ordered by organ, instance, trait";
+  EXPECT_EQ((*first)[0].value.name, "length_m");
+  EXPECT_DOUBLE_EQ((*first)[0].value.value, 0.061);
+  // Measured again (other settings): the query gives the new values only, the old are kept.
+  ASSERT_TRUE((*db)->StoreTraits(*scan, {0, "0.1.0", "again"}, {{"leaf_count", {1, "1"}}}, {{7, "leaf", "length_m", 0.058, "m"}}));
+  auto latest = (*db)->QueryOrgans({"A", "", "", ""});
+  ASSERT_TRUE(latest);
+  ASSERT_EQ(latest->size(), 1u);
+  EXPECT_EQ((*latest)[0].value.instance, 7);
+  TraitFilter every;
+  every.every_measurement = true;
+  EXPECT_EQ((*db)->QueryOrgans(every)->size(), 4u);
+  EXPECT_TRUE((*db)->QueryOrgans({"B", "", "", ""})->empty());
 }
 
 TEST(Database, TraitsAreQueriedByPlantGenotypeAndDate) {

@@ -12,6 +12,7 @@
 #include "plant-synth/sample.hpp"
 #include "traits/organs/organ_evaluation.hpp"
 #include "traits/organs/organ_segmentation.hpp"
+#include "rig/rig_file.hpp"
 #include "traits/organs/organ_traits.hpp"
 
 namespace phenorig::traits {
@@ -231,6 +232,12 @@ TEST(OrganEvaluation, CloudsInDifferentFramesAreNamed) {
   EXPECT_EQ(e.points_unmatched, predicted.xyz.size());
   ASSERT_FALSE(e.notes.empty());
   EXPECT_NE(e.notes.back().find("same frame"), std::string::npos) << e.notes.back();
+}
+
+TEST(Organs, TheRigFileKnowsTheSpeciesTheOrganStepKnows) {
+  // The rig library may not include the trait engine, so it keeps its own list: the two agree.
+  ASSERT_EQ(std::size(rig::PlantOptions::kSpeciesNames), std::size(kOrganSpecies));
+  for (size_t i = 0; i < std::size(kOrganSpecies); ++i) EXPECT_STREQ(rig::PlantOptions::kSpeciesNames[i], kOrganSpecies[i]);
 }
 
 TEST(Organs, BadInputIsNamed) {

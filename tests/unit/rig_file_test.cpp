@@ -76,6 +76,13 @@ TEST(RigFile, AChoiceOutsideItsSetIsNamedWithTheChoices) {
   EXPECT_EQ(LoadError("[jobs]\ncpus = 0\n"), ": jobs.cpus must be 1 to 1024");
 }
 
+TEST(RigFile, PlantSpeciesIsOneTheOrganStepKnows) {
+  EXPECT_EQ(LoadError("[plant]\nspecies = \"soyabean\"\n"),
+            ": plant.species 'soyabean' is not one of soybean, cotton, wheat, maize, sorghum, generic");
+  EXPECT_EQ(LoadError("[plant]\nspecis = \"soybean\"\n"), ":2:1: unknown key 'plant.specis' (did you mean 'species'?)");
+  EXPECT_TRUE(LoadRigFile(PHENORIG_SOURCE_DIR "/rigs/sim.toml").plant.species.empty()) << "no organ step unless asked";
+}
+
 TEST(RigFile, SyntaxErrorsAndUnknownSectionsAreNamed) {
   EXPECT_NE(LoadError("[turntable\n").find(":1:"), std::string::npos);
   EXPECT_EQ(LoadError("[turntabel]\n"), ":1:2: unknown key 'turntabel' (did you mean 'turntable'?)");

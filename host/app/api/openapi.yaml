@@ -151,6 +151,16 @@ paths:
         - {name: id, in: path, required: true, schema: {type: integer}}
         - {name: name, in: path, required: true, schema: {type: string}}
       responses: {"200": {description: image/png}, "400": {description: not a file name}, "404": {description: no such frame}}
+  /api/scans/{id}/organs:
+    get:
+      summary: "The organs of a scan's latest measurement (a rig file with [plant] species): each with organ (leaf, stem), instance (its id in organs.ply) and traits (organs.json's keys: length_m, width_m, area_m2, mesh_area_m2, angle_deg, insertion_height_m, azimuth_deg, rank; height_m, base_diameter_m), and cloud, the labelled cloud's address."
+      parameters: [{name: id, in: path, required: true, schema: {type: integer}}]
+      responses: {"200": {description: "{scan, organs, cloud}"}, "404": {description: no such scan, or it has no organs}}
+  /api/scans/{id}/organs.ply:
+    get:
+      summary: "The labelled cloud of the scan's latest measurement: binary PLY with integer organ (2 stem, 3 petiole, 4 leaf, 7 other) and instance fields."
+      parameters: [{name: id, in: path, required: true, schema: {type: integer}}]
+      responses: {"200": {description: application/octet-stream}, "404": {description: no labelled cloud}}
   /api/jobs:
     get:
       summary: "The job queue (reconstruction and traits after each stored scan, and re-runs): each with id, kind, scan, state (queued, running, done, failed), attempts, error, backend (local or slurm), backend_id (the Slurm job id) and reason (the backend's last word)."
@@ -185,6 +195,16 @@ paths:
         - {name: to, in: query, schema: {type: string}}
         - {name: format, in: query, schema: {type: string, enum: [json, csv]}}
         - {name: measurements, in: query, schema: {type: string, enum: [latest, all]}, description: "latest (default): each scan's latest measurement; all: every one, with a measurement key (a measurement column in CSV)"}
+      responses: {"200": {description: rows}}
+  /api/organs:
+    get:
+      summary: "Stored organ traits, one row per scan, organ and trait (each scan's latest measurement): scan, plant, genotype, date_utc, organ, instance, trait, value, unit."
+      parameters:
+        - {name: plant, in: query, schema: {type: string}}
+        - {name: genotype, in: query, schema: {type: string}}
+        - {name: from, in: query, schema: {type: string}, description: ISO 8601 UTC}
+        - {name: to, in: query, schema: {type: string}}
+        - {name: format, in: query, schema: {type: string, enum: [json, csv]}}
       responses: {"200": {description: rows}}
   /api/schedules:
     get:

@@ -55,7 +55,7 @@ void JobService::Stop() {
 }
 
 Result<int64_t> JobService::QueueScanJob(int64_t scan_id, const std::string& folder) {
-  const jobs::JobSpec spec = ReconJobSpec(options_.phenorig, folder, "recon", scan_id, ReconFlags(options_.recon), resources_);
+  const jobs::JobSpec spec = ReconJobSpec(options_.phenorig, folder, "recon", scan_id, ReconFlags(options_.recon), resources_, options_.species);
   auto id = db_.EnqueueJob("recon", scan_id, spec.ToJson().dump(), DefaultBackend());
   if (id) Wake();
   return id;
@@ -127,7 +127,7 @@ Result<std::vector<QueuedJob>> JobService::Reprocess(const ReprocessRequest& r) 
       if (!id) return tl::unexpected(id.error());
       const std::string folder = (fs::path(options_.data_dir) / s.folder).string();
       const jobs::JobSpec spec =
-          ReconJobSpec(options_.phenorig, folder, ReprocessFolderName(*id), s.id, *flags, resources);
+          ReconJobSpec(options_.phenorig, folder, ReprocessFolderName(*id), s.id, *flags, resources, options_.species);
       if (auto ok = db_.SetJobSpec(*id, spec.ToJson().dump()); !ok) return tl::unexpected(ok.error());
       queued.push_back({*id, s.id});
     }
@@ -310,7 +310,7 @@ std::optional<JobService::ActiveJob> JobService::Prepare(const store::Job& job) 
   if (job.kind != "recon") return fail("unknown job kind '" + job.kind + "'");
   // A job queued before jobs kept their specification gets one now, and keeps it.
   if (job.spec.empty()) {
-    a.spec = ReconJobSpec(options_.phenorig, folder, "recon", scan.id, ReconFlags(options_.recon), resources_);
+    a.spec = ReconJobSpec(options_.phenorig, folder, "recon", scan.id, ReconFlags(options_.recon), resources_, options_.species);
     (void)db_.SetJobSpec(job.id, a.spec.ToJson().dump());
   } else {
     const auto parsed = nlohmann::json::parse(job.spec, nullptr, false);
@@ -377,11 +377,14 @@ void JobService::Finish(const ActiveJob& a, const jobs::RunStatus& status) {
   }
   auto measured = ReadJobTraits(a.spec);
   if (!measured) return finish(false, "the job's results: " + measured.error().message);
+  auto organs = ReadJobOrgans(a.spec);
+  if (!organs) return finish(false, "the job's results: " + organs.error().message);
   std::vector<std::pair<std::string, std::pair<double, std::string>>> rows;
   for (const auto& t : *measured) rows.push_back({t.name, {t.value, t.unit}});
+  for (const auto& t : organs->plant) rows.push_back({t.name, {t.value, t.unit}});
   {
     const store::Provenance provenance{a.job.id, PHENORIG_VERSION, a.spec.ToJson().dump()};
-    if (auto ok = db_.StoreTraits(a.job.scan_id, provenance, rows); !ok) {
+    if (auto ok = db_.StoreTraits(a.job.scan_id, provenance, rows, organs->organs); !ok) {
       (void)db_.FinishJob(a.job.id, false, ok.error().message);
       return;
     }

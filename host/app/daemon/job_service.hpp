@@ -29,6 +29,7 @@ struct JobServiceOptions {
   std::string phenorig = "phenorig"; // the CLI a local job runs
   rig::JobsOptions jobs;             // the rig file's [jobs]: backend, resources, attempts, cluster paths
   recon::ReconOptions recon;         // the daemon's reconstruction settings
+  std::string species;               // the rig file's [plant] species: the organ step's settings; empty: none
 };
 
 // Stored scans to reconstruct and measure again (with other settings, on a cluster): every

@@ -63,7 +63,8 @@ Result<std::vector<std::string>> ReconFlagsWith(const recon::ReconOptions& optio
 }
 
 jobs::JobSpec ReconJobSpec(const std::string& phenorig, const std::string& folder, const std::string& out_name,
-                           int64_t scan_id, const std::vector<std::string>& recon_flags, const jobs::Resources& resources) {
+                           int64_t scan_id, const std::vector<std::string>& recon_flags, const jobs::Resources& resources,
+                           const std::string& species) {
   jobs::JobSpec spec;
   spec.kind = "recon";
   spec.scan_id = scan_id;
@@ -75,6 +76,10 @@ jobs::JobSpec ReconJobSpec(const std::string& phenorig, const std::string& folde
   spec.commands = {recon,
                    {phenorig, "traits", out + "/plant.ply", "--format", "json", "--out", out + "/traits.json"}};
   spec.results = {"recon.json", "plant.ply", "traits.json"};
+  if (!species.empty()) {
+    spec.commands.push_back({phenorig, "organs", out + "/plant.ply", "--species", species, "--out", out, "--format", "csv"});
+    spec.results.insert(spec.results.end(), {"organs.json", "organs.ply"});
+  }
   spec.resources = resources;
   return spec;
 }
@@ -99,6 +104,42 @@ Result<std::vector<MeasuredTrait>> ReadJobTraits(const jobs::JobSpec& spec) {
   for (const auto& [name, unit] : j["units"].items()) {
     if (!j.contains(name)) return Fail(ErrorCode::kInvalidArgument, path + ": incomplete (no value or null for " + name + ")");
     if (j[name].is_number()) out.push_back({name, unit.get<std::string>(), j[name].get<double>()});
+  }
+  return out;
+}
+
+namespace {
+
+std::string UnitOfKey(const std::string& key) {
+  auto ends = [&](const char* suffix) {
+    const std::string x = suffix;
+    return key.size() > x.size() && key.compare(key.size() - x.size(), x.size(), x) == 0;
+  };
+  return ends("_m2") ? "m2" : ends("_m") ? "m" : ends("_deg") ? "deg" : "1";
+}
+
+}  // namespace
+
+Result<JobOrgans> ReadJobOrgans(const jobs::JobSpec& spec) {
+  JobOrgans out;
+  if (std::find(spec.results.begin(), spec.results.end(), "organs.json") == spec.results.end()) return out;
+  const std::string path = (fs::path(spec.workdir) / "organs.json").string();
+  std::ifstream in(path);
+  if (!in) return Fail(ErrorCode::kIo, path + ": missing (the job did not find the organs)");
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("plant") || !j["plant"].is_object())
+    return Fail(ErrorCode::kInvalidArgument, path + ": incomplete (no plant object)");
+  for (const auto& [name, value] : j["plant"].items())
+    if (value.is_number()) out.plant.push_back({name, UnitOfKey(name), value.get<double>()});
+  // Per organ: every number it has but its instance (and a leaf's stem, which is an instance too).
+  for (const auto& [list, organ] : {std::pair{"leaves", "leaf"}, std::pair{"stems", "stem"}}) {
+    if (!j.contains(list) || !j[list].is_array()) continue;
+    for (const auto& o : j[list]) {
+      const int instance = o.value("instance", -1);
+      for (const auto& [name, value] : o.items())
+        if (value.is_number() && name != "instance" && name != "stem" && name != "points")
+          out.organs.push_back({instance, organ, name, value.get<double>(), UnitOfKey(name)});
+    }
   }
   return out;
 }

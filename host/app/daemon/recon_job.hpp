@@ -9,6 +9,7 @@
 #include "jobs/job_spec.hpp"
 #include "recon/recon_pipeline.hpp"
 #include "rig/rig_file.hpp"
+#include "store/database.hpp"
 
 namespace phenorig::daemon {
 
@@ -23,9 +24,11 @@ Result<std::vector<std::string>> ReconFlagsWith(const recon::ReconOptions& optio
 
 // `phenorig`: the CLI the job runs; `folder`: the scan folder, absolute; `out`: the job's own
 // folder in it ("recon" for the scan's first job, another name for each re-run, so that the
-// results of every run are kept), which holds its log, specification and results.
+// results of every run are kept), which holds its log, specification and results. With a
+// species, the job then finds the plant's organs (`phenorig organs`: organs.json, organs.ply).
 jobs::JobSpec ReconJobSpec(const std::string& phenorig, const std::string& folder, const std::string& out,
-                           int64_t scan_id, const std::vector<std::string>& recon_flags, const jobs::Resources& resources);
+                           int64_t scan_id, const std::vector<std::string>& recon_flags, const jobs::Resources& resources,
+                           const std::string& species = "");
 
 // The folder of a re-run job of a scan: FOLDER/reprocess-JOBID.
 std::string ReprocessFolderName(int64_t job_id);
@@ -37,5 +40,13 @@ struct MeasuredTrait {
 // The traits a finished job left in its traits.json (those with a value); an error when the
 // file is missing or incomplete, so a job that did not finish its work is failed.
 Result<std::vector<MeasuredTrait>> ReadJobTraits(const jobs::JobSpec& spec);
+
+// The organ step's results, where the job had one (its results name organs.json): the plant's
+// organ traits (leaf_count, haun_stage, ...) as traits, and one value per organ and trait.
+struct JobOrgans {
+  std::vector<MeasuredTrait> plant;
+  std::vector<store::OrganValue> organs;
+};
+Result<JobOrgans> ReadJobOrgans(const jobs::JobSpec& spec);
 
 }  // namespace phenorig::daemon

@@ -18,7 +18,7 @@ Result<std::unique_ptr<RigService>> RigService::Start(const ServiceOptions& opti
   // Where the last run left off: scans it was taking failed; jobs it was running run again.
   if (auto n = s->db_->FailInterruptedScans("the daemon stopped during the scan (frames taken are in its folder)"); !n)
     return tl::unexpected(n.error());
-  s->jobs_ = std::make_unique<JobService>(JobServiceOptions{options.data_dir, options.phenorig, options.rig.jobs, options.recon},
+  s->jobs_ = std::make_unique<JobService>(JobServiceOptions{options.data_dir, options.phenorig, options.rig.jobs, options.recon, options.rig.plant.species},
                                           *s->db_, [p = s.get()](nlohmann::json e) { p->events_.Emit(std::move(e)); });
   s->scans_ = std::make_unique<ScanService>(ScanServiceOptions{options.rig, options.data_dir, options.camera_id}, *s->db_,
                                             s->db_mutex_, s->events_, [p = s.get()](int64_t scan, const std::string& folder) {

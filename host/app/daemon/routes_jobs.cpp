@@ -65,6 +65,30 @@ void InstallJobRoutes(httplib::Server& server, RigService& service) {
     }
     Reply(res, 200, out);
   });
+  // Organ-level traits, one row per scan, organ and trait (each scan's latest measurement).
+  server.Get("/api/organs", [&](const httplib::Request& req, httplib::Response& res) {
+    const store::TraitFilter f{req.get_param_value("plant"), req.get_param_value("genotype"), req.get_param_value("from"),
+                               req.get_param_value("to")};
+    auto rows = service.db().QueryOrgans(f);
+    if (!rows) return SendError(res, 500, rows.error().message);
+    if (req.get_param_value("format") == "csv") {
+      std::string csv = "scan,plant,genotype,date_utc,organ,instance,trait,value,unit\n";
+      for (const auto& r : *rows) {
+        char v[32];
+        std::snprintf(v, sizeof v, "%.9g", r.value.value);
+        csv += std::to_string(r.scan_id) + "," + r.plant_id + "," + r.genotype + "," + r.date_utc + "," + r.value.organ + "," +
+               std::to_string(r.value.instance) + "," + r.value.name + "," + v + "," + r.value.unit + "\n";
+      }
+      res.set_content(csv, "text/csv");
+      return;
+    }
+    json out = json::array();
+    for (const auto& r : *rows)
+      out.push_back({{"scan", r.scan_id}, {"plant", r.plant_id}, {"genotype", r.genotype}, {"date_utc", r.date_utc},
+                     {"organ", r.value.organ}, {"instance", r.value.instance}, {"trait", r.value.name}, {"value", r.value.value},
+                     {"unit", r.value.unit}});
+    Reply(res, 200, out);
+  });
 }
 
 }  // namespace phenorig::daemon

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "sched/schedule.hpp"
@@ -94,6 +95,49 @@ void InstallScanRoutes(httplib::Server& server, RigService& service) {
     std::stringstream data;
     data << in.rdbuf();
     res.set_content(data.str(), "image/png");
+  });
+
+  // A scan's organs from its latest measurement: each organ with its traits, and the labelled
+  // cloud's address.
+  server.Get(R"(/api/scans/(\d+)/organs)", [&](const httplib::Request& req, httplib::Response& res) {
+    const auto path_id = PathId(req, res, 1, "scan");
+    if (!path_id) return;
+    auto scan = service.db().GetScan(*path_id);
+    if (!scan) return SendError(res, 500, scan.error().message);
+    if (!*scan) return SendError(res, 404, "no scan " + std::to_string(*path_id));
+    auto rows = service.db().QueryOrgans({(*scan)->plant_id, "", "", ""});
+    if (!rows) return SendError(res, 500, rows.error().message);
+    json organs = json::array();
+    std::map<std::pair<std::string, int>, size_t> at;
+    for (const auto& r : *rows) {
+      if (r.scan_id != *path_id) continue;
+      const auto key = std::pair{r.value.organ, r.value.instance};
+      if (!at.count(key)) {
+        at[key] = organs.size();
+        organs.push_back({{"organ", r.value.organ}, {"instance", r.value.instance}, {"traits", json::object()}});
+      }
+      organs[at[key]]["traits"][r.value.name] = r.value.value;
+    }
+    if (organs.empty()) return SendError(res, 404, "scan " + std::to_string(*path_id) + " has no organs (is [plant] species set in the rig file?)");
+    Reply(res, 200, {{"scan", *path_id}, {"organs", organs}, {"cloud", "/api/scans/" + std::to_string(*path_id) + "/organs.ply"}});
+  });
+  // The labelled cloud (organs.ply) of the scan's latest measurement.
+  server.Get(R"(/api/scans/(\d+)/organs\.ply)", [&](const httplib::Request& req, httplib::Response& res) {
+    const auto path_id = PathId(req, res, 1, "scan");
+    if (!path_id) return;
+    auto measured = service.db().ListMeasurements(*path_id);
+    auto jobs = service.db().ListJobs();
+    if (!measured || !jobs) return SendError(res, 500, "the database could not be read");
+    std::string workdir;
+    if (!measured->empty())
+      for (const auto& j : *jobs)
+        if (const json spec = json::parse(j.spec, nullptr, false); j.id == measured->back().job_id && spec.is_object())
+          workdir = spec.value("workdir", "");
+    std::ifstream in(fs::path(workdir) / "organs.ply", std::ios::binary);
+    if (workdir.empty() || !in) return SendError(res, 404, "scan " + std::to_string(*path_id) + " has no labelled organ cloud");
+    std::stringstream data;
+    data << in.rdbuf();
+    res.set_content(data.str(), "application/octet-stream");
   });
 
   server.Get("/api/schedules", [&](const httplib::Request&, httplib::Response& res) {
