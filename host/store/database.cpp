@@ -543,21 +543,31 @@ Result<std::vector<Measurement>> Database::ListMeasurements(int64_t scan_id) {
   });
 }
 
+namespace {
+
+// The scans a TraitFilter picks, joined to a query's measurements m (BindFilter binds ?1 to ?5).
+constexpr const char* kFilteredScans =
+    "JOIN scans s ON s.id = m.scan_id JOIN plants p ON p.id = s.plant_id "
+    "WHERE (?1 = '' OR s.plant_id = ?1) AND (?2 = '' OR p.genotype = ?2) "
+    "AND (?3 = '' OR s.created_utc >= ?3) AND (?4 = '' OR s.created_utc <= ?4) "
+    "AND (?5 OR m.id = (SELECT max(l.id) FROM measurements l WHERE l.scan_id = m.scan_id)) ";
+
+void BindFilter(SQLite::Statement& q, const TraitFilter& f) {
+  q.bind(1, f.plant_id);
+  q.bind(2, f.genotype);
+  q.bind(3, f.from_utc);
+  q.bind(4, f.to_utc);
+  q.bind(5, f.every_measurement ? 1 : 0);
+}
+
+}  // namespace
+
 Result<std::vector<TraitRow>> Database::QueryTraits(const TraitFilter& f) {
   return Locked(path_, [&] {
-    SQLite::Statement q(*db_,
-                        "SELECT m.scan_id, s.plant_id, p.genotype, s.created_utc, v.name, v.value, v.unit, m.id FROM trait_values v "
-                        "JOIN measurements m ON m.id = v.measurement_id "
-                        "JOIN scans s ON s.id = m.scan_id JOIN plants p ON p.id = s.plant_id "
-                        "WHERE (?1 = '' OR s.plant_id = ?1) AND (?2 = '' OR p.genotype = ?2) "
-                        "AND (?3 = '' OR s.created_utc >= ?3) AND (?4 = '' OR s.created_utc <= ?4) "
-                        "AND (?5 OR m.id = (SELECT max(l.id) FROM measurements l WHERE l.scan_id = m.scan_id)) "
-                        "ORDER BY s.plant_id, s.created_utc, m.id, v.name");
-    q.bind(1, f.plant_id);
-    q.bind(2, f.genotype);
-    q.bind(3, f.from_utc);
-    q.bind(4, f.to_utc);
-    q.bind(5, f.every_measurement ? 1 : 0);
+    SQLite::Statement q(*db_, std::string("SELECT m.scan_id, s.plant_id, p.genotype, s.created_utc, v.name, v.value, v.unit, m.id "
+                                          "FROM trait_values v JOIN measurements m ON m.id = v.measurement_id ") +
+                                  kFilteredScans + "ORDER BY s.plant_id, s.created_utc, m.id, v.name");
+    BindFilter(q, f);
     std::vector<TraitRow> out;
     while (q.executeStep())
       out.push_back({q.getColumn(0).getInt64(), Text(q.getColumn(1)), Text(q.getColumn(2)), Text(q.getColumn(3)),
@@ -568,19 +578,10 @@ Result<std::vector<TraitRow>> Database::QueryTraits(const TraitFilter& f) {
 
 Result<std::vector<OrganRow>> Database::QueryOrgans(const TraitFilter& f) {
   return Locked(path_, [&] {
-    SQLite::Statement q(*db_,
-                        "SELECT m.scan_id, s.plant_id, p.genotype, s.created_utc, o.instance, o.organ, o.name, o.value, o.unit, m.id "
-                        "FROM organ_values o JOIN measurements m ON m.id = o.measurement_id "
-                        "JOIN scans s ON s.id = m.scan_id JOIN plants p ON p.id = s.plant_id "
-                        "WHERE (?1 = '' OR s.plant_id = ?1) AND (?2 = '' OR p.genotype = ?2) "
-                        "AND (?3 = '' OR s.created_utc >= ?3) AND (?4 = '' OR s.created_utc <= ?4) "
-                        "AND (?5 OR m.id = (SELECT max(l.id) FROM measurements l WHERE l.scan_id = m.scan_id)) "
-                        "ORDER BY s.plant_id, s.created_utc, m.id, o.organ, o.instance, o.name");
-    q.bind(1, f.plant_id);
-    q.bind(2, f.genotype);
-    q.bind(3, f.from_utc);
-    q.bind(4, f.to_utc);
-    q.bind(5, f.every_measurement ? 1 : 0);
+    SQLite::Statement q(*db_, std::string("SELECT m.scan_id, s.plant_id, p.genotype, s.created_utc, o.instance, o.organ, o.name, "
+                                          "o.value, o.unit, m.id FROM organ_values o JOIN measurements m ON m.id = o.measurement_id ") +
+                                  kFilteredScans + "ORDER BY s.plant_id, s.created_utc, m.id, o.organ, o.instance, o.name");
+    BindFilter(q, f);
     std::vector<OrganRow> out;
     while (q.executeStep())
       out.push_back({q.getColumn(0).getInt64(), Text(q.getColumn(1)), Text(q.getColumn(2)), Text(q.getColumn(3)),

@@ -14,28 +14,6 @@ namespace phenorig::traits {
 
 namespace {
 
-// Distances from `base` within the leaf, over its own edges (straight lengths, no penalty).
-std::unordered_map<uint32_t, double> DistancesWithin(const PlantGraph& g, const std::vector<uint32_t>& nodes, uint32_t base) {
-  std::unordered_map<uint32_t, double> dist;
-  for (uint32_t n : nodes) dist[n] = std::numeric_limits<double>::infinity();
-  using Item = std::pair<double, uint32_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-  dist[base] = 0;
-  open.emplace(0.0, base);
-  while (!open.empty()) {
-    const auto [d, i] = open.top();
-    open.pop();
-    if (d > dist[i]) continue;
-    for (const auto& [j, len] : g.edges[i]) {
-      auto it = dist.find(j);
-      if (it == dist.end() || d + len >= it->second) continue;
-      it->second = d + len;
-      open.emplace(d + len, j);
-    }
-  }
-  return dist;
-}
-
 struct MidribPosition {
   double s = 0;       // arc length from the base
   double offset = 0;  // distance from the midrib
@@ -78,19 +56,22 @@ LeafGeometry MeasureLeaf(const PlantGraph& g, const std::vector<uint32_t>& nodes
   uint32_t base = nodes.front();
   for (uint32_t n : nodes)
     if (g.geodesic[n] < g.geodesic[base]) base = n;
-  const auto dist = DistancesWithin(g, nodes, base);
+  std::vector<bool> in_leaf(g.nodes.size(), false);
+  for (uint32_t n : nodes) in_leaf[n] = true;
+  const std::vector<double> within = DistancesWithin(g, base, [&](uint32_t n) { return in_leaf[n]; });
   uint32_t tip = base;
   double far = 0;
-  for (const auto& [n, d] : dist)
-    if (std::isfinite(d) && d > far) far = d, tip = n;
+  for (uint32_t n : nodes)
+    if (std::isfinite(within[n]) && within[n] > far) far = within[n], tip = n;
 
   // The midrib: the centroids of the leaf's level sets from its base, lightly smoothed.
   const int bins = std::clamp(static_cast<int>(far / 0.004), 2, 40);
   std::vector<Eigen::Vector3d> sum(bins, Eigen::Vector3d::Zero());
   std::vector<int> count(bins, 0);
-  for (const auto& [n, d] : dist) {
+  for (uint32_t n : nodes) {
+    const double d = within[n];
     if (!std::isfinite(d)) continue;
-    const int b = std::min(bins - 1, static_cast<int>(d / far * bins));
+    const int b = far > 0 ? std::min(bins - 1, static_cast<int>(d / far * bins)) : 0;
     sum[b] += g.nodes[n].cast<double>(), ++count[b];
   }
   std::vector<Eigen::Vector3d> centres;

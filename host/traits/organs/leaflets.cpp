@@ -18,23 +18,6 @@ namespace {
 constexpr double kMinPersistence_m = 0.008;
 constexpr double kPersistenceShare = 0.25;
 
-// Distances along the leaf's own cells from `origin`; +inf for cells it does not reach.
-std::vector<double> DistanceWithin(const PlantGraph& g, const std::vector<int>& organ_of_node, int leaf, uint32_t origin) {
-  std::vector<double> d(g.nodes.size(), std::numeric_limits<double>::infinity());
-  using Item = std::pair<double, uint32_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-  d[origin] = 0;
-  open.emplace(0.0, origin);
-  while (!open.empty()) {
-    const auto [di, i] = open.top();
-    open.pop();
-    if (di > d[i]) continue;
-    for (const auto& [j, len] : g.edges[i])
-      if (organ_of_node[j] == leaf && di + len < d[j]) d[j] = di + len, open.emplace(di + len, j);
-  }
-  return d;
-}
-
 // Persistence clustering of the leaf's cells by f (higher first): the peak each cell drains to.
 std::unordered_map<uint32_t, uint32_t> DrainToPeaks(const PlantGraph& g, const std::vector<uint32_t>& cells,
                                                     const std::vector<double>& f, double persistence) {
@@ -129,7 +112,8 @@ void SplitLeaflets(OrganSegmentation& s, std::vector<int>& organ_of_node, const 
     } else {  // the blade's own base: to whichever leaflet is nearest
       for (uint32_t n : behind) organ_of_node[n] = kUnlabelled;
     }
-    const std::vector<double> f = DistanceWithin(g, organ_of_node, id, static_cast<uint32_t>(origin));
+    const std::vector<double> f =
+        DistancesWithin(g, static_cast<uint32_t>(origin), [&](uint32_t n) { return organ_of_node[n] == id; });
     double reach = 0;
     std::vector<uint32_t> reached;
     for (uint32_t n : ahead)

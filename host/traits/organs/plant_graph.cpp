@@ -157,6 +157,22 @@ PlantGraph BuildPlantGraph(const Cloud& cloud, const GraphOptions& o) {
   return g;
 }
 
+std::vector<double> DistancesWithin(const PlantGraph& g, uint32_t origin, const std::function<bool(uint32_t)>& inside) {
+  std::vector<double> d(g.nodes.size(), std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  d[origin] = 0;
+  open.emplace(0.0, origin);
+  while (!open.empty()) {
+    const auto [di, i] = open.top();
+    open.pop();
+    if (di > d[i]) continue;
+    for (const auto& [j, len] : g.edges[i])
+      if (di + len < d[j] && inside(j)) d[j] = di + len, open.emplace(di + len, j);
+  }
+  return d;
+}
+
 void SpreadLabels(const PlantGraph& g, std::vector<int>& label, const std::function<bool(int)>& is_source,
                   const std::vector<int>& fallback) {
   using Item = std::pair<double, uint32_t>;

@@ -42,6 +42,10 @@ struct PlantGraph {
 // Requires a non-empty cloud and valid options.
 PlantGraph BuildPlantGraph(const Cloud& cloud, const GraphOptions& options = {});
 
+// Distances from `origin` over the graph's straight edge lengths, through the nodes `inside`
+// accepts only; +inf for every node not reached.
+std::vector<double> DistancesWithin(const PlantGraph& graph, uint32_t origin, const std::function<bool(uint32_t)>& inside);
+
 // Gives each node labelled kUnlabelled the label of its nearest node along the graph whose label
 // is_source accepts; one that no source reaches takes fallback's label.
 inline constexpr int kUnlabelled = -2;
