@@ -6,10 +6,12 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <set>
 
 #include "plant-synth/ground_truth.hpp"
 #include "plant-synth/plant.hpp"
 #include "plant-synth/sample.hpp"
+#include "traits/organs/octree_baseline.hpp"
 #include "traits/organs/organ_evaluation.hpp"
 #include "traits/organs/organ_segmentation.hpp"
 #include "rig/rig_file.hpp"
@@ -238,6 +240,26 @@ TEST(Organs, TheRigFileKnowsTheSpeciesTheOrganStepKnows) {
   // The rig library may not include the trait engine, so it keeps its own list: the two agree.
   ASSERT_EQ(std::size(rig::PlantOptions::kSpeciesNames), std::size(kOrganSpecies));
   for (size_t i = 0; i < std::size(kOrganSpecies); ++i) EXPECT_STREQ(rig::PlantOptions::kSpeciesNames[i], kOrganSpecies[i]);
+}
+
+TEST(OctreeBaseline, OrgansPartedByAGapAreComponentsClassedByShape) {
+  // A stem, and a blade whose base stops 1 cm short of it (a scan's occlusion gap): two
+  // components at 4 mm cells, the long thin one a stem, the flat one a leaf; a speck beside the
+  // blade is too small to be an organ and joins it.
+  Cloud c;
+  AddStem(c, 0.0015, 0, 0.15);
+  AddBlade(c, {0.012, 0, 0.08}, 0, 0.2, 0.06, 0.03);
+  // The speck: eight points in a tenth of a millimetre, 10 mm off the blade's edge (half-width 14.5 mm there):
+  // a cell apart from the blade's cells, within two.
+  for (int k = 0; k < 8; ++k) c.xyz.emplace_back(0.0515 + 0.00002 * k, 0.0245, 0.0877);
+  const LabelledPoints l = OctreeBaseline(c);
+  std::map<int, std::set<int>> classes;
+  for (size_t i = 0; i < c.size(); ++i)
+    if (l.instance[i] >= 0) classes[l.instance[i]].insert(l.organ[i]);
+  ASSERT_EQ(classes.size(), 2u);
+  EXPECT_EQ(l.organ[0], static_cast<int>(OrganClass::kStem));
+  EXPECT_EQ(l.organ[c.size() - 1], static_cast<int>(OrganClass::kLeaf)) << "the speck joined the blade";
+  EXPECT_EQ(l.instance[c.size() - 1], l.instance[c.size() - 20]);
 }
 
 TEST(Organs, BadInputIsNamed) {

@@ -2,7 +2,7 @@
 // seconds, leaves found, and the leaf-instance F-score against the cloud's own labels. Run per
 // method by bench_organs.sh, whole process each, so that /usr/bin/time gives each its peak memory.
 //
-//   bench_organs phenorig|pcl-region-growing CLOUD [SPECIES]
+//   bench_organs phenorig|octree-baseline|pcl-region-growing CLOUD [SPECIES]
 #include <pcl/features/normal_3d.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
@@ -14,6 +14,7 @@
 #include <string>
 
 #include "traits/io/cloud_io.hpp"
+#include "traits/organs/octree_baseline.hpp"
 #include "traits/organs/organ_evaluation.hpp"
 #include "traits/organs/organ_segmentation.hpp"
 #include "traits/organs/organ_traits.hpp"
@@ -54,7 +55,7 @@ LabelledPoints PclRegionGrowing(const Cloud& cloud) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::cerr << "usage: bench_organs phenorig|pcl-region-growing CLOUD [SPECIES]\n";
+    std::cerr << "usage: bench_organs phenorig|octree-baseline|pcl-region-growing CLOUD [SPECIES]\n";
     return 2;
   }
   const std::string method = argv[1];
@@ -74,6 +75,8 @@ int main(int argc, char** argv) {
     if (!seg) return 1;
     leaves = MeasureOrganTraits(*cloud, *seg).plant.leaf_count;  // every per-leaf trait
     predicted = {cloud->xyz, seg->organ_of_point, seg->instance_of_point};
+  } else if (method == "octree-baseline") {
+    predicted = OctreeBaseline(*cloud);
   } else if (method == "pcl-region-growing") {
     predicted = PclRegionGrowing(*cloud);
   } else {

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Organs and every per-leaf trait of a plant-synth plant at about 100k and 1M points: phenorig
-# against PCL 1.13's region growing on normals and curvature (the usual baseline for leaves), on
+# against the wheat paper's octree connected components merged by topology (Duan et al. 2016;
+# octree_baseline) and PCL 1.13's region growing on normals and curvature, on
 # the same clouds in the same run, whole process each, with peak memory and each method's
 # leaf-instance F-score against the plant's own labels.
 #
@@ -20,7 +21,7 @@ printf '%-20s %9s %9s %9s %7s %8s\n' "method" "points" "seconds" "peak_MB" "leav
 for target in 100000 1000000; do
   density=$(python3 -c "print(int($target / $area))")
   "$bin/plant-synth" --species "$species" --stage "$stage" --seed 1 --density "$density" --no-reference --out "$work/p$target" > /dev/null
-  for method in phenorig pcl-region-growing; do
+  for method in phenorig octree-baseline pcl-region-growing; do
     /usr/bin/time -o "$work/time" -f '%M' "$bin/bench_organs" "$method" "$work/p$target/plant.ply" "$species" > "$work/out.json"
     python3 -c "
 import json; j = json.load(open('$work/out.json')); kb = int(open('$work/time').read().split()[-1])
