@@ -222,6 +222,7 @@ void AddOrgansCommand(CLI::App& app, int* exit_code) {
                 "Change a setting, name=value: node_grid_m (0.002), link_radius_m (0.005), bridge_max_m (0.03), "
                 "base_radius_m (0.03), normal_penalty (3), slice_m (0.004), tube_max_radius_m (0.005), thin_radius_m "
                 "(0.0025), min_roundness (0.3), petiole_min_length_m (0.01), leaf_min_length_m (0.015), crown_height_m (0.04), "
+                "junction_m (0.012), "
                 "split_leaflets (0; 1 for soybean: a leaf with several tips, each standing 8 mm and a quarter of the "
                 "leaf's reach above where they part, is that many leaflets)");
   c->footer(

@@ -31,6 +31,7 @@ constexpr OptionField kOptionFields[] = {
     {"leaf_min_length_m", &OrganOptions::leaf_min_length_m, nullptr},
     {"crown_height_m", &OrganOptions::crown_height_m, nullptr},
     {"split_leaflets", &OrganOptions::split_leaflets, nullptr},
+    {"junction_m", &OrganOptions::junction_m, nullptr},
 };
 
 double& Field(OrganOptions& o, const OptionField& f) { return f.member ? o.*f.member : o.graph.*f.graph_member; }
@@ -85,7 +86,7 @@ class Segmenter {
   }
 
   // A stem from `start`: at each slice the child best aligned with the heading, while it is a
-  // tube, lies in the crown, or leads to a tube within junction_slices (where organs leave it).
+  // tube, lies in the crown, or leads to a tube within junction_m (where organs leave it).
   std::vector<int> TraceStem(int start) const {
     std::vector<int> chain{start};
     size_t last_tube = 0;
@@ -101,7 +102,7 @@ class Segmenter {
       if (best < 0) break;
       chain.push_back(best);
       if (Tube(best) || InCrown(best)) last_tube = chain.size() - 1;
-      if (chain.size() - 1 - last_tube > static_cast<size_t>(o_.junction_slices)) break;
+      if (t_.slices[chain.back()].geodesic_m - t_.slices[chain[last_tube]].geodesic_m > o_.junction_m) break;
     }
     chain.resize(last_tube + 1);
     TrimTop(chain);
@@ -382,7 +383,6 @@ Result<void> OrganOptions::Check() const {
 std::vector<std::pair<std::string, double>> OrganOptions::Echo() const {
   std::vector<std::pair<std::string, double>> out;
   for (const OptionField& f : kOptionFields) out.emplace_back(f.name, Field(*this, f));
-  out.emplace_back("junction_slices", junction_slices);
   return out;
 }
 

@@ -29,7 +29,7 @@ struct OrganOptions {
   double petiole_min_length_m = 0.01;  // a thin start shorter than this is the leaf's own base
   double leaf_min_length_m = 0.015;    // a branch reaching less far is part of what it branches from
   double crown_height_m = 0.04;        // tillers start below this; the stem may be any shape here
-  int junction_slices = 3;             // a stem may pass this many thick slices where organs leave it
+  double junction_m = 0.012;           // a stem may run this far through thick slices where organs leave it
   double split_leaflets = 0;           // 1: a leaf with several tips is a compound leaf's leaflets
 
   Result<void> Set(const std::string& name, double value);
