@@ -262,6 +262,28 @@ TEST(OctreeBaseline, OrgansPartedByAGapAreComponentsClassedByShape) {
   EXPECT_EQ(l.instance[c.size() - 1], l.instance[c.size() - 20]);
 }
 
+TEST(Organs, TwoPlantsInOneCloudAreNamed) {
+  // Two stems with a blade each, 12 cm apart: one line says so and where the other stands; the
+  // one on the z axis is measured. A single plant whose leaf droops to the bottom is not two.
+  Cloud one;
+  AddStem(one, 0.0015, 0, 0.15);
+  AddBlade(one, {0.0015, 0, 0.08}, 0, -0.9, 0.1, 0.03);  // its tip reaches down to 1 cm
+  auto alone = SegmentOrgans(one);
+  ASSERT_TRUE(alone);
+  for (const std::string& n : alone->notes) EXPECT_EQ(n.find("plants"), std::string::npos) << n;
+  Cloud two = one;
+  const size_t first = two.size();
+  AddStem(two, 0.0015, 0, 0.15);
+  AddBlade(two, {0.0015, 0, 0.1}, M_PI, 0.3, 0.06, 0.03);
+  for (size_t i = first; i < two.size(); ++i) two.xyz[i].y() += 0.12f;
+  auto both = SegmentOrgans(two);
+  ASSERT_TRUE(both);
+  std::string said;
+  for (const std::string& n : both->notes) said += n;
+  EXPECT_NE(said.find("2 plants"), std::string::npos) << said;
+  EXPECT_NE(said.find("(0.000, 0.120)"), std::string::npos) << said;
+}
+
 TEST(Organs, BadInputIsNamed) {
   EXPECT_NE(SegmentOrgans(Cloud{}).error().message.find("no points"), std::string::npos);
   OrganOptions bad;

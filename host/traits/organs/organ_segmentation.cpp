@@ -393,6 +393,7 @@ Result<OrganSegmentation> SegmentOrgans(const Cloud& cloud, const OrganOptions& 
   s.graph = BuildPlantGraph(cloud, o.graph);
   s.tree = BuildLevelSetTree(s.graph, o.slice_m);
   if (!s.graph.base_note.empty()) s.notes.push_back(s.graph.base_note);
+  if (!s.graph.other_bases_note.empty()) s.notes.push_back(s.graph.other_bases_note);
   Segmenter segmenter(o, s);
   segmenter.Run();
 

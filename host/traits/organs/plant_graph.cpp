@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <cstdio>
 #include <queue>
 
 #include "traits/filter/kdtree.hpp"
@@ -111,6 +112,43 @@ void BridgeGaps(PlantGraph& g, const KdTree& tree, double bridge_max_m) {
   }
 }
 
+// Other plants in the cloud: thin upright parts (stems, not sheets: a leaf's tip may droop to the
+// bottom too) standing on the cloud's bottom 2 cm more than 5 cm from the base.
+void NoteOtherBases(PlantGraph& g) {
+  float z_min = std::numeric_limits<float>::infinity();
+  for (const auto& p : g.nodes) z_min = std::min(z_min, p.z());
+  const size_t n = g.nodes.size();
+  std::vector<int> part(n, -1);
+  std::vector<std::string> bases;
+  for (uint32_t s = 0; s < n; ++s) {
+    if (part[s] >= 0 || g.nodes[s].z() > z_min + 0.02f) continue;
+    std::vector<uint32_t> members{s}, stack{s};
+    part[s] = static_cast<int>(s);
+    while (!stack.empty()) {
+      const uint32_t i = stack.back();
+      stack.pop_back();
+      for (const auto& [j, len] : g.edges[i])
+        if (part[j] < 0 && g.nodes[j].z() <= z_min + 0.02f) part[j] = static_cast<int>(s), stack.push_back(j), members.push_back(j);
+    }
+    if (members.size() < 8) continue;
+    Eigen::Vector2f centre = Eigen::Vector2f::Zero();
+    std::vector<float> sheet;
+    for (uint32_t m : members) centre += g.nodes[m].head<2>(), sheet.push_back(g.sheetness[m]);
+    centre /= static_cast<float>(members.size());
+    std::nth_element(sheet.begin(), sheet.begin() + sheet.size() / 2, sheet.end());
+    if (sheet[sheet.size() / 2] >= 0.5f || (centre - g.nodes[g.root].head<2>()).norm() < 0.05f) continue;
+    char at[64];  // to the millimetre, and no "-0.000" (-0.0 + 0.0 is +0.0)
+    std::snprintf(at, sizeof at, "(%.3f, %.3f)", std::round(centre.x() * 1000.0) / 1000 + 0.0, std::round(centre.y() * 1000.0) / 1000 + 0.0);
+    bases.push_back(at);
+  }
+  if (bases.empty()) return;
+  std::string list;
+  for (const std::string& b : bases) list += (list.empty() ? "" : ", ") + b;
+  g.other_bases_note = "the cloud seems to hold " + std::to_string(bases.size() + 1) + " plants: other stems stand at x, y = " + list +
+                       " m; the one nearest the z axis is measured, and what of the others joins it is counted as its own (crop the "
+                       "cloud to one plant)";
+}
+
 void ShortestPaths(PlantGraph& g, double normal_penalty) {
   const size_t n = g.nodes.size();
   g.geodesic.assign(n, std::numeric_limits<double>::infinity());
@@ -152,6 +190,7 @@ PlantGraph BuildPlantGraph(const Cloud& cloud, const GraphOptions& o) {
   }
   EstimateShape(g);
   ChooseRoot(g, o.base_radius_m);
+  NoteOtherBases(g);
   BridgeGaps(g, tree, o.bridge_max_m);
   ShortestPaths(g, o.normal_penalty);
   return g;

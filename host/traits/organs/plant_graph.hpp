@@ -37,6 +37,7 @@ struct PlantGraph {
   size_t bridges = 0;                        // gaps joined
   size_t unreached_nodes = 0;                // in parts farther than bridge_max_m from the rest
   std::string base_note;                     // why the base is in doubt; empty when it is where expected
+  std::string other_bases_note;              // other plants' stems on the cloud's bottom; empty when none
 };
 
 // Requires a non-empty cloud and valid options.
