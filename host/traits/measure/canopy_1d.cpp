@@ -14,12 +14,13 @@ Canopy1d MeasureCanopy1d(const Cloud& cloud) {
   const bool weighted = weights != cloud.scalars.end();
   auto weight = [&](size_t i) { return weighted ? std::max(0.0, static_cast<double>(weights->second[i])) : 1.0; };
   // Sums in double: a million float points summed in float lose millimetres.
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero(), plain_sum = Eigen::Vector3d::Zero();
   double total = 0;
   double z_min = std::numeric_limits<double>::infinity(), z_max = -z_min;
   for (size_t i = 0; i < n; ++i) {
     const Eigen::Vector3f& p = cloud.xyz[i];
     sum += weight(i) * p.cast<double>();
+    plain_sum += p.cast<double>();
     total += weight(i);
     z_min = std::min<double>(z_min, p.z());
     z_max = std::max<double>(z_max, p.z());
@@ -29,11 +30,14 @@ Canopy1d MeasureCanopy1d(const Cloud& cloud) {
   out.centroid_height_m = out.centroid_m.z() - z_min;
   out.centroid_height_ratio = out.plant_height_m > 0 ? out.centroid_height_m / out.plant_height_m : 0;
 
-  // The top view's principal axis: the leading eigenvector of the xy covariance.
+  // The top view's principal axis: the leading eigenvector of the xy covariance, of the points
+  // alike (the extents along and across it are the points' own, and a slight turn of the axis
+  // moves them more than the weighting would set right).
   Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  const Eigen::Vector2d plain_mean = (plain_sum / static_cast<double>(n)).head<2>();
   for (size_t i = 0; i < n; ++i) {
-    const Eigen::Vector2d d = cloud.xyz[i].head<2>().cast<double>() - out.centroid_m.head<2>();
-    cov += weight(i) * d * d.transpose();
+    const Eigen::Vector2d d = cloud.xyz[i].head<2>().cast<double>() - plain_mean;
+    cov += d * d.transpose();
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
   const Eigen::Vector2d axis = eig.eigenvectors().col(1);  // eigenvalues ascend

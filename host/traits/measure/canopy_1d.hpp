@@ -17,9 +17,9 @@ struct Canopy1d {
   Eigen::Vector2d principal_axis_xy{1, 0};  // unit vector of the top view's principal axis
 };
 
-// The centroid and the principal axis weigh each point by its share of the surface where the
-// cloud says (a scalar field kSurfaceWeight, as phenorig recon writes it: a voxel's share split
-// among the points standing for it), else alike. Requires a non-empty cloud.
+// The centroid weighs each point by its share of the surface where the cloud says (a scalar
+// field kSurfaceWeight, as phenorig recon writes it: a voxel's share split among the points
+// standing for it), else alike. Requires a non-empty cloud.
 Canopy1d MeasureCanopy1d(const Cloud& cloud);
 
 inline constexpr const char* kSurfaceWeight = "surface_weight";
