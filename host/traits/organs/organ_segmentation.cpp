@@ -39,7 +39,7 @@ double Field(const OrganOptions& o, const OptionField& f) { return f.member ? o.
 
 class Segmenter {
  public:
-  Segmenter(const OrganOptions& o, OrganSegmentation& out) : o_(o), g_(out.graph), t_(out.tree), out_(out) {
+  Segmenter(const OrganOptions& o, OrganSegmentation& out) : o_(o), t_(out.tree), out_(out) {
     owner_.assign(t_.slices.size(), -1);
     z_base_ = t_.slices[t_.root].centroid.z();
   }
@@ -253,7 +253,6 @@ class Segmenter {
   }
 
   const OrganOptions& o_;
-  const PlantGraph& g_;
   const LevelSetTree& t_;
   OrganSegmentation& out_;
   std::vector<int> owner_;      // organ of each slice
@@ -337,12 +336,7 @@ void PlaceInsertions(OrganSegmentation& s) {
     if (r.organ == OrganClass::kLeaf) r.attachment = r.insertion;
   }
   for (OrganRecord& r : s.organs)
-    if (!r.on_stem && r.organ != OrganClass::kStem)
-      for (const OrganRecord& carrier : s.organs)
-        if (carrier.organ == OrganClass::kPetiole && carrier.stem == r.stem && (carrier.insertion - r.insertion).norm() < 1e-12) {
-          r.insertion = carrier.insertion;
-          break;
-        }
+    if (r.carrier >= 0) r.insertion = s.organs[r.carrier].insertion;
 }
 
 }  // namespace
