@@ -11,7 +11,9 @@
 #include "apply_settings.hpp"
 #include "organs_report.hpp"
 #include "traits/io/cloud_io.hpp"
-#include "traits/organs/organ_evaluation.hpp"
+#include "traits/organs/labelled_truth.hpp"
+#include "traits/organs/octree_baseline.hpp"
+#include "traits/organs/segmentation_from_labels.hpp"
 #include "traits/stats/validation.hpp"
 #include "util/atomic_file.hpp"
 
@@ -22,7 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct OrgansArgs {
-  std::string cloud, species = "generic", out, format = "json", columns;
+  std::string cloud, species = "generic", method = "geodesic", out, format = "json", columns;
   std::vector<std::string> settings;
 };
 
@@ -42,10 +44,17 @@ int RunOrgans(const OrgansArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   auto cloud = traits::ReadCloud(a.cloud, {.columns = a.columns});
   if (!cloud) return Fail(cloud.error().message);
-  auto seg = traits::SegmentOrgans(*cloud, options);
+  Result<traits::OrganSegmentation> seg = Fail(ErrorCode::kInvalidArgument, "");
+  if (a.method == "octree") {
+    if (auto ok = options.Check(); !ok) return Fail(ok.error().message);
+    seg = traits::SegmentationFromLabels(*cloud, traits::OctreeBaseline(*cloud), options.graph);
+  } else {
+    seg = traits::SegmentOrgans(*cloud, options);
+  }
   if (!seg) return Fail(a.cloud + ": " + seg.error().message);
   const traits::OrganTraits t = traits::MeasureOrganTraits(*cloud, *seg);
   nlohmann::ordered_json j = OrgansJson(t, *seg, options, a.species);
+  j["method"] = a.method;
   j["cloud"] = a.cloud;
   j["points"] = cloud->size();
   j["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -70,33 +79,6 @@ int RunOrgans(const OrgansArgs& a) {
             << (dir / "organs.ply").string() << " and organs.json\n";
   for (const std::string& n : t.notes) std::cerr << "phenorig organs: note: " << n << "\n";
   return 0;
-}
-
-// A labelled cloud: organ and instance fields (plant-synth, phenorig organs), or one label per
-// organ with no class (label or instance alone).
-Result<traits::LabelledPoints> ReadLabelled(const std::string& path, const std::string& columns) {
-  auto cloud = traits::ReadCloud(path, {.columns = columns});
-  if (!cloud) return tl::unexpected(cloud.error());
-  traits::LabelledPoints l;
-  l.xyz = cloud->xyz;
-  auto field = [&](const char* name) -> const std::vector<float>* {
-    const auto it = cloud->scalars.find(name);
-    return it == cloud->scalars.end() ? nullptr : &it->second;
-  };
-  const std::vector<float>* organ = field("organ");
-  const std::vector<float>* instance = field("instance");
-  if (!instance) instance = field("label");
-  if (!instance)
-    return Fail(ErrorCode::kInvalidArgument, path + ": no 'instance' or 'label' field (fields: x y z" +
-                                                 std::string(cloud->has_rgb() ? " red green blue" : "") + [&] {
-                                                   std::string names;
-                                                   for (const auto& [n, v] : cloud->scalars) names += " " + n;
-                                                   return names;
-                                                 }() + ")");
-  for (float v : *instance) l.instance.push_back(static_cast<int>(std::lround(v)));
-  if (organ)
-    for (float v : *organ) l.organ.push_back(static_cast<int>(std::lround(v)));
-  return l;
 }
 
 Result<nlohmann::json> ReadJson(const fs::path& path) {
@@ -155,12 +137,12 @@ nlohmann::ordered_json LeafErrors(const traits::InstanceScores& s, const nlohman
 
 int RunEvaluate(const EvaluateArgs& a) {
   const fs::path predicted_ply = fs::is_directory(a.predicted) ? fs::path(a.predicted) / "organs.ply" : fs::path(a.predicted);
-  auto predicted = ReadLabelled(predicted_ply.string(), "");
+  auto predicted = traits::ReadLabelledTruth(predicted_ply.string());
   if (!predicted) return Fail(predicted.error().message);
-  if (predicted->organ.empty()) return Fail(predicted_ply.string() + ": no 'organ' field: is this an organs.ply?");
-  auto truth = ReadLabelled(a.truth, a.truth_columns);
+  if (predicted->points.organ.empty()) return Fail(predicted_ply.string() + ": no 'organ' field: is this an organs.ply?");
+  auto truth = traits::ReadLabelledTruth(a.truth, {.columns = a.truth_columns});
   if (!truth) return Fail(truth.error().message);
-  const traits::OrganEvaluation e = traits::EvaluateOrgans(*predicted, *truth, a.match_radius_m);
+  const traits::OrganEvaluation e = traits::EvaluateOrgans(predicted->points, truth->points, a.match_radius_m);
 
   nlohmann::ordered_json j;
   j["semantic_iou"] = e.semantic_iou;
@@ -168,6 +150,7 @@ int RunEvaluate(const EvaluateArgs& a) {
   j["instances"] = {{"truth", s.truth}, {"predicted", s.predicted}, {"matched", s.matched}, {"precision", s.precision},
                     {"recall", s.recall}, {"f_score", s.f_score}, {"mean_iou", s.mean_iou}};
   j["instances_only"] = e.instances_only;
+  j["truth_source"] = truth->source;
   j["points_unmatched"] = e.points_unmatched;
   // Per-leaf traits, where organs.json lies beside the prediction and the truth's traits are known.
   const fs::path organs_json = predicted_ply.parent_path() / "organs.json";
@@ -213,6 +196,11 @@ void AddOrgansCommand(CLI::App& app, int* exit_code) {
                 "stems up to 12 mm thick) or generic")
       ->check(CLI::IsMember(species))
       ->capture_default_str();
+  c->add_option("--method", args->method,
+                "geodesic (the level-set tree below) or octree (Duan et al. 2016: connected components of a 4 mm octree "
+                "level merged by topology; organs part only where the scan left gaps between them)")
+      ->check(CLI::IsMember({"geodesic", "octree"}))
+      ->capture_default_str();
   c->add_option("--out", args->out, "Folder for organs.ply and organs.json (default: the cloud's folder)");
   c->add_option("--format", args->format, "Standard output: json (organs.json) or csv (one row per leaf)")
       ->check(CLI::IsMember({"json", "csv"}))
@@ -239,7 +227,8 @@ void AddOrgansCommand(CLI::App& app, int* exit_code) {
   e->add_option("predicted", eval->predicted, "organs.ply, or the folder holding it (and organs.json)")->required();
   e->add_option("truth", eval->truth,
                 "Labelled truth: a cloud with organ and instance fields (plant-synth), or one label per organ "
-                "(a 'label' or 'instance' field; a text cloud with --truth-columns x,y,z,label)")
+                "(a 'label' or 'instance' field; a text cloud with --truth-columns x,y,z,label), or a PLY mesh with one "
+                "colour per organ (face or vertex colours; its surface is sampled every millimetre)")
       ->required();
   e->add_option("--truth-columns", eval->truth_columns, "Column spec of a text truth cloud, e.g. x,y,z,label");
   e->add_option("--truth-traits", eval->truth_traits, "The truth's per-leaf traits (default: ground_truth.json beside the truth)");

@@ -16,6 +16,20 @@ inline bool OnePrintableLine(std::string_view m) {
   return !m.empty();
 }
 
+// A PLY read as a mesh: the same vertices, and faces whose every index names one of them and
+// whose scalars are one per triangle.
+inline bool PlyFacesContractHolds(const std::string& name, std::string_view bytes) {
+  traits::PlyFaces faces;
+  auto vertices = traits::ParsePly(name, bytes, &faces);
+  if (!vertices) return OnePrintableLine(vertices.error().message) && vertices.error().message.rfind(name, 0) == 0;
+  for (const auto& t : faces.triangles)
+    for (uint32_t v : t)
+      if (v >= vertices->size()) return false;
+  for (const auto& [field, values] : faces.scalars)
+    if (values.size() != faces.triangles.size()) return false;
+  return true;
+}
+
 // A cloud reader: `ext` is ".ply", ".pcd" or ".xyz".
 inline bool CloudContractHolds(std::string_view ext, std::string_view bytes) {
   using namespace traits;
@@ -29,6 +43,7 @@ inline bool CloudContractHolds(std::string_view ext, std::string_view bytes) {
     if (values.size() != cloud->size()) return false;
   for (const auto& p : cloud->xyz)
     if (!p.allFinite() || p.cwiseAbs().maxCoeff() > kMaxCoordinateM) return false;
+  if (ext == ".ply") return PlyFacesContractHolds(name, bytes);
   return true;
 }
 

@@ -85,9 +85,62 @@ TEST_F(OrgansCli, BadInputGetsOneLine) {
   r = Shell(kCli + " organs " + (dir_ / "plant.ply").string() + " --set slices=3 2>&1");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.text.find("unknown organ setting 'slices'"), std::string::npos) << r.text;
-  r = Shell(kCli + " organs evaluate " + (dir_ / "plant.ply").string() + " " + (dir_ / "mesh.ply").string() + " 2>&1");
-  EXPECT_EQ(r.status, 1) << "the prediction has organ codes, but the mesh holds no per-vertex labels";
-  EXPECT_NE(r.text.find("mesh.ply"), std::string::npos) << r.text;
+  // A mesh with neither colours nor labels cannot be truth.
+  const std::string bare = (dir_ / "bare.ply").string();
+  std::ofstream(bare) << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                         "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  r = Shell(kCli + " organs evaluate " + (dir_ / "plant.ply").string() + " " + bare + " 2>&1");
+  EXPECT_EQ(r.status, 1) << r.text;
+  EXPECT_NE(r.text.find("bare.ply: a mesh with no labels"), std::string::npos) << r.text;
+}
+
+// The plant's mesh as a labelling tool would leave it: one colour per organ on its faces, no
+// class. The segmentation is scored on instances alone: the wheat plant's stem and three leaves
+// are four organs, each found (F = 1, as against the labelled cloud above).
+TEST_F(OrgansCli, EvaluateAgainstAMeshWithOneColourPerOrgan) {
+  auto mesh = phenorig::traits::ReadPlyMesh((dir_ / "mesh.ply").string());
+  ASSERT_TRUE(mesh) << mesh.error().message;
+  const std::string coloured = (dir_ / "coloured.ply").string();
+  {
+    std::ofstream out(coloured);
+    out << "ply\nformat ascii 1.0\nelement vertex " << mesh->vertices.size()
+        << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << mesh->faces.triangles.size()
+        << "\nproperty list uchar int vertex_indices\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n";
+    for (const auto& p : mesh->vertices.xyz) out << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+    const auto& organ = mesh->faces.scalars.at("organ");
+    const auto& instance = mesh->faces.scalars.at("instance");
+    for (size_t t = 0; t < mesh->faces.triangles.size(); ++t) {
+      const auto& v = mesh->faces.triangles[t];
+      out << "3 " << v[0] << ' ' << v[1] << ' ' << v[2] << ' ' << static_cast<int>(organ[t]) * 50 << ' '
+          << static_cast<int>(instance[t]) * 40 + 20 << " 90\n";
+    }
+  }
+  const std::string out = (dir_ / "organs").string();
+  ASSERT_EQ(Shell(kCli + " organs " + (dir_ / "plant.ply").string() + " --species wheat --out " + out + " > /dev/null 2>&1").status, 0);
+  const Output r = Shell(kCli + " organs evaluate " + out + " " + coloured + " 2>/dev/null");
+  ASSERT_EQ(r.status, 0) << r.text;
+  const auto j = nlohmann::json::parse(r.text);
+  EXPECT_TRUE(j["instances_only"].get<bool>());
+  EXPECT_EQ(j["truth_source"], "mesh, 4 face colours (one per organ)");
+  EXPECT_EQ(j["instances"]["truth"], 4) << r.text;
+  EXPECT_EQ(j["instances"]["matched"], 4) << r.text;
+  EXPECT_EQ(j["points_unmatched"], 0) << "the mesh sampled every millimetre has a point within 5 mm of each predicted one";
+}
+
+// The octree baseline through the same command: organs.json with its keys, method named. On an
+// evenly sampled plant whose leaves meet the stem it finds one organ (its known weakness, which
+// the benchmark reports), and says so.
+TEST_F(OrgansCli, TheOctreeBaselineIsSelectable) {
+  const std::string out = (dir_ / "octree").string();
+  const Output r =
+      Shell("(" + kCli + " organs " + (dir_ / "plant.ply").string() + " --species wheat --method octree --out " + out + " 2>&1 >/dev/null)");
+  ASSERT_EQ(r.status, 0) << r.text;
+  std::ifstream in(out + "/organs.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["method"], "octree");
+  EXPECT_TRUE(j["plant"].contains("leaf_count"));
+  EXPECT_LE(j["plant"]["leaf_count"].get<int>(), 1);
+  EXPECT_NE(r.text.find("note:"), std::string::npos) << r.text;
 }
 
 }  // namespace

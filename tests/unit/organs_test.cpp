@@ -14,6 +14,7 @@
 #include "traits/organs/octree_baseline.hpp"
 #include "traits/organs/organ_evaluation.hpp"
 #include "traits/organs/organ_segmentation.hpp"
+#include "traits/organs/segmentation_from_labels.hpp"
 #include "rig/rig_file.hpp"
 #include "traits/organs/organ_traits.hpp"
 
@@ -260,6 +261,29 @@ TEST(OctreeBaseline, OrgansPartedByAGapAreComponentsClassedByShape) {
   EXPECT_EQ(l.organ[0], static_cast<int>(OrganClass::kStem));
   EXPECT_EQ(l.organ[c.size() - 1], static_cast<int>(OrganClass::kLeaf)) << "the speck joined the blade";
   EXPECT_EQ(l.instance[c.size() - 1], l.instance[c.size() - 20]);
+}
+
+TEST(OctreeBaseline, ItsOrgansAreMeasuredLikeTheGeodesicMethods) {
+  // The same stem and gapped blade: through SegmentationFromLabels the baseline's two organs get
+  // the same traits as any segmentation's. The blade is 60 mm long, rising at 0.2 rad from 8 cm;
+  // its base is its point nearest the stem, 12 mm off the axis. Length within 3 mm (the midrib
+  // is sampled every 4 mm level set, whose centroids cut the pointed ends' last half-slices), the
+  // angle within 2 degrees of 0.2 rad (11.5 degrees: the midpoint of a straight blade lies on it),
+  // insertion within 2 mm of 80 mm (the blade's base cell).
+  Cloud c;
+  AddStem(c, 0.0015, 0, 0.15);
+  AddBlade(c, {0.012, 0, 0.08}, 0, 0.2, 0.06, 0.03);
+  const OrganSegmentation s = SegmentationFromLabels(c, OctreeBaseline(c));
+  const OrganTraits t = MeasureOrganTraits(c, s);
+  ASSERT_EQ(t.stems.size(), 1u);
+  EXPECT_NEAR(t.stems[0].height_m, 0.15, 0.002);
+  ASSERT_EQ(t.leaves.size(), 1u);
+  const LeafTraits& leaf = t.leaves[0];
+  EXPECT_EQ(leaf.stem, 0);
+  EXPECT_NEAR(leaf.geometry.length_m, 0.06, 0.003);
+  EXPECT_NEAR(leaf.geometry.angle_deg, 0.2 * 180 / M_PI, 2.0);
+  EXPECT_NEAR(leaf.insertion_height_m, 0.08, 0.002);
+  EXPECT_TRUE(s.notes.empty());
 }
 
 TEST(Organs, TwoPlantsInOneCloudAreNamed) {

@@ -88,6 +88,19 @@ Result<Cloud> ReadCloud(const std::string& path, const ReadOptions& options, Rea
   return ParseCloud(path, file->text(), options, report);
 }
 
+Result<PlyMesh> ReadPlyMesh(const std::string& path) {
+  if (!std::filesystem::exists(path)) return Fail(ErrorCode::kIo, path + ": no such file");
+  auto file = MappedFile::Open(path);
+  if (!file) return tl::unexpected(file.error());
+  PlyMesh mesh;
+  auto vertices = ParsePly(path, file->text(), &mesh.faces);
+  if (!vertices) return tl::unexpected(vertices.error());
+  auto finished = Finish(path, std::move(*vertices), ReadOptions{.drop_non_finite = false, .columns = {}}, nullptr);
+  if (!finished) return tl::unexpected(finished.error());
+  mesh.vertices = std::move(*finished);
+  return mesh;
+}
+
 Result<void> WriteCsv(const std::string& path, const Cloud& cloud) {
   const std::string tmp = path + ".tmp";
   {

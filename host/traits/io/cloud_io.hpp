@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "traits/cloud.hpp"
+#include "traits/io/ply_reader.hpp"
 #include "util/result.hpp"
 
 namespace phenorig::traits {
@@ -40,6 +41,14 @@ Result<Cloud> ReadCloud(const std::string& path, const ReadOptions& options = {}
 // The same for a file's bytes already in memory; the format is taken from `name`'s extension.
 Result<Cloud> ParseCloud(const std::string& name, std::string_view bytes, const ReadOptions& options = {},
                          ReadReport* report = nullptr);
+// A PLY mesh: its vertices (every one kept, so the faces' indices hold; a non-finite vertex is
+// refused) and its faces, none for a PLY that has only vertices.
+struct PlyMesh {
+  Cloud vertices;
+  PlyFaces faces;
+};
+Result<PlyMesh> ReadPlyMesh(const std::string& path);
+
 // What else a PLY carries: scalars written as 32-bit integers (labels), and header comments.
 struct PlyExtras {
   std::set<std::string> integer_fields;

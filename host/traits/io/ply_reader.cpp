@@ -53,12 +53,14 @@ struct AsciiRows {
   }
 };
 
+bool IsFaceIndexList(const PlyProperty& p) { return p.list && (p.name == "vertex_indices" || p.name == "vertex_index"); }
+
 bool IsSpace(uint8_t c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
 
 class Reader {
  public:
-  Reader(const std::string& path, std::string_view file, const PlyHeader& h)
-      : path_(path), file_(file), data_(reinterpret_cast<const uint8_t*>(file.data())), h_(h) {}
+  Reader(const std::string& path, std::string_view file, const PlyHeader& h, PlyFaces* faces)
+      : path_(path), file_(file), data_(reinterpret_cast<const uint8_t*>(file.data())), h_(h), faces_(faces) {}
 
   Result<Cloud> Run() {
     pos_ = h_.data_offset;
@@ -72,6 +74,13 @@ class Reader {
       if (vertex) cloud = std::move(*read);
     }
     if (!cloud) return Fail(ErrorCode::kInvalidArgument, path_ + ": no 'vertex' element in the PLY header");
+    if (faces_)
+      for (size_t t = 0; t < faces_->triangles.size(); ++t)
+        for (uint32_t v : faces_->triangles[t])
+          if (v >= (*cloud)->size())
+            return Fail(ErrorCode::kInvalidArgument, path_ + ": face triangle " + std::to_string(t) + " names vertex " +
+                                                         std::to_string(v) + " but there are " +
+                                                         std::to_string((*cloud)->size()) + " vertices");
     size_t extra = 0;
     for (size_t i = pos_; i < file_.size(); ++i) extra += !IsSpace(data_[i]);
     if (extra > 0)
@@ -109,13 +118,16 @@ class Reader {
     for (const PlyProperty& p : e.properties) min_row += p.list ? p.count_bytes : p.bytes;
     if (e.count > left / min_row) return Truncated(e, left / min_row);
     if (vertex) rows.list_field_offset.reserve(e.count);
+    const bool face = WantsFaces(e);
     size_t p = pos_;
     for (uint64_t r = 0; r < e.count; ++r) {
       std::vector<size_t> offsets;
+      FaceRow row;
       for (const PlyProperty& prop : e.properties) {
         if (vertex) offsets.push_back(p - pos_);
         if (!prop.list) {
           if (file_.size() - p < static_cast<size_t>(prop.bytes)) return Truncated(e, r);
+          if (face) row.scalars.emplace_back(prop.name, DecodeValue(data_ + p, prop.kind, prop.bytes, swap));
           p += prop.bytes;
           continue;
         }
@@ -127,9 +139,13 @@ class Reader {
                                                        ": list '" + Printable(prop.name) + "' has a negative length");
         const auto items = static_cast<uint64_t>(n);
         if (items > (file_.size() - p) / prop.bytes) return Truncated(e, r);
+        if (face && IsFaceIndexList(prop))
+          for (uint64_t k = 0; k < items; ++k) row.indices.push_back(DecodeValue(data_ + p + k * prop.bytes, prop.kind, prop.bytes, swap));
         p += items * prop.bytes;
       }
       if (vertex) rows.list_field_offset.push_back(std::move(offsets));
+      if (face)
+        if (auto ok = AddFace(e, r, row); !ok) return tl::unexpected(ok.error());
     }
     pos_ = p;
     return vertex ? AssembleCloud(path_, fields, e.count, rows) : Cloud{};
@@ -145,7 +161,9 @@ class Reader {
     // row by row below; only what the file can hold is reserved.
     const uint64_t can_hold = (text.size() - pos_ + 1) / (2 * e.properties.size());
     if (vertex) rows.values.reserve(std::min(e.count, can_hold) * fields.size());
+    const bool face = WantsFaces(e);
     for (uint64_t r = 0; r < e.count; ++r) {
+      FaceRow row;
       // The next non-blank line.
       size_t end = pos_;
       for (;;) {
@@ -183,8 +201,11 @@ class Reader {
           for (auto items = static_cast<uint64_t>(v); items > 0; --items) {
             double item = 0;
             if (!next(item)) return bad_row("list '" + Printable(prop.name) + "' has fewer items than its length says");
+            if (face && IsFaceIndexList(prop)) row.indices.push_back(item);
           }
           v = std::nan("");
+        } else if (face) {
+          row.scalars.emplace_back(prop.name, v);
         }
         if (vertex) rows.values.push_back(v);
       }
@@ -193,24 +214,54 @@ class Reader {
         return bad_row("more values than the header's " + std::to_string(e.properties.size()) + " properties: '" +
                        Printable(line) + "'");
       }
+      if (face)
+        if (auto ok = AddFace(e, r, row); !ok) return tl::unexpected(ok.error());
     }
     return vertex ? AssembleCloud(path_, fields, e.count, rows) : Cloud{};
+  }
+
+  // One row of the face element: its vertex indices and its scalar properties.
+  struct FaceRow {
+    std::vector<double> indices;
+    std::vector<std::pair<std::string, double>> scalars;
+  };
+
+  bool WantsFaces(const PlyElement& e) const {
+    if (!faces_ || e.name != "face") return false;
+    for (const PlyProperty& p : e.properties)
+      if (IsFaceIndexList(p)) return true;
+    return false;
+  }
+
+  // A polygon of n vertices becomes the n - 2 triangles of a fan; fewer than 3 vertices, none.
+  Result<void> AddFace(const PlyElement& e, uint64_t r, const FaceRow& row) {
+    for (double v : row.indices)
+      if (!(v >= 0 && v < 4294967295.0) || v != std::floor(v))
+        return Fail(ErrorCode::kInvalidArgument, path_ + ": element '" + Printable(e.name) + "' row " + std::to_string(r) +
+                                                     ": vertex index " + std::to_string(v) + " is not a vertex number");
+    for (size_t k = 2; k < row.indices.size(); ++k) {
+      faces_->triangles.push_back({static_cast<uint32_t>(row.indices[0]), static_cast<uint32_t>(row.indices[k - 1]),
+                                   static_cast<uint32_t>(row.indices[k])});
+      for (const auto& [name, value] : row.scalars) faces_->scalars[name].push_back(value);
+    }
+    return {};
   }
 
   const std::string& path_;
   std::string_view file_;
   const uint8_t* data_;
   const PlyHeader& h_;
+  PlyFaces* faces_;
   size_t pos_ = 0;
   uint64_t line_ = 0;
 };
 
 }  // namespace
 
-Result<Cloud> ParsePly(const std::string& name, std::string_view bytes) {
+Result<Cloud> ParsePly(const std::string& name, std::string_view bytes, PlyFaces* faces) {
   auto header = ParsePlyHeader(name, bytes);
   if (!header) return tl::unexpected(header.error());
-  return Reader(name, bytes, *header).Run();
+  return Reader(name, bytes, *header, faces).Run();
 }
 
 }  // namespace phenorig::traits
