@@ -55,6 +55,11 @@ add_library(phenorig_recon STATIC recon/silhouette.cpp recon/space_carving.cpp r
 target_link_libraries(phenorig_recon PUBLIC phenorig_traits phenorig_rig phenorig_store opencv_core
   PRIVATE opencv_imgproc opencv_imgcodecs opencv_calib3d SQLite::SQLite3)
 
+# Analysis across scans: regression models (Boost.Math for the distributions).
+add_library(phenorig_analysis STATIC analysis/data_table.cpp analysis/linear_model.cpp analysis/stepwise.cpp analysis/curve_forms.cpp)
+target_include_directories(phenorig_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(phenorig_analysis PUBLIC phenorig_util Eigen3::Eigen)
+
 # Jobs: what a job is and where it runs (a local child process, or Slurm).
 add_library(phenorig_jobs STATIC jobs/job_spec.cpp jobs/local_runner.cpp jobs/slurm_runner.cpp)
 target_link_libraries(phenorig_jobs PUBLIC phenorig_util nlohmann_json::nlohmann_json)
@@ -67,8 +72,8 @@ add_library(phenorig_allocator OBJECT util/jemalloc_config.cpp)
 target_link_libraries(phenorig_allocator PUBLIC PkgConfig::JEMALLOC)
 
 add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp app/traits_command.cpp app/cloud_commands.cpp
-  app/client_commands.cpp app/job_command.cpp app/organs_command.cpp app/organs_report.cpp)
-target_link_libraries(phenorig PRIVATE phenorig_allocator phenorig_rig phenorig_plc phenorig_traits phenorig_jobs PkgConfig::HTTPLIB CLI11::CLI11
+  app/client_commands.cpp app/job_command.cpp app/organs_command.cpp app/organs_report.cpp app/model_command.cpp)
+target_link_libraries(phenorig PRIVATE phenorig_allocator phenorig_rig phenorig_plc phenorig_traits phenorig_analysis phenorig_jobs PkgConfig::HTTPLIB CLI11::CLI11
   nlohmann_json::nlohmann_json)
 add_executable(phenorig-imaging app/phenorig_imaging_main.cpp app/camera_command.cpp app/acquire_command.cpp
   app/recon_command.cpp app/calibrate_command.cpp)
@@ -131,6 +136,6 @@ function(phenorig_enforce_layering target)
   add_dependencies(${target} ${target}_layering)
 endfunction()
 foreach(target phenorig_util phenorig_plc phenorig_rig phenorig_traits phenorig_camera phenorig_sched phenorig_store
-               phenorig_acquire phenorig_recon phenorig_jobs phenorig_daemon)
+               phenorig_acquire phenorig_recon phenorig_analysis phenorig_jobs phenorig_daemon)
   phenorig_enforce_layering(${target})
 endforeach()

@@ -7,6 +7,7 @@ packages=(
   libmodbus-dev libgpiod-dev libexpected-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev
   libeigen3-dev libpcl-dev libcgal-dev libnanoflann-dev  # the trait engine
+  libboost-math-dev python3-statsmodels             # models: distributions; statsmodels as their peer
   libjemalloc-dev                               # the allocator: large blocks on huge pages
   libembree-dev libopencv-dev                   # rig-sim's renderer; images, silhouettes, calibration
   colmap                                        # photogrammetry: the sparse stage (Debian's CPU build)

@@ -14,6 +14,7 @@
 #include "cloud_commands.hpp"
 #include "imaging_commands.hpp"
 #include "job_command.hpp"
+#include "model_command.hpp"
 #include "organs_command.hpp"
 #include "traits_command.hpp"
 #include "turntable_command.hpp"
@@ -44,6 +45,7 @@ int main(int argc, char** argv) {
   phenorig::app::AddPlatformCommand(app, &exit_code);
   phenorig::app::AddCloudCommands(app, &exit_code);
   phenorig::app::AddOrgansCommand(app, &exit_code);
+  phenorig::app::AddModelCommand(app, &exit_code);
   // Listed here for the help; a command line naming one never reaches the parser (see above).
   for (const auto& c : phenorig::app::kImagingCommands) app.add_subcommand(std::string(c.name), std::string(c.description));
   phenorig::app::AddClientCommands(app, &exit_code);

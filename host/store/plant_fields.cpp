@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <unordered_set>
 
+#include "util/csv_line.hpp"
 #include "util/printable.hpp"
 
 namespace phenorig::store {
@@ -29,31 +30,6 @@ bool IsDate(std::string_view d) {
   static constexpr int kDays[] = {31, 29, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
   const bool leap = (year % 4 == 0 && year % 100 != 0) || year % 400 == 0;
   return month >= 1 && month <= 12 && day >= 1 && day <= (month == 2 && !leap ? 28 : kDays[month - 1]);
-}
-
-// One CSV line into fields: commas separate, double quotes quote ("" is a quote).
-std::vector<std::string> SplitCsv(std::string_view line) {
-  std::vector<std::string> out(1);
-  bool quoted = false;
-  for (size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') out.back() += '"', ++i;
-      else if (c == '"') quoted = false;
-      else out.back() += c;
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      out.emplace_back();
-    } else if (c != '\r') {
-      out.back() += c;
-    }
-  }
-  for (auto& f : out) {
-    const size_t b = f.find_first_not_of(" \t"), e = f.find_last_not_of(" \t");
-    f = b == std::string::npos ? "" : f.substr(b, e - b + 1);
-  }
-  return out;
 }
 
 }  // namespace
@@ -108,7 +84,7 @@ Result<std::vector<Plant>> ParsePlantsCsv(const std::string& name, std::string_v
   std::string_view line;
   if (!next_line(line)) return Fail(ErrorCode::kInvalidArgument, name + ": empty file (expected a header line)");
   if (line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);  // a spreadsheet's byte order mark
-  const std::vector<std::string> header = SplitCsv(line);
+  const std::vector<std::string> header = SplitCsvLine(line);
   static const std::vector<std::string> known = {"id", "barcode", "genotype", "treatment", "pot", "sowing_date", "stage", "group"};
   std::vector<int> column(known.size(), -1);
   for (size_t c = 0; c < header.size(); ++c) {
@@ -129,7 +105,7 @@ Result<std::vector<Plant>> ParsePlantsCsv(const std::string& name, std::string_v
     if (line_no > static_cast<int>(kMaxImportLines))
       return Fail(ErrorCode::kInvalidArgument, name + ": more than " + std::to_string(kMaxImportLines) + " lines; split it");
     if (line.find_first_not_of(" \t\r") == std::string_view::npos) continue;
-    const std::vector<std::string> f = SplitCsv(line);
+    const std::vector<std::string> f = SplitCsvLine(line);
     const std::string at = name + ":" + std::to_string(line_no) + ": ";
     if (f.size() != header.size())
       return Fail(ErrorCode::kInvalidArgument, at + std::to_string(f.size()) + " fields, the header has " + std::to_string(header.size()));

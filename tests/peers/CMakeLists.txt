@@ -4,6 +4,10 @@ add_test(NAME peers.mbpoll COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mbpoll_test.
 add_test(NAME peers.pymodbus COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/pymodbus_test.py $<TARGET_FILE:turntable-sim>)
 set_tests_properties(peers.mbpoll peers.pymodbus PROPERTIES TIMEOUT 60)
 
+# statsmodels refits what `phenorig model` fits.
+add_test(NAME peers.statsmodels COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/statsmodels_test.py $<TARGET_FILE:phenorig>)
+set_tests_properties(peers.statsmodels PROPERTIES TIMEOUT 120)
+
 # Open3D reads the clouds the trait engine writes.
 add_executable(peer_tests open3d_ply_test.cpp open3d_filters_test.cpp)
 target_link_libraries(peer_tests PRIVATE phenorig_traits GTest::gtest_main)
