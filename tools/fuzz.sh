@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (clang, ASan + UBSan) into build/fuzz and runs each over its seed
 # corpus for its share of a total budget in seconds (default 60): the firmware's Modbus handling
-# a third, the host's parsers (PLY, PCD, text clouds, rig files, the plant CSV) the rest.
+# a third, the host's parsers (PLY, PCD, text clouds, rig files, the plant CSV, traits tables)
+# the rest.
 # A crash stops with the target's report; its input is kept as build/fuzz/crash-* to become a
 # regression file under tests/fuzz/regressions/<target>/. Longer runs by hand:
-#   tools/fuzz.sh 21600        # two hours for the firmware, 48 min for each host parser
+#   tools/fuzz.sh 21600        # two hours for the firmware, 40 min for each host parser
 #   tools/fuzz.sh build        # build only
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,8 +18,8 @@ if [ ! -f build/fuzz/build.ninja ]; then
 fi
 ninja -C build/fuzz > build/fuzz-build.log 2>&1 || { tail -n 40 build/fuzz-build.log; exit 1; }
 [ "$budget" = build ] && exit 0  # "tools/fuzz.sh build": build only
-targets=(modbus_pdu cloud_ply cloud_pcd cloud_xyz rig_file plants_csv)
-share_modbus=$((budget / 3)) share_host=$(((budget - budget / 3) / 5))
+targets=(modbus_pdu cloud_ply cloud_pcd cloud_xyz rig_file plants_csv traits_table)
+share_modbus=$((budget / 3)) share_host=$(((budget - budget / 3) / 6))
 for target in "${targets[@]}"; do
   seconds=$share_host
   [ "$target" = modbus_pdu ] && seconds=$share_modbus

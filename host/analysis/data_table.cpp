@@ -3,7 +3,9 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <algorithm>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -26,6 +28,27 @@ bool ParseNumber(std::string_view cell, double& v) {
 
 }  // namespace
 
+namespace {
+
+// Numeric typing of every column again, after rows or columns changed.
+void Retype(DataTable& t) {
+  t.numeric.assign(t.columns.size(), true);
+  t.values.assign(t.columns.size(), std::vector<double>(t.rows(), kMissing));
+  for (size_t c = 0; c < t.columns.size(); ++c) {
+    bool any = false;
+    for (size_t r = 0; r < t.rows() && t.numeric[c]; ++r) {
+      if (IsMissing(t.cells[c][r])) continue;
+      double v = 0;
+      if (!ParseNumber(t.cells[c][r], v)) t.numeric[c] = false;
+      else t.values[c][r] = v, any = true;
+    }
+    if (!any) t.numeric[c] = false;  // an empty column is nothing to fit
+    if (!t.numeric[c]) std::fill(t.values[c].begin(), t.values[c].end(), kMissing);
+  }
+}
+
+}  // namespace
+
 int DataTable::Find(std::string_view column) const {
   for (size_t c = 0; c < columns.size(); ++c)
     if (columns[c] == column) return static_cast<int>(c);
@@ -34,7 +57,8 @@ int DataTable::Find(std::string_view column) const {
 
 bool DataTable::IsIdentifier(size_t c) const {
   const std::string& n = columns[c];
-  return !numeric[c] || n == "id" || (n.size() > 3 && n.compare(n.size() - 3, 3, "_id") == 0);
+  static const std::set<std::string> kNames = {"id", "scan", "plant", "pot", "replicate", "block", "line"};
+  return !numeric[c] || kNames.count(n) > 0 || (n.size() > 3 && n.compare(n.size() - 3, 3, "_id") == 0);
 }
 
 DataTable DataTable::Where(size_t column, std::string_view value) const {
@@ -90,24 +114,85 @@ Result<DataTable> ParseDataTable(const std::string& name, std::string_view text)
     for (size_t c = 0; c < width; ++c) t.cells[c].push_back(std::move(f[c]));
     t.line.push_back(line_no);
   }
-  t.numeric.assign(width, true);
-  t.values.assign(width, std::vector<double>(t.rows(), kMissing));
-  for (size_t c = 0; c < width; ++c) {
-    bool any = false;
-    for (size_t r = 0; r < t.rows(); ++r) {
-      if (IsMissing(t.cells[c][r])) continue;
-      double v = 0;
-      if (!ParseNumber(t.cells[c][r], v)) {
-        t.numeric[c] = false;
-        break;
-      }
-      t.values[c][r] = v;
-      any = true;
-    }
-    if (!any) t.numeric[c] = false;  // an empty column is nothing to fit
-    if (!t.numeric[c]) std::fill(t.values[c].begin(), t.values[c].end(), kMissing);
-  }
+  Retype(t);
   return t;
+}
+
+
+Result<DataTable> WidenTraits(const DataTable& in) {
+  const int trait = in.Find("trait"), value = in.Find("value");
+  if (trait < 0 || value < 0) return in;
+  DataTable out;
+  out.name = in.name;
+  std::vector<size_t> keys;  // the columns naming a row: all but trait, value and unit
+  for (size_t c = 0; c < in.columns.size(); ++c)
+    if (static_cast<int>(c) != trait && static_cast<int>(c) != value && in.columns[c] != "unit") keys.push_back(c), out.columns.push_back(in.columns[c]);
+  std::map<std::vector<std::string>, size_t> row_of;
+  std::map<std::string, size_t> column_of;
+  std::vector<std::vector<std::string>> rows;  // per row, per column
+  for (size_t r = 0; r < in.rows(); ++r) {
+    std::vector<std::string> key;
+    for (size_t c : keys) key.push_back(in.cells[c][r]);
+    auto [it, fresh] = row_of.emplace(key, rows.size());
+    if (fresh) rows.push_back(key), out.line.push_back(in.line[r]);
+    const std::string& name = in.cells[trait][r];
+    auto col = column_of.find(name);
+    if (col == column_of.end()) {
+      if (std::find(out.columns.begin(), out.columns.end(), name) != out.columns.end())
+        return Fail(ErrorCode::kInvalidArgument, in.name + ":" + std::to_string(in.line[r]) + ": trait '" + Printable(name) +
+                                                     "' has the name of a column");
+      col = column_of.emplace(name, out.columns.size()).first;
+      out.columns.push_back(name);
+    }
+    std::vector<std::string>& row = rows[it->second];
+    row.resize(out.columns.size());
+    if (!row[col->second].empty())
+      return Fail(ErrorCode::kInvalidArgument, in.name + ":" + std::to_string(in.line[r]) + ": trait '" + Printable(name) +
+                                                   "' a second time for the same scan");
+    row[col->second] = in.cells[value][r];
+  }
+  // A long table of n rows can name n scans and n traits: refuse what would not fit in memory.
+  constexpr double kMaxCells = 5e6;
+  if (static_cast<double>(rows.size()) * static_cast<double>(out.columns.size()) > kMaxCells)
+    return Fail(ErrorCode::kInvalidArgument, in.name + ": " + std::to_string(rows.size()) + " scans by " +
+                                                 std::to_string(column_of.size()) + " traits is more than " +
+                                                 std::to_string(static_cast<long>(kMaxCells)) + " cells");
+  out.cells.assign(out.columns.size(), {});
+  for (auto& row : rows) {
+    row.resize(out.columns.size());
+    for (size_t c = 0; c < out.columns.size(); ++c) out.cells[c].push_back(row[c]);
+  }
+  Retype(out);
+  return out;
+}
+
+Result<DataTable> JoinOn(const DataTable& table, const DataTable& other) {
+  int key = -1, other_key = -1;
+  for (size_t c = 0; c < table.columns.size() && key < 0; ++c)
+    if (const int o = other.Find(table.columns[c]); o >= 0) key = static_cast<int>(c), other_key = o;
+  if (key < 0)
+    return Fail(ErrorCode::kInvalidArgument, other.name + ": shares no column with " + table.name + " to join on (its columns: " +
+                                                 other.ColumnList() + "; " + table.name + "'s: " + table.ColumnList() + ")");
+  std::map<std::string, size_t> row_of;
+  for (size_t r = 0; r < other.rows(); ++r)
+    if (!row_of.emplace(other.cells[other_key][r], r).second)
+      return Fail(ErrorCode::kInvalidArgument, other.name + ":" + std::to_string(other.line[r]) + ": " + other.columns[other_key] +
+                                                   " '" + Printable(other.cells[other_key][r]) + "' a second time: each must be once to join on");
+  DataTable out = table;
+  for (size_t c = 0; c < other.columns.size(); ++c) {
+    if (static_cast<int>(c) == other_key) continue;
+    if (out.Find(other.columns[c]) >= 0)
+      return Fail(ErrorCode::kInvalidArgument, other.name + ": column '" + other.columns[c] + "' is in " + table.name + " too");
+    out.columns.push_back(other.columns[c]);
+    std::vector<std::string> cells;
+    for (size_t r = 0; r < table.rows(); ++r) {
+      const auto it = row_of.find(table.cells[key][r]);
+      cells.push_back(it == row_of.end() ? "" : other.cells[c][it->second]);
+    }
+    out.cells.push_back(std::move(cells));
+  }
+  Retype(out);
+  return out;
 }
 
 Result<DataTable> ReadDataTable(const std::string& path) {

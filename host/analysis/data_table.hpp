@@ -1,8 +1,8 @@
 // A table of named columns read from CSV, as `phenorig export traits` writes it or a breeder
 // keeps yields in a spreadsheet: a header line, then one row per line. A column is numeric when
 // every filled cell parses as a finite number; empty, NA and NaN cells are missing (NaN). Text
-// columns (plant ids, genotypes, stages) and numeric identifiers (`id`, `*_id`) are carried
-// beside a model, never fitted.
+// columns (plant ids, genotypes, stages) and numeric identifiers (`id`, `*_id`, `scan`, `plant`,
+// `pot`, `replicate`, `block`, `line`) are carried beside a model, never fitted.
 #pragma once
 #include <string>
 #include <string_view>
@@ -22,7 +22,7 @@ struct DataTable {
 
   size_t rows() const { return line.size(); }
   int Find(std::string_view column) const;        // -1 when there is no such column
-  bool IsIdentifier(size_t column) const;         // text, or numeric named id / *_id
+  bool IsIdentifier(size_t column) const;         // text, or numeric with an identifier's name
   // The rows whose `column` reads `value` (a stage, a genotype).
   DataTable Where(size_t column, std::string_view value) const;
   // "yield, voxel_volume_m3, ..." for messages.
@@ -30,6 +30,18 @@ struct DataTable {
 };
 
 Result<DataTable> ParseDataTable(const std::string& name, std::string_view text);
+
+// A long table (one row per scan and trait, with `trait` and `value` columns, as `phenorig
+// export traits` writes it) made wide: one row per scan, one column per trait, the other
+// identifying columns kept (a unit column is dropped: the trait names carry their units). A
+// table without those columns is returned as it is.
+Result<DataTable> WidenTraits(const DataTable& long_table);
+
+// Adds `other`'s columns to each row of `table` whose value in the first column both share
+// (plant, plant_id, ...) matches a row of `other` (yields measured by hand, per plant); rows
+// without a match keep missing values there. One line when no column is shared or `other`
+// repeats a key.
+Result<DataTable> JoinOn(const DataTable& table, const DataTable& other);
 Result<DataTable> ReadDataTable(const std::string& path);
 
 // A numeric column by name, or one line saying why it cannot be used: missing (with the

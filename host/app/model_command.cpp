@@ -26,6 +26,7 @@ int Fail(const char* command, const std::string& message) {
 
 struct CommonArgs {
   std::string data, stage, format = "json";
+  std::vector<std::string> joins;
 };
 
 struct StepwiseArgs : CommonArgs {
@@ -39,10 +40,19 @@ struct FitArgs : CommonArgs {
   double outlier_threshold = 2.0;
 };
 
-// The table, narrowed to one stage when asked.
+// The table (a long export made wide), joined with the per-plant tables, narrowed to one stage
+// when asked.
 Result<DataTable> LoadTable(const CommonArgs& a) {
-  auto t = analysis::ReadDataTable(a.data);
+  auto read = analysis::ReadDataTable(a.data);
+  if (!read) return read;
+  auto t = analysis::WidenTraits(*read);
   if (!t) return t;
+  for (const std::string& path : a.joins) {
+    auto other = analysis::ReadDataTable(path);
+    if (!other) return other;
+    t = analysis::JoinOn(*t, *other);
+    if (!t) return t;
+  }
   if (a.stage.empty()) return t;
   const int stage = t->Find("stage");
   if (stage < 0) return Fail(ErrorCode::kInvalidArgument, a.data + ": --stage " + a.stage + " given but there is no 'stage' column");
@@ -301,7 +311,9 @@ int RunFit(const FitArgs& a) {
 }
 
 void AddCommon(CLI::App* c, CommonArgs& a) {
-  c->add_option("--data", a.data, "Traits table (CSV with a header line; `phenorig export traits` writes one)")->required();
+  c->add_option("--data", a.data, "Traits table: CSV with a header line, one row per plant or scan, or the long table `phenorig export traits "
+                "--format csv` writes (one row per scan and trait), which is widened to one column per trait")->required();
+  c->add_option("--join", a.joins, "A per-plant table (yields weighed by hand) joined on the first column both share, e.g. plant");
   c->add_option("--stage", a.stage, "Only the rows whose 'stage' column reads this (e.g. R4)");
   c->add_option("--format", a.format, "json or csv")->check(CLI::IsMember({"json", "csv"}))->capture_default_str();
 }

@@ -2,8 +2,10 @@
 // line that names the file. One definition for the fuzz targets (which trap when it breaks) and
 // for the unit test that replays the corpus and every input that ever crashed.
 #pragma once
+#include <cmath>
 #include <string_view>
 
+#include "analysis/data_table.hpp"
 #include "rig/rig_file.hpp"
 #include "store/plant_fields.hpp"
 #include "traits/io/cloud_io.hpp"
@@ -62,6 +64,25 @@ inline bool PlantsCsvContractHolds(std::string_view text) {
   if (!plants) return OnePrintableLine(plants.error().message) && plants.error().message.rfind("upload", 0) == 0;
   for (const store::Plant& p : *plants)
     if (!store::CheckPlant(p)) return false;
+  return true;
+}
+
+// A traits table for `phenorig model`, as read and as widened from the long export: every column
+// has one cell per row and numeric values where it says it is numeric.
+inline bool TraitsTableContractHolds(std::string_view text) {
+  auto table = analysis::ParseDataTable("traits.csv", text);
+  if (!table) return OnePrintableLine(table.error().message) && table.error().message.rfind("traits.csv", 0) == 0;
+  auto wide = analysis::WidenTraits(*table);
+  if (!wide) return OnePrintableLine(wide.error().message) && wide.error().message.rfind("traits.csv", 0) == 0;
+  for (const analysis::DataTable* t : {&*table, &*wide}) {
+    if (t->cells.size() != t->columns.size() || t->values.size() != t->columns.size()) return false;
+    for (size_t c = 0; c < t->columns.size(); ++c) {
+      if (t->cells[c].size() != t->rows() || t->values[c].size() != t->rows()) return false;
+      bool any = false;
+      for (double v : t->values[c]) any = any || !std::isnan(v);
+      if (t->numeric[c] != any) return false;
+    }
+  }
   return true;
 }
 

@@ -72,6 +72,30 @@ TEST_F(ModelCli, FitGivesEachFormAndEachGroup) {
   EXPECT_EQ(csv.text.substr(0, csv.text.find('\n')), "group,form,n,equation,a,b,c,r2,p,rmse,rrmse,loocv_r2,loocv_rmse,loocv_rrmse,ase,mpse");
 }
 
+TEST_F(ModelCli, ALongExportJoinedWithHandWeighedYields) {
+  // The daemon's export (one row per scan and trait) and a yields table by plant: 12 plants whose
+  // yield is 10 + 2000 x hull volume exactly, so the slope comes back to rounding.
+  {
+    std::ofstream e(Path("export.csv")), y(Path("yields.csv"));
+    e << "scan,plant,genotype,date_utc,trait,value,unit\n";
+    y << "plant,yield\n";
+    for (int i = 0; i < 12; ++i) {
+      const double volume = 0.001 * (i + 1), height = 0.3 + 0.01 * ((i * 7) % 12);
+      e << i + 1 << ",P" << i << ",G,2026-07-01,convex_hull_volume_m3," << volume << ",m3\n";
+      e << i + 1 << ",P" << i << ",G,2026-07-01,plant_height_m," << height << ",m\n";
+      y << "P" << i << ',' << 10 + 2000 * volume << '\n';
+    }
+  }
+  const Output r = Shell(kCli + " model stepwise --data " + Path("export.csv") + " --join " + Path("yields.csv") +
+                         " --response yield --predictors convex_hull_volume_m3,plant_height_m --method forward 2>/dev/null");
+  ASSERT_EQ(r.status, 0) << r.text;
+  const auto j = nlohmann::json::parse(r.text);
+  EXPECT_EQ(j["n"], 12);
+  EXPECT_EQ(j["selected"][0], "convex_hull_volume_m3");
+  EXPECT_NEAR(j["coefficients"]["convex_hull_volume_m3"]["estimate"].get<double>(), 2000, 1e-6);
+  EXPECT_EQ(j["predictions"][0]["plant"], "P0");
+}
+
 TEST_F(ModelCli, BadTablesGetOneLine) {
   auto line = [&](const std::string& args) {
     const Output r = Shell(kCli + " model " + args + " 2>&1");

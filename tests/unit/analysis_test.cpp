@@ -244,5 +244,35 @@ TEST(DataTable, ColumnsAreNumericOrCarriedAndBadCellsAreNamed) {
   EXPECT_NE(twice.error().message.find("column 'a' appears twice"), std::string::npos);
 }
 
+TEST(DataTable, AnExportedLongTableIsWidenedAndJoinedWithHandMeasuredYields) {
+  auto exported = ParseDataTable("traits.csv",
+                                 "scan,plant,genotype,date_utc,trait,value,unit\n"
+                                 "1,P1,W82,2026-07-01,plant_height_m,0.41,m\n"
+                                 "1,P1,W82,2026-07-01,convex_hull_volume_m3,0.012,m3\n"
+                                 "2,P2,W82,2026-07-01,plant_height_m,0.38,m\n"
+                                 "2,P2,W82,2026-07-01,convex_hull_volume_m3,0.010,m3\n");
+  ASSERT_TRUE(exported);
+  auto wide = WidenTraits(*exported);
+  ASSERT_TRUE(wide) << wide.error().message;
+  ASSERT_EQ(wide->rows(), 2u);
+  EXPECT_EQ(wide->ColumnList(), "scan, plant, genotype, date_utc, plant_height_m, convex_hull_volume_m3");
+  EXPECT_DOUBLE_EQ(wide->values[wide->Find("convex_hull_volume_m3")][1], 0.010);
+  auto yields = ParseDataTable("yields.csv", "plant,yield\nP2,31.5\nP1,40\n");
+  ASSERT_TRUE(yields);
+  auto joined = JoinOn(*wide, *yields);
+  ASSERT_TRUE(joined) << joined.error().message;
+  EXPECT_DOUBLE_EQ(joined->values[joined->Find("yield")][0], 40);
+  EXPECT_DOUBLE_EQ(joined->values[joined->Find("yield")][1], 31.5);
+
+  auto twice = ParseDataTable("yields.csv", "plant,yield\nP1,1\nP1,2\n");
+  ASSERT_TRUE(twice);
+  auto bad = JoinOn(*wide, *twice);
+  ASSERT_FALSE(bad);
+  EXPECT_EQ(bad.error().message, "yields.csv:3: plant 'P1' a second time: each must be once to join on");
+  auto unrelated = ParseDataTable("other.csv", "pot,yield\n1,2\n");
+  ASSERT_TRUE(unrelated);
+  EXPECT_FALSE(JoinOn(*wide, *unrelated));
+}
+
 }  // namespace
 }  // namespace phenorig::analysis

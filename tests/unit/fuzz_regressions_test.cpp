@@ -40,6 +40,7 @@ TEST(FuzzRegressions, CloudReaders) {
 TEST(FuzzRegressions, RigFilesAndPlantImports) {
   Replay("rig_file", [](const std::string& b) { return RigFileContractHolds(b); });
   Replay("plants_csv", [](const std::string& b) { return PlantsCsvContractHolds(b); });
+  Replay("traits_table", [](const std::string& b) { return TraitsTableContractHolds(b); });
 }
 
 }  // namespace
