@@ -56,9 +56,10 @@ target_link_libraries(phenorig_recon PUBLIC phenorig_traits phenorig_rig phenori
   PRIVATE opencv_imgproc opencv_imgcodecs opencv_calib3d SQLite::SQLite3)
 
 # Analysis across scans: regression models (Boost.Math for the distributions).
-add_library(phenorig_analysis STATIC analysis/data_table.cpp analysis/linear_model.cpp analysis/stepwise.cpp analysis/curve_forms.cpp)
+add_library(phenorig_analysis STATIC analysis/data_table.cpp analysis/linear_model.cpp analysis/stepwise.cpp analysis/curve_forms.cpp
+  analysis/growth_curve.cpp analysis/calendar.cpp analysis/growth_report.cpp)
 target_include_directories(phenorig_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(phenorig_analysis PUBLIC phenorig_util Eigen3::Eigen)
+target_link_libraries(phenorig_analysis PUBLIC phenorig_util Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 # Jobs: what a job is and where it runs (a local child process, or Slurm).
 add_library(phenorig_jobs STATIC jobs/job_spec.cpp jobs/local_runner.cpp jobs/slurm_runner.cpp)
@@ -72,7 +73,7 @@ add_library(phenorig_allocator OBJECT util/jemalloc_config.cpp)
 target_link_libraries(phenorig_allocator PUBLIC PkgConfig::JEMALLOC)
 
 add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp app/traits_command.cpp app/cloud_commands.cpp
-  app/client_commands.cpp app/job_command.cpp app/organs_command.cpp app/organs_report.cpp app/model_command.cpp)
+  app/client_commands.cpp app/job_command.cpp app/organs_command.cpp app/organs_report.cpp app/model_command.cpp app/growth_command.cpp)
 target_link_libraries(phenorig PRIVATE phenorig_allocator phenorig_rig phenorig_plc phenorig_traits phenorig_analysis phenorig_jobs PkgConfig::HTTPLIB CLI11::CLI11
   nlohmann_json::nlohmann_json)
 add_executable(phenorig-imaging app/phenorig_imaging_main.cpp app/camera_command.cpp app/acquire_command.cpp
@@ -82,11 +83,11 @@ target_link_libraries(phenorig-imaging PRIVATE phenorig_allocator phenorig_rig p
 add_dependencies(phenorig phenorig-imaging)
 
 # phenorigd: the daemon.
-add_library(phenorig_daemon STATIC app/daemon/rig_service.cpp app/daemon/scan_service.cpp app/daemon/job_service.cpp app/daemon/schedule_service.cpp app/daemon/http_api.cpp app/daemon/http_util.cpp app/daemon/routes_plants.cpp app/daemon/routes_scans.cpp app/daemon/routes_jobs.cpp app/daemon/guarded_server.cpp app/daemon/recon_job.cpp app/daemon/barcode_reader.cpp
+add_library(phenorig_daemon STATIC app/daemon/rig_service.cpp app/daemon/scan_service.cpp app/daemon/job_service.cpp app/daemon/schedule_service.cpp app/daemon/http_api.cpp app/daemon/http_util.cpp app/daemon/routes_plants.cpp app/daemon/routes_scans.cpp app/daemon/routes_jobs.cpp app/daemon/routes_analysis.cpp app/daemon/guarded_server.cpp app/daemon/recon_job.cpp app/daemon/barcode_reader.cpp
             app/daemon/barcode_decoder.cpp)
 target_include_directories(phenorig_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
 target_compile_definitions(phenorig_daemon PRIVATE PHENORIG_VERSION="${PROJECT_VERSION}")  # a measurement's provenance
-target_link_libraries(phenorig_daemon PUBLIC phenorig_acquire phenorig_recon phenorig_store phenorig_traits phenorig_jobs
+target_link_libraries(phenorig_daemon PUBLIC phenorig_acquire phenorig_recon phenorig_store phenorig_traits phenorig_analysis phenorig_jobs
   nlohmann_json::nlohmann_json Threads::Threads PkgConfig::HTTPLIB)
 add_executable(phenorigd app/phenorigd_main.cpp)
 target_link_libraries(phenorigd PRIVATE phenorig_allocator phenorig_daemon CLI11::CLI11 PkgConfig::SYSTEMD)
@@ -95,7 +96,7 @@ target_link_libraries(phenorigd PRIVATE phenorig_allocator phenorig_daemon CLI11
 # folder and the folders of the libraries it links (directly or through them), checked again
 # whenever one of its sources changes. The folder of each library:
 set_target_properties(phenorig_util phenorig_allocator PROPERTIES PHENORIG_FOLDER util)
-foreach(name plc rig traits camera sched store acquire recon jobs)
+foreach(name plc rig traits camera sched store acquire recon analysis jobs)
   set_target_properties(phenorig_${name} PROPERTIES PHENORIG_FOLDER ${name})
 endforeach()
 set_target_properties(phenorig_daemon PROPERTIES PHENORIG_FOLDER app/daemon)

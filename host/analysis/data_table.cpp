@@ -119,6 +119,19 @@ Result<DataTable> ParseDataTable(const std::string& name, std::string_view text)
 }
 
 
+DataTable TableFromRows(const std::string& name, std::vector<std::string> columns, const std::vector<std::vector<std::string>>& rows) {
+  DataTable t;
+  t.name = name;
+  t.columns = std::move(columns);
+  t.cells.assign(t.columns.size(), {});
+  for (size_t r = 0; r < rows.size(); ++r) {
+    for (size_t c = 0; c < t.columns.size(); ++c) t.cells[c].push_back(c < rows[r].size() ? rows[r][c] : "");
+    t.line.push_back(r + 2);  // as if the header were line 1
+  }
+  Retype(t);
+  return t;
+}
+
 Result<DataTable> WidenTraits(const DataTable& in) {
   const int trait = in.Find("trait"), value = in.Find("value");
   if (trait < 0 || value < 0) return in;
@@ -167,7 +180,12 @@ Result<DataTable> WidenTraits(const DataTable& in) {
 }
 
 Result<DataTable> JoinOn(const DataTable& table, const DataTable& other) {
+  // The plant's id first, under any of its names (the registry calls it id, exports plant);
+  // then the first column both have.
   int key = -1, other_key = -1;
+  for (const char* a : {"plant", "plant_id", "id"})
+    for (const char* b : {"plant", "plant_id", "id"})
+      if (key < 0 && table.Find(a) >= 0 && other.Find(b) >= 0) key = table.Find(a), other_key = other.Find(b);
   for (size_t c = 0; c < table.columns.size() && key < 0; ++c)
     if (const int o = other.Find(table.columns[c]); o >= 0) key = static_cast<int>(c), other_key = o;
   if (key < 0)
@@ -180,9 +198,7 @@ Result<DataTable> JoinOn(const DataTable& table, const DataTable& other) {
                                                    " '" + Printable(other.cells[other_key][r]) + "' a second time: each must be once to join on");
   DataTable out = table;
   for (size_t c = 0; c < other.columns.size(); ++c) {
-    if (static_cast<int>(c) == other_key) continue;
-    if (out.Find(other.columns[c]) >= 0)
-      return Fail(ErrorCode::kInvalidArgument, other.name + ": column '" + other.columns[c] + "' is in " + table.name + " too");
+    if (static_cast<int>(c) == other_key || out.Find(other.columns[c]) >= 0) continue;  // the table's own value stands
     out.columns.push_back(other.columns[c]);
     std::vector<std::string> cells;
     for (size_t r = 0; r < table.rows(); ++r) {

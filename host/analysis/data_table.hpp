@@ -30,6 +30,8 @@ struct DataTable {
 };
 
 Result<DataTable> ParseDataTable(const std::string& name, std::string_view text);
+// The same from cells already split (rows of the columns' width; a database's rows).
+DataTable TableFromRows(const std::string& name, std::vector<std::string> columns, const std::vector<std::vector<std::string>>& rows);
 
 // A long table (one row per scan and trait, with `trait` and `value` columns, as `phenorig
 // export traits` writes it) made wide: one row per scan, one column per trait, the other
@@ -37,10 +39,11 @@ Result<DataTable> ParseDataTable(const std::string& name, std::string_view text)
 // table without those columns is returned as it is.
 Result<DataTable> WidenTraits(const DataTable& long_table);
 
-// Adds `other`'s columns to each row of `table` whose value in the first column both share
-// (plant, plant_id, ...) matches a row of `other` (yields measured by hand, per plant); rows
-// without a match keep missing values there. One line when no column is shared or `other`
-// repeats a key.
+// Adds `other`'s columns to each row of `table` whose key matches a row of `other` (yields
+// weighed by hand, the plant registry's sowing dates): the key is the plant's id under any of
+// its names (plant, plant_id, id) on either side, else the first column both have. Rows without
+// a match keep missing values there; a column both have keeps the table's values. One line when
+// no key is shared or `other` repeats a key.
 Result<DataTable> JoinOn(const DataTable& table, const DataTable& other);
 Result<DataTable> ReadDataTable(const std::string& path);
 

@@ -13,6 +13,7 @@
 #include "client_commands.hpp"
 #include "cloud_commands.hpp"
 #include "imaging_commands.hpp"
+#include "growth_command.hpp"
 #include "job_command.hpp"
 #include "model_command.hpp"
 #include "organs_command.hpp"
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
   phenorig::app::AddCloudCommands(app, &exit_code);
   phenorig::app::AddOrgansCommand(app, &exit_code);
   phenorig::app::AddModelCommand(app, &exit_code);
+  phenorig::app::AddGrowthCommand(app, &exit_code);
   // Listed here for the help; a command line naming one never reaches the parser (see above).
   for (const auto& c : phenorig::app::kImagingCommands) app.add_subcommand(std::string(c.name), std::string(c.description));
   phenorig::app::AddClientCommands(app, &exit_code);

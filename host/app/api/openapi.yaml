@@ -206,6 +206,19 @@ paths:
         - {name: to, in: query, schema: {type: string}}
         - {name: format, in: query, schema: {type: string, enum: [json, csv]}}
       responses: {"200": {description: rows}}
+  /api/growth:
+    get:
+      summary: "A trait's growth curve over the stored scans, for one plant or one genotype (its plants' points pooled, each plant's own curve, and the spread of their parameters); x is days after the registry's sowing date (or after the first scan, noted) or thermal time. Keys: trait, x, model, n, parameters {name: {estimate, std_error, ci_low, ci_high}}, inflection_x, inflection_y, max_rate, phases [{phase, from, to, increment}], rmse, r2, points [{plant, x, y}], notes; a series too short to fit keeps its points and says why under error."
+      parameters:
+        - {name: trait, in: query, required: true, schema: {type: string}}
+        - {name: plant, in: query, schema: {type: string}}
+        - {name: genotype, in: query, schema: {type: string}}
+        - {name: x, in: query, schema: {type: string, enum: [days, gdd]}}
+        - {name: model, in: query, schema: {type: string, enum: [logistic, gompertz, richards]}}
+      responses:
+        "200": {description: the curve}
+        "400": {description: "no trait, neither or both of plant and genotype, an unknown x or model", content: {application/json: {schema: {$ref: "#/components/schemas/Error"}}}}
+        "404": {description: "no value of the trait for that plant or genotype", content: {application/json: {schema: {$ref: "#/components/schemas/Error"}}}}
   /api/schedules:
     get:
       summary: The schedules.

@@ -24,6 +24,7 @@ void InstallRoutes(httplib::Server& server, RigService& service, const std::stri
   InstallPlantRoutes(server, service);
   InstallScanRoutes(server, service);
   InstallJobRoutes(server, service);
+  InstallAnalysisRoutes(server, service);
 
   // Server-Sent Events: one "data:" line per progress event, for as long as the client stays.
   server.Get("/api/events", [&](const httplib::Request&, httplib::Response& res) {

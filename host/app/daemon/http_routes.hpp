@@ -13,5 +13,6 @@ class RigService;
 void InstallPlantRoutes(httplib::Server& server, RigService& service);
 void InstallScanRoutes(httplib::Server& server, RigService& service);
 void InstallJobRoutes(httplib::Server& server, RigService& service);
+void InstallAnalysisRoutes(httplib::Server& server, RigService& service);
 
 }  // namespace phenorig::daemon
