@@ -1,0 +1,94 @@
+// Thermal time from a temperature log: both methods exact on curves whose answer is known in
+// closed form, gaps reported and never bridged, the site's day boundary respected.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "analysis/thermal_time.hpp"
+
+namespace phenorig::analysis {
+namespace {
+
+// Every 5 minutes over `days` days from day 0: T(t) = mean + amplitude sin(2 pi t).
+std::vector<TemperatureSample> Diurnal(double days, double mean, double amplitude, double step_s = 300) {
+  std::vector<TemperatureSample> s;
+  for (double t = 0; t <= days + 1e-9; t += step_s / 86400) s.push_back({t, mean + amplitude * std::sin(2 * M_PI * t)});
+  return s;
+}
+
+TEST(ThermalTime, ATriangleWaveIsIntegratedExactly) {
+  // Linear between samples is the method's own model: a triangle from 0 to 20 degrees and back
+  // each day (samples at 00:00, 12:00 and 24:00), base 10: above the base for half of each day
+  // as a triangle of height 10, so 2.5 degree-days a day by the hourly method; Tmax 20 and Tmin
+  // 0 give (20 + 0) / 2 - 10 = 0 by the daily mean method.
+  std::vector<TemperatureSample> s;
+  for (int k = 0; k <= 20; ++k) s.push_back({0.5 * k, k % 2 == 0 ? 0.0 : 20.0});
+  ThermalOptions o;
+  o.base_c = 10;
+  o.max_gap_s = 86400;
+  const ThermalTime t = AccumulateThermalTime(s, 0, 10, o);
+  EXPECT_NEAR(t.hourly_gdd, 25, 1e-9);
+  EXPECT_NEAR(t.daily_mean_gdd, 0, 1e-12);
+  EXPECT_TRUE(t.complete);
+  ASSERT_EQ(t.days.size(), 10u);
+  EXPECT_TRUE(t.days[3].complete);
+}
+
+TEST(ThermalTime, ASineDayMatchesItsClosedForm) {
+  // T = 15 + 10 sin(2 pi t), base 10: above the base while sin > -1/2, for 2/3 of the day; the
+  // integral is 10/3 + 5 sqrt(3) / pi = 6.0899 degree-days a day. Five-minute samples joined
+  // linearly undercut a sine's crest by at most amplitude (1 - cos(pi / 288)) = 6e-4 degrees,
+  // so the hourly total is within 1e-3 degree-days a day; Tmax 25 and Tmin 5 give (25 + 5) / 2 -
+  // 10 = 5 a day (to the same 6e-4 at the sampled crest).
+  const ThermalOptions o{10, 1800, 0};
+  const ThermalTime t = AccumulateThermalTime(Diurnal(30, 15, 10), 0, 30, o);
+  EXPECT_NEAR(t.hourly_gdd / 30, 10.0 / 3 + 5 * std::sqrt(3.0) / M_PI, 1e-3);
+  EXPECT_NEAR(t.daily_mean_gdd / 30, 5, 1e-3);
+  EXPECT_TRUE(t.complete);
+  // Cold: a day entirely below the base adds nothing by either method.
+  const ThermalTime cold = AccumulateThermalTime(Diurnal(5, 4, 3), 0, 5, o);
+  EXPECT_EQ(cold.hourly_gdd, 0);
+  EXPECT_EQ(cold.daily_mean_gdd, 0);
+}
+
+TEST(ThermalTime, AGapIsReportedAndNotBridged) {
+  // Day 2 from 06:00 to 18:00 missing (the logger's battery): the gap is listed, that day is
+  // incomplete, and the hourly total is the whole log's less exactly what the missing half day
+  // held (nothing is interpolated across the gap).
+  std::vector<TemperatureSample> s;
+  for (const TemperatureSample& p : Diurnal(4, 15, 10))
+    if (!(p.day > 2.25 + 1e-9 && p.day < 2.75 - 1e-9)) s.push_back(p);
+  const ThermalOptions o{10, 1800, 0};
+  const ThermalTime t = AccumulateThermalTime(s, 0, 4, o);
+  ASSERT_EQ(t.gaps.size(), 1u);
+  EXPECT_NEAR(t.gaps[0].from_day, 2.25, 1e-9);
+  EXPECT_NEAR(t.gaps[0].to_day, 2.75, 1e-9);
+  EXPECT_FALSE(t.complete);
+  EXPECT_FALSE(t.days[2].complete);
+  EXPECT_TRUE(t.days[1].complete);
+  const ThermalTime whole = AccumulateThermalTime(Diurnal(4, 15, 10), 0, 4, o);
+  const ThermalTime missing = AccumulateThermalTime(Diurnal(4, 15, 10), 2.25, 2.75, o);
+  EXPECT_NEAR(t.hourly_gdd, whole.hourly_gdd - missing.hourly_gdd, 1e-9);
+  // Before the first sample and after the last are gaps too.
+  const ThermalTime late = AccumulateThermalTime(Diurnal(4, 15, 10), -1, 4, o);
+  ASSERT_FALSE(late.gaps.empty());
+  EXPECT_NEAR(late.gaps[0].from_day, -1, 1e-9);
+  EXPECT_NEAR(late.gaps[0].to_day, 0, 1e-9);
+}
+
+TEST(ThermalTime, DaysBeginAtTheSitesMidnight) {
+  // A site at UTC+6: its day 1 runs from 18:00 UTC of day 0. A step from 0 to 30 degrees at
+  // 18:00 UTC of day 0 (samples every 5 minutes) makes the site's day 1 all warm and its day 0 all cold.
+  std::vector<TemperatureSample> s;
+  for (double t = 0; t <= 3 + 1e-9; t += 300.0 / 86400) s.push_back({t, t < 0.75 - 1e-9 ? 0.0 : 30.0});
+  const ThermalOptions o{10, 1800, 6};
+  const ThermalTime t = AccumulateThermalTime(s, 0.75, 2.75, o);
+  ASSERT_EQ(t.days.size(), 2u);
+  EXPECT_EQ(t.days[0].day, 1);
+  EXPECT_NEAR(t.days[0].daily_mean_gdd, 20, 1e-9);
+  EXPECT_NEAR(t.daily_mean_gdd, 40, 1e-9);
+  EXPECT_NEAR(t.hourly_gdd, 40, 1e-9);
+}
+
+}  // namespace
+}  // namespace phenorig::analysis
