@@ -71,6 +71,6 @@ constexpr const Descriptor* Find(Space s, uint16_t address) {
 }
 
 inline constexpr uint16_t kIdMagic = 0x5052;  // 'PR'
-inline constexpr uint16_t kMapVersion = 1;
+inline constexpr uint16_t kMapVersion = 2;  // 2: the climate registers
 
 }  // namespace phenorig::reg

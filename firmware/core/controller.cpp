@@ -280,6 +280,20 @@ void Controller::Tick(uint64_t now_us) {
     state_ = State::kIdle;
 }
 
+// The sensor's latest reading; a value outside the register's range is the sensor's fault, not
+// a temperature (a DS18B20 reads 85 degrees before its first conversion, which is in range: the
+// port must not report that as ok).
+void Controller::SyncClimate() {
+  hal::ClimateReading r;
+  if (board_.climate != nullptr) r = board_.climate->Read();
+  if (r.temperature == hal::SensorStatus::kOk && (r.temperature_cdeg < -4000 || r.temperature_cdeg > 12500)) r.temperature = hal::SensorStatus::kFault;
+  if (r.humidity == hal::SensorStatus::kOk && r.humidity_cpct > 10000) r.humidity = hal::SensorStatus::kFault;
+  bank_.Set(Space::IR, reg::IR_TEMPERATURE_STATUS, static_cast<uint16_t>(r.temperature));
+  if (r.temperature == hal::SensorStatus::kOk) bank_.Set(Space::IR, reg::IR_TEMPERATURE_CDEG, static_cast<uint16_t>(r.temperature_cdeg));
+  bank_.Set(Space::IR, reg::IR_HUMIDITY_STATUS, static_cast<uint16_t>(r.humidity));
+  if (r.humidity == hal::SensorStatus::kOk) bank_.Set(Space::IR, reg::IR_HUMIDITY_CPCT, r.humidity_cpct);
+}
+
 void Controller::SyncRegisters() {
   bank_.Set(Space::IR, reg::IR_ID_MAGIC, reg::kIdMagic);
   bank_.Set(Space::IR, reg::IR_MAP_VERSION, reg::kMapVersion);
@@ -312,6 +326,7 @@ void Controller::SyncRegisters() {
   bank_.Set(Space::IR, reg::IR_COMMAND_SEQ, command_seq_);
   bank_.Set(Space::IR, reg::IR_LAST_COMMAND, last_command_);
   bank_.Set(Space::IR, reg::IR_TRIGGER_LOG_CAPACITY, reg::IR_TRIGGER_LOG_ENTRIES);
+  SyncClimate();
   bank_.SetBit(Space::DI, reg::DI_HOMED, homed_);
   bank_.SetBit(Space::DI, reg::DI_MOVING, moving);
   bank_.SetBit(Space::DI, reg::DI_HOME_SENSOR, home);

@@ -52,6 +52,7 @@ class Controller : private StepSink {
   void LatchFault(Fault fault);
   void FirePulse(uint64_t time_us, int64_t position);
   void ConfigureMechanics();
+  void SyncClimate();
   void SetDrive(bool on);
   // Makes the current position zero, for the step count and the encoder alike.
   void SetZeroHere();

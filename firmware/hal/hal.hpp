@@ -53,13 +53,33 @@ class MonotonicClock {
   ~MonotonicClock() = default;
 };
 
-// Everything the controller drives or reads. feedback may be null.
+// Air temperature (and humidity, where the sensor has it) beside the plants: the rig's own log
+// for thermal time. Read() returns the latest reading the port holds and must be quick; a slow
+// bus (a DS18B20's 750 ms conversion) is read by the port in the background.
+enum class SensorStatus : uint8_t { kOk = 0, kAbsent = 1, kFault = 2 };
+struct ClimateReading {
+  SensorStatus temperature = SensorStatus::kAbsent;
+  int16_t temperature_cdeg = 0;  // 0.01 degree Celsius
+  SensorStatus humidity = SensorStatus::kAbsent;
+  uint16_t humidity_cpct = 0;    // 0.01 % relative humidity
+};
+
+class ClimateSensor {
+ public:
+  virtual ClimateReading Read() = 0;
+
+ protected:
+  ~ClimateSensor() = default;
+};
+
+// Everything the controller drives or reads. feedback and climate may be null.
 struct Board {
   StepperDriver& stepper;
   DigitalIn& home_sensor;
   DigitalIn& estop;  // true while pressed
   DigitalOut& trigger;
   PositionFeedback* feedback;
+  ClimateSensor* climate = nullptr;
 };
 
 }  // namespace phenorig::fw::hal

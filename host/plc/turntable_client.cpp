@@ -197,6 +197,28 @@ Result<void> TurntableClient::Identify() {
   return {};
 }
 
+const char* SensorStateName(SensorState s) {
+  switch (s) {
+    case SensorState::kOk: return "ok";
+    case SensorState::kAbsent: return "absent";
+    case SensorState::kFault: return "fault";
+  }
+  return "fault";
+}
+
+Result<ClimateStatus> TurntableClient::ReadClimate() {
+  auto words = ReadWords(Space::IR, reg::IR_TEMPERATURE_STATUS, reg::IR_HUMIDITY_CPCT - reg::IR_TEMPERATURE_STATUS + 1);
+  if (!words) return tl::unexpected(words.error());
+  const auto& w = *words;
+  auto state = [](uint16_t v) { return v <= 2 ? static_cast<SensorState>(v) : SensorState::kFault; };
+  ClimateStatus c;
+  c.temperature = state(w[0]);
+  c.temperature_c = static_cast<int16_t>(w[1]) * 0.01;
+  c.humidity = state(w[2]);
+  c.humidity_pct = w[3] * 0.01;
+  return c;
+}
+
 Result<TurntableStatus> TurntableClient::ReadStatus() {
   constexpr uint16_t first = reg::IR_STATE, last = reg::IR_LAST_REFUSAL;
   auto words = ReadWords(Space::IR, first, last - first + 1);

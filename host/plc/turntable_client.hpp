@@ -54,6 +54,16 @@ struct TurntableStatus {
   bool moving() const { return flags & flag::kMoving; }
 };
 
+// The air beside the plants, from the controller's climate registers (map version 2).
+enum class SensorState : uint16_t { kOk = 0, kAbsent = 1, kFault = 2 };
+const char* SensorStateName(SensorState s);
+struct ClimateStatus {
+  SensorState temperature = SensorState::kAbsent;
+  double temperature_c = 0;  // meaningful when ok
+  SensorState humidity = SensorState::kAbsent;
+  double humidity_pct = 0;
+};
+
 struct TriggerPulse {
   uint32_t index = 0;          // 0 for the first pulse of a rotation
   int32_t position_steps = 0;  // absolute commanded position when it fired
@@ -90,6 +100,8 @@ class TurntableClient {
   std::string url() const { return options_.endpoint.ToUrl(); }
 
   Result<TurntableStatus> ReadStatus();
+  // Temperature and humidity with their sensor's state (a PLC profile may move these registers too).
+  Result<ClimateStatus> ReadClimate();
   Result<void> Home();
   Result<void> StartRotation(const RotationPlan& plan);
   Result<void> Goto(double angle_deg, bool negative, double rpm);

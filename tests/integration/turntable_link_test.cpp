@@ -1,6 +1,9 @@
 // The host's TurntableClient against turntable-sim, over loopback TCP and over RTU through a
 // socat pty pair: the same client code and the same libmodbus server that a real rig runs.
 #include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
 #include <sys/stat.h>
 
 #include <cmath>
@@ -61,6 +64,32 @@ TEST(TurntableTcp, IdentifiesHomesAndTurnsWithThirtySixPulses) {
   ASSERT_TRUE(c);
   EXPECT_EQ(c->identity().map_version, reg::kMapVersion);
   HomeAndTurn(*c, 36);
+}
+
+// The air sensor through the client: the sim's diurnal curve starts at its dawn minimum
+// (mean 12, amplitude 4: 8 C, within 0.1 C in the first 2000 virtual seconds of a 86400 s day),
+// and a sensor that fails mid-run reads fault while the table still answers.
+TEST(TurntableTcp, TheClimateIsReadWithItsSensorsState) {
+  TurntableSim sim({"--time-scale", "20", "--climate-mean-c", "12", "--climate-amplitude-c", "4", "--climate-fault-at-s", "60"});
+  auto c = ConnectOrDie(sim.url());
+  auto climate = c->ReadClimate();
+  ASSERT_TRUE(climate) << climate.error().message;
+  EXPECT_EQ(climate->temperature, SensorState::kOk);
+  EXPECT_NEAR(climate->temperature_c, 8, 0.1);
+  EXPECT_EQ(climate->humidity, SensorState::kOk);
+  for (int i = 0; i < 100 && climate->temperature == SensorState::kOk; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    climate = c->ReadClimate();
+    ASSERT_TRUE(climate);
+  }
+  EXPECT_EQ(climate->temperature, SensorState::kFault) << "60 virtual seconds are 3 real ones at 20x";
+  EXPECT_TRUE(c->ReadStatus()) << "the table still answers";
+  TurntableSim bare({"--time-scale", "20", "--climate", "absent"});
+  auto b = ConnectOrDie(bare.url());
+  auto none = b->ReadClimate();
+  ASSERT_TRUE(none);
+  EXPECT_EQ(none->temperature, SensorState::kAbsent);
+  EXPECT_STREQ(SensorStateName(none->humidity), "absent");
 }
 
 TEST(TurntableTcp, RefusalsComeBackAsTypedErrorsWithTheReason) {

@@ -17,7 +17,7 @@ mb() {
 value() { sed -n 's/^\[[0-9]*\]:[[:space:]]*//p' | tr '\n' ' ' | sed 's/ $//'; }
 
 ident=$(mb -t 3:hex -r 0 -c 4 | value)
-[ "$ident" = "0x5052 0x0001 0x0000 0x0001" ] || fail "identification registers read '$ident'"
+[ "$ident" = "0x5052 0x0002 0x0000 0x0001" ] || fail "identification registers read '$ident'"
 state=$(mb -t 3 -r 4 | value)
 [ "$state" = "0" ] || fail "state reads '$state', expected 0 (idle)"
 

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""pymodbus (Debian's python3-pymodbus 3.0) against turntable-sim: identification, a speed
-written and read back, a rotation started and seen to finish, FC 23, and exceptions 2 and 3."""
+"""pymodbus (Debian's python3-pymodbus 3.0) against turntable-sim: identification, the climate
+registers, a speed written and read back, a rotation started and seen to finish, FC 23, and exceptions 2 and 3."""
 import re
 import subprocess
 import sys
@@ -24,7 +24,14 @@ try:
 
     ident = c.read_input_registers(0, 4, slave=1)
     assert not ident.isError(), ident
-    assert ident.registers == [0x5052, 1, 0, 1], ident.registers
+    assert ident.registers == [0x5052, 2, 0, 1], ident.registers
+
+    # The air beside the plants (map version 2): the sim's sensor reads its dawn minimum, 15 C
+    # (mean 20, amplitude 5), within 0.2 C for the first 1000 virtual seconds; humidity 75 %.
+    climate = c.read_input_registers(24, 4, slave=1).registers
+    assert climate[0] == 0 and climate[2] == 0, climate
+    assert 1499 <= climate[1] <= 1520, climate
+    assert 7480 <= climate[3] <= 7501, climate
 
     assert not c.write_register(1, 2500, slave=1).isError()
     assert c.read_holding_registers(1, 1, slave=1).registers == [2500]

@@ -17,6 +17,25 @@ TEST(Controller, StartsIdleWithTheIdentification) {
   EXPECT_EQ(b.Ir32(reg::IR_STEPS_PER_REV), 200u * 16 * 5);
 }
 
+TEST(Controller, TheClimateRegistersCarryTheSensorsReadingAndState) {
+  Bench b;
+  EXPECT_EQ(b.Ir(reg::IR_TEMPERATURE_STATUS), 1) << "absent until the sensor reads";
+  b.climate.reading = {hal::SensorStatus::kOk, -1234, hal::SensorStatus::kOk, 5678};
+  EXPECT_EQ(b.Ir(reg::IR_TEMPERATURE_STATUS), 0);
+  EXPECT_EQ(static_cast<int16_t>(b.Ir(reg::IR_TEMPERATURE_CDEG)), -1234) << "-12.34 degrees, two's complement";
+  EXPECT_EQ(b.Ir(reg::IR_HUMIDITY_CPCT), 5678);
+  // A failed sensor keeps its last good value beside the fault, so a reader never takes a stale
+  // number for a new one without seeing the state.
+  b.climate.reading = {hal::SensorStatus::kFault, 0, hal::SensorStatus::kAbsent, 0};
+  EXPECT_EQ(b.Ir(reg::IR_TEMPERATURE_STATUS), 2);
+  EXPECT_EQ(static_cast<int16_t>(b.Ir(reg::IR_TEMPERATURE_CDEG)), -1234);
+  EXPECT_EQ(b.Ir(reg::IR_HUMIDITY_STATUS), 1);
+  // A reading outside the register's range is the sensor's fault, not a temperature.
+  b.climate.reading = {hal::SensorStatus::kOk, 15000, hal::SensorStatus::kOk, 12000};
+  EXPECT_EQ(b.Ir(reg::IR_TEMPERATURE_STATUS), 2);
+  EXPECT_EQ(b.Ir(reg::IR_HUMIDITY_STATUS), 2);
+}
+
 TEST(Controller, EstopStopsTheMotorWithinOneControlPeriod) {
   Bench b;
   b.Command(Command::kRotate);

@@ -62,6 +62,12 @@ class FakeFeedback : public hal::PositionFeedback {
   const FakeStepper& stepper_;
 };
 
+class FakeClimate : public hal::ClimateSensor {
+ public:
+  hal::ClimateReading Read() override { return reading; }
+  hal::ClimateReading reading;
+};
+
 // The controller on fakes, with Modbus access through the real PDU handler.
 struct Bench {
   static constexpr int64_t kHomeFrom = 3000, kHomeTo = 3100;  // a 2.25 degree flag at 67.5 degrees
@@ -71,8 +77,9 @@ struct Bench {
   FakeInput estop;
   FakeOutput trigger;
   FakeFeedback feedback{stepper};
+  FakeClimate climate;
   RegisterBank bank;
-  Controller controller{hal::Board{stepper, home, estop, trigger, &feedback}, bank};
+  Controller controller{hal::Board{stepper, home, estop, trigger, &feedback, &climate}, bank};
   ModbusSlave slave{bank, controller};
   uint64_t now_us = 0;
 

@@ -1,5 +1,6 @@
 #include "sim_board.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace phenorig::fw::sim {
@@ -39,6 +40,33 @@ void SimTriggerLine::Write(bool level) {
     if (on_rise) on_rise();
   }
   level_ = level;
+}
+
+double SimClimate::TemperatureAt(const SimClimateOptions& o, double t) {
+  return o.mean_c - o.amplitude_c * std::cos(2 * M_PI * t / o.day_s);
+}
+
+double SimClimate::HumidityAt(const SimClimateOptions& o, double t) {
+  return std::clamp(o.rh_mean_pct + o.rh_amplitude_pct * std::cos(2 * M_PI * t / o.day_s), 0.0, 100.0);
+}
+
+hal::ClimateReading SimClimate::Read() {
+  const double t = now_us_() / 1e6;
+  hal::ClimateReading r;
+  if (options_.mode == "absent") return r;
+  const bool failed = options_.mode == "fault" || (options_.fault_at_s && t >= *options_.fault_at_s);
+  if (failed) {
+    r.temperature = hal::SensorStatus::kFault;
+    r.humidity = options_.mode == "temperature-only" ? hal::SensorStatus::kAbsent : hal::SensorStatus::kFault;
+    return r;
+  }
+  r.temperature = hal::SensorStatus::kOk;
+  r.temperature_cdeg = static_cast<int16_t>(std::lround(TemperatureAt(options_, t) * 100));
+  if (options_.mode != "temperature-only") {
+    r.humidity = hal::SensorStatus::kOk;
+    r.humidity_cpct = static_cast<uint16_t>(std::lround(HumidityAt(options_, t) * 100));
+  }
+  return r;
 }
 
 }  // namespace phenorig::fw::sim

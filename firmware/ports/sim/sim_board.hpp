@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string>
 
 #include "hal/hal.hpp"
 
@@ -65,6 +66,30 @@ class SimButton : public hal::DigitalIn {
 
  private:
   bool pressed_ = false;
+};
+
+// The air beside the plants: a diurnal curve in virtual time, coldest at t = 0 (dawn),
+//   T(t) = mean - amplitude cos(2 pi t / day),  RH(t) = rh_mean + rh_amplitude cos(2 pi t / day),
+// and the ways a real sensor fails: none fitted, a temperature-only sensor, a fault from the
+// start or from a given time on.
+struct SimClimateOptions {
+  std::string mode = "ok";           // ok, absent, fault, temperature-only
+  double mean_c = 20, amplitude_c = 5;
+  double rh_mean_pct = 60, rh_amplitude_pct = 15;
+  double day_s = 86400;              // virtual seconds per day (a shorter day compresses a season)
+  std::optional<double> fault_at_s;  // the sensor fails from this virtual time on
+};
+
+class SimClimate : public hal::ClimateSensor {
+ public:
+  SimClimate(const SimClimateOptions& options, std::function<uint64_t()> now_us) : options_(options), now_us_(std::move(now_us)) {}
+  hal::ClimateReading Read() override;
+  static double TemperatureAt(const SimClimateOptions& o, double t_s);
+  static double HumidityAt(const SimClimateOptions& o, double t_s);
+
+ private:
+  SimClimateOptions options_;
+  std::function<uint64_t()> now_us_;
 };
 
 // Records the line level; calls on_rise at each rising edge (rig-sim joins the camera here).

@@ -17,6 +17,13 @@ inline void AddSimulationOptions(CLI::App& app, SimRigOptions& o) {
   app.add_option("--estop-release-s", o.faults.estop_release_s, "... and released at this one");
   app.add_option("--drop-link-at-s", o.drop_link_at_s, "Fault: the Modbus link goes dead at this virtual time");
   app.add_option("--drop-link-for-s", o.drop_link_for_s, "... for this long (default: for ever)");
+  app.add_option("--climate", o.climate.mode, "The air sensor: ok, absent, fault or temperature-only")
+      ->check(CLI::IsMember({"ok", "absent", "fault", "temperature-only"}))
+      ->capture_default_str();
+  app.add_option("--climate-mean-c", o.climate.mean_c, "Daily mean air temperature (coldest at dawn, t = 0)")->capture_default_str();
+  app.add_option("--climate-amplitude-c", o.climate.amplitude_c, "Half the daily temperature range")->capture_default_str();
+  app.add_option("--climate-day-s", o.climate.day_s, "Virtual seconds per day (shorter compresses a season)")->capture_default_str();
+  app.add_option("--climate-fault-at-s", o.climate.fault_at_s, "Fault: the air sensor fails at this virtual time");
 }
 
 }  // namespace phenorig::fw::sim

@@ -8,15 +8,17 @@ namespace phenorig::fw::sim {
 SimRig::SimRig(const SimRigOptions& options)
     : options_(options),
       motor_(16000, options.lag_tau_s),
-      home_(motor_, options.home_at_deg, options.home_width_deg) {
+      home_(motor_, options.home_at_deg, options.home_width_deg),
+      climate_(options.climate, [this] { return now_us_; }) {
   motor_.SetStallAt(options.faults.stall_at_deg);
-  hal::Board board{motor_, home_, estop_, trigger_, options.encoder ? &motor_ : nullptr};
+  hal::Board board{motor_, home_, estop_, trigger_, options.encoder ? &motor_ : nullptr, &climate_};
   controller_ = std::make_unique<Controller>(board, bank_);
 }
 
 tl::expected<std::unique_ptr<SimRig>, std::string> SimRig::Create(const SimRigOptions& options) {
   if (!(options.time_scale > 0) || options.time_scale > 1000)
     return tl::unexpected("--time-scale must be in (0, 1000], got " + std::to_string(options.time_scale));
+  if (!(options.climate.day_s > 0)) return tl::unexpected(std::string("--climate-day-s must be above 0"));
   std::unique_ptr<SimRig> rig(new SimRig(options));
   SimRig* self = rig.get();
   auto server = ModbusServer::Open(options.server, rig->bank_, *rig->controller_, [self] { return self->now_us_; });

@@ -24,6 +24,7 @@ struct SimRigOptions {
   double lag_tau_s = 0.01;      // how far the table lags its step train
   bool encoder = true;          // without one the following-error check is off
   SimFaults faults;
+  SimClimateOptions climate;
   std::optional<double> drop_link_at_s;  // the Modbus link goes dead at this virtual time ...
   std::optional<double> drop_link_for_s; // ... for this long (for ever when unset)
 };
@@ -55,6 +56,7 @@ class SimRig {
   SimHomeSensor home_;
   SimButton estop_;
   SimTriggerLine trigger_;
+  SimClimate climate_;
   std::unique_ptr<Controller> controller_;
   std::unique_ptr<ModbusServer> server_;
   uint64_t now_us_ = 0;
