@@ -57,7 +57,8 @@ target_link_libraries(phenorig_recon PUBLIC phenorig_traits phenorig_rig phenori
 
 # Analysis across scans: regression models (Boost.Math for the distributions).
 add_library(phenorig_analysis STATIC analysis/data_table.cpp analysis/linear_model.cpp analysis/stepwise.cpp analysis/curve_forms.cpp
-  analysis/growth_curve.cpp analysis/calendar.cpp analysis/growth_report.cpp analysis/thermal_time.cpp)
+  analysis/growth_curve.cpp analysis/calendar.cpp analysis/growth_report.cpp analysis/thermal_time.cpp
+  analysis/climate_log.cpp)
 target_include_directories(phenorig_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(phenorig_analysis PUBLIC phenorig_util Eigen3::Eigen nlohmann_json::nlohmann_json)
 
@@ -73,7 +74,8 @@ add_library(phenorig_allocator OBJECT util/jemalloc_config.cpp)
 target_link_libraries(phenorig_allocator PUBLIC PkgConfig::JEMALLOC)
 
 add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp app/traits_command.cpp app/cloud_commands.cpp
-  app/client_commands.cpp app/job_command.cpp app/organs_command.cpp app/organs_report.cpp app/model_command.cpp app/growth_command.cpp)
+  app/client_commands.cpp app/job_command.cpp app/organs_command.cpp app/organs_report.cpp app/model_command.cpp app/growth_command.cpp
+  app/climate_commands.cpp app/daemon_client.cpp)
 target_link_libraries(phenorig PRIVATE phenorig_allocator phenorig_rig phenorig_plc phenorig_traits phenorig_analysis phenorig_jobs PkgConfig::HTTPLIB CLI11::CLI11
   nlohmann_json::nlohmann_json)
 add_executable(phenorig-imaging app/phenorig_imaging_main.cpp app/camera_command.cpp app/acquire_command.cpp
@@ -83,7 +85,7 @@ target_link_libraries(phenorig-imaging PRIVATE phenorig_allocator phenorig_rig p
 add_dependencies(phenorig phenorig-imaging)
 
 # phenorigd: the daemon.
-add_library(phenorig_daemon STATIC app/daemon/rig_service.cpp app/daemon/scan_service.cpp app/daemon/job_service.cpp app/daemon/schedule_service.cpp app/daemon/http_api.cpp app/daemon/http_util.cpp app/daemon/routes_plants.cpp app/daemon/routes_scans.cpp app/daemon/routes_jobs.cpp app/daemon/routes_analysis.cpp app/daemon/guarded_server.cpp app/daemon/recon_job.cpp app/daemon/barcode_reader.cpp
+add_library(phenorig_daemon STATIC app/daemon/rig_service.cpp app/daemon/scan_service.cpp app/daemon/job_service.cpp app/daemon/schedule_service.cpp app/daemon/http_api.cpp app/daemon/http_util.cpp app/daemon/routes_plants.cpp app/daemon/routes_scans.cpp app/daemon/routes_jobs.cpp app/daemon/routes_analysis.cpp app/daemon/climate_service.cpp app/daemon/guarded_server.cpp app/daemon/recon_job.cpp app/daemon/barcode_reader.cpp
             app/daemon/barcode_decoder.cpp)
 target_include_directories(phenorig_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
 target_compile_definitions(phenorig_daemon PRIVATE PHENORIG_VERSION="${PROJECT_VERSION}")  # a measurement's provenance

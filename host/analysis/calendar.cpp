@@ -1,6 +1,8 @@
 #include "calendar.hpp"
 
 #include <charconv>
+#include <cmath>
+#include <cstdio>
 
 namespace phenorig::analysis {
 
@@ -23,7 +25,31 @@ long DaysFromCivil(int y, int m, int d) {
   return era * 146097 + day_of_era - 719468;
 }
 
+// The inverse: a day number to year, month and day.
+void CivilFromDays(long z, int& y, int& m, int& d) {
+  z += 719468;
+  const long era = (z >= 0 ? z : z - 146096) / 146097;
+  const long doe = z - era * 146097;
+  const long yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+  const long doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+  const long mp = (5 * doy + 2) / 153;
+  d = static_cast<int>(doy - (153 * mp + 2) / 5 + 1);
+  m = static_cast<int>(mp < 10 ? mp + 3 : mp - 9);
+  y = static_cast<int>(yoe + era * 400 + (m <= 2));
+}
+
 }  // namespace
+
+std::string FormatUtc(double days) {
+  const long long seconds = std::llround(days * 86400.0);
+  const long long day = seconds >= 0 ? seconds / 86400 : -((-seconds + 86399) / 86400);
+  const long long in_day = seconds - day * 86400;
+  int y = 0, m = 0, d = 0;
+  CivilFromDays(static_cast<long>(day), y, m, d);
+  char s[32];
+  std::snprintf(s, sizeof s, "%04d-%02d-%02dT%02lld:%02lld:%02lldZ", y, m, d, in_day / 3600, in_day / 60 % 60, in_day % 60);
+  return s;
+}
 
 std::optional<double> DaysSinceEpoch(std::string_view s) {
   int y = 0, m = 0, d = 0;

@@ -3,6 +3,7 @@
 // months and leap years.
 #pragma once
 #include <optional>
+#include <string>
 #include <string_view>
 
 namespace phenorig::analysis {
@@ -10,5 +11,7 @@ namespace phenorig::analysis {
 // Days since 1970-01-01 (UTC), with the time of day as a fraction; nullopt when it is not a
 // valid date.
 std::optional<double> DaysSinceEpoch(std::string_view iso);
+// Back to text: YYYY-MM-DDTHH:MM:SSZ, to the nearest second.
+std::string FormatUtc(double days);
 
 }  // namespace phenorig::analysis

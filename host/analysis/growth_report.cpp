@@ -108,6 +108,10 @@ Result<std::vector<GrowthPoint>> GrowthSeries(const DataTable& t, const GrowthRe
   }
   const bool unsown = !first_unsown.empty();
   if (unsown) notes.push_back("no sowing date for some plants: their x is days after their first scan");
+  if (out.empty() && x_column >= 0)
+    return Fail(ErrorCode::kInvalidArgument, t.name + ": no scan" + (r.plant.empty() ? "" : " of plant " + r.plant) +
+                                                 " has its thermal time: the temperature log is empty, or has gaps, between sowing "
+                                                 "and the scans");
   if (out.empty())
     return Fail(ErrorCode::kInvalidArgument, t.name + ": no value of '" + r.trait + "'" +
                                                  (r.plant.empty() ? "" : " for plant " + r.plant) +

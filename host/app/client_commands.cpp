@@ -12,6 +12,7 @@
 #include <set>
 #include <thread>
 
+#include "daemon_client.hpp"
 #include "util/toml_reader.hpp"
 
 namespace phenorig::app {
@@ -32,44 +33,11 @@ struct ClientArgs {
   std::string since, options_file, backend;
 };
 
-std::string BaseUrl(const ClientArgs& a) {
-  if (!a.url.empty()) return a.url;
-  if (const char* env = std::getenv("PHENORIG_URL"); env != nullptr && *env != '\0') return env;
-  return "http://127.0.0.1:8750";
-}
-
-// One request; a JSON reply or one line saying what went wrong.
-struct Reply {
-  int status = 0;
-  std::string body;
-  std::string error;  // transport or HTTP error, for the user
-};
+using Reply = DaemonReply;
 
 Reply Call(const ClientArgs& a, const std::string& method, const std::string& path, const std::string& body = "",
            const std::string& type = "application/json") {
-  const std::string base = BaseUrl(a);
-  httplib::Client cli(base);
-  cli.set_connection_timeout(5);
-  cli.set_read_timeout(60);
-  httplib::Headers headers;
-  if (const char* token = std::getenv("PHENORIG_TOKEN"); token != nullptr && *token != '\0')
-    headers.emplace("Authorization", std::string("Bearer ") + token);
-  httplib::Result r = method == "GET"      ? cli.Get(path.c_str(), headers)
-                      : method == "DELETE" ? cli.Delete(path.c_str(), headers)
-                                           : cli.Post(path.c_str(), headers, body, type.c_str());
-  Reply out;
-  if (!r) {
-    out.error = "cannot reach phenorigd at " + base + " (" + httplib::to_string(r.error()) +
-                "): is it running? (--url or PHENORIG_URL)";
-    return out;
-  }
-  out.status = r->status;
-  out.body = r->body;
-  if (r->status >= 400) {
-    const json j = json::parse(r->body, nullptr, false);
-    out.error = j.is_object() && j.contains("error") ? j["error"].get<std::string>() : "HTTP " + std::to_string(r->status);
-  }
-  return out;
+  return CallDaemon(a.url, method, path, body, type);
 }
 
 int Report(const char* command, const std::string& message) {

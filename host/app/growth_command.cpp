@@ -1,13 +1,11 @@
 #include "growth_command.hpp"
 
-#include <httplib.h>
-
-#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <sstream>
 
 #include "analysis/growth_report.hpp"
+#include "daemon_client.hpp"
 
 namespace phenorig::app {
 
@@ -27,28 +25,13 @@ int Fail(const std::string& message) {
 
 // The report from phenorigd, which holds the scans' traits and the registry's sowing dates.
 Result<ordered_json> FromDaemon(const GrowthArgs& a) {
-  std::string base = a.url;
-  if (base.empty()) {
-    const char* env = std::getenv("PHENORIG_URL");
-    base = env != nullptr && *env != '\0' ? env : "http://127.0.0.1:8750";
-  }
-  httplib::Client cli(base);
-  cli.set_connection_timeout(5);
-  cli.set_read_timeout(120);
-  httplib::Headers headers;
-  if (const char* token = std::getenv("PHENORIG_TOKEN"); token != nullptr && *token != '\0')
-    headers.emplace("Authorization", std::string("Bearer ") + token);
-  std::string query = "/api/growth?trait=" + httplib::detail::encode_query_param(a.trait) + "&x=" + a.x + "&model=" + a.model;
-  if (!a.plant.empty()) query += "&plant=" + httplib::detail::encode_query_param(a.plant);
-  if (!a.genotype.empty()) query += "&genotype=" + httplib::detail::encode_query_param(a.genotype);
-  auto r = cli.Get(query.c_str(), headers);
-  if (!r)
-    return Fail(ErrorCode::kIo, "cannot reach phenorigd at " + base + " (" + httplib::to_string(r.error()) +
-                                    "): is it running? (--url or PHENORIG_URL; or --data FILE for a table)");
-  const auto j = ordered_json::parse(r->body, nullptr, false);
-  if (r->status >= 400)
-    return Fail(ErrorCode::kInvalidArgument, j.is_object() && j.contains("error") ? j["error"].get<std::string>() : "HTTP " + std::to_string(r->status));
-  if (j.is_discarded()) return Fail(ErrorCode::kIo, base + ": the reply is not JSON");
+  std::string query = "/api/growth?trait=" + QueryValue(a.trait) + "&x=" + a.x + "&model=" + a.model;
+  if (!a.plant.empty()) query += "&plant=" + QueryValue(a.plant);
+  if (!a.genotype.empty()) query += "&genotype=" + QueryValue(a.genotype);
+  const DaemonReply r = CallDaemon(a.url, "GET", query, "", "application/json", 120);
+  if (!r.error.empty()) return Fail(ErrorCode::kInvalidArgument, r.error + (r.status == 0 ? " (or --data FILE for a table)" : ""));
+  const auto j = ordered_json::parse(r.body, nullptr, false);
+  if (j.is_discarded()) return Fail(ErrorCode::kIo, DaemonUrl(a.url) + ": the reply is not JSON");
   return j;
 }
 

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "cli_main.hpp"
+#include "climate_commands.hpp"
 #include "client_commands.hpp"
 #include "cloud_commands.hpp"
 #include "imaging_commands.hpp"
@@ -48,6 +49,7 @@ int main(int argc, char** argv) {
   phenorig::app::AddOrgansCommand(app, &exit_code);
   phenorig::app::AddModelCommand(app, &exit_code);
   phenorig::app::AddGrowthCommand(app, &exit_code);
+  phenorig::app::AddClimateCommands(app, &exit_code);
   // Listed here for the help; a command line naming one never reaches the parser (see above).
   for (const auto& c : phenorig::app::kImagingCommands) app.add_subcommand(std::string(c.name), std::string(c.description));
   phenorig::app::AddClientCommands(app, &exit_code);

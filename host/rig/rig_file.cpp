@@ -75,7 +75,22 @@ void ReferenceObject::Check(const std::string& where) const {
     if (c < 0 || c > 255) Bad(where, "reference.colour_rgb values must be 0-255");
 }
 
+double PlantOptions::BaseTemperatureC() const {
+  if (!std::isnan(base_temperature_c)) return base_temperature_c;
+  if (species == "wheat") return 0;
+  if (species == "cotton") return 15.6;
+  return 10;
+}
+
+void ClimateOptions::Check(const std::string& where) const {
+  if (sample_interval_s != 0 && !(sample_interval_s >= 10 && sample_interval_s <= 86400))
+    Bad(where, "climate.sample_interval_s must be 0 (off) or 10 to 86400");
+  if (!(utc_offset_h >= -14 && utc_offset_h <= 14)) Bad(where, "climate.utc_offset_h must be -14 to 14");
+}
+
 void PlantOptions::Check(const std::string& where) const {
+  if (!std::isnan(base_temperature_c) && !(base_temperature_c >= -10 && base_temperature_c <= 40))
+    Bad(where, "plant.base_temperature_c must be -10 to 40 degrees C");
   if (species.empty()) return;
   std::string names;
   for (const char* n : kSpeciesNames) {
@@ -212,7 +227,13 @@ RigFile RigFromToml(const std::string& path, const TomlDocument& doc) {
   }
   if (auto p = root.Table("plant")) {
     p->Read("species", rig.plant.species);
+    p->Read("base_temperature_c", rig.plant.base_temperature_c);
     p->Finish();
+  }
+  if (auto c = root.Table("climate")) {
+    c->Read("sample_interval_s", rig.climate.sample_interval_s);
+    c->Read("utc_offset_h", rig.climate.utc_offset_h);
+    c->Finish();
   }
   if (auto j = root.Table("jobs")) {
     j->ReadChoice("backend", rig.jobs.backend, JobsOptions::kBackendNames);
@@ -230,6 +251,7 @@ RigFile RigFromToml(const std::string& path, const TomlDocument& doc) {
   root.Finish();
   rig.jobs.Check(path);
   rig.plant.Check(path);
+  rig.climate.Check(path);
   rig.turntable.Check(path);
   rig.acquisition.Check(path);
   rig.camera.Check(path);

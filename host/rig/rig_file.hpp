@@ -4,6 +4,7 @@
 #pragma once
 #include <array>
 #include <optional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -111,9 +112,21 @@ struct JobsOptions {
 
 // [plant]: what grows on this rig. `species` names the organ settings the daemon's jobs measure
 // organs with (soybean, cotton, wheat, maize, sorghum or generic); empty: no organ step.
+// `base_temperature_c` is the species' base temperature for thermal time (default: wheat 0,
+// soybean, maize, sorghum and generic 10, cotton 15.6 degrees C).
 struct PlantOptions {
   static constexpr std::array<const char*, 6> kSpeciesNames = {"soybean", "cotton", "wheat", "maize", "sorghum", "generic"};
   std::string species;
+  double base_temperature_c = std::numeric_limits<double>::quiet_NaN();  // NaN: the species' default
+
+  double BaseTemperatureC() const;
+  void Check(const std::string& where) const;
+};
+
+// [climate]: the controller's air sensor, sampled by phenorigd into its climate log.
+struct ClimateOptions {
+  double sample_interval_s = 300;  // 0: not sampled
+  double utc_offset_h = 0;         // where the site's days begin, for daily thermal time
 
   void Check(const std::string& where) const;
 };
@@ -122,6 +135,7 @@ struct RigFile {
   std::string path;
   std::string name;
   PlantOptions plant;
+  ClimateOptions climate;
   TurntableOptions turntable;
   AcquisitionOptions acquisition;
   CameraOptions camera;

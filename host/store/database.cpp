@@ -82,6 +82,13 @@ const std::vector<const char*> kMigrations = {
       measurement_id INTEGER NOT NULL REFERENCES measurements(id), instance INTEGER NOT NULL, organ TEXT NOT NULL,
       name TEXT NOT NULL, value REAL, unit TEXT, PRIMARY KEY (measurement_id, instance, name));
     )sql",
+    // v7: the climate log (the controller's air sensor, imported weather loggers).
+    R"sql(
+    CREATE TABLE climate_samples (
+      id INTEGER PRIMARY KEY AUTOINCREMENT, time_utc TEXT NOT NULL, temperature_c REAL, humidity_pct REAL,
+      status TEXT NOT NULL, source TEXT NOT NULL);
+    CREATE INDEX climate_time ON climate_samples(time_utc);
+    )sql",
 };
 
 constexpr const char* kJobColumns = "id, kind, scan_id, state, attempts, error, spec, backend, backend_id, reason";
@@ -572,6 +579,47 @@ Result<std::vector<TraitRow>> Database::QueryTraits(const TraitFilter& f) {
     while (q.executeStep())
       out.push_back({q.getColumn(0).getInt64(), Text(q.getColumn(1)), Text(q.getColumn(2)), Text(q.getColumn(3)),
                      Text(q.getColumn(4)), q.getColumn(5).getDouble(), Text(q.getColumn(6)), q.getColumn(7).getInt64()});
+    return out;
+  });
+}
+
+Result<void> Database::AddClimateSamples(const std::vector<ClimateSample>& samples) {
+  return Locked(path_ + ": storing " + std::to_string(samples.size()) + " climate sample(s)", [&] {
+    SQLite::Transaction t(*db_);
+    SQLite::Statement q(*db_, "INSERT INTO climate_samples (time_utc, temperature_c, humidity_pct, status, source) VALUES (?, ?, ?, ?, ?)");
+    for (const ClimateSample& c : samples) {
+      q.bind(1, c.time_utc);
+      if (c.temperature_c) q.bind(2, *c.temperature_c);
+      else q.bind(2);
+      if (c.humidity_pct) q.bind(3, *c.humidity_pct);
+      else q.bind(3);
+      q.bind(4, c.status);
+      q.bind(5, c.source);
+      q.exec();
+      q.reset();
+    }
+    t.commit();
+  });
+}
+
+Result<std::vector<ClimateSample>> Database::QueryClimate(const std::string& from, const std::string& to) {
+  return Locked(path_, [&] {
+    SQLite::Statement q(*db_, "SELECT time_utc, temperature_c, humidity_pct, status, source FROM climate_samples "
+                              "WHERE (? = '' OR time_utc >= ?) AND (? = '' OR time_utc < ?) ORDER BY time_utc, id");
+    q.bind(1, from);
+    q.bind(2, from);
+    q.bind(3, to);
+    q.bind(4, to);
+    std::vector<ClimateSample> out;
+    while (q.executeStep()) {
+      ClimateSample c;
+      c.time_utc = Text(q.getColumn(0));
+      if (!q.getColumn(1).isNull()) c.temperature_c = q.getColumn(1).getDouble();
+      if (!q.getColumn(2).isNull()) c.humidity_pct = q.getColumn(2).getDouble();
+      c.status = Text(q.getColumn(3));
+      c.source = Text(q.getColumn(4));
+      out.push_back(std::move(c));
+    }
     return out;
   });
 }

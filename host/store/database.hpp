@@ -95,6 +95,16 @@ struct OrganRow {
   int64_t measurement_id = 0;
 };
 
+// One reading of the air beside the plants: the controller's sensor, sampled by the daemon, or a
+// weather logger's row imported.
+struct ClimateSample {
+  std::string time_utc;                 // YYYY-MM-DDTHH:MM:SSZ
+  std::optional<double> temperature_c;  // none where the sensor gave none
+  std::optional<double> humidity_pct;
+  std::string status = "ok";            // ok, absent, fault, unreachable (the controller did not answer)
+  std::string source = "controller";    // or the imported file's name
+};
+
 struct TraitFilter {
   std::string plant_id, genotype, from_utc, to_utc;  // empty: any
   bool every_measurement = false;                    // false: each scan's latest measurement only
@@ -171,6 +181,11 @@ class Database {
   Result<std::vector<TraitRow>> QueryTraits(const TraitFilter& filter);
   // Organ traits of each scan's latest measurement (or every one), by plant, scan, organ, trait.
   Result<std::vector<OrganRow>> QueryOrgans(const TraitFilter& filter);
+
+  // The climate log (store/climate_log.cpp): samples added all or none; queried by time, oldest
+  // first (empty bounds: any).
+  Result<void> AddClimateSamples(const std::vector<ClimateSample>& samples);
+  Result<std::vector<ClimateSample>> QueryClimate(const std::string& from_utc, const std::string& to_utc);
 
  private:
   explicit Database(std::unique_ptr<SQLite::Database> db, std::string path);

@@ -67,10 +67,11 @@ phenorig_process_test(daemon_hostile_tests daemon_hostile_test.cpp
   NEEDS phenorigd
   TIMEOUT 300)
 
-# Growth curves from phenorigd's stored season: no rig needed, so beside the other tests.
+# Growth curves and the climate log from phenorigd's stored season, with turntable-sim's air
+# sensor (no camera), so beside the other tests.
 phenorig_process_test(daemon_growth_tests daemon_growth_test.cpp
   LIBS phenorig_store SQLiteCpp PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
-  NEEDS phenorigd phenorig
+  NEEDS phenorigd phenorig turntable-sim
   TIMEOUT 120)
 
 # phenorigd's jobs as processes (SIGTERM, kill -9, restarts); rig-sim's camera takes the GVCP port.

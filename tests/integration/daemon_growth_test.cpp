@@ -8,7 +8,10 @@
 #include <SQLiteCpp/SQLiteCpp.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
+#include "child_process.hpp"
 #include "daemon_harness.hpp"
 #include "store/database.hpp"
 
@@ -71,6 +74,80 @@ TEST(DaemonGrowth, TheStoredSeasonGivesItsLaw) {
   ASSERT_TRUE(unknown);
   EXPECT_EQ(unknown->status, 404) << unknown->body;
   EXPECT_NE(unknown->body.find("leaf_area_m2"), std::string::npos) << unknown->body;
+}
+
+// The climate log: a sample read from the controller's sensor through the daemon, a weather
+// logger's CSV imported, a plant's thermal time since sowing from it exact to the method, and
+// growth on thermal time.
+TEST(DaemonGrowth, TheClimateLogGivesThermalTimeAndGrowthOnIt) {
+  const std::string dir = TempDir("climate");
+  Season(dir + "/data");
+  testing::TurntableSim sim({"--climate-mean-c", "20", "--climate-amplitude-c", "5"});
+  // The site is at UTC+2.
+  const std::string rig = RigFile(dir, sim.port());
+  {
+    std::ifstream in(rig);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string s = text.str();
+    const size_t at = s.find("utc_offset_h = 0");
+    ASSERT_NE(at, std::string::npos) << "rigs/sim.toml's [climate] moved";
+    s.replace(at, 16, "utc_offset_h = 2");
+    std::ofstream(rig) << s;
+  }
+  Daemon d(rig, dir + "/data", 18792);
+  httplib::Client c(d.url());
+  auto sample = c.Post("/api/temperature/sample", "", "application/json");
+  ASSERT_TRUE(sample);
+  ASSERT_EQ(sample->status, 201) << sample->body;
+  const json s = json::parse(sample->body);
+  EXPECT_EQ(s["status"], "ok");
+  EXPECT_NEAR(s["temperature_c"].get<double>(), 15, 0.2) << "the sim's dawn minimum";
+  EXPECT_EQ(json::parse(c.Get("/api/status")->body)["climate"]["status"], "ok");
+
+  // A logger's season at local time UTC+2: hourly rows from sowing (2026-05-01) to 2026-07-15,
+  // 12 C at night and 24 C by day as a triangle each day (12 at 00:00, 24 at 12:00 local), base
+  // 10 (soybean): 2 + 14 / 2 = 8 degree-days a day by both methods, exactly.
+  std::string csv = "time,temperature_c,rh\n";
+  for (int day = 0; day < 76; ++day)
+    for (int hour = 0; hour < 24; ++hour) {
+      const int month = day < 31 ? 5 : day < 61 ? 6 : 7, dom = day < 31 ? day + 1 : day < 61 ? day - 30 : day - 60;
+      char row[64];
+      std::snprintf(row, sizeof row, "2026-%02d-%02dT%02d:00:00,%.3f,60\n", month, dom, hour, 12 + 12 * (hour <= 12 ? hour : 24 - hour) / 12.0);
+      csv += row;
+    }
+  auto imported = c.Post("/api/temperature/import?name=logger.csv&utc_offset_h=2", csv, "text/csv");
+  ASSERT_TRUE(imported);
+  ASSERT_EQ(imported->status, 201) << imported->body;
+  EXPECT_EQ(json::parse(imported->body)["from_utc"], "2026-04-30T22:00:00Z");
+  // The first sample is at the site's first midnight, so from sowing to 2026-05-11 00:00 local
+  // (22:00 UTC of the 10th) is ten whole days of the site.
+  auto tt = c.Get("/api/thermal-time?plant=P1&to=2026-05-10T22:00:00Z");
+  ASSERT_TRUE(tt);
+  ASSERT_EQ(tt->status, 200) << tt->body;
+  const json t = json::parse(tt->body);
+  EXPECT_NEAR(t["gdd_hourly"].get<double>(), 80, 1e-9);
+  EXPECT_NEAR(t["gdd_daily_mean"].get<double>(), 80, 1e-9);
+  EXPECT_TRUE(t["complete"].get<bool>()) << t.dump();
+  EXPECT_EQ(t["base_temperature_c"], 10);
+
+  // Growth on thermal time: each scan's x is its degree-days since sowing (scans at 00:00 UTC,
+  // 02:00 local: 7 days and 2 hours in, the first two hours of the eighth day at 12-14 C).
+  auto g = c.Get("/api/growth?trait=convex_hull_volume_m3&plant=P1&x=gdd");
+  ASSERT_TRUE(g);
+  ASSERT_EQ(g->status, 200) << g->body;
+  const json growth = json::parse(g->body);
+  ASSERT_EQ(growth["points"].size(), 10u);
+  const double two_hours = (2.0 / 24) * ((12 - 10) + (14 - 10)) / 2.0;  // 12 -> 14 C over base 10
+  EXPECT_NEAR(growth["points"][0]["x"].get<double>(), 7 * 8 + two_hours, 1e-9);
+
+  auto bad = c.Post("/api/temperature/import?name=bad.csv", "time,temperature_c\n2026-05-01T00:00:00,21\n2026-05-01T01:00:00,warm\n", "text/csv");
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->status, 400);
+  EXPECT_NE(bad->body.find("bad.csv:3: column 'temperature_c' holds 'warm', not a number"), std::string::npos) << bad->body;
+  auto unsown = c.Get("/api/thermal-time?plant=nobody");
+  ASSERT_TRUE(unsown);
+  EXPECT_EQ(unsown->status, 404);
 }
 
 }  // namespace

@@ -195,9 +195,9 @@ TEST(Database, WritesFromManyThreadsAtOnceAllLandAndTheFileStaysWhole) {
   sqlite3_close(raw);
 }
 
-// Migrations 6 and 5 undone: no organ values, and the traits table as versions 1 to 4 had it.
+// Back to version 4: the climate log (v7), organ values (v6) and measurements (v5) undone.
 constexpr const char* kUndoMeasurements =
-    "DROP TABLE organ_values; DROP VIEW traits; DROP TABLE trait_values; DROP TABLE measurements; ALTER TABLE scans DROP COLUMN missed; "
+    "DROP TABLE climate_samples; DROP TABLE organ_values; DROP VIEW traits; DROP TABLE trait_values; DROP TABLE measurements; ALTER TABLE scans DROP COLUMN missed; "
     "CREATE TABLE traits (scan_id INTEGER NOT NULL REFERENCES scans(id), name TEXT NOT NULL, value REAL, unit TEXT, "
     "PRIMARY KEY (scan_id, name)); PRAGMA user_version = 4";
 
@@ -383,6 +383,24 @@ TEST(Database, OrganValuesGoWithTheirMeasurementAndTheLatestIsQueried) {
   every.every_measurement = true;
   EXPECT_EQ((*db)->QueryOrgans(every)->size(), 4u);
   EXPECT_TRUE((*db)->QueryOrgans({"B", "", "", ""})->empty());
+}
+
+TEST(Database, TheClimateLogKeepsMissingValuesAndIsQueriedByTime) {
+  auto db = Database::Open(FreshPath("climate"));
+  ASSERT_TRUE(db);
+  ASSERT_TRUE((*db)->AddClimateSamples({{"2026-07-01T00:05:00Z", 21.5, 60.0, "ok", "controller"},
+                                        {"2026-07-01T00:00:00Z", std::nullopt, std::nullopt, "unreachable", "controller"},
+                                        {"2026-07-02T00:00:00Z", 19.0, std::nullopt, "ok", "logger.csv"}}));
+  auto day = (*db)->QueryClimate("2026-07-01T00:00:00Z", "2026-07-02T00:00:00Z");
+  ASSERT_TRUE(day);
+  ASSERT_EQ(day->size(), 2u) << "the bound above is exclusive";
+  EXPECT_EQ((*day)[0].status, "unreachable") << "oldest first";
+  EXPECT_FALSE((*day)[0].temperature_c);
+  EXPECT_DOUBLE_EQ(*(*day)[1].temperature_c, 21.5);
+  auto all = (*db)->QueryClimate("", "");
+  ASSERT_TRUE(all);
+  EXPECT_EQ(all->back().source, "logger.csv");
+  EXPECT_FALSE(all->back().humidity_pct);
 }
 
 TEST(Database, TraitsAreQueriedByPlantGenotypeAndDate) {

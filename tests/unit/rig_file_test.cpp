@@ -83,6 +83,21 @@ TEST(RigFile, PlantSpeciesIsOneTheOrganStepKnows) {
   EXPECT_TRUE(LoadRigFile(PHENORIG_SOURCE_DIR "/rigs/sim.toml").plant.species.empty()) << "no organ step unless asked";
 }
 
+TEST(RigFile, ThermalTimeBasesAndTheClimateLog) {
+  // The species' base temperatures unless the rig says otherwise.
+  rig::PlantOptions p;
+  for (const auto& [species, base] : std::vector<std::pair<std::string, double>>{{"wheat", 0}, {"soybean", 10}, {"maize", 10}, {"cotton", 15.6}}) {
+    p.species = species;
+    EXPECT_DOUBLE_EQ(p.BaseTemperatureC(), base) << species;
+  }
+  p.base_temperature_c = 4.5;
+  EXPECT_DOUBLE_EQ(p.BaseTemperatureC(), 4.5);
+  EXPECT_EQ(LoadError("[plant]\nbase_temperature_c = 60\n"), ": plant.base_temperature_c must be -10 to 40 degrees C");
+  EXPECT_EQ(LoadError("[climate]\nsample_interval_s = 1\n"), ": climate.sample_interval_s must be 0 (off) or 10 to 86400");
+  EXPECT_EQ(LoadError("[climate]\nutc_offset_h = 20\n"), ": climate.utc_offset_h must be -14 to 14");
+  EXPECT_DOUBLE_EQ(LoadRigFile(PHENORIG_SOURCE_DIR "/rigs/sim.toml").climate.sample_interval_s, 300);
+}
+
 TEST(RigFile, SyntaxErrorsAndUnknownSectionsAreNamed) {
   EXPECT_NE(LoadError("[turntable\n").find(":1:"), std::string::npos);
   EXPECT_EQ(LoadError("[turntabel]\n"), ":1:2: unknown key 'turntabel' (did you mean 'turntable'?)");

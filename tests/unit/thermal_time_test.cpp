@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "analysis/calendar.hpp"
+#include "analysis/climate_log.hpp"
 #include "analysis/thermal_time.hpp"
 
 namespace phenorig::analysis {
@@ -88,6 +90,29 @@ TEST(ThermalTime, DaysBeginAtTheSitesMidnight) {
   EXPECT_NEAR(t.days[0].daily_mean_gdd, 20, 1e-9);
   EXPECT_NEAR(t.daily_mean_gdd, 40, 1e-9);
   EXPECT_NEAR(t.hourly_gdd, 40, 1e-9);
+}
+
+TEST(WeatherCsv, ALoggersLocalTimesBecomeUtcAndBadRowsAreNamed) {
+  auto rows = ParseWeatherCsv("logger.csv", "timestamp,temp_c,rh\n2026-07-01 02:00,18.5,70\n2026-07-01 01:00,,71\n2026-07-01 00:00,17,NA\n", 2);
+  ASSERT_TRUE(rows) << rows.error().message;
+  ASSERT_EQ(rows->size(), 2u) << "the empty temperature is a missed sample";
+  EXPECT_EQ(FormatUtc((*rows)[0].day), "2026-06-30T22:00:00Z") << "sorted, and 2 hours behind local time";
+  EXPECT_FALSE((*rows)[0].humidity_pct);
+  EXPECT_DOUBLE_EQ(*(*rows)[1].humidity_pct, 70);
+  auto bad_time = ParseWeatherCsv("logger.csv", "time,temperature_c\n01/07/2026 00:00,17\n");
+  ASSERT_FALSE(bad_time);
+  EXPECT_EQ(bad_time.error().message, "logger.csv:2: '01/07/2026 00:00' is not an ISO 8601 time (2026-07-01T09:30:00)");
+  auto no_column = ParseWeatherCsv("logger.csv", "time,pressure\n2026-07-01T00:00:00,1013\n");
+  ASSERT_FALSE(no_column);
+  EXPECT_NE(no_column.error().message.find("a temperature (temperature_c, temperature) column is needed"), std::string::npos);
+  auto hot = ParseWeatherCsv("logger.csv", "time,temperature_c\n2026-07-01T00:00:00,850\n");
+  ASSERT_FALSE(hot);
+  EXPECT_NE(hot.error().message.find("logger.csv:2: temperature 850 C is not air beside plants"), std::string::npos);
+}
+
+TEST(Calendar, FormattingInvertsParsing) {
+  for (const char* t : {"1970-01-01T00:00:00Z", "2024-02-29T23:59:59Z", "2026-12-18T16:05:00Z", "1969-12-31T12:00:00Z"})
+    EXPECT_EQ(FormatUtc(*DaysSinceEpoch(t)), t);
 }
 
 }  // namespace

@@ -208,7 +208,7 @@ paths:
       responses: {"200": {description: rows}}
   /api/growth:
     get:
-      summary: "A trait's growth curve over the stored scans, for one plant or one genotype (its plants' points pooled, each plant's own curve, and the spread of their parameters); x is days after the registry's sowing date (or after the first scan, noted) or thermal time. Keys: trait, x, model, n, parameters {name: {estimate, std_error, ci_low, ci_high}}, inflection_x, inflection_y, max_rate, phases [{phase, from, to, increment}], rmse, r2, points [{plant, x, y}], notes; a series too short to fit keeps its points and says why under error."
+      summary: "A trait's growth curve over the stored scans, for one plant or one genotype (its plants' points pooled, each plant's own curve, and the spread of their parameters); x is days after the registry's sowing date (or after the first scan, noted) or thermal time (each scan's degree-days since sowing, hourly method, where the climate log covers it without a gap). Keys: trait, x, model, n, parameters {name: {estimate, std_error, ci_low, ci_high}}, inflection_x, inflection_y, max_rate, phases [{phase, from, to, increment}], rmse, r2, points [{plant, x, y}], notes; a series too short to fit keeps its points and says why under error."
       parameters:
         - {name: trait, in: query, required: true, schema: {type: string}}
         - {name: plant, in: query, schema: {type: string}}
@@ -219,6 +219,39 @@ paths:
         "200": {description: the curve}
         "400": {description: "no trait, neither or both of plant and genotype, an unknown x or model", content: {application/json: {schema: {$ref: "#/components/schemas/Error"}}}}
         "404": {description: "no value of the trait for that plant or genotype", content: {application/json: {schema: {$ref: "#/components/schemas/Error"}}}}
+  /api/temperature:
+    get:
+      summary: "The climate log, oldest first: the controller's air sensor sampled every climate.sample_interval_s (status ok, absent, fault or unreachable) and imported weather loggers (source: the file). Keys: time_utc, temperature_c, humidity_pct (null where none), status, source."
+      parameters:
+        - {name: from, in: query, schema: {type: string}, description: ISO 8601 UTC}
+        - {name: to, in: query, schema: {type: string}}
+        - {name: format, in: query, schema: {type: string, enum: [json, csv]}}
+      responses: {"200": {description: samples}}
+  /api/temperature/sample:
+    post:
+      summary: Read the controller's air sensor now and store the sample.
+      responses: {"201": {description: "{time_utc, status, temperature_c, humidity_pct}"}}
+  /api/temperature/import:
+    post:
+      summary: "A weather logger's CSV as the body (a time column: time_utc, time, timestamp, datetime or date_time; a temperature column: temperature_c, temperature, temp_c or air_temperature_c; humidity optional); an empty temperature cell is a missed sample."
+      parameters:
+        - {name: name, in: query, schema: {type: string}, description: the file's name, for messages and the samples' source}
+        - {name: utc_offset_h, in: query, schema: {type: number}, description: its times are local, this far ahead of UTC}
+      requestBody: {content: {text/csv: {schema: {type: string}}}}
+      responses:
+        "201": {description: "{imported, from_utc, to_utc}"}
+        "400": {description: "a bad time or temperature, named by its line", content: {application/json: {schema: {$ref: "#/components/schemas/Error"}}}}
+        "413": {description: the upload is too large}
+  /api/thermal-time:
+    get:
+      summary: "A plant's growing degree days since its sowing date (the site's midnight, climate.utc_offset_h) with the rig's base temperature (plant.base_temperature_c, by species by default), by the daily mean method and by integration of the log; gaps (three missed samples at the log's pace, or half an hour) are listed, never bridged. Keys: plant, sowing_date, to_utc, base_temperature_c, gdd_daily_mean, gdd_hourly, complete, gaps [{from_utc, to_utc}], days [{date, t_min_c, t_max_c, daily_mean_gdd, hourly_gdd, complete}]."
+      parameters:
+        - {name: plant, in: query, required: true, schema: {type: string}}
+        - {name: to, in: query, schema: {type: string}, description: ISO 8601 UTC (default now)}
+      responses:
+        "200": {description: the thermal time}
+        "404": {description: no such plant}
+        "409": {description: the plant has no sowing date}
   /api/schedules:
     get:
       summary: The schedules.

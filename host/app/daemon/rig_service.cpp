@@ -29,12 +29,16 @@ Result<std::unique_ptr<RigService>> RigService::Start(const ServiceOptions& opti
   s->schedules_ = std::make_unique<ScheduleService>(
       ScheduleOptions{options.schedule_tick_s, options.missed_after_s, options.rig.acquisition}, *s->db_, s->db_mutex_, s->events_);
   s->schedules_->Start();
+  RigService* self = s.get();
+  s->climate_ = std::make_unique<ClimateService>(options.rig, *s->db_, s->events_, [self] { return self->scans_->Busy(); });
+  s->climate_->Start();
   return s;
 }
 
 RigService::~RigService() { Shutdown(); }
 
 void RigService::Shutdown() {
+  if (climate_) climate_->Stop();
   if (scans_) scans_->Stop();
   if (jobs_) jobs_->Stop();
   if (schedules_) schedules_->Stop();
@@ -45,6 +49,13 @@ nlohmann::json RigService::Status() {
   s["rig"] = {{"name", options_.rig.name}, {"file", options_.rig.path}, {"turntable", options_.rig.turntable.connect},
               {"camera", {{"driver", options_.rig.camera.driver_name()}, {"id", options_.camera_id.empty() ? options_.rig.camera.id : options_.camera_id}}}};
   s["current_scan"] = scans_->CurrentScan();
+  if (auto c = climate_ ? climate_->Latest() : std::nullopt) {
+    s["climate"] = {{"time_utc", c->time_utc}, {"status", c->status}};
+    if (c->temperature_c) s["climate"]["temperature_c"] = *c->temperature_c;
+    if (c->humidity_pct) s["climate"]["humidity_pct"] = *c->humidity_pct;
+  } else {
+    s["climate"] = nullptr;
+  }
   s["queued_scans"] = scans_->Queued();
   const std::string current_job = jobs_->Current();
   s["current_job"] = current_job.empty() ? nlohmann::json(nullptr) : nlohmann::json(current_job);

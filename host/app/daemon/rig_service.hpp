@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "climate_service.hpp"
 #include "event_bus.hpp"
 #include "job_service.hpp"
 #include "scan_service.hpp"
@@ -47,6 +48,8 @@ class RigService {
   // Makes the waiting scans of slots due by now, and marks the missed ones (also run by the
   // schedule thread every schedule_tick_s).
   void CheckSchedules() { schedules_->CheckNow(); }
+  // Reads the controller's air sensor now and stores the sample (also every climate.sample_interval_s).
+  store::ClimateSample SampleClimate() { return climate_->SampleNow(); }
   Result<std::vector<QueuedJob>> Reprocess(const ReprocessRequest& request) { return jobs_->Reprocess(request); }
   std::string DefaultBackend() const { return jobs_->DefaultBackend(); }
   nlohmann::json Status();
@@ -69,6 +72,7 @@ class RigService {
   std::mutex db_mutex_;
   std::unique_ptr<ScheduleService> schedules_;
   std::unique_ptr<ScanService> scans_;
+  std::unique_ptr<ClimateService> climate_;
 };
 
 }  // namespace phenorig::daemon

@@ -1,8 +1,17 @@
 // Across scans: a trait's growth curve per plant or genotype (GET /api/growth), from the stored
-// traits and the registry's sowing dates, computed as `phenorig growth --data` computes it.
+// traits and the registry's sowing dates, computed as `phenorig growth --data` computes it; the
+// climate log (GET /api/temperature, an import, a sample now) and each plant's thermal time since
+// sowing (GET /api/thermal-time).
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <ctime>
+#include <map>
 
+#include "analysis/calendar.hpp"
+#include "analysis/climate_log.hpp"
 #include "analysis/growth_report.hpp"
+#include "analysis/thermal_time.hpp"
 #include "http_routes.hpp"
 #include "http_util.hpp"
 
@@ -11,20 +20,81 @@ using namespace http;
 
 namespace {
 
+// The log's temperatures as samples for thermal time, oldest first.
+Result<std::vector<analysis::TemperatureSample>> TemperatureLog(RigService& service) {
+  auto log = service.db().QueryClimate("", "");
+  if (!log) return tl::unexpected(log.error());
+  std::vector<analysis::TemperatureSample> out;
+  for (const auto& c : *log)
+    if (c.temperature_c)
+      if (const auto day = analysis::DaysSinceEpoch(c.time_utc)) out.push_back({*day, *c.temperature_c});
+  return out;
+}
+
+// A plant's thermal time from its sowing (the site's midnight) to `to_day`.
+analysis::ThermalTime SinceSowing(RigService& service, const std::vector<analysis::TemperatureSample>& log, double sown_day, double to_day) {
+  const auto& rig = service.options().rig;
+  analysis::ThermalOptions o;
+  o.base_c = rig.plant.BaseTemperatureC();
+  o.utc_offset_h = rig.climate.utc_offset_h;
+  // A gap is three missed samples at the log's own pace (the controller's 5 minutes, a logger's
+  // hour), or half an hour, whichever is longer.
+  std::vector<double> steps;
+  for (size_t i = 1; i < log.size(); ++i) steps.push_back(log[i].day - log[i - 1].day);
+  double pace_s = rig.climate.sample_interval_s;
+  if (!steps.empty()) {
+    std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+    pace_s = steps[steps.size() / 2] * 86400;
+  }
+  o.max_gap_s = std::max(1800.0, 3.5 * pace_s);
+  return analysis::AccumulateThermalTime(log, sown_day - rig.climate.utc_offset_h / 24, to_day, o);
+}
+
+json ThermalJson(const analysis::ThermalTime& t, double base_c) {
+  json gaps = json::array();
+  for (const auto& g : t.gaps) gaps.push_back({{"from_utc", analysis::FormatUtc(g.from_day)}, {"to_utc", analysis::FormatUtc(g.to_day)}});
+  json days = json::array();
+  for (const auto& d : t.days)
+    days.push_back({{"date", analysis::FormatUtc(static_cast<double>(d.day)).substr(0, 10)}, {"t_min_c", d.t_min}, {"t_max_c", d.t_max},
+                    {"daily_mean_gdd", d.daily_mean_gdd}, {"hourly_gdd", d.hourly_gdd}, {"complete", d.complete}});
+  return {{"base_temperature_c", base_c}, {"gdd_daily_mean", t.daily_mean_gdd}, {"gdd_hourly", t.hourly_gdd},
+          {"complete", t.complete}, {"gaps", gaps}, {"days", days}};
+}
+
 // The stored traits as the long table the export writes, joined with the registry.
 Result<analysis::DataTable> TraitsTable(RigService& service, const store::TraitFilter& filter) {
   auto rows = service.db().QueryTraits(filter);
   if (!rows) return tl::unexpected(rows.error());
+  auto plants = service.db().ListPlants();
+  if (!plants) return tl::unexpected(plants.error());
+  auto log = TemperatureLog(service);
+  if (!log) return tl::unexpected(log.error());
+  std::map<std::string, std::string> sown;
+  for (const auto& p : *plants) sown[p.id] = p.sowing_date;
+  // Each scan's thermal time since its plant's sowing (hourly method), where the log covers it
+  // without a gap; else empty (a growth curve on gdd then leaves that scan out).
   std::vector<std::vector<std::string>> cells;
+  std::map<int64_t, bool> seen;
   for (const auto& r : *rows) {
     char v[32];
     std::snprintf(v, sizeof v, "%.17g", r.value);
     cells.push_back({std::to_string(r.scan_id), r.plant_id, r.genotype, r.date_utc, r.name, v});
+    if (seen[r.scan_id]) continue;
+    seen[r.scan_id] = true;
+    const auto at = analysis::DaysSinceEpoch(r.date_utc);
+    const auto from = analysis::DaysSinceEpoch(sown[r.plant_id]);
+    std::string gdd;
+    if (at && from && !log->empty()) {
+      const analysis::ThermalTime t = SinceSowing(service, *log, *from, *at);
+      if (t.complete) {
+        std::snprintf(v, sizeof v, "%.17g", t.hourly_gdd);
+        gdd = v;
+      }
+    }
+    cells.push_back({std::to_string(r.scan_id), r.plant_id, r.genotype, r.date_utc, "gdd", gdd});
   }
   auto wide = analysis::WidenTraits(analysis::TableFromRows("the stored traits", {"scan", "plant", "genotype", "date_utc", "trait", "value"}, cells));
   if (!wide) return wide;
-  auto plants = service.db().ListPlants();
-  if (!plants) return tl::unexpected(plants.error());
   std::vector<std::vector<std::string>> registry;
   for (const auto& p : *plants) registry.push_back({p.id, p.sowing_date});
   return analysis::JoinOn(*wide, analysis::TableFromRows("the plant registry", {"plant", "sowing_date"}, registry));
@@ -33,6 +103,85 @@ Result<analysis::DataTable> TraitsTable(RigService& service, const store::TraitF
 }  // namespace
 
 void InstallAnalysisRoutes(httplib::Server& server, RigService& service) {
+  // The climate log, oldest first: ?from=ISO&to=ISO&format=json|csv.
+  server.Get("/api/temperature", [&](const httplib::Request& req, httplib::Response& res) {
+    auto log = service.db().QueryClimate(req.get_param_value("from"), req.get_param_value("to"));
+    if (!log) return SendError(res, 500, log.error().message);
+    auto number = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
+    if (req.get_param_value("format") == "csv") {
+      std::string csv = "time_utc,temperature_c,humidity_pct,status,source\n";
+      for (const auto& c : *log) {
+        char t[32] = "", h[32] = "";
+        if (c.temperature_c) std::snprintf(t, sizeof t, "%.2f", *c.temperature_c);
+        if (c.humidity_pct) std::snprintf(h, sizeof h, "%.2f", *c.humidity_pct);
+        csv += c.time_utc + "," + t + "," + h + "," + c.status + "," + c.source + "\n";
+      }
+      res.set_content(csv, "text/csv");
+      return;
+    }
+    json out = json::array();
+    for (const auto& c : *log)
+      out.push_back({{"time_utc", c.time_utc}, {"temperature_c", number(c.temperature_c)}, {"humidity_pct", number(c.humidity_pct)},
+                     {"status", c.status}, {"source", c.source}});
+    Reply(res, 200, out);
+  });
+  // Reads the controller's air sensor now (also done every climate.sample_interval_s).
+  server.Post("/api/temperature/sample", [&](const httplib::Request&, httplib::Response& res) {
+    const store::ClimateSample c = service.SampleClimate();
+    json out = {{"time_utc", c.time_utc}, {"status", c.status}};
+    if (c.temperature_c) out["temperature_c"] = *c.temperature_c;
+    if (c.humidity_pct) out["humidity_pct"] = *c.humidity_pct;
+    Reply(res, 201, out);
+  });
+  // A weather logger's CSV as the body: ?name=FILE (for messages and the samples' source) and
+  // &utc_offset_h=H when its times are local.
+  server.Post("/api/temperature/import", [&](const httplib::Request& req, httplib::Response& res) {
+    if (req.body.size() > store::kMaxImportBytes)
+      return SendError(res, 413, "the upload is " + std::to_string(req.body.size()) + " bytes; an import takes at most " +
+                                     std::to_string(store::kMaxImportBytes));
+    const std::string name = req.has_param("name") ? req.get_param_value("name") : "upload";
+    double offset = 0;
+    if (req.has_param("utc_offset_h")) {
+      try {
+        offset = std::stod(req.get_param_value("utc_offset_h"));
+      } catch (const std::exception&) {
+        return SendError(res, 400, "utc_offset_h is a number of hours, not '" + req.get_param_value("utc_offset_h") + "'");
+      }
+      if (!(offset >= -14 && offset <= 14)) return SendError(res, 400, "utc_offset_h must be -14 to 14");
+    }
+    auto rows = analysis::ParseWeatherCsv(name, req.body, offset);
+    if (!rows) return SendError(res, 400, rows.error().message);
+    std::vector<store::ClimateSample> samples;
+    for (const auto& r : *rows) samples.push_back({analysis::FormatUtc(r.day), r.temperature_c, r.humidity_pct, "ok", name});
+    if (auto ok = service.db().AddClimateSamples(samples); !ok) return SendError(res, 500, ok.error().message);
+    Reply(res, 201, {{"imported", samples.size()}, {"from_utc", samples.front().time_utc}, {"to_utc", samples.back().time_utc}});
+  });
+  // A plant's thermal time since sowing: ?plant=ID[&to=ISO] (default: now), by both methods,
+  // with the log's gaps and each day's figures.
+  server.Get("/api/thermal-time", [&](const httplib::Request& req, httplib::Response& res) {
+    const std::string id = req.get_param_value("plant");
+    if (id.empty()) return SendError(res, 400, "plant is required");
+    auto plant = service.db().FindPlant(id);
+    if (!plant) return SendError(res, 500, plant.error().message);
+    if (!*plant) return SendError(res, 404, "no plant '" + id + "'");
+    const auto sown = analysis::DaysSinceEpoch((*plant)->sowing_date);
+    if (!sown) return SendError(res, 409, "plant " + id + " has no sowing date: thermal time counts from sowing");
+    double to = static_cast<double>(std::time(nullptr)) / 86400;
+    if (req.has_param("to")) {
+      const auto t = analysis::DaysSinceEpoch(req.get_param_value("to"));
+      if (!t) return SendError(res, 400, "to is an ISO 8601 time, not '" + req.get_param_value("to") + "'");
+      to = *t;
+    }
+    auto log = TemperatureLog(service);
+    if (!log) return SendError(res, 500, log.error().message);
+    const double base = service.options().rig.plant.BaseTemperatureC();
+    json out = ThermalJson(SinceSowing(service, *log, *sown, to), base);
+    out["plant"] = id;
+    out["sowing_date"] = (*plant)->sowing_date;
+    out["to_utc"] = analysis::FormatUtc(to);
+    Reply(res, 200, out);
+  });
+
   // ?trait=NAME&plant=ID | genotype=G [&x=days|gdd] [&model=logistic|gompertz|richards]
   server.Get("/api/growth", [&](const httplib::Request& req, httplib::Response& res) {
     analysis::GrowthRequest r;

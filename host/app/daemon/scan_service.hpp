@@ -40,6 +40,11 @@ class ScanService {
   // it on the table, so it starts at once when the rig is free.
   Result<int64_t> StartScan(const std::string& plant_id, const std::string& stage);
   Result<void> CancelScan(int64_t scan_id);
+  // Whether a scan holds the rig now.
+  bool Busy() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return current_ != 0;
+  }
   // This plant is on the table: its oldest waiting scheduled scan starts, or a new scan if
   // none waits. Returns the scan's id.
   Result<int64_t> PlantPlaced(const std::string& code);
