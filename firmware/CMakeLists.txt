@@ -18,9 +18,13 @@ target_link_libraries(fw_sim PUBLIC fw_server)
 add_executable(turntable-sim ports/sim/turntable_sim_main.cpp)
 target_link_libraries(turntable-sim PRIVATE fw_sim CLI11::CLI11)
 
-add_executable(turntable-linux ports/linux/turntable_linux_main.cpp ports/linux/gpio_board.cpp)
 find_package(Threads REQUIRED)
-target_link_libraries(turntable-linux PRIVATE fw_server PkgConfig::GPIOD CLI11::CLI11 tomlplusplus::tomlplusplus Threads::Threads)
+# The Linux port's air sensors (1-wire sysfs, I2C), a library of their own so tests reach them without GPIO.
+add_library(fw_linux_climate STATIC ports/linux/climate_sensors.cpp)
+target_include_directories(fw_linux_climate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/ports/linux)
+target_link_libraries(fw_linux_climate PUBLIC fw_core Threads::Threads)
+add_executable(turntable-linux ports/linux/turntable_linux_main.cpp ports/linux/gpio_board.cpp)
+target_link_libraries(turntable-linux PRIVATE fw_server fw_linux_climate PkgConfig::GPIOD CLI11::CLI11 tomlplusplus::tomlplusplus Threads::Threads)
 
 if(PHENORIG_MCU)
   find_program(ARM_GXX arm-none-eabi-g++)

@@ -18,4 +18,8 @@ case "$out" in "$expected"*) ;; *) echo "FAIL: message was: $out"; exit 1 ;; esa
 printf '[gpio]\nchip = "x"\n' > "$board"
 out=$("$bin" --board "$board" 2>&1); rc=$?
 [ $rc -eq 2 ] && [[ "$out" == *"needs exactly one of tcp"* ]] || { echo "FAIL: missing [modbus]: $rc $out"; exit 1; }
+printf '[gpio]\nchip = "x"\n[modbus]\ntcp = "127.0.0.1:0"\n[climate]\nsensor = "dht22"\n' > "$board"
+out=$("$bin" --board "$board" 2>&1); rc=$?
+[ $rc -eq 2 ] && [[ "$out" == *'climate.sensor must be "none", "ds18b20" or "sht3x", not "dht22"'* ]] ||
+  { echo "FAIL: unknown climate sensor: $rc $out"; exit 1; }
 echo "linux port without GPIO: 1 passed, 0 failed"

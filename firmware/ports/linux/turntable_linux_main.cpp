@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "core/controller.hpp"
+#include "climate_sensors.hpp"
 #include "gpio_board.hpp"
 #include "ports/server/modbus_server.hpp"
 
@@ -31,7 +32,7 @@ uint64_t MonotonicUs() {
 
 // Reads the board file; returns an error message naming the file and key.
 std::string LoadBoard(const std::string& path, phenorig::fw::linux_port::GpioLines& lines,
-                      phenorig::fw::ServerOptions& server) {
+                      phenorig::fw::ServerOptions& server, phenorig::fw::linux_port::ClimateConfig& climate) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return path + ": cannot open the board file";
   std::string text(phenorig::config::kMaxTomlBytes + 1, '\0');
@@ -66,6 +67,15 @@ std::string LoadBoard(const std::string& path, phenorig::fw::linux_port::GpioLin
   if (auto v = t["modbus"]["baud"].value<int64_t>()) server.baud = static_cast<int>(*v);
   if (auto v = t["modbus"]["parity"].value<std::string>()) server.parity = v->empty() ? 'E' : (*v)[0];
   if (auto v = t["modbus"]["unit_id"].value<int64_t>()) server.unit_id = static_cast<int>(*v);
+  if (auto v = t["climate"]["sensor"].value<std::string>()) climate.sensor = *v;
+  if (auto v = t["climate"]["device"].value<std::string>()) climate.device = *v;
+  if (auto v = t["climate"]["address"].value<int64_t>()) climate.address = static_cast<int>(*v);
+  if (auto v = t["climate"]["period_s"].value<double>()) climate.period_s = *v;
+  if (climate.sensor != "none" && climate.sensor != "ds18b20" && climate.sensor != "sht3x")
+    return path + ": climate.sensor must be \"none\", \"ds18b20\" or \"sht3x\", not \"" + climate.sensor + "\"";
+  if (climate.sensor != "none" && climate.device.empty())
+    return path + ": climate.device must name the sensor (/sys/bus/w1/devices/28-... or /dev/i2c-N)";
+  if (!(climate.period_s >= 1 && climate.period_s <= 3600)) return path + ": climate.period_s must be 1 to 3600";
   if (server.tcp_host.empty() == server.rtu_device.empty())
     return path + ": [modbus] needs exactly one of tcp = \"HOST:PORT\" and rtu = \"/dev/ttyX\"";
   return "";
@@ -77,12 +87,13 @@ int main(int argc, char** argv) {
   using namespace phenorig::fw;
   std::string board_file;
   CLI::App app{"Turntable controller firmware on a Linux board: GPIO through libgpiod, Modbus RTU or TCP"};
-  app.add_option("--board", board_file, "Board file: [gpio] chip and line offsets, [modbus] rtu or tcp")->required();
+  app.add_option("--board", board_file, "Board file: [gpio] chip and line offsets, [modbus] rtu or tcp, [climate] the air sensor")->required();
   CLI11_PARSE(app, argc, argv);
 
   linux_port::GpioLines lines;
   ServerOptions server;
-  if (std::string err = LoadBoard(board_file, lines, server); !err.empty()) {
+  linux_port::ClimateConfig climate_config;
+  if (std::string err = LoadBoard(board_file, lines, server, climate_config); !err.empty()) {
     std::cerr << "turntable-linux: " << err << "\n";
     return 2;
   }
@@ -92,7 +103,9 @@ int main(int argc, char** argv) {
     return 1;
   }
   RegisterBank bank;
-  hal::Board hw{**board, (*board)->home(), (*board)->estop(), (*board)->trigger(), nullptr};
+  std::unique_ptr<linux_port::PolledClimate> climate;
+  if (auto reader = linux_port::ClimateReader(climate_config)) climate = std::make_unique<linux_port::PolledClimate>(reader, climate_config.period_s);
+  hal::Board hw{**board, (*board)->home(), (*board)->estop(), (*board)->trigger(), nullptr, climate.get()};
   Controller controller(hw, bank);
   auto modbus = ModbusServer::Open(server, bank, controller, MonotonicUs);
   if (!modbus) {
