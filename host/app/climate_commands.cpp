@@ -48,6 +48,10 @@ int Import(const ClimateArgs& a) {
   return Print("temperature import", CallDaemon(a.url, "POST", q.str(), body.str(), "text/csv"), false);
 }
 
+int Phyllochron(const ClimateArgs& a) {
+  return Print("phyllochron", CallDaemon(a.url, "GET", "/api/phyllochron?plant=" + QueryValue(a.plant)), false);
+}
+
 int ThermalTime(const ClimateArgs& a) {
   std::string q = "/api/thermal-time?plant=" + QueryValue(a.plant);
   if (!a.to.empty()) q += "&to=" + QueryValue(a.to);
@@ -80,6 +84,13 @@ void AddClimateCommands(CLI::App& app, int* exit_code) {
   tt->add_option("--to", a->to, "Up to this UTC time (default: now)");
   tt->add_option("--url", a->url, "phenorigd's address (default: PHENORIG_URL or http://127.0.0.1:8750)");
   tt->callback([a, exit_code] { *exit_code = ThermalTime(*a); });
+
+  CLI::App* ph = app.add_subcommand("phyllochron", "A plant's phyllochron (degree-days per leaf: the inverse slope of its Haun "
+                                                   "stage on thermal time, with its standard error) and each main-stem leaf's "
+                                                   "elongation rate between scans (mm per degree-day)");
+  ph->add_option("--plant", a->plant, "The plant's id")->required();
+  ph->add_option("--url", a->url, "phenorigd's address (default: PHENORIG_URL or http://127.0.0.1:8750)");
+  ph->callback([a, exit_code] { *exit_code = Phyllochron(*a); });
 }
 
 }  // namespace phenorig::app

@@ -32,7 +32,13 @@ void Season(const std::string& data) {
     auto scan = (*db)->CreateScan("P1", "V1", "scans/" + std::to_string(week), 36, store::ScanState::kStored);
     ASSERT_TRUE(scan);
     const double das = 7.0 * week, volume = 0.012 / (1 + std::exp(-0.12 * (das - 40)));
-    ASSERT_TRUE((*db)->StoreTraits(*scan, {}, {{"convex_hull_volume_m3", {volume, "m3"}}}));
+    // The organ step's Haun stage and its main-stem leaf of rank 1, on the thermal time the
+    // climate test's log gives this scan (8 degree-days a day, and 0.25 for the two hours into
+    // the scan's day at UTC+2): a phyllochron of 90 degree-days, 1 mm per degree-day of growth.
+    const double gdd = 8 * das + 0.25;
+    ASSERT_TRUE((*db)->StoreTraits(*scan, {}, {{"convex_hull_volume_m3", {volume, "m3"}}, {"haun_stage", {gdd / 90, "1"}}},
+                                   {{3, "leaf", "rank", 1, "1"}, {3, "leaf", "length_m", 0.001 * gdd, "m"}, {3, "leaf", "stem_instance", 0, "1"},
+                                    {4, "leaf", "rank", 1, "1"}, {4, "leaf", "length_m", 0.5, "m"}, {4, "leaf", "stem_instance", 1, "1"}}));
     char date[32];
     std::snprintf(date, sizeof date, "2026-%02d-%02dT00:00:00Z", das + 1 <= 31 ? 5 : das + 1 <= 61 ? 6 : 7,
                   static_cast<int>(das + 1 <= 31 ? das + 1 : das + 1 <= 61 ? das + 1 - 31 : das + 1 - 61));
@@ -140,6 +146,17 @@ TEST(DaemonGrowth, TheClimateLogGivesThermalTimeAndGrowthOnIt) {
   ASSERT_EQ(growth["points"].size(), 10u);
   const double two_hours = (2.0 / 24) * ((12 - 10) + (14 - 10)) / 2.0;  // 12 -> 14 C over base 10
   EXPECT_NEAR(growth["points"][0]["x"].get<double>(), 7 * 8 + two_hours, 1e-9);
+
+  // The phyllochron: the inverse slope of Haun stage on degree-days, and the main stem's leaf
+  // (a tiller's leaf of the same rank, 0.5 m throughout, is not taken for it).
+  auto ph = c.Get("/api/phyllochron?plant=P1");
+  ASSERT_TRUE(ph);
+  ASSERT_EQ(ph->status, 200) << ph->body;
+  const json p = json::parse(ph->body);
+  EXPECT_NEAR(p["phyllochron_cd_per_leaf"].get<double>(), 90, 1e-6);
+  EXPECT_EQ(p["n"], 10);
+  ASSERT_EQ(p["leaf_elongation"].size(), 9u);
+  EXPECT_NEAR(p["leaf_elongation"][0]["rate_mm_per_cd"].get<double>(), 1, 1e-9);
 
   auto bad = c.Post("/api/temperature/import?name=bad.csv", "time,temperature_c\n2026-05-01T00:00:00,21\n2026-05-01T01:00:00,warm\n", "text/csv");
   ASSERT_TRUE(bad);

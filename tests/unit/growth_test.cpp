@@ -9,6 +9,7 @@
 
 #include "analysis/calendar.hpp"
 #include "analysis/growth_report.hpp"
+#include "analysis/phyllochron.hpp"
 
 namespace phenorig::analysis {
 namespace {
@@ -159,6 +160,43 @@ TEST(GrowthReport, APlantsSeriesIsDaysAfterSowingAndAGenotypePoolsItsPlants) {
   auto no_gdd = GrowthReport(*joined, gdd);
   ASSERT_FALSE(no_gdd);
   EXPECT_NE(no_gdd.error().message.find("--x gdd needs thermal time"), std::string::npos);
+}
+
+TEST(Phyllochron, IsTheInverseSlopeOfHaunStageOnThermalTime) {
+  // A wheat main stem: a leaf every 100 degree-days, Haun stage read with 0.1 leaf of noise at
+  // eight weekly scans of 70-110 degree-days each. The slope's standard error is then about
+  // 0.1 / (sd of gdd x sqrt 8) = 0.1 / (220 x 2.8) per degree-day, 1.7 % of the slope: over 20
+  // seasons the phyllochron comes back within 5 % (3 standard errors) in at least 19, and its
+  // delta-method standard error is 1-3 % of it.
+  std::mt19937 rng(8);
+  std::normal_distribution<double> noise(0, 0.1);
+  std::uniform_real_distribution<double> week(70, 110);
+  int within = 0;
+  for (int season = 0; season < 20; ++season) {
+    std::vector<double> gdd, haun;
+    double g = 150;
+    for (int scan = 0; scan < 8; ++scan, g += week(rng)) gdd.push_back(g), haun.push_back(g / 100 + noise(rng));
+    auto f = FitPhyllochron(gdd, haun);
+    ASSERT_TRUE(f) << f.error().message;
+    within += std::fabs(f->phyllochron_cd / 100 - 1) <= 0.05;
+    EXPECT_GT(f->phyllochron_std_error / f->phyllochron_cd, 0.005);
+    EXPECT_LT(f->phyllochron_std_error / f->phyllochron_cd, 0.04);
+  }
+  EXPECT_GE(within, 19);
+  EXPECT_FALSE(FitPhyllochron({100, 200}, {1, 2})) << "two scans";
+  auto falling = FitPhyllochron({100, 200, 300}, {3, 2, 1});
+  ASSERT_FALSE(falling);
+  EXPECT_NE(falling.error().message.find("does not rise"), std::string::npos);
+}
+
+TEST(Phyllochron, ElongationIsLengthGainedPerDegreeDayLeafByLeaf) {
+  const auto rates = LeafElongation({{2, 300, 0.02}, {1, 100, 0.05}, {1, 300, 0.09}, {2, 400, 0.05}, {1, 200, 0.08}});
+  ASSERT_EQ(rates.size(), 3u);
+  EXPECT_EQ(rates[0].rank, 1);
+  EXPECT_NEAR(rates[0].rate_mm_per_cd, 0.3, 1e-12) << "30 mm in 100 degree-days";
+  EXPECT_NEAR(rates[1].rate_mm_per_cd, 0.1, 1e-12);
+  EXPECT_NEAR(rates[2].rate_mm_per_cd, 0.3, 1e-12);
+  EXPECT_EQ(rates[2].rank, 2);
 }
 
 }  // namespace

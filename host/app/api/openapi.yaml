@@ -242,6 +242,13 @@ paths:
         "201": {description: "{imported, from_utc, to_utc}"}
         "400": {description: "a bad time or temperature, named by its line", content: {application/json: {schema: {$ref: "#/components/schemas/Error"}}}}
         "413": {description: the upload is too large}
+  /api/phyllochron:
+    get:
+      summary: "A plant's phyllochron: the inverse slope of its stored Haun stage (the organ step) on each scan's thermal time since sowing, in degree-days per leaf with its delta-method standard error, and each main-stem leaf's elongation rate between consecutive scans by rank. Keys: plant, n, phyllochron_cd_per_leaf, std_error, slope_leaves_per_cd, r2, points [{scan, gdd, haun_stage}], leaf_elongation [{rank, from_gdd, to_gdd, rate_mm_per_cd}]."
+      parameters: [{name: plant, in: query, required: true, schema: {type: string}}]
+      responses:
+        "200": {description: the phyllochron}
+        "404": {description: "fewer than 3 scans with both a Haun stage and thermal time, or a Haun stage that does not rise", content: {application/json: {schema: {$ref: "#/components/schemas/Error"}}}}
   /api/thermal-time:
     get:
       summary: "A plant's growing degree days since its sowing date (the site's midnight, climate.utc_offset_h) with the rig's base temperature (plant.base_temperature_c, by species by default), by the daily mean method and by integration of the log; gaps (three missed samples at the log's pace, or half an hour) are listed, never bridged. Keys: plant, sowing_date, to_utc, base_temperature_c, gdd_daily_mean, gdd_hourly, complete, gaps [{from_utc, to_utc}], days [{date, t_min_c, t_max_c, daily_mean_gdd, hourly_gdd, complete}]."

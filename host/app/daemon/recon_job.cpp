@@ -131,14 +131,17 @@ Result<JobOrgans> ReadJobOrgans(const jobs::JobSpec& spec) {
     return Fail(ErrorCode::kInvalidArgument, path + ": incomplete (no plant object)");
   for (const auto& [name, value] : j["plant"].items())
     if (value.is_number()) out.plant.push_back({name, UnitOfKey(name), value.get<double>()});
-  // Per organ: every number it has but its instance (and a leaf's stem, which is an instance too).
+  // Per organ: every number it has but its instance; a leaf's stem (an instance too) as
+  // stem_instance, so that a leaf's rank can be told main stem (0) from tiller.
   for (const auto& [list, organ] : {std::pair{"leaves", "leaf"}, std::pair{"stems", "stem"}}) {
     if (!j.contains(list) || !j[list].is_array()) continue;
     for (const auto& o : j[list]) {
       const int instance = o.value("instance", -1);
-      for (const auto& [name, value] : o.items())
-        if (value.is_number() && name != "instance" && name != "stem" && name != "points")
-          out.organs.push_back({instance, organ, name, value.get<double>(), UnitOfKey(name)});
+      for (const auto& [name, value] : o.items()) {
+        if (!value.is_number() || name == "instance" || name == "points") continue;
+        if (name == "stem") out.organs.push_back({instance, organ, "stem_instance", value.get<double>(), "1"});
+        else out.organs.push_back({instance, organ, name, value.get<double>(), UnitOfKey(name)});
+      }
     }
   }
   return out;

@@ -11,6 +11,7 @@
 #include "analysis/calendar.hpp"
 #include "analysis/climate_log.hpp"
 #include "analysis/growth_report.hpp"
+#include "analysis/phyllochron.hpp"
 #include "analysis/thermal_time.hpp"
 #include "http_routes.hpp"
 #include "http_util.hpp"
@@ -155,6 +156,48 @@ void InstallAnalysisRoutes(httplib::Server& server, RigService& service) {
     for (const auto& r : *rows) samples.push_back({analysis::FormatUtc(r.day), r.temperature_c, r.humidity_pct, "ok", name});
     if (auto ok = service.db().AddClimateSamples(samples); !ok) return SendError(res, 500, ok.error().message);
     Reply(res, 201, {{"imported", samples.size()}, {"from_utc", samples.front().time_utc}, {"to_utc", samples.back().time_utc}});
+  });
+  // A plant's phyllochron (Haun stage on thermal time) and its leaves' elongation rates: ?plant=ID.
+  server.Get("/api/phyllochron", [&](const httplib::Request& req, httplib::Response& res) {
+    const std::string id = req.get_param_value("plant");
+    if (id.empty()) return SendError(res, 400, "plant is required");
+    auto table = TraitsTable(service, {id, "", "", ""});
+    if (!table) return SendError(res, 500, table.error().message);
+    const int scan = table->Find("scan"), gdd = table->Find("gdd"), haun = table->Find("haun_stage");
+    std::map<int64_t, double> gdd_of_scan;
+    std::vector<double> x, y;
+    json points = json::array();
+    for (size_t r = 0; r < table->rows(); ++r) {
+      const double g = gdd >= 0 ? table->values[gdd][r] : NAN;
+      if (std::isnan(g) || scan < 0) continue;
+      gdd_of_scan[std::stoll(table->cells[scan][r])] = g;
+      const double h = haun >= 0 ? table->values[haun][r] : NAN;
+      if (std::isnan(h)) continue;
+      x.push_back(g), y.push_back(h);
+      points.push_back({{"scan", std::stoll(table->cells[scan][r])}, {"gdd", g}, {"haun_stage", h}});
+    }
+    auto fit = analysis::FitPhyllochron(x, y);
+    if (!fit) return SendError(res, 404, "plant " + id + ": " + fit.error().message + " (Haun stage comes from the organ step, "
+                                                                                      "[plant] species; thermal time from the climate log)");
+    // Leaves of the main stem by rank, scan by scan.
+    auto organs = service.db().QueryOrgans({id, "", "", ""});
+    if (!organs) return SendError(res, 500, organs.error().message);
+    std::map<std::pair<int64_t, int>, std::map<std::string, double>> leaf;  // (scan, instance) -> values
+    for (const auto& o : *organs)
+      if (o.value.organ == "leaf") leaf[{o.scan_id, o.value.instance}][o.value.name] = o.value.value;
+    std::vector<analysis::LeafObservation> seen;
+    for (const auto& [key, v] : leaf) {
+      const auto g = gdd_of_scan.find(key.first);
+      const auto rank = v.find("rank"), length = v.find("length_m"), stem = v.find("stem_instance");
+      if (g == gdd_of_scan.end() || rank == v.end() || length == v.end() || (stem != v.end() && stem->second != 0)) continue;
+      seen.push_back({static_cast<int>(rank->second), g->second, length->second});
+    }
+    json rates = json::array();
+    for (const auto& e : analysis::LeafElongation(seen))
+      rates.push_back({{"rank", e.rank}, {"from_gdd", e.from_gdd}, {"to_gdd", e.to_gdd}, {"rate_mm_per_cd", e.rate_mm_per_cd}});
+    Reply(res, 200, {{"plant", id}, {"n", fit->n}, {"phyllochron_cd_per_leaf", fit->phyllochron_cd},
+                     {"std_error", fit->phyllochron_std_error}, {"slope_leaves_per_cd", fit->slope_leaves_per_cd},
+                     {"r2", fit->r2}, {"points", points}, {"leaf_elongation", rates}});
   });
   // A plant's thermal time since sowing: ?plant=ID[&to=ISO] (default: now), by both methods,
   // with the log's gaps and each day's figures.
