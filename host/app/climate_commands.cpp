@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <vector>
 
 #include "daemon_client.hpp"
 
@@ -14,7 +15,8 @@ namespace phenorig::app {
 namespace {
 
 struct ClimateArgs {
-  std::string url, from, to, format = "json", file, plant;
+  std::string url, from, to, format = "json", file, plant, trait;
+  std::vector<std::string> plants;
   double utc_offset_h = 0;
 };
 
@@ -50,6 +52,12 @@ int Import(const ClimateArgs& a) {
 
 int Phyllochron(const ClimateArgs& a) {
   return Print("phyllochron", CallDaemon(a.url, "GET", "/api/phyllochron?plant=" + QueryValue(a.plant)), false);
+}
+
+int RepeatabilityOf(const ClimateArgs& a) {
+  std::string plants;
+  for (const std::string& p : a.plants) plants += (plants.empty() ? "" : ",") + p;
+  return Print("repeatability", CallDaemon(a.url, "GET", "/api/repeatability?trait=" + QueryValue(a.trait) + "&plants=" + QueryValue(plants)), false);
 }
 
 int ThermalTime(const ClimateArgs& a) {
@@ -91,6 +99,14 @@ void AddClimateCommands(CLI::App& app, int* exit_code) {
   ph->add_option("--plant", a->plant, "The plant's id")->required();
   ph->add_option("--url", a->url, "phenorigd's address (default: PHENORIG_URL or http://127.0.0.1:8750)");
   ph->callback([a, exit_code] { *exit_code = Phyllochron(*a); });
+
+  CLI::App* rp = app.add_subcommand("repeatability", "Each trait's repeatability from plants scanned several times on one day "
+                                                     "(lifted and replaced between turns): ICC (two-way random, absolute "
+                                                     "agreement) with its 95 % interval, CV, SEM and the smallest detectable change");
+  rp->add_option("--trait", a->trait, "One trait (default: every trait)");
+  rp->add_option("--plants", a->plants, "These plants only, comma separated")->delimiter(',');
+  rp->add_option("--url", a->url, "phenorigd's address (default: PHENORIG_URL or http://127.0.0.1:8750)");
+  rp->callback([a, exit_code] { *exit_code = RepeatabilityOf(*a); });
 }
 
 }  // namespace phenorig::app

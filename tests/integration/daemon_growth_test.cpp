@@ -167,5 +167,35 @@ TEST(DaemonGrowth, TheClimateLogGivesThermalTimeAndGrowthOnIt) {
   EXPECT_EQ(unsown->status, 404);
 }
 
+// Repeatability through the API: six plants each scanned four times on one day (lifted and
+// replaced between turns) carrying the six targets by four judges of Shrout and Fleiss (1979),
+// whose ICC(2,1) is 0.29; a weekly series (P1, one scan a day) has no repeats and is left out.
+TEST(DaemonGrowth, RepeatScansOfOneDayGiveEachTraitsRepeatability) {
+  const std::string dir = TempDir("repeat");
+  Season(dir + "/data");
+  {
+    auto db = store::Database::Open(dir + "/data/database.sqlite");
+    ASSERT_TRUE(db);
+    const double ratings[6][4] = {{9, 2, 5, 8}, {6, 1, 3, 2}, {8, 4, 6, 8}, {7, 1, 2, 6}, {10, 5, 6, 9}, {6, 2, 4, 7}};
+    for (int p = 0; p < 6; ++p) {
+      const std::string id = "R" + std::to_string(p);
+      ASSERT_TRUE((*db)->AddPlant({id, "", "W82", "", "", "2026-05-01", "V1", ""}));
+      for (int k = 0; k < 4; ++k) {
+        auto scan = (*db)->CreateScan(id, "V1", "scans/" + id + std::to_string(k), 36, store::ScanState::kStored);
+        ASSERT_TRUE(scan);
+        ASSERT_TRUE((*db)->StoreTraits(*scan, {}, {{"leaf_count", {ratings[p][k], "1"}}}));
+      }
+    }
+  }
+  Daemon d(RigFile(dir, 15662), dir + "/data", 18793);
+  int rc = 0;
+  const json r = json::parse(Cli(d, "repeatability --trait leaf_count", &rc));
+  EXPECT_EQ(rc, 0);
+  EXPECT_EQ(r["leaf_count"]["plants"], 6) << r.dump();
+  EXPECT_EQ(r["leaf_count"]["repeats"], 4);
+  EXPECT_NEAR(r["leaf_count"]["icc"].get<double>(), 0.29, 0.005);
+  EXPECT_NEAR(r["leaf_count"]["ci_low"].get<double>(), 0.02, 0.01);
+}
+
 }  // namespace
 }  // namespace phenorig

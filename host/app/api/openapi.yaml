@@ -249,6 +249,13 @@ paths:
       responses:
         "200": {description: the phyllochron}
         "404": {description: "fewer than 3 scans with both a Haun stage and thermal time, or a Haun stage that does not rise", content: {application/json: {schema: {$ref: "#/components/schemas/Error"}}}}
+  /api/repeatability:
+    get:
+      summary: "Each trait's repeatability from the plants scanned several times on one day: ICC(2,1) (two-way random, absolute agreement, Shrout and Fleiss 1979) with its 95 % interval, the within-plant CV, the SEM and the smallest detectable change. Keys per trait: plants, repeats, icc, ci_low, ci_high, cv, sem, sdc (or error)."
+      parameters:
+        - {name: trait, in: query, schema: {type: string}, description: "one or more, comma separated (default: every trait)"}
+        - {name: plants, in: query, schema: {type: string}, description: "comma separated (default: every plant)"}
+      responses: {"200": {description: "{trait: repeatability}"}, "404": {description: an unknown trait}}
   /api/thermal-time:
     get:
       summary: "A plant's growing degree days since its sowing date (the site's midnight, climate.utc_offset_h) with the rig's base temperature (plant.base_temperature_c, by species by default), by the daily mean method and by integration of the log; gaps (three missed samples at the log's pace, or half an hour) are listed, never bridged. Keys: plant, sowing_date, to_utc, base_temperature_c, gdd_daily_mean, gdd_hourly, complete, gaps [{from_utc, to_utc}], days [{date, t_min_c, t_max_c, daily_mean_gdd, hourly_gdd, complete}]."

@@ -12,6 +12,7 @@
 #include "analysis/climate_log.hpp"
 #include "analysis/growth_report.hpp"
 #include "analysis/phyllochron.hpp"
+#include "analysis/repeatability.hpp"
 #include "analysis/thermal_time.hpp"
 #include "http_routes.hpp"
 #include "http_util.hpp"
@@ -198,6 +199,24 @@ void InstallAnalysisRoutes(httplib::Server& server, RigService& service) {
     Reply(res, 200, {{"plant", id}, {"n", fit->n}, {"phyllochron_cd_per_leaf", fit->phyllochron_cd},
                      {"std_error", fit->phyllochron_std_error}, {"slope_leaves_per_cd", fit->slope_leaves_per_cd},
                      {"r2", fit->r2}, {"points", points}, {"leaf_elongation", rates}});
+  });
+  // Each trait's repeatability from the plants scanned several times on one day: ?trait=NAME (or
+  // every trait) &plants=a,b (or every plant).
+  server.Get("/api/repeatability", [&](const httplib::Request& req, httplib::Response& res) {
+    auto split = [](const std::string& s) {
+      std::vector<std::string> out;
+      for (size_t at = 0; at <= s.size() && !s.empty();) {
+        const size_t comma = std::min(s.find(',', at), s.size());
+        if (comma > at) out.push_back(s.substr(at, comma - at));
+        at = comma + 1;
+      }
+      return out;
+    };
+    auto table = TraitsTable(service, {});
+    if (!table) return SendError(res, 500, table.error().message);
+    auto report = analysis::RepeatabilityReport(*table, split(req.get_param_value("trait")), split(req.get_param_value("plants")));
+    if (!report) return SendError(res, 404, report.error().message);
+    Reply(res, 200, json::parse(report->dump()));
   });
   // A plant's thermal time since sowing: ?plant=ID[&to=ISO] (default: now), by both methods,
   // with the log's gaps and each day's figures.
