@@ -58,7 +58,8 @@ target_link_libraries(phenorig_recon PUBLIC phenorig_traits phenorig_rig phenori
 # Analysis across scans: regression models (Boost.Math for the distributions).
 add_library(phenorig_analysis STATIC analysis/data_table.cpp analysis/linear_model.cpp analysis/stepwise.cpp analysis/curve_forms.cpp
   analysis/growth_curve.cpp analysis/calendar.cpp analysis/growth_report.cpp analysis/thermal_time.cpp
-  analysis/climate_log.cpp analysis/phyllochron.cpp analysis/repeatability.cpp)
+  analysis/climate_log.cpp analysis/phyllochron.cpp analysis/repeatability.cpp
+  analysis/model_report.cpp)
 target_include_directories(phenorig_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(phenorig_analysis PUBLIC phenorig_util Eigen3::Eigen nlohmann_json::nlohmann_json)
 

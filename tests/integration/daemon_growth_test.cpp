@@ -195,6 +195,27 @@ TEST(DaemonGrowth, RepeatScansOfOneDayGiveEachTraitsRepeatability) {
   EXPECT_EQ(r["leaf_count"]["repeats"], 4);
   EXPECT_NEAR(r["leaf_count"]["icc"].get<double>(), 0.29, 0.005);
   EXPECT_NEAR(r["leaf_count"]["ci_low"].get<double>(), 0.02, 0.01);
+
+  // A model on the stored traits with a table sent beside them (joined on the scan here; yields
+  // per plant join on the plant): scaled = 3 leaf_count + 1 exactly on the 24 repeat scans; P1's
+  // ten scans have no value and are left out, with a note.
+  httplib::Client c(d.url());
+  auto fit = c.Post("/api/models/fit?x=leaf_count&y=leaf_count_twice&form=linear", "plant,leaf_count_twice\nR0,1\n", "text/csv");
+  ASSERT_TRUE(fit);
+  EXPECT_EQ(fit->status, 422) << "one plant's value is too few rows: " << fit->body;
+  std::string per_scan = "scan,scaled\n";
+  auto scans = c.Get("/api/traits?format=json");
+  ASSERT_TRUE(scans);
+  for (const auto& row : json::parse(scans->body))
+    if (row["trait"] == "leaf_count") per_scan += std::to_string(row["scan"].get<int>()) + "," + std::to_string(3 * row["value"].get<double>() + 1) + "\n";
+  auto stepwise = c.Post("/api/models/stepwise?response=scaled&predictors=leaf_count", per_scan, "text/csv");
+  ASSERT_TRUE(stepwise);
+  ASSERT_EQ(stepwise->status, 200) << stepwise->body;
+  const json m = json::parse(stepwise->body);
+  EXPECT_EQ(m["n"], 24);
+  EXPECT_EQ(m["selected"], json::array({"leaf_count"}));
+  EXPECT_NEAR(m["coefficients"]["leaf_count"]["estimate"].get<double>(), 3, 1e-5);
+  EXPECT_NE(m["notes"].dump().find("10 row(s) with a missing value left out"), std::string::npos) << m["notes"];
 }
 
 }  // namespace

@@ -249,6 +249,36 @@ paths:
       responses:
         "200": {description: the phyllochron}
         "404": {description: "fewer than 3 scans with both a Haun stage and thermal time, or a Haun stage that does not rise", content: {application/json: {schema: {$ref: "#/components/schemas/Error"}}}}
+  /api/models/stepwise:
+    post:
+      summary: "Stepwise regression on the stored traits (one row per scan, with its stage), joined with a table sent as the body (CSV, e.g. yields per plant, joined on the plant's id), as `phenorig model stepwise` gives it: response, n, selected, coefficients {name: {estimate, std_error, t, p}}, vif, r2, adj_r2, rmse, mae, aic, loocv {r2, rmse, rrmse, ase, mpse}, steps, predictions, notes."
+      parameters:
+        - {name: response, in: query, required: true, schema: {type: string}}
+        - {name: stage, in: query, schema: {type: string}}
+        - {name: method, in: query, schema: {type: string, enum: [forward, backward, both]}}
+        - {name: criterion, in: query, schema: {type: string, enum: [p, aic]}}
+        - {name: enter, in: query, schema: {type: number}}
+        - {name: remove, in: query, schema: {type: number}}
+        - {name: predictors, in: query, schema: {type: string}, description: comma separated}
+        - {name: format, in: query, schema: {type: string, enum: [json, csv]}}
+      requestBody: {content: {text/csv: {schema: {type: string}}}}
+      responses:
+        "200": {description: the model}
+        "400": {description: a bad parameter or table}
+        "422": {description: "the model cannot be fitted (a constant or missing response, too few rows, more predictors than plants)", content: {application/json: {schema: {$ref: "#/components/schemas/Error"}}}}
+  /api/models/fit:
+    post:
+      summary: "One response on one trait in the linear, power, exponential, poly2 and log forms with leave-one-out metrics, per group on request, as `phenorig model fit` gives it; the body as for stepwise."
+      parameters:
+        - {name: x, in: query, required: true, schema: {type: string}}
+        - {name: y, in: query, required: true, schema: {type: string}}
+        - {name: form, in: query, schema: {type: string, enum: [linear, power, exponential, poly2, log, all]}}
+        - {name: group, in: query, schema: {type: string}}
+        - {name: stage, in: query, schema: {type: string}}
+        - {name: outlier_threshold, in: query, schema: {type: number}}
+        - {name: format, in: query, schema: {type: string, enum: [json, csv]}}
+      requestBody: {content: {text/csv: {schema: {type: string}}}}
+      responses: {"200": {description: the fits}, "422": {description: cannot be fitted}}
   /api/repeatability:
     get:
       summary: "Each trait's repeatability from the plants scanned several times on one day: ICC(2,1) (two-way random, absolute agreement, Shrout and Fleiss 1979) with its 95 % interval, the within-plant CV, the SEM and the smallest detectable change. Keys per trait: plants, repeats, icc, ci_low, ci_high, cv, sem, sdc (or error)."

@@ -11,6 +11,7 @@
 #include "analysis/calendar.hpp"
 #include "analysis/climate_log.hpp"
 #include "analysis/growth_report.hpp"
+#include "analysis/model_report.hpp"
 #include "analysis/phyllochron.hpp"
 #include "analysis/repeatability.hpp"
 #include "analysis/thermal_time.hpp"
@@ -75,12 +76,17 @@ Result<analysis::DataTable> TraitsTable(RigService& service, const store::TraitF
   for (const auto& p : *plants) sown[p.id] = p.sowing_date;
   // Each scan's thermal time since its plant's sowing (hourly method), where the log covers it
   // without a gap; else empty (a growth curve on gdd then leaves that scan out).
+  auto scans = service.db().ListScans(filter.plant_id);
+  if (!scans) return tl::unexpected(scans.error());
+  std::map<int64_t, std::string> stage_of;
+  for (const auto& sc : *scans) stage_of[sc.id] = sc.stage;
   std::vector<std::vector<std::string>> cells;
   std::map<int64_t, bool> seen;
   for (const auto& r : *rows) {
     char v[32];
     std::snprintf(v, sizeof v, "%.17g", r.value);
-    cells.push_back({std::to_string(r.scan_id), r.plant_id, r.genotype, r.date_utc, r.name, v});
+    const std::string& stage = stage_of[r.scan_id];
+    cells.push_back({std::to_string(r.scan_id), r.plant_id, r.genotype, r.date_utc, stage, r.name, v});
     if (seen[r.scan_id]) continue;
     seen[r.scan_id] = true;
     const auto at = analysis::DaysSinceEpoch(r.date_utc);
@@ -93,9 +99,9 @@ Result<analysis::DataTable> TraitsTable(RigService& service, const store::TraitF
         gdd = v;
       }
     }
-    cells.push_back({std::to_string(r.scan_id), r.plant_id, r.genotype, r.date_utc, "gdd", gdd});
+    cells.push_back({std::to_string(r.scan_id), r.plant_id, r.genotype, r.date_utc, stage, "gdd", gdd});
   }
-  auto wide = analysis::WidenTraits(analysis::TableFromRows("the stored traits", {"scan", "plant", "genotype", "date_utc", "trait", "value"}, cells));
+  auto wide = analysis::WidenTraits(analysis::TableFromRows("the stored traits", {"scan", "plant", "genotype", "date_utc", "stage", "trait", "value"}, cells));
   if (!wide) return wide;
   std::vector<std::vector<std::string>> registry;
   for (const auto& p : *plants) registry.push_back({p.id, p.sowing_date});
@@ -158,6 +164,64 @@ void InstallAnalysisRoutes(httplib::Server& server, RigService& service) {
     if (auto ok = service.db().AddClimateSamples(samples); !ok) return SendError(res, 500, ok.error().message);
     Reply(res, 201, {{"imported", samples.size()}, {"from_utc", samples.front().time_utc}, {"to_utc", samples.back().time_utc}});
   });
+  // Models on the stored traits, joined with a per-plant table sent as the body (CSV: yields
+  // weighed by hand, on the plant's id): POST /api/models/stepwise?response=yield[&stage=R4]
+  // [&method=forward|backward|both][&criterion=p|aic][&enter=][&remove=][&predictors=a,b]
+  // [&format=csv]; POST /api/models/fit?x=&y=[&form=][&group=][&stage=][&format=csv].
+  auto model_route = [&](const char* path, bool stepwise) {
+    server.Post(path, [&service, stepwise](const httplib::Request& req, httplib::Response& res) {
+      auto param = [&](const char* k, const std::string& fallback) { return req.has_param(k) ? req.get_param_value(k) : fallback; };
+      auto table = TraitsTable(service, {});
+      if (!table) return SendError(res, 500, table.error().message);
+      if (!req.body.empty()) {
+        if (req.body.size() > store::kMaxImportBytes) return SendError(res, 413, "the table is too large");
+        auto extra = analysis::ParseDataTable(param("name", "the uploaded table"), req.body);
+        if (!extra) return SendError(res, 400, extra.error().message);
+        table = analysis::JoinOn(*table, *extra);
+        if (!table) return SendError(res, 400, table.error().message);
+      }
+      table = analysis::ForStage(*table, param("stage", ""));
+      if (!table) return SendError(res, 404, table.error().message);
+      Result<analysis::ModelOutput> out = Fail(ErrorCode::kInvalidArgument, "");
+      try {
+        if (stepwise) {
+          analysis::StepwiseRequest r;
+          r.response = param("response", "");
+          r.method = param("method", "both");
+          r.criterion = param("criterion", "p");
+          r.enter = std::stod(param("enter", "0.05"));
+          r.remove = std::stod(param("remove", "0.10"));
+          r.stage = param("stage", "");
+          for (size_t at = 0, comma; at < param("predictors", "").size(); at = comma + 1) {
+            const std::string list = param("predictors", "");
+            comma = std::min(list.find(',', at), list.size());
+            if (comma > at) r.predictors.push_back(list.substr(at, comma - at));
+          }
+          if (r.response.empty()) return SendError(res, 400, "response is required (e.g. ?response=yield)");
+          if (r.method != "forward" && r.method != "backward" && r.method != "both") return SendError(res, 400, "method is forward, backward or both");
+          if (r.criterion != "p" && r.criterion != "aic") return SendError(res, 400, "criterion is p or aic");
+          out = analysis::StepwiseReport(*table, r);
+        } else {
+          analysis::FitRequest r;
+          r.x = param("x", "");
+          r.y = param("y", "");
+          r.form = param("form", "all");
+          r.group = param("group", "");
+          r.outlier_threshold = std::stod(param("outlier_threshold", "2"));
+          if (r.x.empty() || r.y.empty()) return SendError(res, 400, "x and y are required (e.g. ?x=canopy_roughness&y=agb)");
+          out = analysis::FitReport(*table, r);
+        }
+      } catch (const std::exception&) {
+        return SendError(res, 400, "enter, remove and outlier_threshold are numbers");
+      }
+      if (!out) return SendError(res, 422, out.error().message);
+      if (param("format", "json") == "csv") return res.set_content(out->csv, "text/csv");
+      Reply(res, 200, json::parse(out->json.dump()));
+    });
+  };
+  model_route("/api/models/stepwise", true);
+  model_route("/api/models/fit", false);
+
   // A plant's phyllochron (Haun stage on thermal time) and its leaves' elongation rates: ?plant=ID.
   server.Get("/api/phyllochron", [&](const httplib::Request& req, httplib::Response& res) {
     const std::string id = req.get_param_value("plant");
