@@ -52,7 +52,7 @@ void Season(const std::string& data) {
 TEST(DaemonGrowth, TheStoredSeasonGivesItsLaw) {
   const std::string dir = TempDir("growth");
   Season(dir + "/data");
-  Daemon d(RigFile(dir, 15661), dir + "/data", 18791);
+  Daemon d(RigFile(dir, 15671), dir + "/data", 18801);
   httplib::Client c(d.url());
   auto r = c.Get("/api/growth?trait=convex_hull_volume_m3&plant=P1");
   ASSERT_TRUE(r);
@@ -101,7 +101,7 @@ TEST(DaemonGrowth, TheClimateLogGivesThermalTimeAndGrowthOnIt) {
     s.replace(at, 16, "utc_offset_h = 2");
     std::ofstream(rig) << s;
   }
-  Daemon d(rig, dir + "/data", 18792);
+  Daemon d(rig, dir + "/data", 18802);
   httplib::Client c(d.url());
   auto sample = c.Post("/api/temperature/sample", "", "application/json");
   ASSERT_TRUE(sample);
@@ -187,7 +187,7 @@ TEST(DaemonGrowth, RepeatScansOfOneDayGiveEachTraitsRepeatability) {
       }
     }
   }
-  Daemon d(RigFile(dir, 15662), dir + "/data", 18793);
+  Daemon d(RigFile(dir, 15672), dir + "/data", 18803);
   int rc = 0;
   const json r = json::parse(Cli(d, "repeatability --trait leaf_count", &rc));
   EXPECT_EQ(rc, 0);
