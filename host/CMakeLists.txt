@@ -86,7 +86,7 @@ target_link_libraries(phenorig-imaging PRIVATE phenorig_allocator phenorig_rig p
 add_dependencies(phenorig phenorig-imaging)
 
 # phenorigd: the daemon.
-add_library(phenorig_daemon STATIC app/daemon/rig_service.cpp app/daemon/scan_service.cpp app/daemon/job_service.cpp app/daemon/schedule_service.cpp app/daemon/http_api.cpp app/daemon/http_util.cpp app/daemon/routes_plants.cpp app/daemon/routes_scans.cpp app/daemon/routes_jobs.cpp app/daemon/routes_analysis.cpp app/daemon/climate_service.cpp app/daemon/guarded_server.cpp app/daemon/recon_job.cpp app/daemon/barcode_reader.cpp
+add_library(phenorig_daemon STATIC app/daemon/rig_service.cpp app/daemon/scan_service.cpp app/daemon/job_service.cpp app/daemon/schedule_service.cpp app/daemon/http_api.cpp app/daemon/http_util.cpp app/daemon/routes_plants.cpp app/daemon/routes_scans.cpp app/daemon/routes_jobs.cpp app/daemon/routes_analysis.cpp app/daemon/climate_service.cpp app/daemon/drift.cpp app/daemon/guarded_server.cpp app/daemon/recon_job.cpp app/daemon/barcode_reader.cpp
             app/daemon/barcode_decoder.cpp)
 target_include_directories(phenorig_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
 target_compile_definitions(phenorig_daemon PRIVATE PHENORIG_VERSION="${PROJECT_VERSION}")  # a measurement's provenance

@@ -82,6 +82,11 @@ double PlantOptions::BaseTemperatureC() const {
   return 10;
 }
 
+void QualityOptions::Check(const std::string& where) const {
+  if (!(max_reference_disagreement > 0 && max_reference_disagreement < 0.5)) Bad(where, "quality.max_reference_disagreement must be between 0 and 0.5");
+  if (!(max_reprojection_rise_px > 0 && max_reprojection_rise_px < 100)) Bad(where, "quality.max_reprojection_rise_px must be between 0 and 100");
+}
+
 void ClimateOptions::Check(const std::string& where) const {
   if (sample_interval_s != 0 && !(sample_interval_s >= 10 && sample_interval_s <= 86400))
     Bad(where, "climate.sample_interval_s must be 0 (off) or 10 to 86400");
@@ -230,6 +235,11 @@ RigFile RigFromToml(const std::string& path, const TomlDocument& doc) {
     p->Read("base_temperature_c", rig.plant.base_temperature_c);
     p->Finish();
   }
+  if (auto q = root.Table("quality")) {
+    q->Read("max_reference_disagreement", rig.quality.max_reference_disagreement);
+    q->Read("max_reprojection_rise_px", rig.quality.max_reprojection_rise_px);
+    q->Finish();
+  }
   if (auto c = root.Table("climate")) {
     c->Read("sample_interval_s", rig.climate.sample_interval_s);
     c->Read("utc_offset_h", rig.climate.utc_offset_h);
@@ -252,6 +262,7 @@ RigFile RigFromToml(const std::string& path, const TomlDocument& doc) {
   rig.jobs.Check(path);
   rig.plant.Check(path);
   rig.climate.Check(path);
+  rig.quality.Check(path);
   rig.turntable.Check(path);
   rig.acquisition.Check(path);
   rig.camera.Check(path);

@@ -123,6 +123,15 @@ struct PlantOptions {
   void Check(const std::string& where) const;
 };
 
+// [quality]: when the rig's own figures drift, scan by scan: the reference object's measured size
+// against the calibration's scale, and COLMAP's reprojection error against the first scans'.
+struct QualityOptions {
+  double max_reference_disagreement = 0.02;  // the median of the last 5 scans' |scale - 1|
+  double max_reprojection_rise_px = 0.5;     // the last 5 scans' median over the first 5's
+
+  void Check(const std::string& where) const;
+};
+
 // [climate]: the controller's air sensor, sampled by phenorigd into its climate log.
 struct ClimateOptions {
   double sample_interval_s = 300;  // 0: not sampled
@@ -136,6 +145,7 @@ struct RigFile {
   std::string name;
   PlantOptions plant;
   ClimateOptions climate;
+  QualityOptions quality;
   TurntableOptions turntable;
   AcquisitionOptions acquisition;
   CameraOptions camera;

@@ -218,5 +218,36 @@ TEST(DaemonGrowth, RepeatScansOfOneDayGiveEachTraitsRepeatability) {
   EXPECT_NE(m["notes"].dump().find("10 row(s) with a missing value left out"), std::string::npos) << m["notes"];
 }
 
+// Drift: six stored scans whose reconstructions found the reference 1 % off, then 5 % off from
+// the third on (a reference object swapped for a smaller one): the last five read 5 %, beyond the
+// 2 % bound, so the status and GET /api/drift warn; the first scans alone do not.
+TEST(DaemonGrowth, AReferenceDriftingOffItsScaleIsWarnedOf) {
+  const std::string dir = TempDir("drift");
+  const std::string data = dir + "/data";
+  std::filesystem::create_directories(data);
+  {
+    auto db = store::Database::Open(data + "/database.sqlite");
+    ASSERT_TRUE(db);
+    ASSERT_TRUE((*db)->AddPlant({"D1", "", "W82", "", "", "2026-05-01", "V1", ""}));
+    for (int k = 0; k < 6; ++k) {
+      const std::string folder = "scans/d" + std::to_string(k);
+      std::filesystem::create_directories(data + "/" + folder + "/recon");
+      std::ofstream(data + "/" + folder + "/recon/recon.json")
+          << "{\"scale\": {\"disagreement\": " << (k < 2 ? 0.01 : 0.05) << "}, \"colmap\": {\"mean_reprojection_error_px\": 0.4}}";
+      ASSERT_TRUE((*db)->CreateScan("D1", "V1", folder, 36, store::ScanState::kStored));
+    }
+  }
+  Daemon d(RigFile(dir, 15673), data, 18804);
+  httplib::Client c(d.url());
+  const json drift = json::parse(c.Get("/api/drift")->body);
+  ASSERT_EQ(drift["scans"].size(), 6u);
+  EXPECT_DOUBLE_EQ(drift["scans"][5]["reference_disagreement"].get<double>(), 0.05);
+  ASSERT_EQ(drift["warnings"].size(), 1u) << drift.dump();
+  EXPECT_NE(drift["warnings"][0].get<std::string>().find("5.0 % off"), std::string::npos);
+  EXPECT_EQ(json::parse(c.Get("/api/status")->body)["warnings"], drift["warnings"]);
+  const json early = json::parse(c.Get("/api/drift?last=2")->body);
+  EXPECT_TRUE(early["warnings"].empty()) << "two scans are too few to call drift";
+}
+
 }  // namespace
 }  // namespace phenorig

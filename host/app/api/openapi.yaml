@@ -286,6 +286,11 @@ paths:
         - {name: trait, in: query, schema: {type: string}, description: "one or more, comma separated (default: every trait)"}
         - {name: plants, in: query, schema: {type: string}, description: "comma separated (default: every plant)"}
       responses: {"200": {description: "{trait: repeatability}"}, "404": {description: an unknown trait}}
+  /api/drift:
+    get:
+      summary: "The rig's own figures scan by scan from each stored scan's recon.json: the reference object's disagreement with the calibration's scale (|scale - 1|) and COLMAP's reprojection error, with warnings when the last 5 scans drift beyond [quality] max_reference_disagreement (0.02) or the reprojection error rises by more than max_reprojection_rise_px (0.5) over the first 5 scans'; the status carries the same warnings (over the last 20 scans). Keys: scans [{scan, plant, created_utc, reference_disagreement, reprojection_error_px}], warnings."
+      parameters: [{name: last, in: query, schema: {type: integer}, description: the last N stored scans (default all)}]
+      responses: {"200": {description: the figures and warnings}}
   /api/thermal-time:
     get:
       summary: "A plant's growing degree days since its sowing date (the site's midnight, climate.utc_offset_h) with the rig's base temperature (plant.base_temperature_c, by species by default), by the daily mean method and by integration of the log; gaps (three missed samples at the log's pace, or half an hour) are listed, never bridged. Keys: plant, sowing_date, to_utc, base_temperature_c, gdd_daily_mean, gdd_hourly, complete, gaps [{from_utc, to_utc}], days [{date, t_min_c, t_max_c, daily_mean_gdd, hourly_gdd, complete}]."

@@ -1,5 +1,7 @@
 #include "rig_service.hpp"
 
+#include "drift.hpp"
+
 #include <filesystem>
 
 namespace phenorig::daemon {
@@ -49,6 +51,7 @@ nlohmann::json RigService::Status() {
   s["rig"] = {{"name", options_.rig.name}, {"file", options_.rig.path}, {"turntable", options_.rig.turntable.connect},
               {"camera", {{"driver", options_.rig.camera.driver_name()}, {"id", options_.camera_id.empty() ? options_.rig.camera.id : options_.camera_id}}}};
   s["current_scan"] = scans_->CurrentScan();
+  s["warnings"] = DriftReport(*this, 20)["warnings"];  // the rig's own figures drifting
   if (auto c = climate_ ? climate_->Latest() : std::nullopt) {
     s["climate"] = {{"time_utc", c->time_utc}, {"status", c->status}};
     if (c->temperature_c) s["climate"]["temperature_c"] = *c->temperature_c;

@@ -15,6 +15,7 @@
 #include "analysis/phyllochron.hpp"
 #include "analysis/repeatability.hpp"
 #include "analysis/thermal_time.hpp"
+#include "drift.hpp"
 #include "http_routes.hpp"
 #include "http_util.hpp"
 
@@ -281,6 +282,19 @@ void InstallAnalysisRoutes(httplib::Server& server, RigService& service) {
     auto report = analysis::RepeatabilityReport(*table, split(req.get_param_value("trait")), split(req.get_param_value("plants")));
     if (!report) return SendError(res, 404, report.error().message);
     Reply(res, 200, json::parse(report->dump()));
+  });
+  // The reference object's agreement and the reprojection error scan by scan, with drift warnings:
+  // ?last=N (default: every stored scan).
+  server.Get("/api/drift", [&](const httplib::Request& req, httplib::Response& res) {
+    size_t last = 0;
+    if (req.has_param("last")) {
+      try {
+        last = static_cast<size_t>(std::stoul(req.get_param_value("last")));
+      } catch (const std::exception&) {
+        return SendError(res, 400, "last is a number of scans");
+      }
+    }
+    Reply(res, 200, DriftReport(service, last));
   });
   // A plant's thermal time since sowing: ?plant=ID[&to=ISO] (default: now), by both methods,
   // with the log's gaps and each day's figures.
