@@ -29,6 +29,7 @@ struct ClientArgs {
   std::string code;
   bool wait = false, json_out = false;
   int timeout_s = 1800;
+  int repeat = 1;
   std::vector<int64_t> scans;
   std::string since, options_file, backend;
 };
@@ -81,47 +82,92 @@ int PlantsImport(const ClientArgs& a) {
   return 0;
 }
 
-int Scan(const ClientArgs& a) {
+// Queues a scan of the plant on the table; its id, or 0 after one message.
+int64_t QueueScan(const ClientArgs& a) {
   json body = {{"plant", a.plant}};
   if (!a.stage.empty()) body["stage"] = a.stage;
   const Reply r = Call(a, "POST", "/api/scans", body.dump());
-  if (!r.error.empty()) return Report("scan", r.error);
-  const int64_t id = json::parse(r.body)["id"].get<int64_t>();
-  if (!a.wait) {
-    std::printf("scan %lld of %s queued\n", static_cast<long long>(id), a.plant.c_str());
-    return 0;
-  }
-  // Follow it: the scan's state, then its jobs, until the traits are in or something failed.
+  if (!r.error.empty()) return Report("scan", r.error), 0;
+  return json::parse(r.body)["id"].get<int64_t>();
+}
+
+// Follows a scan (its state, then its reconstruction unless `turn_only`) until it is over; the
+// scan's JSON, or null after one message (a lost daemon, the timeout).
+json FollowScan(const ClientArgs& a, int64_t id, bool turn_only) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(a.timeout_s);
   std::string last;
   for (;;) {
     const Reply s = Call(a, "GET", "/api/scans/" + std::to_string(id));
-    if (!s.error.empty()) return Report("scan", s.error);
+    if (!s.error.empty()) return Report("scan", s.error), json(nullptr);
     const json scan = json::parse(s.body);
     const std::string state = scan["state"];
     std::string job_state;
     if (scan.contains("jobs") && !scan["jobs"].empty()) job_state = scan["jobs"].back()["state"];
-    const std::string now = state + (job_state.empty() ? "" : ", reconstruction " + job_state);
+    const std::string now = state + (job_state.empty() || turn_only ? "" : ", reconstruction " + job_state);
     if (now != last) std::fprintf(stderr, "scan %lld: %s\n", static_cast<long long>(id), now.c_str());
     last = now;
-    const bool done = state == "stored" && (job_state == "done" || job_state == "failed");
-    if (state == "failed" || state == "cancelled" || done) {
-      if (a.json_out) {
-        std::cout << scan.dump(2) << "\n";
-      } else {
-        if (!scan["reason"].get<std::string>().empty()) std::printf("reason: %s\n", scan["reason"].get<std::string>().c_str());
-        if (job_state == "failed") std::printf("reconstruction failed: %s\n", scan["jobs"].back()["error"].get<std::string>().c_str());
-        for (const auto& [k, v] : scan["traits"].items()) std::printf("%-32s %.6g\n", k.c_str(), v.get<double>());
-        std::printf("scan folder: %s\n", scan["folder"].get<std::string>().c_str());
-      }
-      // A reconstruction that does not explain its own frames is said so, whatever the format.
-      if (scan.contains("quality") && scan["quality"].is_object() && scan["quality"].value("suspect", false))
-        std::fprintf(stderr, "phenorig scan: suspect reconstruction: %s\n", scan["quality"].value("suspect_reason", "").c_str());
-      return state == "stored" && job_state == "done" ? 0 : 1;
-    }
-    if (std::chrono::steady_clock::now() > deadline) return Report("scan", "still " + now + " after " + std::to_string(a.timeout_s) + " s");
+    const bool done = state == "stored" && (turn_only || job_state == "done" || job_state == "failed");
+    if (state == "failed" || state == "cancelled" || done) return scan;
+    if (std::chrono::steady_clock::now() > deadline)
+      return Report("scan", "still " + now + " after " + std::to_string(a.timeout_s) + " s"), json(nullptr);
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
   }
+}
+
+// The scan's outcome as the user reads it; the exit status.
+int PrintScan(const ClientArgs& a, const json& scan) {
+  const std::string state = scan["state"];
+  const std::string job_state = scan.contains("jobs") && !scan["jobs"].empty() ? scan["jobs"].back()["state"].get<std::string>() : "";
+  if (a.json_out) {
+    std::cout << scan.dump(2) << "\n";
+  } else {
+    if (!scan["reason"].get<std::string>().empty()) std::printf("reason: %s\n", scan["reason"].get<std::string>().c_str());
+    if (job_state == "failed") std::printf("reconstruction failed: %s\n", scan["jobs"].back()["error"].get<std::string>().c_str());
+    for (const auto& [k, v] : scan["traits"].items()) std::printf("%-32s %.6g\n", k.c_str(), v.get<double>());
+    std::printf("scan folder: %s\n", scan["folder"].get<std::string>().c_str());
+  }
+  // A reconstruction that does not explain its own frames is said so, whatever the format.
+  if (scan.contains("quality") && scan["quality"].is_object() && scan["quality"].value("suspect", false))
+    std::fprintf(stderr, "phenorig scan: suspect reconstruction: %s\n", scan["quality"].value("suspect_reason", "").c_str());
+  return state == "stored" && job_state == "done" ? 0 : 1;
+}
+
+// --repeat N: N turns of the same plant, the operator lifting it off the table and putting it
+// back between them (asked on the terminal), for the rig's repeatability; each turn's
+// reconstruction runs as usual. Ends with the scans' ids.
+int RepeatScans(const ClientArgs& a) {
+  std::vector<int64_t> ids;
+  for (int k = 1; k <= a.repeat; ++k) {
+    const int64_t id = QueueScan(a);
+    if (id == 0) return 1;
+    const json scan = FollowScan(a, id, true);
+    if (scan.is_null()) return 1;
+    if (scan["state"] != "stored")
+      return Report("scan", "repeat " + std::to_string(k) + " of " + std::to_string(a.repeat) + " (scan " + std::to_string(id) +
+                                ") " + scan["state"].get<std::string>() + ": " + scan["reason"].get<std::string>());
+    ids.push_back(id);
+    if (k < a.repeat) {
+      std::fprintf(stderr, "repeat %d of %d stored: lift the plant off the table, put it back, then press Enter\n", k, a.repeat);
+      std::string line;
+      std::getline(std::cin, line);
+    }
+  }
+  std::printf("%d repeats of %s:", a.repeat, a.plant.c_str());
+  for (int64_t id : ids) std::printf(" scan %lld", static_cast<long long>(id));
+  std::printf("\n(phenorig repeatability --plants %s, once their traits are in)\n", a.plant.c_str());
+  return 0;
+}
+
+int Scan(const ClientArgs& a) {
+  if (a.repeat > 1) return RepeatScans(a);
+  const int64_t id = QueueScan(a);
+  if (id == 0) return 1;
+  if (!a.wait) {
+    std::printf("scan %lld of %s queued\n", static_cast<long long>(id), a.plant.c_str());
+    return 0;
+  }
+  const json scan = FollowScan(a, id, false);
+  return scan.is_null() ? 1 : PrintScan(a, scan);
 }
 
 int ScheduleAdd(const ClientArgs& a) {
@@ -276,6 +322,10 @@ void AddClientCommands(CLI::App& app, int* exit_code) {
   scan->add_flag("--wait", a->wait, "Wait for the scan, its reconstruction and traits, and print them");
   scan->add_flag("--json", a->json_out, "With --wait: print the scan as one JSON object (traits under \"traits\")");
   scan->add_option("--timeout-s", a->timeout_s, "With --wait: give up after this long")->capture_default_str();
+  scan->add_option("--repeat", a->repeat, "Scan the plant N times, lifting it off the table and putting it back between turns "
+                                          "when asked (for the rig's repeatability)")
+      ->check(CLI::Range(1, 20))
+      ->capture_default_str();
   url(scan);
   scan->callback([a, exit_code] { *exit_code = Scan(*a); });
 

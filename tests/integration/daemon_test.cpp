@@ -280,6 +280,26 @@ TEST(DaemonScan, ScansReconstructsAndMeasuresAPlantThroughTheCli) {
   EXPECT_EQ(c.Get("/api/scans/99999/organs")->status, 404);
 }
 
+// `scan --repeat 2`: two turns of one plant, the operator asked between them to lift and replace
+// it (stdin answers at once here); both turns are stored as scans of that plant, for its
+// repeatability.
+TEST(DaemonScan, ARepeatedScanTurnsThePlantTwiceAskingTheOperatorBetween) {
+  const std::string dir = TempDir("repeat_scan");
+  const std::string rig = RigFile(dir, 15681);
+  RigSimProcess sim(rig, dir + "/truth.json");
+  Daemon d(rig, dir + "/data", 18811);
+  int rc = 0;
+  Cli(d, "plants add soy-7 --stage V5", &rc);
+  ASSERT_EQ(rc, 0);
+  const std::string out = Cli(d, "scan --plant soy-7 --repeat 2 < /dev/null", &rc);
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("2 repeats of soy-7: scan 1 scan 2"), std::string::npos) << out;
+  httplib::Client c(d.url());
+  int stored = 0;
+  for (const auto& s : json::parse(c.Get("/api/scans?plant=soy-7")->body)) stored += s["state"] == "stored";
+  EXPECT_EQ(stored, 2);
+}
+
 TEST(DaemonScan, AKilledDaemonFailsItsScanKeepsWhatWasStoredAndScansAgainAfterRestart) {
   const std::string dir = TempDir("kill");
   const std::string rig = RigFile(dir, 15634);
