@@ -35,14 +35,14 @@ Result<std::vector<analysis::TemperatureSample>> TemperatureLog(RigService& serv
   return out;
 }
 
-// A plant's thermal time from its sowing (the site's midnight) to `to_day`.
-analysis::ThermalTime SinceSowing(RigService& service, const std::vector<analysis::TemperatureSample>& log, double sown_day, double to_day) {
+// The rig's thermal-time settings for this log. A gap is three missed samples at the log's own
+// pace (the controller's 5 minutes, a logger's hour), or half an hour, whichever is longer; the
+// pace is the log's median interval, found once per log, not once per scan.
+analysis::ThermalOptions ThermalOptionsFor(RigService& service, const std::vector<analysis::TemperatureSample>& log) {
   const auto& rig = service.options().rig;
   analysis::ThermalOptions o;
   o.base_c = rig.plant.BaseTemperatureC();
   o.utc_offset_h = rig.climate.utc_offset_h;
-  // A gap is three missed samples at the log's own pace (the controller's 5 minutes, a logger's
-  // hour), or half an hour, whichever is longer.
   std::vector<double> steps;
   for (size_t i = 1; i < log.size(); ++i) steps.push_back(log[i].day - log[i - 1].day);
   double pace_s = rig.climate.sample_interval_s;
@@ -51,7 +51,13 @@ analysis::ThermalTime SinceSowing(RigService& service, const std::vector<analysi
     pace_s = steps[steps.size() / 2] * 86400;
   }
   o.max_gap_s = std::max(1800.0, 3.5 * pace_s);
-  return analysis::AccumulateThermalTime(log, sown_day - rig.climate.utc_offset_h / 24, to_day, o);
+  return o;
+}
+
+// A plant's thermal time from its sowing (the site's midnight) to `to_day`.
+analysis::ThermalTime SinceSowing(const std::vector<analysis::TemperatureSample>& log, const analysis::ThermalOptions& o,
+                                  double sown_day, double to_day) {
+  return analysis::AccumulateThermalTime(log, sown_day - o.utc_offset_h / 24, to_day, o);
 }
 
 json ThermalJson(const analysis::ThermalTime& t, double base_c) {
@@ -73,6 +79,7 @@ Result<analysis::DataTable> TraitsTable(RigService& service, const store::TraitF
   if (!plants) return tl::unexpected(plants.error());
   auto log = TemperatureLog(service);
   if (!log) return tl::unexpected(log.error());
+  const analysis::ThermalOptions thermal = ThermalOptionsFor(service, *log);
   std::map<std::string, std::string> sown;
   for (const auto& p : *plants) sown[p.id] = p.sowing_date;
   // Each scan's thermal time since its plant's sowing (hourly method), where the log covers it
@@ -94,7 +101,7 @@ Result<analysis::DataTable> TraitsTable(RigService& service, const store::TraitF
     const auto from = analysis::DaysSinceEpoch(sown[r.plant_id]);
     std::string gdd;
     if (at && from && !log->empty()) {
-      const analysis::ThermalTime t = SinceSowing(service, *log, *from, *at);
+      const analysis::ThermalTime t = SinceSowing(*log, thermal, *from, *at);
       if (t.complete) {
         std::snprintf(v, sizeof v, "%.17g", t.hourly_gdd);
         gdd = v;
@@ -315,7 +322,7 @@ void InstallAnalysisRoutes(httplib::Server& server, RigService& service) {
     auto log = TemperatureLog(service);
     if (!log) return SendError(res, 500, log.error().message);
     const double base = service.options().rig.plant.BaseTemperatureC();
-    json out = ThermalJson(SinceSowing(service, *log, *sown, to), base);
+    json out = ThermalJson(SinceSowing(*log, ThermalOptionsFor(service, *log), *sown, to), base);
     out["plant"] = id;
     out["sowing_date"] = (*plant)->sowing_date;
     out["to_utc"] = analysis::FormatUtc(to);
