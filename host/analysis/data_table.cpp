@@ -219,6 +219,19 @@ Result<DataTable> ReadDataTable(const std::string& path) {
   return ParseDataTable(path, s.str());
 }
 
+Result<DataTable> ReadTraitsTable(const std::string& path, const std::vector<std::string>& joins) {
+  auto read = ReadDataTable(path);
+  if (!read) return read;
+  auto table = WidenTraits(*read);
+  for (const std::string& join : joins) {
+    if (!table) return table;
+    auto other = ReadDataTable(join);
+    if (!other) return other;
+    table = JoinOn(*table, *other);
+  }
+  return table;
+}
+
 Result<size_t> NumericColumn(const DataTable& t, std::string_view column, bool must_vary) {
   const int c = t.Find(column);
   if (c < 0)

@@ -46,6 +46,9 @@ Result<DataTable> WidenTraits(const DataTable& long_table);
 // no key is shared or `other` repeats a key.
 Result<DataTable> JoinOn(const DataTable& table, const DataTable& other);
 Result<DataTable> ReadDataTable(const std::string& path);
+// A traits table as the commands read one: the file (a long export widened), joined with each
+// per-plant table in turn.
+Result<DataTable> ReadTraitsTable(const std::string& path, const std::vector<std::string>& joins);
 
 // A numeric column by name, or one line saying why it cannot be used: missing (with the
 // columns there are), text (with the first cell that is not a number), constant when

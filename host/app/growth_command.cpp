@@ -36,16 +36,8 @@ Result<ordered_json> FromDaemon(const GrowthArgs& a) {
 }
 
 Result<ordered_json> FromTable(const GrowthArgs& a, const analysis::GrowthRequest& request) {
-  auto read = analysis::ReadDataTable(a.data);
-  if (!read) return tl::unexpected(read.error());
-  auto table = analysis::WidenTraits(*read);
+  auto table = analysis::ReadTraitsTable(a.data, a.joins);
   if (!table) return tl::unexpected(table.error());
-  for (const std::string& path : a.joins) {
-    auto other = analysis::ReadDataTable(path);
-    if (!other) return tl::unexpected(other.error());
-    table = analysis::JoinOn(*table, *other);
-    if (!table) return tl::unexpected(table.error());
-  }
   return analysis::GrowthReport(*table, request);
 }
 

@@ -36,16 +36,8 @@ struct FitArgs : CommonArgs {
 // The table (a long export made wide), joined with the per-plant tables, narrowed to one stage
 // when asked.
 Result<DataTable> LoadTable(const CommonArgs& a) {
-  auto read = analysis::ReadDataTable(a.data);
-  if (!read) return read;
-  auto t = analysis::WidenTraits(*read);
+  auto t = analysis::ReadTraitsTable(a.data, a.joins);
   if (!t) return t;
-  for (const std::string& path : a.joins) {
-    auto other = analysis::ReadDataTable(path);
-    if (!other) return other;
-    t = analysis::JoinOn(*t, *other);
-    if (!t) return t;
-  }
   return analysis::ForStage(*t, a.stage);
 }
 
