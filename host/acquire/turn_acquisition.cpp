@@ -155,16 +155,22 @@ Result<TakenFrame> ShootAt(camera::Camera& camera, plc::TurntableClient& table, 
     if (!status) return tl::unexpected(status.error());
     return TakenFrame{std::move(*frame), index, status->angle_deg, status->uptime_ms * 1e-3, status->position_steps, false, {}};
   }
-  // Frames of the turn that came after it gave up on them (a camera, or a simulator, falling
-  // behind on a loaded machine) wait in the queue: taken now, each would stand for the angle shot
-  // here. Drop them, and any still on the wire, before the pulse.
-  for (int pass = 0; pass < 2; ++pass) {
-    while (camera.Grab(std::chrono::milliseconds(0))) {
+  // The table stands at the angle, so a frame lost on the wire (late, or incomplete) is simply
+  // shot again; a camera or link that is gone is not retried.
+  Result<camera::Frame> frame = Fail(ErrorCode::kTimeout, "no shot taken");
+  for (int attempt = 0; attempt < std::max(1, o.shot_attempts); ++attempt) {
+    // Frames of the turn that came after it gave up on them (a camera, or a simulator, falling
+    // behind on a loaded machine) wait in the queue: taken now, each would stand for the angle
+    // shot here. Drop them, and any still on the wire, before the pulse.
+    for (int pass = 0; pass < 2; ++pass) {
+      while (camera.Grab(std::chrono::milliseconds(0))) {
+      }
+      if (pass == 0) std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
-    if (pass == 0) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (auto ok = table.WriteCoil(reg::CO_TRIGGER_TEST, true); !ok) return tl::unexpected(ok.error());
+    frame = camera.Grab(o.frame_timeout);
+    if (frame || (frame.error().code != ErrorCode::kTimeout && frame.error().code != ErrorCode::kProtocol)) break;
   }
-  if (auto ok = table.WriteCoil(reg::CO_TRIGGER_TEST, true); !ok) return tl::unexpected(ok.error());
-  auto frame = camera.Grab(o.frame_timeout);
   if (!frame) return tl::unexpected(frame.error());
   auto status = table.ReadStatus();
   if (!status) return tl::unexpected(status.error());

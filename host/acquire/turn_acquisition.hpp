@@ -25,6 +25,7 @@ struct TurnOptions {
   double settle_s = 0.5;       // stop-and-shoot: wait after the move before the pulse
   bool reshoot_missing = true;
   std::chrono::milliseconds frame_timeout{3000};  // a frame later than this after its pulse is lost
+  int shot_attempts = 3;       // stop-and-shoot: pulses fired at one angle before its frame counts as lost
   // Polled while the table turns: true stops the table, skips the re-shooting, and ends the
   // turn with failure "cancelled" (the frames taken are kept).
   std::function<bool()> cancelled;

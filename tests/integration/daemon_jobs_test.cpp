@@ -59,9 +59,8 @@ TEST(DaemonJobs, SigtermEndsARunningJobAndEveryChildAndTheJobRunsAgainAfterResta
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "phenorigd did not end by itself within 10 s of SIGTERM";
   std::printf("phenorigd stopped %.2f s after SIGTERM, its job with it\n", took);
   d.reset();
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  EXPECT_TRUE(ProcessesMentioning(folder).empty()) << "a job process outlived the daemon";
-  EXPECT_TRUE(ProcessesMentioning("sleepy-colmap").empty()) << "COLMAP outlived the daemon";
+  EXPECT_TRUE(WaitForProcessesMentioning(folder, false, 5)) << "a job process outlived the daemon";
+  EXPECT_TRUE(WaitForProcessesMentioning("sleepy-colmap", false, 5)) << "COLMAP outlived the daemon";
 
   // Restarted with a COLMAP that gives up at once: the job runs again from its stored
   // specification (--sparse auto: a failed sparse stage is recorded, and carving goes on).

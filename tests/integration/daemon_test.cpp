@@ -349,10 +349,10 @@ TEST(DaemonScan, AKilledDaemonFailsItsScanKeepsWhatWasStoredAndScansAgainAfterRe
   ASSERT_EQ(job_of_second(c2).value("state", ""), "running");
   std::this_thread::sleep_for(std::chrono::milliseconds(800));  // into its silhouettes and carving
   const std::string folder = dir + "/data/" + stored["folder"].get<std::string>();
-  EXPECT_FALSE(ProcessesMentioning(folder).empty()) << "the job runs as processes of its own";
+  EXPECT_TRUE(WaitForProcessesMentioning(folder, true, 10)) << "the job runs as processes of its own";
   d->process->KillHard();
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  EXPECT_TRUE(ProcessesMentioning(folder).empty()) << "a job process outlived the daemon killed with -9";
+  // Its processes die with it (a parent-death signal); 5 s covers their reaping on a busy host.
+  EXPECT_TRUE(WaitForProcessesMentioning(folder, false, 5)) << "a job process outlived the daemon killed with -9";
   d.reset();
   d.emplace(rig, dir + "/data", 18764);
   httplib::Client c3(d->url());
@@ -383,7 +383,12 @@ TEST(DaemonScan, AModbusLinkThatDropsMidTurnFailsTheScanKeepsItsFramesAndARescan
   // The link dies 40 s into the simulation's (virtual) time, for 15 s.
   RigSimProcess sim(rig, dir + "/truth.json", {"--drop-link-at-s", "40", "--drop-link-for-s", "15"});
   int rc = 0;
-  // Home first and start the turn at 25 s of virtual time, so the drop lands in the turn.
+  // The daemon started first (its start is the slow part on a busy machine), then the table
+  // homed and the scan begun at 25 s of virtual time: its turn (about 38 s of virtual time,
+  // after the scan's own homing) holds the drop.
+  Daemon d(rig, dir + "/data", 18766);
+  Cli(d, "plants add soy-3 --stage V5", &rc);
+  ASSERT_EQ(rc, 0);
   const std::string home = std::string(PHENORIG_BIN_DIR "/phenorig turntable home --rig ") + rig + " > /dev/null 2>&1";
   ASSERT_EQ(std::system(home.c_str()), 0);
   for (int i = 0; i < 300; ++i) {
@@ -397,9 +402,6 @@ TEST(DaemonScan, AModbusLinkThatDropsMidTurnFailsTheScanKeepsItsFramesAndARescan
     if (j.is_object() && j.value("uptime_s", 0.0) >= 25) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
-  Daemon d(rig, dir + "/data", 18766);
-  Cli(d, "plants add soy-3 --stage V5", &rc);
-  ASSERT_EQ(rc, 0);
   const std::string out = Cli(d, "scan --plant soy-3 --wait --json", &rc);
   EXPECT_NE(rc, 0);
   const json failed = json::parse(out);

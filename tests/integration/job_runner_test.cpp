@@ -116,8 +116,7 @@ TEST_P(JobRunnerContract, ACancelledJobEndsWithEveryProcess) {
   ASSERT_TRUE(runner_->Cancel(*id));
   const RunStatus s = Finished(*id, 20);
   EXPECT_EQ(s.state, RunState::kCancelled) << s.reason;
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  EXPECT_TRUE(daemon_harness::ProcessesMentioning(marker).empty()) << "a process of the cancelled job lives on";
+  EXPECT_TRUE(daemon_harness::WaitForProcessesMentioning(marker, false, 5)) << "a process of the cancelled job lives on";
 }
 
 // Jobs submitted together (a season's re-run): on Slurm one job array. Each task runs its own

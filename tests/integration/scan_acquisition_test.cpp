@@ -138,7 +138,9 @@ TEST(ScanAcquisition, AFrameTheCameraMissedIsReshotAtItsAngle) {
   EXPECT_EQ(back->frames.size(), 36u);
   EXPECT_EQ(back->camera.intrinsics.width, 320);  // the frames' size, intrinsics scaled to it
   EXPECT_DOUBLE_EQ(back->camera.intrinsics.fx, rig.camera.focal_px * 320 / rig.camera.width);
-  EXPECT_EQ(back->meta["trigger_log"].size(), 36u + turn->reshot);  // the turn's 36 pulses and a test pulse per re-shot
+  // The turn's 36 pulses and a test pulse per re-shot (more, where a re-shot's own frame was lost).
+  EXPECT_EQ(back->meta["trigger_log"].size(), turn->log.size());
+  EXPECT_GE(turn->log.size(), 36u + turn->reshot);
 }
 
 // Seen once under CI load: the simulator, descheduled mid-turn, let its world clock (the
@@ -201,6 +203,39 @@ TEST(ScanAcquisition, StopAndShootTakesEveryAngleStandingStill) {
     EXPECT_LT(AngleDiff(ShownAngle(turn->frames[k].frame), turn->frames[k].angle_deg), 0.02) << "frame " << k;
   }
   EXPECT_EQ(turn->log.size(), 8u) << "one logged pulse per shot";
+}
+
+// Standing at its angle, a shot whose frame is lost is fired again rather than failing the scan
+// (a dropped packet on a real rig's network loses a frame the same way).
+TEST(ScanAcquisition, AStopAndShootFrameLostOnTheWayIsShotAgainAtTheSameAngle) {
+  acquire::TurnOptions t;
+  t.settle_s = 0.1;
+  t.frame_timeout = std::chrono::milliseconds(1500);
+  {
+    rigsim::RigSimOptions o;
+    o.drop_pulses = {3};  // the third shot's first pulse finds no camera listening
+    SimScan s = Start(o);
+    ASSERT_TRUE(s.table && s.camera);
+    t.images = 4;
+    auto turn = acquire::AcquireStopAndShoot(*s.camera, *s.table, t);
+    ASSERT_TRUE(turn) << turn.error().message;
+    EXPECT_TRUE(turn->failure.empty()) << turn->failure;
+    ASSERT_EQ(turn->frames.size(), 4u);
+    EXPECT_LT(AngleDiff(turn->frames[2].angle_deg, 180.0), 0.05);
+    EXPECT_LT(AngleDiff(ShownAngle(turn->frames[2].frame), turn->frames[2].angle_deg), 0.02);
+    EXPECT_GE(turn->log.size(), 5u) << "the lost shot's pulse and the one that took it, both logged";
+  }
+  // With every try lost the shot fails, naming its angle: three pulses, then no more.
+  rigsim::RigSimOptions all_lost;
+  all_lost.drop_pulses = {1, 2, 3};
+  SimScan lost = Start(all_lost);
+  ASSERT_TRUE(lost.table && lost.camera);
+  t.images = 1;
+  auto failed = acquire::AcquireStopAndShoot(*lost.camera, *lost.table, t);
+  ASSERT_TRUE(failed) << failed.error().message;
+  EXPECT_NE(failed->failure.find("at 0.000000 deg"), std::string::npos) << failed->failure;
+  EXPECT_NE(failed->failure.find("no frame within 1500 ms"), std::string::npos) << failed->failure;
+  EXPECT_EQ(lost.table->ReadStatus()->trigger_count, 3u);
 }
 
 }  // namespace

@@ -121,6 +121,17 @@ inline std::vector<int> ProcessesMentioning(const std::string& text) {
   return out;
 }
 
+// Waits (up to timeout_s) until some process names `text` (want = true) or none does (false);
+// true when it came to pass. A process killed with its parent can take a moment to be reaped
+// on a busy machine, so a check for "none left" waits rather than looking once.
+inline bool WaitForProcessesMentioning(const std::string& text, bool want, double timeout_s) {
+  for (int i = 0; i <= timeout_s * 20; ++i) {
+    if (ProcessesMentioning(text).empty() != want) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return false;
+}
+
 // The (first) job of a scan from GET /api/jobs, or an empty object.
 inline json JobOfScan(httplib::Client& c, int64_t scan) {
   auto r = c.Get("/api/jobs");

@@ -40,32 +40,43 @@ Result<std::unique_ptr<RigSim>> RigSim::Start(const RigSimOptions& o, FrameFill 
     if (std::find(o.drop_pulses.begin(), o.drop_pulses.end(), pulse) != o.drop_pulses.end()) return;
     // A camera still busy with the last frame ignores the trigger, as real ones do (trigger
     // overrun): the frame goes missing and the host must notice and shoot it again. A trigger
-    // nobody streamed (no acquisition running) stops counting as busy after 2 s.
+    // nobody streamed (no acquisition running) stops counting as busy after 2 s; one whose frame
+    // is being made counts as busy however long that takes on a loaded machine.
     const int64_t now_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
                                std::chrono::steady_clock::now().time_since_epoch()).count();
-    if (now_ms - self->busy_since_ms_.load() < 2000) {
-      self->overruns_.fetch_add(1);
-      return;
+    {
+      std::lock_guard<std::mutex> lock(self->latch_mutex_);
+      if (self->filling_ || now_ms - self->busy_since_ms_ < 2000) {
+        self->overruns_.fetch_add(1);
+        return;
+      }
+      self->busy_since_ms_ = now_ms;
+      // The exposure starts with the pulse, so the frame's stamp is the pulse's moment in the
+      // simulated world, read on the camera's own (slightly fast) crystal. Aravis would stamp
+      // the moment its stream thread got round to the frame: under load that lags the world by
+      // a varying amount, and the world's clock slips against real time whenever the simulator
+      // is descheduled, neither of which a real camera and controller do.
+      const double world_ns = static_cast<double>(self->turntable_->now_us()) * 1e3;
+      self->latched_ = {angle, pulse,
+                        self->camera_clock_origin_ns_ + static_cast<uint64_t>(world_ns * (1 + o.camera_clock_ppm * 1e-6))};
     }
-    self->busy_since_ms_ = now_ms;
-    self->latched_angle_deg_ = angle;
-    self->latched_pulse_ = pulse;
-    // The exposure starts with the pulse, so the frame's stamp is the pulse's moment in the
-    // simulated world, read on the camera's own (slightly fast) crystal. Aravis would stamp the
-    // moment its stream thread got round to the frame: under load that lags the world by a
-    // varying amount, and the world's clock slips against real time whenever the simulator is
-    // descheduled, neither of which a real camera and controller do.
-    const double world_ns = static_cast<double>(self->turntable_->now_us()) * 1e3;
-    self->latched_time_ns_ = self->camera_clock_origin_ns_ + static_cast<uint64_t>(world_ns * (1 + o.camera_clock_ppm * 1e-6));
     self->camera_->PulseLine();
     if (pulse == o.stall_at_pulse && o.stall_s > 0)
       std::this_thread::sleep_for(std::chrono::duration<double>(o.stall_s));
   };
   r->camera_->SetFill([self](camera::SimImage& image) {
-    image.timestamp_ns = self->latched_time_ns_.load();
+    Latched latched;
+    {
+      std::lock_guard<std::mutex> lock(self->latch_mutex_);
+      latched = self->latched_;
+      self->filling_ = true;
+    }
+    image.timestamp_ns = latched.time_ns;
     if (self->options_.frame_delay_s > 0)
       std::this_thread::sleep_for(std::chrono::duration<double>(self->options_.frame_delay_s));
-    if (self->renderer_) self->renderer_(image, self->latched_angle_deg_.load(), self->latched_pulse_.load());
+    if (self->renderer_) self->renderer_(image, latched.angle_deg, latched.pulse);
+    std::lock_guard<std::mutex> lock(self->latch_mutex_);
+    self->filling_ = false;
     self->busy_since_ms_ = 0;
   });
   return r;

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -61,13 +62,20 @@ class RigSim {
   std::unique_ptr<fw::sim::SimRig> turntable_;
   std::unique_ptr<camera::SimGigECamera> camera_;
   FrameFill renderer_;
-  std::atomic<double> latched_angle_deg_{0};
+  // What the trigger latched for the frame it starts: one pulse's angle, number and moment,
+  // taken together, so a frame never mixes two pulses.
+  struct Latched {
+    double angle_deg = 0;
+    uint32_t pulse = 0;
+    uint64_t time_ns = 0;  // the pulse's moment on the camera's clock
+  };
+  std::mutex latch_mutex_;
+  Latched latched_;
+  bool filling_ = false;      // a frame is being made from latched_ (under latch_mutex_)
+  int64_t busy_since_ms_ = 0;  // steady clock: triggered, its frame not yet made (under latch_mutex_)
   std::atomic<uint32_t> pulses_{0};
-  std::atomic<uint32_t> latched_pulse_{0};
-  std::atomic<uint64_t> latched_time_ns_{0};  // the pulse's moment on the camera's clock
   uint64_t camera_clock_origin_ns_ = 0;
   std::atomic<uint32_t> overruns_{0};
-  std::atomic<int64_t> busy_since_ms_{0};  // steady clock, while a triggered frame is being made
   std::atomic<bool> stop_{false};
   RigSimOptions options_;
   std::string camera_id_;
