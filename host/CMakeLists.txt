@@ -11,13 +11,13 @@ target_link_libraries(phenorig_rig PUBLIC phenorig_plc phenorig_util Eigen3::Eig
 
 
 # The trait engine: depends on no rig code (a user can take it alone).
-add_library(phenorig_traits STATIC traits/cloud.cpp traits/io/cloud_io.cpp traits/io/ply_header.cpp traits/io/ply_reader.cpp traits/io/pcd_reader.cpp traits/io/mapped_file.cpp traits/io/text_cloud.cpp
+add_library(phenorig_traits STATIC traits/cloud.cpp traits/io/cloud_io.cpp traits/io/ply_header.cpp traits/io/ply_reader.cpp traits/io/pcd_reader.cpp traits/io/mapped_file.cpp traits/io/text_cloud.cpp traits/io/las_reader.cpp traits/io/las_writer.cpp
   traits/measure/canopy_1d.cpp traits/measure/voxel_traits.cpp traits/measure/canopy_parameters.cpp
   traits/measure/cgal_hulls.cpp traits/measure/cgal_alpha_shapes.cpp traits/measure/cgal_obb.cpp
   traits/filter/voxel_grid.cpp traits/filter/kdtree.cpp traits/filter/morton.cpp traits/filter/outliers.cpp
   traits/segment/clustering.cpp traits/filter/colour.cpp traits/filter/transform.cpp traits/filter/level.cpp
   traits/filter/reference_scale.cpp traits/filter/crop.cpp traits/measure/platform_traits.cpp
-  traits/stats/validation.cpp traits/measure/presets.cpp
+  traits/stats/validation.cpp traits/measure/presets.cpp traits/field/roughness.cpp
   traits/organs/plant_graph.cpp traits/organs/level_set_tree.cpp traits/organs/organ_segmentation.cpp
   traits/organs/octree_baseline.cpp traits/organs/leaflets.cpp traits/organs/leaf_geometry.cpp traits/organs/organ_traits.cpp traits/organs/organ_evaluation.cpp traits/organs/labelled_truth.cpp traits/organs/segmentation_from_labels.cpp)
 target_include_directories(phenorig_traits PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PCL_INCLUDE_DIRS})
@@ -74,7 +74,7 @@ target_link_libraries(phenorig_jobs PUBLIC phenorig_util nlohmann_json::nlohmann
 add_library(phenorig_allocator OBJECT util/jemalloc_config.cpp)
 target_link_libraries(phenorig_allocator PUBLIC PkgConfig::JEMALLOC)
 
-add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp app/traits_command.cpp app/cloud_commands.cpp
+add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp app/traits_command.cpp app/cloud_commands.cpp app/field_commands.cpp
   app/client_commands.cpp app/job_command.cpp app/organs_command.cpp app/organs_report.cpp app/model_command.cpp app/growth_command.cpp
   app/climate_commands.cpp app/daemon_client.cpp)
 target_link_libraries(phenorig PRIVATE phenorig_allocator phenorig_rig phenorig_plc phenorig_traits phenorig_analysis phenorig_jobs PkgConfig::HTTPLIB CLI11::CLI11

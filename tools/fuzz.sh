@@ -18,8 +18,8 @@ if [ ! -f build/fuzz/build.ninja ]; then
 fi
 ninja -C build/fuzz > build/fuzz-build.log 2>&1 || { tail -n 40 build/fuzz-build.log; exit 1; }
 [ "$budget" = build ] && exit 0  # "tools/fuzz.sh build": build only
-targets=(modbus_pdu cloud_ply cloud_pcd cloud_xyz rig_file plants_csv traits_table)
-share_modbus=$((budget / 3)) share_host=$(((budget - budget / 3) / 6))
+targets=(modbus_pdu cloud_ply cloud_pcd cloud_xyz cloud_las rig_file plants_csv traits_table)
+share_modbus=$((budget / 3)) share_host=$(((budget - budget / 3) / 7))
 for target in "${targets[@]}"; do
   seconds=$share_host
   [ "$target" = modbus_pdu ] && seconds=$share_modbus

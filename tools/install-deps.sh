@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libgmock-dev
   libeigen3-dev libpcl-dev libcgal-dev libnanoflann-dev  # the trait engine
   libboost-math-dev python3-statsmodels             # models: distributions; statsmodels as their peer
+  cloudcompare                                  # peer: point roughness (headless, -ROUGH)
   libjemalloc-dev                               # the allocator: large blocks on huge pages
   libembree-dev libopencv-dev                   # rig-sim's renderer; images, silhouettes, calibration
   colmap                                        # photogrammetry: the sparse stage (Debian's CPU build)

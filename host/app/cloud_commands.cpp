@@ -122,8 +122,8 @@ int RunStep(const Args& a, const char* name, const Step& step, bool neighbours) 
 }
 
 void InOut(CLI::App* c, Args& a) {
-  c->add_option("in", a.in, "Input cloud (.ply, .pcd, .xyz, .csv, .txt)")->required();
-  c->add_option("out", a.out, "Output cloud: binary PLY, or CSV for .csv, .xyz, .txt")->required();
+  c->add_option("in", a.in, "Input cloud (.ply, .pcd, .las, .xyz, .csv, .txt)")->required();
+  c->add_option("out", a.out, "Output cloud: binary PLY, LAS 1.2 for .las, or CSV for .csv, .xyz, .txt")->required();
   c->add_option("--columns", a.columns, "Column spec of a text input, e.g. x,y,z,r,g,b");
 }
 

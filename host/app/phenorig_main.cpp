@@ -13,6 +13,7 @@
 #include "climate_commands.hpp"
 #include "client_commands.hpp"
 #include "cloud_commands.hpp"
+#include "field_commands.hpp"
 #include "imaging_commands.hpp"
 #include "growth_command.hpp"
 #include "job_command.hpp"
@@ -47,6 +48,7 @@ int main(int argc, char** argv) {
   phenorig::app::AddPlatformCommand(app, &exit_code);
   phenorig::app::AddCloudCommands(app, &exit_code);
   phenorig::app::AddOrgansCommand(app, &exit_code);
+  phenorig::app::AddFieldCommands(app, &exit_code);
   phenorig::app::AddModelCommand(app, &exit_code);
   phenorig::app::AddGrowthCommand(app, &exit_code);
   phenorig::app::AddClimateCommands(app, &exit_code);

@@ -1,5 +1,8 @@
 #include "cloud.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace phenorig::traits {
 
 namespace {
@@ -18,6 +21,13 @@ void Cloud::Filter(const std::vector<bool>& keep) {
   Compact(rgb, keep);
   Compact(normals, keep);
   for (auto& [name, values] : scalars) Compact(values, keep);
+}
+
+Eigen::Vector3d OriginFor(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  for (int a = 0; a < 3; ++a)
+    if (std::max(std::abs(lo[a]), std::abs(hi[a])) > kOriginFreeExtentM && std::isfinite(lo[a])) origin[a] = std::floor(lo[a]);
+  return origin;
 }
 
 }  // namespace phenorig::traits

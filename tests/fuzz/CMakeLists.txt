@@ -18,6 +18,7 @@ add_library(fuzz_host_parsers STATIC
   ${H}/util/result.cpp ${H}/util/toml_reader.cpp ${H}/util/atomic_file.cpp
   ${H}/traits/cloud.cpp ${H}/traits/io/cloud_io.cpp ${H}/traits/io/ply_header.cpp ${H}/traits/io/ply_reader.cpp
   ${H}/traits/io/pcd_reader.cpp ${H}/traits/io/mapped_file.cpp ${H}/traits/io/text_cloud.cpp
+  ${H}/traits/io/las_reader.cpp ${H}/traits/io/las_writer.cpp
   ${H}/plc/endpoint.cpp ${H}/plc/register_profile.cpp ${H}/rig/rig_file.cpp
   ${H}/store/plant_fields.cpp ${H}/analysis/data_table.cpp)
 target_include_directories(fuzz_host_parsers PUBLIC ${H} ${CMAKE_CURRENT_SOURCE_DIR})
@@ -25,7 +26,7 @@ target_link_libraries(fuzz_host_parsers PUBLIC phenorig_common tl::expected Eige
   PRIVATE tomlplusplus::tomlplusplus)
 target_compile_options(fuzz_host_parsers PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
 
-foreach(format ply pcd xyz)
+foreach(format ply pcd xyz las)
   add_executable(fuzz_cloud_${format} fuzz_cloud.cpp)
   target_compile_definitions(fuzz_cloud_${format} PRIVATE PHENORIG_FUZZ_EXT=".${format}")
   target_link_libraries(fuzz_cloud_${format} PRIVATE fuzz_host_parsers)

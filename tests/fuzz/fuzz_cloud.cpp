@@ -1,5 +1,5 @@
 // libFuzzer target over a cloud reader: the bytes are a whole file in the format of
-// PHENORIG_FUZZ_EXT (".ply", ".pcd" or ".xyz"), read as `phenorig traits` reads a file. A
+// PHENORIG_FUZZ_EXT (".ply", ".pcd", ".las" or ".xyz"), read as `phenorig traits` reads a file. A
 // crash, hang, sanitizer report or allocation over the limit fails; so does a broken contract
 // (parser_contracts.hpp).
 #include <stddef.h>

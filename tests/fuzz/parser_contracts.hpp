@@ -43,8 +43,8 @@ inline bool CloudContractHolds(std::string_view ext, std::string_view bytes) {
   if (!(cloud->normals.empty() || cloud->normals.size() == cloud->size())) return false;
   for (const auto& [field, values] : cloud->scalars)
     if (values.size() != cloud->size()) return false;
-  for (const auto& p : cloud->xyz)
-    if (!p.allFinite() || p.cwiseAbs().maxCoeff() > kMaxCoordinateM) return false;
+  for (size_t i = 0; i < cloud->size(); ++i)
+    if (!cloud->xyz[i].allFinite() || cloud->World(i).cwiseAbs().maxCoeff() > kMaxCoordinateM) return false;
   if (ext == ".ply") return PlyFacesContractHolds(name, bytes);
   return true;
 }

@@ -18,3 +18,8 @@ gtest_discover_tests(peer_tests TEST_PREFIX "peers." DISCOVERY_TIMEOUT 30 PROPER
 add_test(NAME peers.arv_tool COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/arv_tool_test.sh $<TARGET_FILE:rig-sim>
          ${CMAKE_SOURCE_DIR}/rigs/sim-camera.xml)
 set_tests_properties(peers.arv_tool PROPERTIES TIMEOUT 120 RESOURCE_LOCK gige_loopback)
+
+# CloudCompare's ROUGH tool (headless) against `phenorig roughness` on the same clouds.
+add_test(NAME peers.cloudcompare_roughness COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cloudcompare_roughness_test.py
+         $<TARGET_FILE:phenorig>)
+set_tests_properties(peers.cloudcompare_roughness PROPERTIES TIMEOUT 120)

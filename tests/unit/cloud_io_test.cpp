@@ -9,28 +9,18 @@
 #include <filesystem>
 #include <fstream>
 
+#include "temp_folder.hpp"
 #include "traits/io/cloud_io.hpp"
 
 namespace phenorig::traits {
 namespace {
 
-class CloudIo : public ::testing::Test {
+class CloudIo : public testing::TempFolderTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() / ("phenorig-io-" + std::to_string(getpid()));
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string Write(const std::string& name, const std::string& bytes) const {
-    std::ofstream(Path(name), std::ios::binary) << bytes;
-    return Path(name);
-  }
   std::string Error(const std::string& path, ReadOptions o = {}) const {
     auto c = ReadCloud(path, o);
     return c ? "read" : c.error().message.substr(path.size());
   }
-  std::filesystem::path dir_;
 };
 
 template <class T>
@@ -211,7 +201,7 @@ TEST_F(CloudIo, EmptyMissingAndUnknownFiles) {
                                    "end_header\n1 2\n")),
             ": the points have no x, y and z properties");
   EXPECT_EQ(Error(Path("absent.ply")), ": no such file");
-  EXPECT_EQ(Error(Write("a.obj", "v 1 2 3\n")), ": unknown point cloud format '.obj' (use .ply, .pcd, .xyz, .csv or .txt)");
+  EXPECT_EQ(Error(Write("a.obj", "v 1 2 3\n")), ": unknown point cloud format '.obj' (use .ply, .pcd, .las, .xyz, .csv or .txt)");
   EXPECT_NE(Error(Write("bad.pcd", "# .PCD v0.7\nFIELDS x y z\nPOINTS 10\nDATA ascii\n1 2 3\n")), "read");
 }
 

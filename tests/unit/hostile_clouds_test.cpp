@@ -12,24 +12,15 @@
 #include <fstream>
 #include <random>
 
+#include "temp_folder.hpp"
 #include "traits/io/cloud_io.hpp"
 #include "traits/io/pcd_reader.hpp"  // LzfDecompress
 
 namespace phenorig::traits {
 namespace {
 
-class HostileClouds : public ::testing::Test {
+class HostileClouds : public testing::TempFolderTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() / ("phenorig-hostile-" + std::to_string(getpid()));
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string Write(const std::string& name, const std::string& bytes) const {
-    const std::string path = (dir_ / name).string();
-    std::ofstream(path, std::ios::binary) << bytes;
-    return path;
-  }
   // The error for `bytes` as file `name`: one printable line, in well under the 20 s a hang
   // would take (a bound for a loaded 2-core machine, not a timing claim).
   std::string Refused(const std::string& name, const std::string& bytes) const {
@@ -42,7 +33,6 @@ class HostileClouds : public ::testing::Test {
     for (const char ch : m) EXPECT_TRUE(ch >= 0x20 && ch < 0x7f) << name << ": not one printable line: " << m;
     return m.substr(path.size());
   }
-  std::filesystem::path dir_;
 };
 
 std::string F(float v) { return std::string(reinterpret_cast<const char*>(&v), 4); }

@@ -12,7 +12,7 @@ namespace phenorig::traits {
 std::vector<bool> InBox(const Cloud& cloud, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
   std::vector<bool> in(cloud.size());
   for (size_t i = 0; i < cloud.size(); ++i) {
-    const Eigen::Vector3d p = cloud.xyz[i].cast<double>();
+    const Eigen::Vector3d p = cloud.World(i);
     in[i] = (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
   }
   return in;
@@ -21,7 +21,7 @@ std::vector<bool> InBox(const Cloud& cloud, const Eigen::Vector3d& lo, const Eig
 std::vector<bool> InCylinder(const Cloud& cloud, const Eigen::Vector2d& c, double r, double z_min, double z_max) {
   std::vector<bool> in(cloud.size());
   for (size_t i = 0; i < cloud.size(); ++i) {
-    const Eigen::Vector3d p = cloud.xyz[i].cast<double>();
+    const Eigen::Vector3d p = cloud.World(i);
     in[i] = (p.head<2>() - c).squaredNorm() <= r * r && p.z() >= z_min && p.z() <= z_max;
   }
   return in;
@@ -58,6 +58,8 @@ Cloud VoxelDownsample(const Cloud& cloud, double voxel_m) {
     for (const auto& [name, values] : cloud.scalars) scalars[name][v] += values[i];
   }
   Cloud out;
+  out.origin = cloud.origin;
+  out.crs = cloud.crs;
   out.xyz.resize(n);
   if (cloud.has_normals()) out.normals.resize(n);
   if (cloud.has_rgb()) out.rgb.resize(n);

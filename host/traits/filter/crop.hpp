@@ -7,6 +7,7 @@
 
 namespace phenorig::traits {
 
+// Both in the cloud's own coordinates (origin + xyz: a field's UTM as it is).
 std::vector<bool> InBox(const Cloud& cloud, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi);
 std::vector<bool> InCylinder(const Cloud& cloud, const Eigen::Vector2d& centre_xy, double radius_m, double z_min,
                              double z_max);

@@ -1,4 +1,5 @@
 #include "cloud_io.hpp"
+#include "las.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -44,7 +45,7 @@ Result<Cloud> Finish(const std::string& path, Cloud cloud, const ReadOptions& op
   size_t bad = 0, far = 0, first_bad = 0;
   for (size_t i = 0; i < n; ++i) {
     const bool finite = cloud.xyz[i].allFinite();
-    if (finite && cloud.xyz[i].cwiseAbs().maxCoeff() <= kMaxCoordinateM) continue;
+    if (finite && cloud.World(i).cwiseAbs().maxCoeff() <= kMaxCoordinateM) continue;
     if (bad + far == 0) first_bad = i;
     (finite ? far : bad) += 1;
     keep[i] = false;
@@ -73,10 +74,11 @@ Result<Cloud> ParseCloud(const std::string& name, std::string_view bytes, const 
   Result<Cloud> cloud = Fail(ErrorCode::kInvalidArgument, "");
   if (ext == ".ply") cloud = ParsePly(name, bytes);
   else if (ext == ".pcd") cloud = ParsePcd(name, bytes);
+  else if (ext == ".las" || ext == ".laz") cloud = ParseLas(name, bytes);
   else if (ext == ".xyz" || ext == ".csv" || ext == ".txt") cloud = ParseTextCloud(name, bytes, options.columns);
   else
     return Fail(ErrorCode::kInvalidArgument,
-                name + ": unknown point cloud format '" + Printable(ext) + "' (use .ply, .pcd, .xyz, .csv or .txt)");
+                name + ": unknown point cloud format '" + Printable(ext) + "' (use .ply, .pcd, .las, .xyz, .csv or .txt)");
   if (!cloud) return cloud;
   return Finish(name, std::move(*cloud), options, report);
 }
@@ -111,9 +113,15 @@ Result<void> WriteCsv(const std::string& path, const Cloud& cloud) {
     if (cloud.has_rgb()) out << ",r,g,b";
     for (const auto& [name, values] : cloud.scalars) out << "," << name;
     out << "\n";
-    char line[64];
+    char line[96];
+    const bool field = !cloud.origin.isZero();
     for (size_t i = 0; i < cloud.size(); ++i) {
-      std::snprintf(line, sizeof line, "%.9g,%.9g,%.9g", cloud.xyz[i].x(), cloud.xyz[i].y(), cloud.xyz[i].z());
+      if (field) {
+        const Eigen::Vector3d p = cloud.World(i);  // to 0.1 mm, whatever the magnitude
+        std::snprintf(line, sizeof line, "%.4f,%.4f,%.4f", p.x(), p.y(), p.z());
+      } else {
+        std::snprintf(line, sizeof line, "%.9g,%.9g,%.9g", cloud.xyz[i].x(), cloud.xyz[i].y(), cloud.xyz[i].z());
+      }
       out << line;
       if (cloud.has_normals()) {
         std::snprintf(line, sizeof line, ",%.7g,%.7g,%.7g", cloud.normals[i].x(), cloud.normals[i].y(), cloud.normals[i].z());
@@ -137,6 +145,7 @@ Result<void> WriteCsv(const std::string& path, const Cloud& cloud) {
 
 Result<void> WriteCloud(const std::string& path, const Cloud& cloud) {
   const std::string ext = Extension(path);
+  if (ext == ".las") return WriteLas(path, cloud);
   return ext == ".csv" || ext == ".xyz" || ext == ".txt" ? WriteCsv(path, cloud) : WritePly(path, cloud);
 }
 
@@ -147,8 +156,17 @@ Result<void> WritePly(const std::string& path, const Cloud& cloud, const PlyExtr
     if (!out) return Fail(ErrorCode::kIo, path + ": cannot write (" + std::strerror(errno) + ")");
     out << "ply\nformat binary_little_endian 1.0\ncomment written by phenorig\n";
     for (const std::string& c : extras.comments) out << "comment " << c << "\n";
+    if (!cloud.crs.empty()) {
+      std::string crs = cloud.crs;  // one header line: a WKT's line breaks become spaces
+      std::replace(crs.begin(), crs.end(), '\n', ' ');
+      std::replace(crs.begin(), crs.end(), '\r', ' ');
+      out << "comment crs " << crs << "\n";
+    }
     out << "element vertex " << cloud.size() << "\n";
-    out << "property float x\nproperty float y\nproperty float z\n";
+    // Away from zero (a field's UTM), positions are written as doubles: float would round them.
+    const bool field = !cloud.origin.isZero();
+    const char* position_type = field ? "double" : "float";
+    for (const char* axis : {"x", "y", "z"}) out << "property " << position_type << " " << axis << "\n";
     if (cloud.has_normals()) out << "property float nx\nproperty float ny\nproperty float nz\n";
     if (cloud.has_rgb()) out << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
     for (const auto& [name, values] : cloud.scalars)
@@ -157,7 +175,7 @@ Result<void> WritePly(const std::string& path, const Cloud& cloud, const PlyExtr
     // Records are little-endian: this host is (x86-64 and the usual ARM boards). Packed a block
     // of records at a time into one reused buffer: a write per point costs more than the data,
     // and a buffer for the whole cloud costs its page faults (0.2 s for 48 MB here).
-    const size_t stride = 12 + (cloud.has_normals() ? 12 : 0) + (cloud.has_rgb() ? 3 : 0) + 4 * cloud.scalars.size();
+    const size_t stride = (field ? 24 : 12) + (cloud.has_normals() ? 12 : 0) + (cloud.has_rgb() ? 3 : 0) + 4 * cloud.scalars.size();
     const size_t block = std::max<size_t>(1, (1u << 20) / stride);
     std::vector<const std::vector<float>*> scalars;
     std::vector<bool> integer;
@@ -167,7 +185,12 @@ Result<void> WritePly(const std::string& path, const Cloud& cloud, const PlyExtr
       const size_t end = std::min(cloud.size(), begin + block);
       char* w = buffer.data();
       for (size_t i = begin; i < end; ++i) {
-        std::memcpy(w, cloud.xyz[i].data(), 12), w += 12;
+        if (field) {
+          const Eigen::Vector3d p = cloud.World(i);
+          std::memcpy(w, p.data(), 24), w += 24;
+        } else {
+          std::memcpy(w, cloud.xyz[i].data(), 12), w += 12;
+        }
         if (cloud.has_normals()) std::memcpy(w, cloud.normals[i].data(), 12), w += 12;
         if (cloud.has_rgb()) std::memcpy(w, cloud.rgb[i].data(), 3), w += 3;
         for (size_t f = 0; f < scalars.size(); ++f) {

@@ -5,7 +5,7 @@
 // our own readers (ply_reader, pcd_reader), which check every count against the file before
 // they allocate and read a file exactly as its header says or refuse it in one line. Writing is our own binary little-endian PLY with standard property
 // names (CloudCompare and Open3D open it), written atomically. Text clouds (.xyz, .csv, .txt)
-// are read by text_cloud.hpp.
+// are read by text_cloud.hpp, LAS by las.hpp (LAZ is refused, saying how to decompress it).
 #pragma once
 #include <set>
 #include <string>
@@ -54,12 +54,14 @@ struct PlyExtras {
   std::set<std::string> integer_fields;
   std::vector<std::string> comments;
 };
-// Binary little-endian PLY: x y z (float), nx ny nz, red green blue, then each scalar as float
+// Binary little-endian PLY: x y z (float; double, in world coordinates, for a cloud with an
+// origin), nx ny nz, red green blue, then each scalar as float
 // (or int, for the extras' integer fields).
 Result<void> WritePly(const std::string& path, const Cloud& cloud, const PlyExtras& extras = {});
-// CSV with a header line: x,y,z[,nx,ny,nz][,r,g,b][,scalar...]; readable back by ReadCloud.
+// CSV with a header line: x,y,z[,nx,ny,nz][,r,g,b][,scalar...] (world coordinates to 0.1 mm for
+// a cloud with an origin); readable back by ReadCloud.
 Result<void> WriteCsv(const std::string& path, const Cloud& cloud);
-// By extension: .csv, .xyz or .txt as CSV, anything else as binary PLY.
+// By extension: .las as LAS 1.2 (las.hpp), .csv, .xyz or .txt as CSV, anything else as binary PLY.
 Result<void> WriteCloud(const std::string& path, const Cloud& cloud);
 
 }  // namespace phenorig::traits

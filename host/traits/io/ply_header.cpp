@@ -78,6 +78,8 @@ Result<PlyHeader> ParsePlyHeader(const std::string& path, std::string_view file)
       if (w.size() != 1 || w[0] != "ply") return bad("not a PLY file (the first line is not 'ply')");
       continue;
     }
+    // The CRS of a field cloud rides in a comment, which other readers skip.
+    if (w.size() >= 3 && w[0] == "comment" && w[1] == "crs") h.crs = std::string(line.substr(line.find("crs") + 4));
     if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
     if (w[0] == "format") {
       if (format_seen) return bad("a second 'format' line");

@@ -34,6 +34,7 @@ struct PlyHeader {
   Format format = Format::kAscii;
   std::vector<PlyElement> elements;
   uint64_t data_offset = 0;  // bytes before the first data byte
+  std::string crs;           // from a "comment crs ..." line (as WritePly writes it), or empty
 };
 
 // Parses the header at the start of `file` (the whole file's bytes); errors name `path` and

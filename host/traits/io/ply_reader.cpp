@@ -261,7 +261,9 @@ class Reader {
 Result<Cloud> ParsePly(const std::string& name, std::string_view bytes, PlyFaces* faces) {
   auto header = ParsePlyHeader(name, bytes);
   if (!header) return tl::unexpected(header.error());
-  return Reader(name, bytes, *header, faces).Run();
+  auto cloud = Reader(name, bytes, *header, faces).Run();
+  if (cloud) cloud->crs = header->crs;
+  return cloud;
 }
 
 }  // namespace phenorig::traits

@@ -4,6 +4,7 @@
 // or normals is field_names.hpp).
 #pragma once
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -74,8 +75,14 @@ Result<Cloud> AssembleCloud(const std::string& path, const std::vector<PointFiel
   if (x < 0 || y < 0 || z < 0) return Fail(ErrorCode::kInvalidArgument, path + ": the points have no x, y and z properties");
   Cloud c;
   c.xyz.resize(n);
-  for (size_t i = 0; i < n; ++i)
-    c.xyz[i] = Eigen::Vector3d(src.Value(i, x), src.Value(i, y), src.Value(i, z)).cast<float>();
+  auto at = [&](size_t i) { return Eigen::Vector3d(src.Value(i, x), src.Value(i, y), src.Value(i, z)); };
+  // Double coordinates far from zero (a field's UTM) keep their precision through an origin.
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
+  if (fields[x].bytes == 8 || fields[y].bytes == 8 || fields[z].bytes == 8 || fields[x].kind != 'f')
+    for (size_t i = 0; i < n; ++i)
+      if (const Eigen::Vector3d p = at(i); p.allFinite()) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  c.origin = n > 0 && lo.allFinite() ? OriginFor(lo, hi) : Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < n; ++i) c.xyz[i] = Eigen::Vector3d(at(i) - c.origin).cast<float>();
   auto channel = [](double v) { return static_cast<uint8_t>(std::clamp(v, 0.0, 255.0)); };
   const int r = find(names::kRed), g = find(names::kGreen), b = find(names::kBlue);
   const int packed = find(names::kPackedColour);

@@ -96,6 +96,7 @@ Result<Cloud> ParseTextCloud(const std::string& path, std::string_view text, con
   // Writers that print a fixed number of decimals (most do) show a file cut off mid-number: its
   // last line, without a line end, has fewer decimals in some column than every line before.
   std::vector<int> decimals;  // per column: the decimals every line had so far, -2 where they varied
+  bool origin_set = false;
   bool first = true;
   size_t pos = 0;
   std::vector<double> v;
@@ -145,7 +146,10 @@ Result<Cloud> ParseTextCloud(const std::string& path, std::string_view text, con
                    " (truncated file?)");
       decimals[i] = decimals[i] == -3 ? d : (decimals[i] == d ? d : -2);
     }
-    cloud.xyz.emplace_back(static_cast<float>(v[ix]), static_cast<float>(v[iy]), static_cast<float>(v[iz]));
+    const Eigen::Vector3d p(v[ix], v[iy], v[iz]);
+    // Field coordinates keep their precision through an origin near the first point.
+    if (!origin_set && p.allFinite()) cloud.origin = OriginFor(p, p), origin_set = true;
+    cloud.xyz.push_back((p - cloud.origin).cast<float>());
     if (ir >= 0 && ig >= 0 && ib >= 0)
       cloud.rgb.push_back({static_cast<uint8_t>(std::clamp(v[ir], 0.0, 255.0)), static_cast<uint8_t>(std::clamp(v[ig], 0.0, 255.0)),
                            static_cast<uint8_t>(std::clamp(v[ib], 0.0, 255.0))});
