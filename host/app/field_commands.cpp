@@ -4,9 +4,11 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
+#include "traits/field/cloth_ground.hpp"
 #include "traits/field/roughness.hpp"
 #include "traits/filter/morton.hpp"
 #include "traits/io/cloud_io.hpp"
@@ -22,6 +24,71 @@ struct RoughnessArgs {
 
 double Since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// A labelled cloud by its extension; in PLY the named fields are written as integers.
+Result<void> WriteLabelled(const std::string& path, const traits::Cloud& cloud, const std::set<std::string>& integer_fields) {
+  const bool ply = path.size() >= 4 && path.compare(path.size() - 4, 4, ".ply") == 0;
+  return ply ? traits::WritePly(path, cloud, {integer_fields, {}}) : traits::WriteCloud(path, cloud);
+}
+
+struct GroundArgs {
+  std::string in, out, model, columns;
+  traits::ClothOptions cloth;
+};
+
+int RunGround(const GroundArgs& a) {
+  auto fail = [](const std::string& m) {
+    std::cerr << "phenorig ground: " << m << "\n";
+    return 1;
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  auto cloud = traits::ReadCloud(a.in, {.columns = a.columns});
+  if (!cloud) return fail(cloud.error().message);
+  std::fprintf(stderr, "read %zu points of %s in %.2f s\n", cloud->size(), a.in.c_str(), Since(t0));
+  const auto t1 = std::chrono::steady_clock::now();
+  auto ground = traits::ClothGround(*cloud, a.cloth);
+  if (!ground) return fail(a.in + ": " + ground.error().message);
+  std::fprintf(stderr, "cloth of %d x %d particles settled in %d steps, %.2f s\n", ground->model.columns, ground->model.rows,
+               ground->iterations, Since(t1));
+  // LAS's classes: 2 ground; a point the input called ground that is not becomes 1 (unclassified).
+  std::vector<float>& classes = cloud->scalars["classification"];
+  classes.resize(cloud->size(), 1);
+  std::vector<float> flag(cloud->size());
+  for (size_t i = 0; i < cloud->size(); ++i) {
+    flag[i] = ground->ground[i];
+    if (ground->ground[i]) classes[i] = 2;
+    else if (classes[i] == 2 || classes[i] == 0) classes[i] = 1;
+  }
+  cloud->scalars["ground"] = std::move(flag);
+  cloud->scalars["height_above_ground_m"] = ground->height_above_ground_m;
+  if (auto ok = WriteLabelled(a.out, *cloud, {"ground", "classification"}); !ok) return fail(ok.error().message);
+  if (!a.model.empty()) {
+    traits::Cloud grid;  // the ground model as points, one per cloth particle, in world coordinates
+    grid.crs = cloud->crs;
+    const traits::GroundModel& m = ground->model;
+    grid.origin = Eigen::Vector3d(m.corner.x(), m.corner.y(), cloud->origin.z());
+    for (int r = 0; r < m.rows; ++r)
+      for (int c = 0; c < m.columns; ++c)
+        grid.xyz.emplace_back(static_cast<float>(c * m.step_m), static_cast<float>(r * m.step_m),
+                              static_cast<float>(m.z[static_cast<size_t>(r) * m.columns + c] - cloud->origin.z()));
+    if (auto ok = traits::WriteCloud(a.model, grid); !ok) return fail(ok.error().message);
+  }
+  const nlohmann::ordered_json j = {{"cloud", a.in},
+                                    {"points", cloud->size()},
+                                    {"ground_points", ground->ground_points},
+                                    {"ground_fraction", static_cast<double>(ground->ground_points) / cloud->size()},
+                                    {"iterations", ground->iterations},
+                                    {"cloth", {{"resolution_m", a.cloth.resolution_m},
+                                               {"rigidness", a.cloth.rigidness},
+                                               {"time_step", a.cloth.time_step},
+                                               {"class_threshold_m", a.cloth.class_threshold_m},
+                                               {"slope_smoothing", a.cloth.slope_smoothing},
+                                               {"columns", ground->model.columns},
+                                               {"rows", ground->model.rows}}},
+                                    {"out", a.out}};
+  std::cout << j.dump(2) << "\n";
+  return 0;
 }
 
 int RunRoughness(const RoughnessArgs& a) {
@@ -75,6 +142,24 @@ int RunRoughness(const RoughnessArgs& a) {
 }  // namespace
 
 void AddFieldCommands(CLI::App& app, int* exit_code) {
+  auto g = std::make_shared<GroundArgs>();
+  CLI::App* ground = app.add_subcommand(
+      "ground", "Ground of a field cloud by cloth simulation (Zhang et al. 2016): writes the cloud with ground (1/0), "
+                "classification (2 ground) and height_above_ground_m fields, heights above the local ground");
+  ground->add_option("cloud", g->in, "The field cloud (.ply, .pcd, .las, .xyz, .csv, .txt)")->required();
+  ground->add_option("--out", g->out, "The labelled cloud (.ply, .las, .csv)")->required();
+  ground->add_option("--model", g->model, "Write the ground model (the settled cloth, a point per particle) here");
+  ground->add_option("--resolution", g->cloth.resolution_m, "Cloth grid step in metres (about the ground's point spacing)")
+      ->capture_default_str();
+  ground->add_option("--rigidness", g->cloth.rigidness, "1 steep slopes, 2 relief, 3 flat")->capture_default_str();
+  ground->add_option("--time-step", g->cloth.time_step, "Of the cloth's fall")->capture_default_str();
+  ground->add_option("--iterations", g->cloth.iterations, "Steps at most")->capture_default_str();
+  ground->add_option("--class-threshold", g->cloth.class_threshold_m, "A point this close to the cloth (m) is ground")
+      ->capture_default_str();
+  ground->add_flag("--slope-smoothing", g->cloth.slope_smoothing, "Lower cloth left hanging over steep, bare ground onto it");
+  ground->add_option("--columns", g->columns, "Column spec of a text input, e.g. x,y,z,r,g,b");
+  ground->callback([g, exit_code] { *exit_code = RunGround(*g); });
+
   auto a = std::make_shared<RoughnessArgs>();
   CLI::App* c = app.add_subcommand(
       "roughness",

@@ -1,4 +1,5 @@
-// The trait engine on field clouds: `phenorig roughness` (canopy roughness of a plot's cloud).
+// The trait engine on field clouds: `phenorig ground` (cloth simulation) and `phenorig
+// roughness` (canopy roughness of a plot's cloud).
 #pragma once
 #include <CLI/CLI.hpp>
 

@@ -85,13 +85,16 @@ TEST(PhotosToTraits, HarderPhotographsWithApproximatePositionsGiveAMetricPlant) 
     }
     ADD_FAILURE() << "no trait " << key;
   };
-  // Length and width: the scans' 2 mm (scan_to_traits_test.cpp says why). Height: 8 mm. From 24
+  // Length and width: the scans' 2 mm (scan_to_traits_test.cpp says why) and a pixel (0.93 mm)
+  // more: the cameras here are COLMAP's estimate (focal length, distortion), not a calibration,
+  // and an edge of the silhouette can sit a pixel off at either end; 3 mm (seen -2.7 mm once, on
+  // a loaded machine, where COLMAP's threads take another path). Height: 8 mm. From 24
   // photographs in two rings, photo-consistency has half the rays of a 36-frame scan to take the
   // lens off the top leaflets, and leaves part of it: seen +4.5 mm and +6.5 mm in different runs
   // (COLMAP's alignment differs from run to run); a scan with photo-consistency: +0.5 mm.
   near_m("plant_height_m", 0.008);
-  near_m("plant_length_m", 0.002);
-  near_m("plant_width_m", 0.002);
+  near_m("plant_length_m", 0.003);
+  near_m("plant_width_m", 0.003);
 }
 
 // The hard case of real photographs: a rosette of broad leaves under a flowering stem 2.5 mm

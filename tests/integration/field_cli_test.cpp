@@ -94,6 +94,54 @@ TEST_F(FieldCli, RoughnessReportsCanopyRoughnessAndLabelsEachPoint) {
   EXPECT_EQ(csv.text.rfind("cloud,radius_m,points,points_without_plane,canopy_roughness,", 0), 0u) << csv.text;
 }
 
+TEST_F(FieldCli, GroundClassifiesTheSoilAndMeasuresHeightsAboveIt) {
+  // Soil on a 10 % slope every 5 cm over 4 x 2 m, and a 0.3 m box of leaves (its top and
+  // bottom) standing 0.2 m above it; in UTM.
+  traits::Cloud plot;
+  plot.origin = {712000, 4934000, 180};
+  std::vector<bool> soil;
+  size_t soil_points = 0;
+  for (int i = 0; i < 80; ++i)
+    for (int j = 0; j < 40; ++j) {
+      const float x = 0.05f * i, y = 0.05f * j;
+      if (x > 1.84f && x < 2.16f && y > 0.84f && y < 1.16f) continue;  // hidden under the cube, as from above
+      plot.xyz.emplace_back(x, y, 0.1f * x);
+      soil.push_back(true);
+      ++soil_points;
+    }
+  for (int a = 0; a <= 30; ++a)
+    for (int b = 0; b <= 30; ++b)
+      for (int face = 0; face < 2; ++face) {
+        const float u = 0.01f * a, v = 0.01f * b;
+        plot.xyz.emplace_back(1.85f + u, 0.85f + v, 0.1f * 2.0f + 0.2f + 0.3f * face);  // top and bottom
+        soil.push_back(false);
+      }
+  const std::string in = Path("slope.las");
+  ASSERT_TRUE(traits::WriteCloud(in, plot));
+  const Output r = Shell("(" + kCli + " ground " + in + " --out " + Path("ground.las") + " --model " + Path("model.csv") +
+                         " --resolution 0.2 --class-threshold 0.05 2>/dev/null)");
+  ASSERT_EQ(r.status, 0) << r.text;
+  const auto j = nlohmann::json::parse(r.text);
+  EXPECT_EQ(j["ground_points"], soil_points) << "every soil point, and no leaf";
+  auto out = traits::ReadCloud(Path("ground.las"));
+  ASSERT_TRUE(out) << out.error().message;
+  ASSERT_EQ(out->size(), plot.size());
+  size_t right = 0;
+  for (size_t i = 0; i < out->size(); ++i) right += (out->scalars.at("classification")[i] == 2) == soil[i];
+  EXPECT_EQ(right, plot.size());
+  auto model = traits::ReadCloud(Path("model.csv"));
+  ASSERT_TRUE(model) << model.error().message;
+  EXPECT_GT(model->size(), 200u);
+  // Under the cube (no soil seen there) the model spans the slope: 0.2 m at x = 2 m.
+  double nearest = 1e9, z = 0;
+  for (size_t i = 0; i < model->size(); ++i) {
+    const Eigen::Vector3d p = model->World(i);
+    const double d = std::hypot(p.x() - 712002.0, p.y() - 4934001.0);
+    if (d < nearest) nearest = d, z = p.z();
+  }
+  EXPECT_NEAR(z, 180.2, 0.02);
+}
+
 TEST_F(FieldCli, BadLasIsNamedInOneLine) {
   std::ifstream in(las_, std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

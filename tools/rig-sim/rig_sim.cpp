@@ -40,13 +40,12 @@ Result<std::unique_ptr<RigSim>> RigSim::Start(const RigSimOptions& o, FrameFill 
     if (std::find(o.drop_pulses.begin(), o.drop_pulses.end(), pulse) != o.drop_pulses.end()) return;
     // A camera still busy with the last frame ignores the trigger, as real ones do (trigger
     // overrun): the frame goes missing and the host must notice and shoot it again. A trigger
-    // nobody streamed (no acquisition running) stops counting as busy after 2 s; one whose frame
-    // is being made counts as busy however long that takes on a loaded machine.
+    // nobody streamed (no acquisition running) stops counting as busy after 2 s.
     const int64_t now_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
                                std::chrono::steady_clock::now().time_since_epoch()).count();
     {
       std::lock_guard<std::mutex> lock(self->latch_mutex_);
-      if (self->filling_ || now_ms - self->busy_since_ms_ < 2000) {
+      if (now_ms - self->busy_since_ms_ < 2000) {
         self->overruns_.fetch_add(1);
         return;
       }
@@ -69,14 +68,12 @@ Result<std::unique_ptr<RigSim>> RigSim::Start(const RigSimOptions& o, FrameFill 
     {
       std::lock_guard<std::mutex> lock(self->latch_mutex_);
       latched = self->latched_;
-      self->filling_ = true;
     }
     image.timestamp_ns = latched.time_ns;
     if (self->options_.frame_delay_s > 0)
       std::this_thread::sleep_for(std::chrono::duration<double>(self->options_.frame_delay_s));
     if (self->renderer_) self->renderer_(image, latched.angle_deg, latched.pulse);
     std::lock_guard<std::mutex> lock(self->latch_mutex_);
-    self->filling_ = false;
     self->busy_since_ms_ = 0;
   });
   return r;

@@ -63,7 +63,7 @@ class RigSim {
   std::unique_ptr<camera::SimGigECamera> camera_;
   FrameFill renderer_;
   // What the trigger latched for the frame it starts: one pulse's angle, number and moment,
-  // taken together, so a frame never mixes two pulses.
+  // taken together (and by the frame at once, as it starts), so a frame never mixes two pulses.
   struct Latched {
     double angle_deg = 0;
     uint32_t pulse = 0;
@@ -71,7 +71,6 @@ class RigSim {
   };
   std::mutex latch_mutex_;
   Latched latched_;
-  bool filling_ = false;      // a frame is being made from latched_ (under latch_mutex_)
   int64_t busy_since_ms_ = 0;  // steady clock: triggered, its frame not yet made (under latch_mutex_)
   std::atomic<uint32_t> pulses_{0};
   uint64_t camera_clock_origin_ns_ = 0;
