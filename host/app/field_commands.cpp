@@ -35,6 +35,7 @@ Result<void> WriteLabelled(const std::string& path, const traits::Cloud& cloud, 
 struct GroundArgs {
   std::string in, out, model, columns;
   traits::ClothOptions cloth;
+  std::vector<double> vegetation_hue = {60, 180};
 };
 
 int RunGround(const GroundArgs& a) {
@@ -47,7 +48,9 @@ int RunGround(const GroundArgs& a) {
   if (!cloud) return fail(cloud.error().message);
   std::fprintf(stderr, "read %zu points of %s in %.2f s\n", cloud->size(), a.in.c_str(), Since(t0));
   const auto t1 = std::chrono::steady_clock::now();
-  auto ground = traits::ClothGround(*cloud, a.cloth);
+  traits::ClothOptions cloth = a.cloth;
+  cloth.vegetation_hue_min_deg = a.vegetation_hue[0], cloth.vegetation_hue_max_deg = a.vegetation_hue[1];
+  auto ground = traits::ClothGround(*cloud, cloth);
   if (!ground) return fail(a.in + ": " + ground.error().message);
   std::fprintf(stderr, "cloth of %d x %d particles settled in %d steps, %.2f s\n", ground->model.columns, ground->model.rows,
                ground->iterations, Since(t1));
@@ -84,6 +87,7 @@ int RunGround(const GroundArgs& a) {
                                                {"time_step", a.cloth.time_step},
                                                {"class_threshold_m", a.cloth.class_threshold_m},
                                                {"slope_smoothing", a.cloth.slope_smoothing},
+                                               {"hue", a.cloth.hue},
                                                {"columns", ground->model.columns},
                                                {"rows", ground->model.rows}}},
                                     {"out", a.out}};
@@ -157,6 +161,9 @@ void AddFieldCommands(CLI::App& app, int* exit_code) {
   ground->add_option("--class-threshold", g->cloth.class_threshold_m, "A point this close to the cloth (m) is ground")
       ->capture_default_str();
   ground->add_flag("--slope-smoothing", g->cloth.slope_smoothing, "Lower cloth left hanging over steep, bare ground onto it");
+  ground->add_flag("--hue", g->cloth.hue, "HCSF (Liu et al. 2026): points of vegetation's hue (HSI) neither stop the cloth nor are ground");
+  ground->add_option("--vegetation-hue", g->vegetation_hue, "With --hue: vegetation's hue range in degrees, MIN,MAX")
+      ->delimiter(',')->expected(2)->capture_default_str();
   ground->add_option("--columns", g->columns, "Column spec of a text input, e.g. x,y,z,r,g,b");
   ground->callback([g, exit_code] { *exit_code = RunGround(*g); });
 

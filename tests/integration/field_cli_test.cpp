@@ -140,6 +140,10 @@ TEST_F(FieldCli, GroundClassifiesTheSoilAndMeasuresHeightsAboveIt) {
     if (d < nearest) nearest = d, z = p.z();
   }
   EXPECT_NEAR(z, 180.2, 0.02);
+  // HCSF needs colours, and this cloud has none: said in one line.
+  const Output hue = Shell(kCli + " ground " + in + " --out " + Path("hue.las") + " --hue");
+  EXPECT_NE(hue.status, 0);
+  EXPECT_NE(hue.text.find("slope.las: the cloud has no colours: HCSF needs the hue"), std::string::npos) << hue.text;
 }
 
 TEST_F(FieldCli, BadLasIsNamedInOneLine) {

@@ -3,6 +3,8 @@
 // UTM coordinates. Scored as the share of points classified as their truth says.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -12,6 +14,14 @@ namespace phenorig::traits {
 namespace {
 
 double Soil(double x, double y, double slope) { return slope * x + 0.05 * std::sin(0.8 * x) * std::cos(0.6 * y); }
+
+// A colour with +-12 levels of jitter per channel, as a camera's noise and the light vary it.
+std::array<uint8_t, 3> Tint(std::array<int, 3> rgb, std::mt19937& rng) {
+  std::uniform_int_distribution<int> jitter(-12, 12);
+  std::array<uint8_t, 3> out;
+  for (int c = 0; c < 3; ++c) out[c] = static_cast<uint8_t>(std::clamp(rgb[c] + jitter(rng), 0, 255));
+  return out;
+}
 
 struct Plot {
   Cloud cloud;
@@ -39,6 +49,7 @@ Plot MakePlot(double slope, unsigned seed) {
       for (const Crown& c : crowns) hidden |= std::hypot(jx - c.x, jy - c.y) < c.radius;
       if (hidden) continue;
       p.cloud.xyz.emplace_back(jx, jy, Soil(jx, jy, slope) + noise(rng));
+      p.cloud.rgb.push_back(Tint({115, 88, 62}, rng));  // loam, hue about 30 degrees
       p.ground.push_back(1);
     }
   for (const Crown& c : crowns) {
@@ -46,10 +57,12 @@ Plot MakePlot(double slope, unsigned seed) {
     for (int i = 0; i < 1500; ++i) {  // the crown: a ball's surface
       const double u = 2 * unit(rng) - 1, phi = 2 * M_PI * unit(rng), s = std::sqrt(1 - u * u);
       p.cloud.xyz.emplace_back(c.x + c.radius * s * std::cos(phi), c.y + c.radius * s * std::sin(phi), base + c.centre + c.radius * u);
+      p.cloud.rgb.push_back(Tint({70, 125, 55}, rng));  // leaves, hue about 105 degrees
       p.ground.push_back(0);
     }
     for (double z = 0.06; z < c.centre; z += 0.01) {  // the stem, from 6 cm above the soil
       p.cloud.xyz.emplace_back(c.x, c.y, base + z);
+      p.cloud.rgb.push_back(Tint({105, 120, 70}, rng));  // a stem, yellower
       p.ground.push_back(0);
     }
   }
@@ -96,6 +109,29 @@ TEST(ClothGround, FindsTheSoilUnderRowsOfPlantsOnFlatAndSlopedGround) {
     EXPECT_LT(r->iterations, o.iterations) << "the cloth came to rest";
     }
   }
+}
+
+// HCSF: with the hue, the crowns' low leaves no longer stop the cloth where no soil is seen.
+TEST(ClothGround, WithTheHueEveryPlotIsAtLeast99PercentRight) {
+  for (const double slope : {0.0, 0.15, 0.3})
+    for (const unsigned seed : {3u, 11u}) {
+      const Plot plot = MakePlot(slope, seed);
+      ClothOptions o = PlotOptions();
+      o.rigidness = slope > 0.2 ? 1 : slope > 0 ? 2 : 3;
+      o.hue = true;
+      auto r = ClothGround(plot.cloud, o);
+      ASSERT_TRUE(r) << r.error().message;
+      const double agreement = Agreement(plot, *r);
+      std::printf("HCSF, slope %.2f, seed %u: %.4f of points right\n", slope, seed, agreement);
+      EXPECT_GE(agreement, 0.99) << "slope " << slope << ", seed " << seed;
+    }
+  Cloud grey;
+  grey.xyz = {{0, 0, 0}, {1, 0, 0}};
+  ClothOptions o;
+  o.hue = true;
+  auto no_colour = ClothGround(grey, o);
+  ASSERT_FALSE(no_colour);
+  EXPECT_NE(no_colour.error().message.find("HCSF needs the hue"), std::string::npos);
 }
 
 TEST(ClothGround, HeightsAreAboveTheLocalGround) {

@@ -1,5 +1,7 @@
 #include "cloth_ground.hpp"
 
+#include "traits/filter/colour.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <deque>
@@ -30,11 +32,13 @@ struct Grid {
 // Each particle's intersection height: the upside-down height of the lowest point in its cell
 // (the paper takes the point nearest in x, y; the lowest keeps a stem or a low leaf that shares
 // a cell with soil from propping the cloth up). A cell with no point takes its nearest
-// neighbour cell's, found breadth-first.
-std::vector<double> IntersectionHeights(const Cloud& cloud, const Grid& g) {
+// neighbour cell's, found breadth-first. Points of vegetation's hue (HCSF) are left out.
+std::vector<double> IntersectionHeights(const Cloud& cloud, const std::vector<uint8_t>& vegetation, const Grid& g) {
   const size_t n = static_cast<size_t>(g.columns) * g.rows;
   std::vector<double> height(n, std::numeric_limits<double>::quiet_NaN());
-  for (const auto& p : cloud.xyz) {
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    if (!vegetation.empty() && vegetation[i]) continue;
+    const auto& p = cloud.xyz[i];
     const int c = static_cast<int>(std::lround((p.x() - g.corner.x()) / g.step));
     const int r = static_cast<int>(std::lround((p.y() - g.corner.y()) / g.step));
     const size_t k = g.At(c, r);
@@ -114,6 +118,8 @@ Result<void> ClothOptions::Check() const {
   if (!(time_step > 0) || time_step > 2) return Fail(ErrorCode::kInvalidArgument, "the cloth time step must be in (0, 2]");
   if (iterations < 1) return Fail(ErrorCode::kInvalidArgument, "the cloth needs at least 1 iteration");
   if (!(class_threshold_m > 0)) return Fail(ErrorCode::kInvalidArgument, "the class threshold must be above 0 m");
+  if (hue && !(vegetation_hue_min_deg <= vegetation_hue_max_deg))
+    return Fail(ErrorCode::kInvalidArgument, "the vegetation hue range must run from its minimum up to its maximum (degrees)");
   return {};
 }
 
@@ -125,6 +131,7 @@ double GroundModel::HeightAt(double x, double y) const {
 Result<GroundResult> ClothGround(const Cloud& cloud, const ClothOptions& o) {
   if (auto ok = o.Check(); !ok) return tl::unexpected(ok.error());
   if (cloud.empty()) return Fail(ErrorCode::kInvalidArgument, "no points to find the ground in");
+  if (o.hue && !cloud.has_rgb()) return Fail(ErrorCode::kInvalidArgument, "the cloud has no colours: HCSF needs the hue");
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
   for (const auto& p : cloud.xyz) lo = lo.cwiseMin(p.head<2>().cast<double>()), hi = hi.cwiseMax(p.head<2>().cast<double>());
   // One particle beyond the points on every side, so each point has four particles about it.
@@ -135,7 +142,20 @@ Result<GroundResult> ClothGround(const Cloud& cloud, const ClothOptions& o) {
                                                  std::to_string(static_cast<long long>(rows)) +
                                                  " particles is too fine for this extent: raise the cloth resolution");
   g.columns = static_cast<int>(columns), g.rows = static_cast<int>(rows);
-  const std::vector<double> ihv = IntersectionHeights(cloud, g);
+  // HCSF: which points the hue calls vegetation (none without it).
+  std::vector<uint8_t> vegetation;
+  if (o.hue) {
+    vegetation.resize(cloud.size());
+    size_t soil = 0;
+    for (size_t i = 0; i < cloud.size(); ++i) {
+      const auto hsi = RgbToHsi(cloud.rgb[i]);
+      const double hue_deg = 360 * hsi[0];
+      vegetation[i] = hsi[1] >= o.min_saturation && hue_deg >= o.vegetation_hue_min_deg && hue_deg <= o.vegetation_hue_max_deg;
+      soil += !vegetation[i];
+    }
+    if (soil == 0) return Fail(ErrorCode::kInvalidArgument, "every point has vegetation's hue: no soil for the cloth to rest on");
+  }
+  const std::vector<double> ihv = IntersectionHeights(cloud, vegetation, g);
   const size_t n = ihv.size();
 
   // The cloth starts flat above the highest upside-down point and falls.
@@ -204,7 +224,7 @@ Result<GroundResult> ClothGround(const Cloud& cloud, const ClothOptions& o) {
     const double ground_z = -Bilinear(cloth, g, (p.x() - g.corner.x()) / g.step, (p.y() - g.corner.y()) / g.step);
     const double above = p.z() - ground_z;
     result.height_above_ground_m[i] = static_cast<float>(above);
-    result.ground[i] = std::abs(above) < o.class_threshold_m;
+    result.ground[i] = std::abs(above) < o.class_threshold_m && (vegetation.empty() || !vegetation[i]);
     result.ground_points += result.ground[i];
   }
   return result;

@@ -27,6 +27,12 @@ struct ClothOptions {
   double class_threshold_m = 0.5;  // a point this close to the cloth is ground
   bool slope_smoothing = false;  // post-processing for steep, bare terrain: hanging cloth lowered onto the points below
   double smoothing_height_m = 0.3;  // a hanging particle this close to its ground point is moved onto it
+  // HCSF (Liu et al. 2026): the hue (HSI) parts vegetation from soil where heights do not. A
+  // point of vegetation's hue, saturated enough to have one, neither stops the cloth nor is
+  // ground. Needs colours.
+  bool hue = false;
+  double vegetation_hue_min_deg = 60, vegetation_hue_max_deg = 180;
+  double min_saturation = 0.1;
 
   Result<void> Check() const;
 };
