@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
-#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -26,10 +25,15 @@ double Since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// A labelled cloud by its extension; in PLY the named fields are written as integers.
-Result<void> WriteLabelled(const std::string& path, const traits::Cloud& cloud, const std::set<std::string>& integer_fields) {
-  const bool ply = path.size() >= 4 && path.compare(path.size() - 4, 4, ".ply") == 0;
-  return ply ? traits::WritePly(path, cloud, {integer_fields, {}}) : traits::WriteCloud(path, cloud);
+// A field cloud read with what a long command says of it on stderr: points dropped, and the time.
+Result<traits::Cloud> ReadFieldCloud(const std::string& path, const std::string& columns) {
+  const auto t0 = std::chrono::steady_clock::now();
+  traits::ReadReport report;
+  auto cloud = traits::ReadCloud(path, {.columns = columns}, &report);
+  if (!cloud) return cloud;
+  if (const std::string dropped = traits::DroppedSummary(report); !dropped.empty()) std::cerr << path << ": " << dropped << "\n";
+  std::fprintf(stderr, "read %zu points of %s in %.2f s\n", cloud->size(), path.c_str(), Since(t0));
+  return cloud;
 }
 
 struct GroundArgs {
@@ -43,10 +47,8 @@ int RunGround(const GroundArgs& a) {
     std::cerr << "phenorig ground: " << m << "\n";
     return 1;
   };
-  const auto t0 = std::chrono::steady_clock::now();
-  auto cloud = traits::ReadCloud(a.in, {.columns = a.columns});
+  auto cloud = ReadFieldCloud(a.in, a.columns);
   if (!cloud) return fail(cloud.error().message);
-  std::fprintf(stderr, "read %zu points of %s in %.2f s\n", cloud->size(), a.in.c_str(), Since(t0));
   const auto t1 = std::chrono::steady_clock::now();
   traits::ClothOptions cloth = a.cloth;
   cloth.vegetation_hue_min_deg = a.vegetation_hue[0], cloth.vegetation_hue_max_deg = a.vegetation_hue[1];
@@ -65,7 +67,7 @@ int RunGround(const GroundArgs& a) {
   }
   cloud->scalars["ground"] = std::move(flag);
   cloud->scalars["height_above_ground_m"] = ground->height_above_ground_m;
-  if (auto ok = WriteLabelled(a.out, *cloud, {"ground", "classification"}); !ok) return fail(ok.error().message);
+  if (auto ok = traits::WriteCloud(a.out, *cloud, {{"ground", "classification"}, {}}); !ok) return fail(ok.error().message);
   if (!a.model.empty()) {
     traits::Cloud grid;  // the ground model as points, one per cloth particle, in world coordinates
     grid.crs = cloud->crs;
@@ -100,12 +102,8 @@ int RunRoughness(const RoughnessArgs& a) {
     std::cerr << "phenorig roughness: " << m << "\n";
     return 1;
   };
-  const auto t0 = std::chrono::steady_clock::now();
-  traits::ReadReport report;
-  auto cloud = traits::ReadCloud(a.in, {.columns = a.columns}, &report);
+  auto cloud = ReadFieldCloud(a.in, a.columns);
   if (!cloud) return fail(cloud.error().message);
-  if (const std::string dropped = traits::DroppedSummary(report); !dropped.empty()) std::cerr << a.in << ": " << dropped << "\n";
-  std::fprintf(stderr, "read %zu points of %s in %.2f s\n", cloud->size(), a.in.c_str(), Since(t0));
   // Morton order first: neighbour searches run several times faster on a coherent cloud.
   traits::SortMorton(*cloud);
   const auto t1 = std::chrono::steady_clock::now();

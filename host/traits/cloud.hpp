@@ -28,6 +28,7 @@ struct Cloud {
   bool empty() const { return xyz.empty(); }
   bool has_rgb() const { return !rgb.empty(); }
   bool has_normals() const { return !normals.empty(); }
+  bool has_origin() const { return !origin.isZero(); }
   Eigen::Vector3d World(size_t i) const { return origin + xyz[i].cast<double>(); }
   // Keeps the points whose keep[i] is true, in every field alike.
   void Filter(const std::vector<bool>& keep);

@@ -9,7 +9,7 @@ void Apply(const Transform& t, Cloud& cloud) {
   const Eigen::Matrix3f r = t.rotation().cast<float>();
   // A cloud with an origin (field coordinates) moves its origin, in double, and turns its
   // points about it: R (o + p) + t = (R o + t) + R p, with no large number in float.
-  const bool field = !cloud.origin.isZero();
+  const bool field = cloud.has_origin();
   const Eigen::Vector3f s = field ? Eigen::Vector3f::Zero() : Eigen::Vector3f(t.translation().cast<float>());
   if (field) cloud.origin = t.rotation() * cloud.origin + t.translation();
   for (auto& p : cloud.xyz) p = r * p + s;

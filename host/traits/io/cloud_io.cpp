@@ -114,7 +114,7 @@ Result<void> WriteCsv(const std::string& path, const Cloud& cloud) {
     for (const auto& [name, values] : cloud.scalars) out << "," << name;
     out << "\n";
     char line[96];
-    const bool field = !cloud.origin.isZero();
+    const bool field = cloud.has_origin();
     for (size_t i = 0; i < cloud.size(); ++i) {
       if (field) {
         const Eigen::Vector3d p = cloud.World(i);  // to 0.1 mm, whatever the magnitude
@@ -143,10 +143,10 @@ Result<void> WriteCsv(const std::string& path, const Cloud& cloud) {
   return CommitTempFile(tmp, path);
 }
 
-Result<void> WriteCloud(const std::string& path, const Cloud& cloud) {
+Result<void> WriteCloud(const std::string& path, const Cloud& cloud, const PlyExtras& extras) {
   const std::string ext = Extension(path);
   if (ext == ".las") return WriteLas(path, cloud);
-  return ext == ".csv" || ext == ".xyz" || ext == ".txt" ? WriteCsv(path, cloud) : WritePly(path, cloud);
+  return ext == ".csv" || ext == ".xyz" || ext == ".txt" ? WriteCsv(path, cloud) : WritePly(path, cloud, extras);
 }
 
 Result<void> WritePly(const std::string& path, const Cloud& cloud, const PlyExtras& extras) {
@@ -164,7 +164,7 @@ Result<void> WritePly(const std::string& path, const Cloud& cloud, const PlyExtr
     }
     out << "element vertex " << cloud.size() << "\n";
     // Away from zero (a field's UTM), positions are written as doubles: float would round them.
-    const bool field = !cloud.origin.isZero();
+    const bool field = cloud.has_origin();
     const char* position_type = field ? "double" : "float";
     for (const char* axis : {"x", "y", "z"}) out << "property " << position_type << " " << axis << "\n";
     if (cloud.has_normals()) out << "property float nx\nproperty float ny\nproperty float nz\n";

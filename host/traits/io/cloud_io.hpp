@@ -62,6 +62,7 @@ Result<void> WritePly(const std::string& path, const Cloud& cloud, const PlyExtr
 // a cloud with an origin); readable back by ReadCloud.
 Result<void> WriteCsv(const std::string& path, const Cloud& cloud);
 // By extension: .las as LAS 1.2 (las.hpp), .csv, .xyz or .txt as CSV, anything else as binary PLY.
-Result<void> WriteCloud(const std::string& path, const Cloud& cloud);
+// `extras` apply where the file is PLY.
+Result<void> WriteCloud(const std::string& path, const Cloud& cloud, const PlyExtras& extras = {});
 
 }  // namespace phenorig::traits
