@@ -78,7 +78,9 @@ Result<Cloud> AssembleCloud(const std::string& path, const std::vector<PointFiel
   auto at = [&](size_t i) { return Eigen::Vector3d(src.Value(i, x), src.Value(i, y), src.Value(i, z)); };
   // Double coordinates far from zero (a field's UTM) keep their precision through an origin.
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
-  if (fields[x].bytes == 8 || fields[y].bytes == 8 || fields[z].bytes == 8 || fields[x].kind != 'f')
+  // (Float coordinates have already lost what an origin would keep: they skip this pass.)
+  auto exact = [&](int f) { return fields[f].bytes == 8 || fields[f].kind != 'f'; };
+  if (exact(x) || exact(y) || exact(z))
     for (size_t i = 0; i < n; ++i)
       if (const Eigen::Vector3d p = at(i); p.allFinite()) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   c.origin = n > 0 && lo.allFinite() ? OriginFor(lo, hi) : Eigen::Vector3d::Zero();
