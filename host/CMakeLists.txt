@@ -76,7 +76,7 @@ target_link_libraries(phenorig_allocator PUBLIC PkgConfig::JEMALLOC)
 
 add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp app/traits_command.cpp app/cloud_commands.cpp app/field_commands.cpp
   app/client_commands.cpp app/job_command.cpp app/organs_command.cpp app/organs_report.cpp app/model_command.cpp app/growth_command.cpp
-  app/climate_commands.cpp app/daemon_client.cpp)
+  app/climate_commands.cpp app/daemon_client.cpp app/rig_command.cpp)
 target_link_libraries(phenorig PRIVATE phenorig_allocator phenorig_rig phenorig_plc phenorig_traits phenorig_analysis phenorig_jobs PkgConfig::HTTPLIB CLI11::CLI11
   nlohmann_json::nlohmann_json)
 add_executable(phenorig-imaging app/phenorig_imaging_main.cpp app/camera_command.cpp app/acquire_command.cpp
@@ -86,12 +86,12 @@ target_link_libraries(phenorig-imaging PRIVATE phenorig_allocator phenorig_rig p
 add_dependencies(phenorig phenorig-imaging)
 
 # phenorigd: the daemon.
-add_library(phenorig_daemon STATIC app/daemon/rig_service.cpp app/daemon/scan_service.cpp app/daemon/job_service.cpp app/daemon/schedule_service.cpp app/daemon/http_api.cpp app/daemon/http_util.cpp app/daemon/routes_plants.cpp app/daemon/routes_scans.cpp app/daemon/routes_jobs.cpp app/daemon/routes_analysis.cpp app/daemon/climate_service.cpp app/daemon/drift.cpp app/daemon/guarded_server.cpp app/daemon/recon_job.cpp app/daemon/barcode_reader.cpp
+add_library(phenorig_daemon STATIC app/daemon/rig_service.cpp app/daemon/scan_service.cpp app/daemon/job_service.cpp app/daemon/schedule_service.cpp app/daemon/http_api.cpp app/daemon/http_util.cpp app/daemon/routes_plants.cpp app/daemon/routes_scans.cpp app/daemon/routes_jobs.cpp app/daemon/routes_analysis.cpp app/daemon/routes_rig.cpp app/daemon/routes_views.cpp app/daemon/rig_control.cpp app/daemon/climate_service.cpp app/daemon/drift.cpp app/daemon/guarded_server.cpp app/daemon/recon_job.cpp app/daemon/barcode_reader.cpp
             app/daemon/barcode_decoder.cpp)
 target_include_directories(phenorig_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
 target_compile_definitions(phenorig_daemon PRIVATE PHENORIG_VERSION="${PROJECT_VERSION}")  # a measurement's provenance
 target_link_libraries(phenorig_daemon PUBLIC phenorig_acquire phenorig_recon phenorig_store phenorig_traits phenorig_analysis phenorig_jobs
-  nlohmann_json::nlohmann_json Threads::Threads PkgConfig::HTTPLIB)
+  nlohmann_json::nlohmann_json Threads::Threads PkgConfig::HTTPLIB PRIVATE opencv_imgproc opencv_imgcodecs)
 add_executable(phenorigd app/phenorigd_main.cpp)
 target_link_libraries(phenorigd PRIVATE phenorig_allocator phenorig_daemon CLI11::CLI11 PkgConfig::SYSTEMD)
 

@@ -9,6 +9,7 @@
 #   PHENORIG_PLANT       soybean | cotton | wheat (default soybean), PHENORIG_STAGE (V5), PHENORIG_SEED (1)
 #   PHENORIG_OUT         where the database, scans and results go (default demo-out/)
 #   PHENORIG_PORT        phenorigd's port (default 8750)
+#   PHENORIG_KEEP        1: keep phenorigd and rig-sim running at the end, to look at the scan in the dashboard
 set -euo pipefail
 cd "$(dirname "$0")/.."
 TIME_SCALE=${PHENORIG_TIME_SCALE:-2}
@@ -22,6 +23,7 @@ export PHENORIG_URL="http://127.0.0.1:$PORT"
 
 tools/install-deps.sh
 tools/build.sh rig-sim phenorig phenorigd
+tools/web.sh
 
 mkdir -p "$OUT"
 plant_id="$PLANT-$STAGE-$SEED"
@@ -69,3 +71,9 @@ echo
 echo "scan folder:  $OUT/data/$folder"
 echo "plant cloud:  $recon/plant.ply (recon.json beside it)"
 echo "scan record:  $OUT/scan.json; all traits: phenorig export traits"
+if [ "${PHENORIG_KEEP:-0}" = 1 ]; then
+  echo "dashboard:    $PHENORIG_URL/ (Ctrl-C stops phenorigd and rig-sim)"
+  wait "${pids[1]}"
+else
+  echo "dashboard:    $PHENORIG_URL/ while this runs (PHENORIG_KEEP=1 keeps it running)"
+fi

@@ -23,7 +23,10 @@ packages=(
                                                 # without depending on it)
   socat wrk                                     # the RTU pty pair, the API load test
   slurmctld slurmd slurm-client munge           # the single-node Slurm cluster the job tests run on
+  chromium                                      # the dashboard's browser tests (Playwright drives Debian's build)
 )
+# The dashboard builds with Node.js and npm: Debian's (18) where none is installed yet.
+command -v npm > /dev/null || packages+=(nodejs npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2> /dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The whole test suite: installs what it needs, builds (host, firmware ports, the MCU image),
-# runs every ctest test (unit, integration, peers) while every parser is fuzzed for a shared,
+# The whole test suite: installs what it needs, builds (host, firmware ports, the MCU image, the
+# dashboard), runs every ctest test (unit, integration, peers, the dashboard in Chromium) while every parser is fuzzed for a shared,
 # bounded time beside them (at a lower priority), and checks that common/REGISTERS.md matches
 # the register table.
 set -euo pipefail
@@ -9,6 +9,7 @@ FUZZ_SECONDS=${PHENORIG_FUZZ_SECONDS:-300}
 
 tools/install-deps.sh
 tools/build.sh
+tools/web.sh
 
 echo "== fuzz targets (clang, ASan + UBSan)"
 tools/fuzz.sh build

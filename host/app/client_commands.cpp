@@ -11,6 +11,7 @@
 #include <sstream>
 #include <set>
 #include <thread>
+#include <tuple>
 
 #include "daemon_client.hpp"
 #include "util/toml_reader.hpp"
@@ -52,6 +53,20 @@ int PlantsAdd(const ClientArgs& a) {
   const Reply r = Call(a, "POST", "/api/plants", body.dump());
   if (!r.error.empty()) return Report("plants add", r.error);
   std::printf("registered %s\n", a.id.c_str());
+  return 0;
+}
+
+// Only the fields given on the command line change.
+int PlantsEdit(const ClientArgs& a, const CLI::App& edit) {
+  json body = json::object();
+  for (auto [flag, key, value] : {std::tuple{"--barcode", "barcode", &a.barcode}, {"--genotype", "genotype", &a.genotype},
+                                  {"--treatment", "treatment", &a.treatment}, {"--pot", "pot", &a.pot},
+                                  {"--sown", "sowing_date", &a.sowing_date}, {"--stage", "stage", &a.stage}, {"--group", "group", &a.group}})
+    if (edit.count(flag) > 0) body[key] = *value;
+  if (body.empty()) return Report("plants edit", "nothing to change: give --genotype, --treatment, --pot, --sown, --stage, --group or --barcode");
+  const Reply r = Call(a, "PATCH", "/api/plants/" + a.id, body.dump());
+  if (!r.error.empty()) return Report("plants edit", r.error);
+  std::printf("updated %s\n", a.id.c_str());
   return 0;
 }
 
@@ -307,6 +322,17 @@ void AddClientCommands(CLI::App& app, int* exit_code) {
   add->add_option("--group", a->group, "Trial group, for schedules that scan a whole group");
   url(add);
   add->callback([a, exit_code] { *exit_code = PlantsAdd(*a); });
+  CLI::App* edit = plants->add_subcommand("edit", "Change a registered plant's fields (those given; its scans stay its own)");
+  edit->add_option("id", a->id, "Plant id")->required();
+  edit->add_option("--barcode", a->barcode, "What the barcode reader sends");
+  edit->add_option("--genotype", a->genotype, "Genotype or variety");
+  edit->add_option("--treatment", a->treatment, "Treatment");
+  edit->add_option("--pot", a->pot, "Pot or position");
+  edit->add_option("--sown", a->sowing_date, "Sowing date, YYYY-MM-DD");
+  edit->add_option("--stage", a->stage, "Current growth stage (V1.., R1..)");
+  edit->add_option("--group", a->group, "Trial group");
+  url(edit);
+  edit->callback([a, exit_code, edit] { *exit_code = PlantsEdit(*a, *edit); });
   CLI::App* list = plants->add_subcommand("list", "List the registered plants");
   list->add_flag("--json", a->json_out, "Print JSON");
   url(list);

@@ -26,6 +26,7 @@ DaemonReply CallDaemon(const std::string& url, const std::string& method, const 
     headers.emplace("Authorization", std::string("Bearer ") + token);
   httplib::Result r = method == "GET"      ? cli.Get(path.c_str(), headers)
                       : method == "DELETE" ? cli.Delete(path.c_str(), headers)
+                      : method == "PATCH"  ? cli.Patch(path.c_str(), headers, body, type.c_str())
                                            : cli.Post(path.c_str(), headers, body, type.c_str());
   DaemonReply out;
   if (!r) {

@@ -12,6 +12,7 @@
 #include "cli_main.hpp"
 #include "climate_commands.hpp"
 #include "client_commands.hpp"
+#include "rig_command.hpp"
 #include "cloud_commands.hpp"
 #include "field_commands.hpp"
 #include "imaging_commands.hpp"
@@ -55,6 +56,7 @@ int main(int argc, char** argv) {
   // Listed here for the help; a command line naming one never reaches the parser (see above).
   for (const auto& c : phenorig::app::kImagingCommands) app.add_subcommand(std::string(c.name), std::string(c.description));
   phenorig::app::AddClientCommands(app, &exit_code);
+  phenorig::app::AddRigCommand(app, &exit_code);
   phenorig::app::AddJobCommand(app, &exit_code);
   return phenorig::app::ParseAndRun(app, argc, argv, exit_code);
 }

@@ -24,14 +24,32 @@
 #include <iostream>
 #include <thread>
 
+namespace {
+
+// The dashboard's folder: the one named, else web/ beside the bin/ this program is in (a build
+// tree), else the installed one; "" when none holds an index.html.
+std::string WebFolder(const std::string& named, const char* argv0) {
+  namespace fs = std::filesystem;
+  if (!named.empty()) return named;
+  std::error_code ec;
+  const fs::path self = fs::canonical("/proc/self/exe", ec);
+  const fs::path beside = (ec ? fs::absolute(argv0, ec) : self).parent_path().parent_path() / "web";
+  for (const fs::path& dir : {beside, fs::path("/usr/share/phenorig/web")})
+    if (fs::exists(dir / "index.html", ec)) return dir.string();
+  return "";
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace phenorig;
-  std::string rig_path, data_dir = "phenorig-data", listen = "127.0.0.1:8750", token_file;
+  std::string rig_path, data_dir = "phenorig-data", listen = "127.0.0.1:8750", token_file, web_dir;
   daemon::ServiceOptions options;
   CLI::App app{"phenorigd: the rig's daemon (scans, reconstruction and trait jobs, the HTTP API)"};
   app.add_option("--rig", rig_path, "Rig file")->required();
   app.add_option("--data", data_dir, "Data folder: database.sqlite and scans/")->capture_default_str();
   app.add_option("--listen", listen, "HOST:PORT to serve the API on")->capture_default_str();
+  app.add_option("--web", web_dir, "The dashboard's built files, served at / (default: ../web beside this program, else /usr/share/phenorig/web)");
   app.add_option("--token-file", token_file, "File holding the bearer token (required unless bound to loopback)");
   app.add_option("--camera", options.camera_id, "Camera id (default: the rig file's)");
   app::AddChoiceOption(&app, "--sparse", options.recon.sparse, recon::kSparseStageNames, "COLMAP's sparse stage in jobs");
@@ -124,7 +142,7 @@ int main(int argc, char** argv) {
   // cannot hold them (daemon/guarded_server.hpp); each /api/events subscriber holds one.
   daemon::GuardedServer server;
   server.set_payload_max_length(store::kMaxImportBytes + (1 << 20));  // httplib answers 413 beyond it
-  daemon::InstallRoutes(server, **service, token);
+  daemon::InstallRoutes(server, **service, token, WebFolder(web_dir, argv[0]));
   if (!server.Bind(host, port)) {
     std::cerr << "<3>phenorigd: cannot listen on " << listen << " (in use, or not this machine's address)\n";
     return 1;

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "plc/status_json.hpp"
 #include "plc/turntable_client.hpp"
 #include "rig/rig_file.hpp"
 
@@ -61,19 +62,7 @@ int Report(const Error& e) {
   return e.code == ErrorCode::kInvalidArgument ? 2 : 1;
 }
 
-nlohmann::json StatusJson(const plc::TurntableStatus& s) {
-  return {{"state", plc::StateName(s.state)},
-          {"fault", s.fault == Fault::kNone ? "" : plc::FaultName(s.fault)},
-          {"fault_code", static_cast<int>(s.fault)},
-          {"homed", s.homed()},
-          {"moving", s.moving()},
-          {"angle_deg", s.angle_deg},
-          {"position_steps", s.position_steps},
-          {"speed_rpm", s.speed_rpm},
-          {"steps_per_rev", s.steps_per_rev},
-          {"trigger_count", s.trigger_count},
-          {"uptime_s", s.uptime_ms / 1000.0}};
-}
+using plc::StatusJson;
 
 struct Session {
   std::unique_ptr<plc::TurntableClient> client;

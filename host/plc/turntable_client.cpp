@@ -33,6 +33,18 @@ const char* FaultName(Fault f) {
   return "unknown fault";
 }
 
+const char* FaultAction(Fault f) {
+  switch (f) {
+    case Fault::kNone: return "";
+    case Fault::kEstopInput: return "release the e-stop button, then clear the fault and home the table";
+    case Fault::kEstopCommand: return "clear the fault, then home the table";
+    case Fault::kHomingTimeout: return "check the home sensor and its cable, clear the fault and home again";
+    case Fault::kFollowingError: return "check that nothing blocks or drags on the table, clear the fault and home it";
+    case Fault::kWatchdog: return "the host stopped talking mid-turn: clear the fault and home the table";
+  }
+  return "clear the fault and home the table";
+}
+
 const char* RefusalText(Refusal r) {
   switch (r) {
     case Refusal::kNone: return "no reason given";

@@ -87,6 +87,8 @@ struct WaitCallbacks {
 
 const char* StateName(State state);
 const char* FaultName(Fault fault);
+// What the operator does about a latched fault, in a sentence ("" for none).
+const char* FaultAction(Fault fault);
 const char* RefusalText(Refusal refusal);
 
 class TurntableClient {

@@ -153,8 +153,8 @@ Plant ReadPlant(SQLite::Statement& q) {
 }
 
 // A plant without a barcode is found by its id.
-void InsertPlant(SQLite::Database& db, const Plant& p) {
-  SQLite::Statement q(db, std::string("INSERT INTO plants (") + kPlantColumns + ") VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+// Binds a plant's fields as ?1 .. ?8 in kPlantColumns' order (an absent barcode is the id).
+void BindPlant(SQLite::Statement& q, const Plant& p) {
   q.bind(1, p.id);
   q.bind(2, p.barcode.empty() ? p.id : p.barcode);
   q.bind(3, p.genotype);
@@ -163,6 +163,11 @@ void InsertPlant(SQLite::Database& db, const Plant& p) {
   q.bind(6, p.sowing_date);
   q.bind(7, p.stage);
   q.bind(8, p.group);
+}
+
+void InsertPlant(SQLite::Database& db, const Plant& p) {
+  SQLite::Statement q(db, std::string("INSERT INTO plants (") + kPlantColumns + ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+  BindPlant(q, p);
   q.exec();
 }
 
@@ -233,6 +238,24 @@ Result<void> Database::AddPlant(const Plant& p) {
   if (*existing) return Fail(ErrorCode::kInvalidArgument, "plant " + p.id + " is already registered");
   return Locked(path_ + ": adding plant " + p.id, [&] {
     InsertPlant(*db_, p);
+  });
+}
+
+Result<void> Database::UpdatePlant(const Plant& p) {
+  if (auto ok = CheckPlant(p); !ok) return ok;
+  auto existing = FindPlant(p.id);
+  if (!existing) return tl::unexpected(existing.error());
+  if (!*existing || (*existing)->id != p.id) return Fail(ErrorCode::kNotFound, "no plant " + p.id + " is registered");
+  const std::string barcode = p.barcode.empty() ? p.id : p.barcode;
+  auto holder = FindPlant(barcode);
+  if (!holder) return tl::unexpected(holder.error());
+  if (*holder && (*holder)->id != p.id)
+    return Fail(ErrorCode::kInvalidArgument, "barcode " + barcode + " is already plant " + (*holder)->id + "'s");
+  return Locked(path_ + ": updating plant " + p.id, [&] {
+    SQLite::Statement q(*db_, "UPDATE plants SET barcode = ?2, genotype = ?3, treatment = ?4, pot = ?5, "
+                              "sowing_date = ?6, stage = ?7, plant_group = ?8 WHERE id = ?1");
+    BindPlant(q, p);
+    q.exec();
   });
 }
 

@@ -122,6 +122,9 @@ class Database {
 
   // Plants.
   Result<void> AddPlant(const Plant& plant);
+  // Every field of a registered plant but its id, checked as AddPlant checks them; its scans
+  // and traits stay its own.
+  Result<void> UpdatePlant(const Plant& plant);
   Result<std::optional<Plant>> FindPlant(const std::string& id_or_barcode);
   Result<std::vector<Plant>> ListPlants();
   Result<void> SetPlantStage(const std::string& id, const std::string& stage);

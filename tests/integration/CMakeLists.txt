@@ -41,9 +41,16 @@ gtest_discover_tests(camera_tests TEST_PREFIX "integration." DISCOVERY_TIMEOUT 3
 
 # phenorigd and rig-sim as processes; rig-sim's camera takes the loopback's GVCP port.
 phenorig_process_test(daemon_tests daemon_test.cpp
-  LIBS SQLite::SQLite3 PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
+  LIBS SQLite::SQLite3 PkgConfig::HTTPLIB nlohmann_json::nlohmann_json opencv_imgcodecs
   NEEDS phenorigd phenorig rig-sim
   TIMEOUT 300
+  LOCK gige_loopback)
+
+# What phenorigd serves the dashboard: the rig's hardware, plant edits, the dashboard's files.
+phenorig_process_test(daemon_dashboard_tests daemon_dashboard_test.cpp
+  LIBS PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
+  NEEDS phenorigd phenorig rig-sim
+  TIMEOUT 180
   LOCK gige_loopback)
 
 # The API load test: a scan under 200+ requests a second keeps every frame.

@@ -81,6 +81,16 @@ TEST(AravisCamera, LineTriggerThroughTheSimCameraXml) {
   }
 }
 
+// A serial that does not fit GigE Vision's 16-byte register is refused up front (Aravis's fake
+// camera came up half-made with one and answered discovery with an all-zero address).
+TEST(AravisCamera, ASimulatedCameraSerialTooLongForItsRegisterIsRefused) {
+  auto sim = SimGigECamera::Start("PHENORIG-BROWSER");  // 16 characters
+  ASSERT_FALSE(sim);
+  EXPECT_EQ(sim.error().code, ErrorCode::kInvalidArgument);
+  EXPECT_NE(sim.error().message.find("must be 1 to 15 characters"), std::string::npos) << sim.error().message;
+  EXPECT_TRUE(SimGigECamera::Start("PHENORIG-15CHAR")) << "15 characters fit";
+}
+
 TEST(AravisCamera, NoTriggerMeansATimeoutNotAHang) {
   auto sim = SimGigECamera::Start("PHENOT2");
   ASSERT_TRUE(sim);

@@ -23,6 +23,8 @@
 #include <regex>
 #include <set>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "daemon_harness.hpp"
 
 namespace phenorig {
@@ -278,6 +280,39 @@ TEST(DaemonScan, ScansReconstructsAndMeasuresAPlantThroughTheCli) {
   ASSERT_TRUE(ply && ply->status == 200);
   EXPECT_NE(ply->body.find("property int organ"), std::string::npos);
   EXPECT_EQ(c.Get("/api/scans/99999/organs")->status, 404);
+
+  // What the dashboard shows of it: the frames in angle order, a thumbnail, and the cloud thinned.
+  const std::string base = "/api/scans/" + std::to_string(scan["id"].get<int>());
+  const json frames = json::parse(c.Get(base + "/frames")->body)["frames"];
+  ASSERT_EQ(frames.size(), 36u);
+  EXPECT_EQ(frames[0]["index"], 0);
+  EXPECT_NEAR(frames[1]["angle_deg"].get<double>() - frames[0]["angle_deg"].get<double>(), 10.0, 0.5);
+  const auto thumb = c.Get(base + "/frames/" + frames[5]["name"].get<std::string>() + "?width=160");
+  ASSERT_TRUE(thumb && thumb->status == 200) << (thumb ? thumb->body : "no reply");
+  EXPECT_EQ(thumb->get_header_value("Content-Type"), "image/jpeg");
+  const cv::Mat small = cv::imdecode(std::vector<uchar>(thumb->body.begin(), thumb->body.end()), cv::IMREAD_COLOR);
+  EXPECT_EQ(small.cols, 160);
+  EXPECT_EQ(small.rows, 128) << "1280 x 1024 keeps its 5:4";
+  EXPECT_EQ(c.Get(base + "/frames/" + frames[5]["name"].get<std::string>() + "?width=0")->status, 400);
+  const auto full = c.Get(base + "/cloud?max_points=5000000");
+  const auto thinned = c.Get(base + "/cloud?max_points=500");
+  ASSERT_TRUE(full && full->status == 200 && thinned && thinned->status == 200);
+  EXPECT_EQ(thinned->get_header_value("X-Phenorig-Source"), "organs.ply");
+  const auto vertices = [](const std::string& ply) {
+    const size_t at = ply.find("element vertex ");
+    return at == std::string::npos ? 0 : std::stoul(ply.substr(at + 15));
+  };
+  const size_t all = vertices(full->body), kept = vertices(thinned->body);
+  EXPECT_GT(all, 2000u);
+  EXPECT_LE(kept, 500u);
+  // The voxel size is found to 2 %, so the count of a surface's voxels to about 4 %; the floor
+  // leaves room for the grid's quantisation on a small plant.
+  EXPECT_GE(kept, 400u);
+  EXPECT_NE(thinned->body.find("property int organ"), std::string::npos);
+  EXPECT_NE(thinned->body.find("property uchar red"), std::string::npos);
+  EXPECT_EQ(c.Get(base + "/cloud?max_points=0")->status, 400);
+  EXPECT_EQ(c.Get(base + "/cloud?max_points=lots")->status, 400);
+  EXPECT_EQ(c.Get("/api/scans/99999/cloud")->status, 404);
 }
 
 // `scan --repeat 2`: two turns of one plant, the operator asked between them to lift and replace

@@ -156,5 +156,40 @@ TEST(CropAndVoxels, BoxCylinderCentroidsAndThinning) {
   EXPECT_EQ(std::count(thin.begin(), thin.end(), true), 125 * 3) << "3 of 8 per voxel, the lone point dropped";
 }
 
+// A viewer's thinning: a leaf-like surface (a 1 m square, 40,000 points 5 mm apart, jittered)
+// down to at most 1,000 of its own points, spread over all of it.
+TEST(CropAndVoxels, ThinningToAtMostNPointsKeepsRealPointsSpreadOverTheSurface) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> jitter(-0.001f, 0.001f);
+  Cloud c;
+  for (int i = 0; i < 200; ++i)
+    for (int j = 0; j < 200; ++j) c.xyz.emplace_back(i * 0.005f + jitter(rng), j * 0.005f + jitter(rng), 0.01f * std::sin(i * 0.05f));
+  double voxel = 0;
+  const auto keep = ThinToAtMost(c, 1000, &voxel);
+  const size_t kept = static_cast<size_t>(std::count(keep.begin(), keep.end(), true));
+  EXPECT_LE(kept, 1000u);
+  // On a surface the count goes as voxel^-2: a voxel size found to 2 % leaves the count within
+  // about 4 % of the most allowed; 10 % leaves room for the grid's quantisation.
+  EXPECT_GE(kept, 900u);
+  EXPECT_NEAR(voxel, 1.0 / std::sqrt(1000.0), 0.2 / std::sqrt(1000.0)) << "1,000 voxels tile a 1 m square at about 3.2 cm";
+  // Every point lies in some kept point's voxel, so within a voxel's diagonal of one.
+  std::vector<Eigen::Vector3f> chosen;
+  for (size_t i = 0; i < c.size(); ++i)
+    if (keep[i]) chosen.push_back(c.xyz[i]);
+  float worst = 0;
+  for (size_t i = 0; i < c.size(); i += 37) {
+    float nearest = 1e9f;
+    for (const auto& q : chosen) nearest = std::min(nearest, (c.xyz[i] - q).norm());
+    worst = std::max(worst, nearest);
+  }
+  EXPECT_LE(worst, voxel * std::sqrt(3.0) + 1e-6);
+  // Small enough already: all kept, nothing thinned; nothing allowed: nothing kept.
+  const auto all = ThinToAtMost(c, c.size(), &voxel);
+  EXPECT_EQ(std::count(all.begin(), all.end(), true), static_cast<long>(c.size()));
+  EXPECT_EQ(voxel, 0.0);
+  const auto none = ThinToAtMost(c, 0);
+  EXPECT_EQ(std::count(none.begin(), none.end(), true), 0);
+}
+
 }  // namespace
 }  // namespace phenorig::traits

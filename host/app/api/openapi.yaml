@@ -6,11 +6,12 @@ info:
     The rig daemon's HTTP JSON API. Bound to 127.0.0.1 by default; bound elsewhere, every
     request needs "Authorization: Bearer <token>". Errors are {"error": "..."} (one printable
     line) with a 4xx or 5xx status: 400 for a malformed body, id or field, 404 for what does not
-    exist, 409 for what the rig refuses now, 413 for a body over 1 MiB (a CSV import over 16 MiB),
+    exist, 409 for what the rig refuses now (a scan holds it, a fault is latched), 503 for a
+    controller or camera that does not answer, 413 for a body over 1 MiB (a CSV import over 16 MiB),
     408 for a request whose header did not arrive within 10 s, 503 when too many connections are
     open. A plant id is 1-64 of A-Z a-z 0-9 . _ - (not starting with '.'); a barcode at most 64
     printable ASCII characters; the other fields at most 256 bytes of UTF-8 without control
-    characters.
+    characters. The dashboard's files are served at / (no token needed: they hold no data).
 servers:
   - url: http://127.0.0.1:8750
 components:
@@ -113,6 +114,15 @@ paths:
       responses:
         "201": {description: registered}
         "400": {description: malformed, or already registered, content: {application/json: {schema: {$ref: "#/components/schemas/Error"}}}}
+  /api/plants/{id}:
+    patch:
+      summary: Edit a plant; the fields the body names change, the others keep their values (its id cannot change).
+      parameters: [{name: id, in: path, required: true, schema: {type: string}}]
+      requestBody: {content: {application/json: {schema: {$ref: "#/components/schemas/Plant"}}}}
+      responses:
+        "200": {description: the plant as it now is}
+        "400": {description: "a bad field, an id change, or a barcode another plant has", content: {application/json: {schema: {$ref: "#/components/schemas/Error"}}}}
+        "404": {description: no such plant}
   /api/plants/import:
     post:
       summary: Register plants from CSV (header id,barcode,genotype,treatment,pot,sowing_date,stage,group); all or none.
@@ -144,13 +154,26 @@ paths:
       summary: Cancel a queued scan, or stop the turn of the running one (frames taken are kept).
       parameters: [{name: id, in: path, required: true, schema: {type: integer}}]
       responses: {"202": {description: cancelling}, "404": {description: no such scan}, "409": {description: already finished}}
+  /api/scans/{id}/frames:
+    get:
+      summary: "A scan's frames in angle order: name, index, angle_deg, reshot (from scan.json once stored; while it is made, the names on disk so far)."
+      parameters: [{name: id, in: path, required: true, schema: {type: integer}}]
+      responses: {"200": {description: "{scan, frames}"}, "404": {description: no such scan, or no frames yet}}
   /api/scans/{id}/frames/{name}:
     get:
-      summary: One frame of a scan (PNG); names are file names in its images/ folder.
+      summary: One frame of a scan (PNG as stored), or with width a JPEG thumbnail that wide (the aspect kept); names are file names in its images/ folder.
       parameters:
         - {name: id, in: path, required: true, schema: {type: integer}}
         - {name: name, in: path, required: true, schema: {type: string}}
-      responses: {"200": {description: image/png}, "400": {description: not a file name}, "404": {description: no such frame}}
+        - {name: width, in: query, schema: {type: integer, minimum: 1, maximum: 2048}}
+      responses: {"200": {description: image/png or image/jpeg}, "400": {description: not a file name, or a bad width}, "404": {description: no such frame}}
+  /api/scans/{id}/cloud:
+    get:
+      summary: "The latest measurement's cloud for a viewer: organs.ply where organs were measured (with its organ and instance labels), else plant.ply, thinned on the server to at most max_points of its own points (one per voxel of the smallest voxel size that leaves no more). Binary PLY; the headers X-Phenorig-Source (the file), X-Phenorig-Points (served of total) and X-Phenorig-Voxel-M (0 when nothing was thinned)."
+      parameters:
+        - {name: id, in: path, required: true, schema: {type: integer}}
+        - {name: max_points, in: query, schema: {type: integer, minimum: 1, maximum: 5000000, default: 200000}}
+      responses: {"200": {description: application/octet-stream}, "400": {description: a bad max_points}, "404": {description: no measured cloud yet}}
   /api/scans/{id}/organs:
     get:
       summary: "The organs of a scan's latest measurement (a rig file with [plant] species): each with organ (leaf, stem), instance (its id in organs.ply) and traits (organs.json's keys: length_m, width_m, area_m2, mesh_area_m2, angle_deg, insertion_height_m, azimuth_deg, rank; height_m, base_diameter_m), and cloud, the labelled cloud's address."
@@ -161,6 +184,21 @@ paths:
       summary: "The labelled cloud of the scan's latest measurement: binary PLY with integer organ (2 stem, 3 petiole, 4 leaf, 7 other) and instance fields."
       parameters: [{name: id, in: path, required: true, schema: {type: integer}}]
       responses: {"200": {description: application/octet-stream}, "404": {description: no labelled cloud}}
+  /api/rig:
+    get:
+      summary: "The rig's hardware: controller (reachable, state, fault, fault_action, homed, angle_deg, speed_rpm, firmware, or reachable false with error), camera (present, driver, id, vendor, model, serial, or error; opened at most every 10 s), scan (the one in progress, or null). While a scan or an operation holds the rig, the last probe's figures with busy saying what holds it."
+      responses: {"200": {description: the rig}}
+  /api/rig/home:
+    post:
+      summary: Home the table; answers once it rests at zero (the controller gives up after its homing timeout, HR HOMING_TIMEOUT_S).
+      responses:
+        "200": {description: "{controller}: its state after"}
+        "409": {description: "a scan holds the rig, or the controller refuses (a latched fault, the e-stop)", content: {application/json: {schema: {$ref: "#/components/schemas/Error"}}}}
+        "503": {description: the controller does not answer}
+  /api/rig/clear-fault:
+    post:
+      summary: Clear the controller's latched faults (refused while the e-stop is pressed).
+      responses: {"200": {description: "{controller}: its state after"}, "409": {description: a scan holds the rig, or the controller refuses}, "503": {description: the controller does not answer}}
   /api/jobs:
     get:
       summary: "The job queue (reconstruction and traits after each stored scan, and re-runs): each with id, kind, scan, state (queued, running, done, failed), attempts, error, backend (local or slurm), backend_id (the Slurm job id) and reason (the backend's last word)."

@@ -11,13 +11,25 @@
 namespace phenorig::daemon {
 using namespace http;
 
-void InstallRoutes(httplib::Server& server, RigService& service, const std::string& token) {
+void InstallRoutes(httplib::Server& server, RigService& service, const std::string& token, const std::string& web_dir) {
   server.set_pre_routing_handler([token](const httplib::Request& req, httplib::Response& res) {
-    if (token.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    if (token.empty() || req.path.rfind("/api/", 0) != 0) return httplib::Server::HandlerResponse::Unhandled;
     if (req.get_header_value("Authorization") == "Bearer " + token) return httplib::Server::HandlerResponse::Unhandled;
     SendError(res, 401, "this phenorigd needs \"Authorization: Bearer <token>\" (phenorig reads PHENORIG_TOKEN)");
     return httplib::Server::HandlerResponse::Handled;
   });
+
+  // The dashboard: a built front-end's files, or a page that says how to build it.
+  if (!web_dir.empty() && server.set_mount_point("/", web_dir)) {
+    server.set_file_extension_and_mimetype_mapping("js", "text/javascript");
+  } else {
+    server.Get("/", [web_dir](const httplib::Request&, httplib::Response& res) {
+      res.set_content("<!doctype html><title>phenorigd</title><p>phenorigd serves its API under <a href=\"/api/status\">/api/</a>; "
+                      "the dashboard is not built" + std::string(web_dir.empty() ? "" : " (no " + web_dir + ")") +
+                      ": run <code>tools/web.sh</code> and restart phenorigd.</p>",
+                      "text/html");
+    });
+  }
 
   server.Get("/api/status", [&](const httplib::Request&, httplib::Response& res) { Reply(res, 200, service.Status()); });
 
@@ -25,6 +37,8 @@ void InstallRoutes(httplib::Server& server, RigService& service, const std::stri
   InstallScanRoutes(server, service);
   InstallJobRoutes(server, service);
   InstallAnalysisRoutes(server, service);
+  InstallRigRoutes(server, service);
+  InstallViewRoutes(server, service);
 
   // Server-Sent Events: one "data:" line per progress event, for as long as the client stays.
   server.Get("/api/events", [&](const httplib::Request&, httplib::Response& res) {

@@ -14,5 +14,7 @@ void InstallPlantRoutes(httplib::Server& server, RigService& service);
 void InstallScanRoutes(httplib::Server& server, RigService& service);
 void InstallJobRoutes(httplib::Server& server, RigService& service);
 void InstallAnalysisRoutes(httplib::Server& server, RigService& service);
+void InstallRigRoutes(httplib::Server& server, RigService& service);
+void InstallViewRoutes(httplib::Server& server, RigService& service);
 
 }  // namespace phenorig::daemon

@@ -31,6 +31,9 @@ int StatusFor(const Error& e) {
     case ErrorCode::kInvalidArgument: return 400;
     case ErrorCode::kRefused: return 409;
     case ErrorCode::kNotFound: return 404;
+    case ErrorCode::kDeviceFault: return 409;  // the controller latched a fault: the rig refuses until it is cleared
+    case ErrorCode::kConnection:
+    case ErrorCode::kTimeout: return 503;  // the controller or camera does not answer
     default: return 500;
   }
 }
@@ -59,6 +62,16 @@ std::string Field(const json& j, const char* key) {
 
 bool IsSafeName(const std::string& name) {
   return !name.empty() && name.find('/') == std::string::npos && name.find("..") == std::string::npos && name[0] != '.';
+}
+
+std::string LatestWorkdir(RigService& service, int64_t scan_id) {
+  auto measured = service.db().ListMeasurements(scan_id);
+  auto jobs = service.db().ListJobs();
+  if (!measured || !jobs || measured->empty()) return "";
+  for (const auto& j : *jobs)
+    if (const json spec = json::parse(j.spec, nullptr, false); j.id == measured->back().job_id && spec.is_object())
+      return spec.value("workdir", "");
+  return "";
 }
 
 json PlantJson(const store::Plant& p) {

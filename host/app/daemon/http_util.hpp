@@ -26,7 +26,8 @@ void Reply(httplib::Response& res, int status, const json& body);
 void SendError(httplib::Response& res, int status, const std::string& message);
 // The numeric id in a route's capture `index`, or a 400 saying it is not one.
 std::optional<int64_t> PathId(const httplib::Request& req, httplib::Response& res, int index, const char* what);
-// 400 for bad input, 404 for what does not exist, 409 for what the rig refuses now, else 500.
+// 400 for bad input, 404 for what does not exist, 409 for what the rig refuses now (a latched
+// fault among it), 503 for hardware that does not answer, else 500.
 int StatusFor(const Error& e);
 // A JSON object body, or a 400 (413 when too large) naming what is wrong with it.
 std::optional<json> Body(const httplib::Request& req, httplib::Response& res);
@@ -34,6 +35,10 @@ std::optional<json> Body(const httplib::Request& req, httplib::Response& res);
 std::string Field(const json& j, const char* key);
 // A file name with no path in it.
 bool IsSafeName(const std::string& name);
+
+// The folder of the job that made a scan's latest measurement (plant.ply, organs.ply, traits.json
+// there); "" when it has none.
+std::string LatestWorkdir(RigService& service, int64_t scan_id);
 
 json PlantJson(const store::Plant& p);
 json JobJson(const store::Job& j);

@@ -1,5 +1,7 @@
 #include "rig_service.hpp"
 
+#include "rig_control.hpp"
+
 #include "drift.hpp"
 
 #include <filesystem>
@@ -83,6 +85,46 @@ nlohmann::json RigService::Status() {
     s["jobs"] = {{"queued", queued}, {"running", running}, {"failed", failed}, {"backend", jobs_->DefaultBackend()}};
   }
   return s;
+}
+
+nlohmann::json RigService::Rig() {
+  nlohmann::json out = {{"name", options_.rig.name}, {"file", options_.rig.path}};
+  // The probes take the rig as homing does, so a scan never finds its controller line or camera
+  // taken; while the rig is busy, the last probe stands, with what holds the rig.
+  auto probed = scans_->WithIdleRig("checking the controller and camera", [&]() -> Result<nlohmann::json> {
+    std::lock_guard<std::mutex> lock(probe_mutex_);
+    probe_["controller"] = ControllerState(options_.rig);
+    const auto now = std::chrono::steady_clock::now();
+    if (!probe_.contains("camera") || now - camera_checked_ > std::chrono::duration<double>(kCameraCheckS)) {
+      probe_["camera"] = CameraState(options_.rig, options_.camera_id);
+      camera_checked_ = now;
+    }
+    return probe_;
+  });
+  const nlohmann::json scan = scans_->CurrentScan();
+  if (probed) {
+    out.update(*probed);
+  } else {
+    // The last probe's camera stands; the controller is what holds it, at the scan's angle.
+    std::lock_guard<std::mutex> lock(probe_mutex_);
+    out.update(probe_);
+    const std::string operating = scans_->Operating();
+    nlohmann::json held = {{"reachable", true}, {"state", scan.is_null() ? operating : "scanning"}};
+    if (scan.is_object() && scan.contains("angle_deg")) held["angle_deg"] = scan["angle_deg"];
+    if (probe_.contains("controller") && probe_["controller"].contains("firmware")) held["firmware"] = probe_["controller"]["firmware"];
+    out["controller"] = held;
+    out["busy"] = probed.error().message;
+  }
+  out["scan"] = scan;
+  return out;
+}
+
+Result<nlohmann::json> RigService::HomeTable() {
+  return scans_->WithIdleRig("homing", [&] { return daemon::HomeTable(options_.rig); });
+}
+
+Result<nlohmann::json> RigService::ClearTableFaults() {
+  return scans_->WithIdleRig("clearing faults", [&] { return daemon::ClearTableFaults(options_.rig); });
 }
 
 }  // namespace phenorig::daemon

@@ -3,6 +3,7 @@
 // (job_service.hpp, a third), the status, and a stream of progress events.
 // Every state change goes to the database first, so a restart knows where things stood.
 #pragma once
+#include <chrono>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -53,6 +54,12 @@ class RigService {
   Result<std::vector<QueuedJob>> Reprocess(const ReprocessRequest& request) { return jobs_->Reprocess(request); }
   std::string DefaultBackend() const { return jobs_->DefaultBackend(); }
   nlohmann::json Status();
+  // The rig's hardware for the operator: the controller and the camera (rig_control.hpp), and
+  // the scan in progress; while a scan or an operation holds the rig, the last probe's state
+  // with "busy" saying what holds it.
+  nlohmann::json Rig();
+  Result<nlohmann::json> HomeTable();
+  Result<nlohmann::json> ClearTableFaults();
 
   // Progress events (JSON objects) to every subscriber.
   int Subscribe(EventBus::Listener listener) { return events_.Subscribe(std::move(listener)); }
@@ -73,6 +80,12 @@ class RigService {
   std::unique_ptr<ScheduleService> schedules_;
   std::unique_ptr<ScanService> scans_;
   std::unique_ptr<ClimateService> climate_;
+  // The last probe of the controller and camera (Rig()). The camera is opened at most every
+  // kCameraCheckS: opening a GigE camera takes its control channel, and a dashboard polls.
+  static constexpr double kCameraCheckS = 10;
+  std::mutex probe_mutex_;
+  nlohmann::json probe_ = nlohmann::json::object();
+  std::chrono::steady_clock::time_point camera_checked_{};
 };
 
 }  // namespace phenorig::daemon

@@ -1,4 +1,4 @@
-// The plants: list, add, import a CSV, and the barcode reader's "this plant is on the table".
+// The plants: list, add, edit, import a CSV, and the barcode reader's "this plant is on the table".
 #include "http_routes.hpp"
 #include "http_util.hpp"
 
@@ -27,6 +27,26 @@ void InstallPlantRoutes(httplib::Server& server, RigService& service) {
     }
     if (auto ok = service.db().AddPlant(p); !ok) return SendError(res, StatusFor(ok.error()), ok.error().message);
     Reply(res, 201, PlantJson(p));
+  });
+  // Edit a plant: the fields the body names change, the others keep their values.
+  server.Patch(R"(/api/plants/([^/]+))", [&](const httplib::Request& req, httplib::Response& res) {
+    auto body = Body(req, res);
+    if (!body) return;
+    const std::string id = req.matches[1];
+    auto found = service.db().FindPlant(id);
+    if (!found) return SendError(res, 500, found.error().message);
+    if (!*found || (*found)->id != id) return SendError(res, 404, "no plant " + id + " is registered");
+    store::Plant p = **found;
+    try {
+      if (body->contains("id") && Field(*body, "id") != id) return SendError(res, 400, "a plant's id cannot change (register a new plant)");
+      for (auto [key, field] : {std::pair{"barcode", &p.barcode}, {"genotype", &p.genotype}, {"treatment", &p.treatment},
+                                {"pot", &p.pot}, {"sowing_date", &p.sowing_date}, {"stage", &p.stage}, {"group", &p.group}})
+        if (body->contains(key)) *field = Field(*body, key);
+    } catch (const json::exception& e) {
+      return SendError(res, 400, e.what());
+    }
+    if (auto ok = service.db().UpdatePlant(p); !ok) return SendError(res, StatusFor(ok.error()), ok.error().message);
+    Reply(res, 200, PlantJson(p));
   });
   server.Post("/api/plants/import", [&](const httplib::Request& req, httplib::Response& res) {
     if (req.body.size() > store::kMaxImportBytes)

@@ -1,4 +1,4 @@
-// The scans: list, one with its quality and measurements, start, cancel, its frames; and the
+// The scans: list, one with its quality and measurements, start, cancel, its organs; and the
 // weekly schedules that start them.
 #include "http_routes.hpp"
 #include "http_util.hpp"
@@ -81,22 +81,6 @@ void InstallScanRoutes(httplib::Server& server, RigService& service) {
       return SendError(res, StatusFor(ok.error()), ok.error().message);
     Reply(res, 202, {{"id", id}, {"cancelling", true}});
   });
-  server.Get(R"(/api/scans/(\d+)/frames/([^/]*))", [&](const httplib::Request& req, httplib::Response& res) {
-    const auto path_id = PathId(req, res, 1, "scan");
-    if (!path_id) return;
-    const int64_t id = *path_id;
-    const std::string name = req.matches[2];
-    if (!IsSafeName(name)) return SendError(res, 400, "frame name '" + name + "' is not a file name in the scan's images/");
-    auto scan = service.db().GetScan(id);
-    if (!scan || !*scan || (*scan)->folder.empty()) return SendError(res, 404, "no frames for scan " + std::to_string(id));
-    const fs::path file = fs::path(service.options().data_dir) / (*scan)->folder / "images" / name;
-    std::ifstream in(file, std::ios::binary);
-    if (!in) return SendError(res, 404, "scan " + std::to_string(id) + " has no frame " + name);
-    std::stringstream data;
-    data << in.rdbuf();
-    res.set_content(data.str(), "image/png");
-  });
-
   // A scan's organs from its latest measurement: each organ with its traits, and the labelled
   // cloud's address.
   server.Get(R"(/api/scans/(\d+)/organs)", [&](const httplib::Request& req, httplib::Response& res) {
@@ -125,14 +109,7 @@ void InstallScanRoutes(httplib::Server& server, RigService& service) {
   server.Get(R"(/api/scans/(\d+)/organs\.ply)", [&](const httplib::Request& req, httplib::Response& res) {
     const auto path_id = PathId(req, res, 1, "scan");
     if (!path_id) return;
-    auto measured = service.db().ListMeasurements(*path_id);
-    auto jobs = service.db().ListJobs();
-    if (!measured || !jobs) return SendError(res, 500, "the database could not be read");
-    std::string workdir;
-    if (!measured->empty())
-      for (const auto& j : *jobs)
-        if (const json spec = json::parse(j.spec, nullptr, false); j.id == measured->back().job_id && spec.is_object())
-          workdir = spec.value("workdir", "");
+    const std::string workdir = LatestWorkdir(service, *path_id);
     std::ifstream in(fs::path(workdir) / "organs.ply", std::ios::binary);
     if (workdir.empty() || !in) return SendError(res, 404, "scan " + std::to_string(*path_id) + " has no labelled organ cloud");
     std::stringstream data;

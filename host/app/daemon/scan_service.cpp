@@ -46,6 +46,28 @@ nlohmann::json ScanService::CurrentScan() {
   return current_ != 0 ? progress_ : nlohmann::json(nullptr);
 }
 
+Result<nlohmann::json> ScanService::WithIdleRig(const std::string& what,
+                                                const std::function<Result<nlohmann::json>()>& operate) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (current_ != 0) return Fail(ErrorCode::kRefused, "scan " + std::to_string(current_) + " holds the rig: cancel it or wait for it to end");
+    if (!operating_.empty()) return Fail(ErrorCode::kRefused, "the rig is busy " + operating_);
+    operating_ = what;
+  }
+  auto result = operate();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    operating_.clear();
+  }
+  wake_.notify_all();
+  return result;
+}
+
+std::string ScanService::Operating() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return operating_;
+}
+
 size_t ScanService::Queued() {
   std::lock_guard<std::mutex> lock(mutex_);
   return queue_.size();
@@ -106,7 +128,7 @@ void ScanService::Loop() {
     int64_t id = 0;
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+      wake_.wait(lock, [&] { return stopping_ || (!queue_.empty() && operating_.empty()); });
       if (stopping_) return;
       id = queue_.front();
       queue_.pop_front();

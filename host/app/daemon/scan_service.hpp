@@ -40,14 +40,20 @@ class ScanService {
   // it on the table, so it starts at once when the rig is free.
   Result<int64_t> StartScan(const std::string& plant_id, const std::string& stage);
   Result<void> CancelScan(int64_t scan_id);
-  // Whether a scan holds the rig now.
+  // Whether a scan or an operation (WithIdleRig) holds the rig now.
   bool Busy() {
     std::lock_guard<std::mutex> lock(mutex_);
-    return current_ != 0;
+    return current_ != 0 || !operating_.empty();
   }
   // This plant is on the table: its oldest waiting scheduled scan starts, or a new scan if
   // none waits. Returns the scan's id.
   Result<int64_t> PlantPlaced(const std::string& code);
+  // Runs `operate` on the rig while no scan holds it: a scan queued meanwhile waits for it to
+  // end. Refused (kRefused, naming the scan) while a scan runs; `what` names the operation in
+  // the status ("homing", "clearing faults") and in a refusal of a second one.
+  Result<nlohmann::json> WithIdleRig(const std::string& what, const std::function<Result<nlohmann::json>()>& operate);
+  // The operation WithIdleRig runs now ("" when none).
+  std::string Operating();
   // The current scan's progress (null when none) and how many wait.
   nlohmann::json CurrentScan();
   size_t Queued();
@@ -67,6 +73,7 @@ class ScanService {
   std::condition_variable wake_;
   std::deque<int64_t> queue_;
   int64_t current_ = 0;
+  std::string operating_;  // WithIdleRig's operation in progress; scans wait while it is set
   nlohmann::json progress_ = nlohmann::json::object();
   std::atomic<int64_t> cancel_{0};
   std::atomic<bool> stopping_{false};

@@ -5,6 +5,12 @@
 namespace phenorig::camera {
 
 Result<std::unique_ptr<SimGigECamera>> SimGigECamera::Start(const std::string& serial, const std::string& genicam_xml) {
+  // The GigE Vision bootstrap register holds 16 bytes with its terminating zero; Aravis's fake
+  // camera would otherwise come up half-made, answering discovery with garbage.
+  constexpr size_t kMaxSerialChars = 15;
+  if (serial.empty() || serial.size() > kMaxSerialChars)
+    return Fail(ErrorCode::kInvalidArgument, "camera serial '" + serial + "' must be 1 to " + std::to_string(kMaxSerialChars) +
+                                                 " characters (GigE Vision's serial number register)");
   std::unique_ptr<SimGigECamera> s(new SimGigECamera());
   s->serial_ = serial;
   s->fake_ = genicam_xml.empty() ? arv_gv_fake_camera_new("lo", serial.c_str())

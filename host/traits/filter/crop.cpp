@@ -1,5 +1,6 @@
 #include "crop.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -91,6 +92,34 @@ std::vector<bool> VoxelThin(const Cloud& cloud, double voxel_m, size_t max_per_v
     keep[i] = true;
   }
   return keep;
+}
+
+std::vector<bool> ThinToAtMost(const Cloud& cloud, size_t max_points, double* voxel_m) {
+  if (voxel_m != nullptr) *voxel_m = 0;
+  if (cloud.size() <= max_points) return std::vector<bool>(cloud.size(), true);
+  if (max_points == 0) return std::vector<bool>(cloud.size(), false);
+  const auto kept = [&](double voxel, std::vector<bool>* keep) {
+    *keep = VoxelThin(cloud, voxel, 1, 0);
+    return static_cast<size_t>(std::count(keep->begin(), keep->end(), true));
+  };
+  // Bisection on the voxel size between a size that keeps too many (tiny) and one that keeps
+  // few enough (the whole extent: one point).
+  Eigen::Vector3f lo = cloud.xyz[0], hi = cloud.xyz[0];
+  for (const auto& p : cloud.xyz) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  double small = 0, large = std::max(1e-6, static_cast<double>((hi - lo).maxCoeff()) * 1.001);
+  std::vector<bool> best, trial;
+  kept(large, &best);
+  while (large - small > 0.02 * large) {
+    const double mid = small == 0 ? large / 2 : std::sqrt(small * large);
+    if (kept(mid, &trial) <= max_points) {
+      large = mid;
+      best.swap(trial);
+    } else {
+      small = mid;
+    }
+  }
+  if (voxel_m != nullptr) *voxel_m = large;
+  return best;
 }
 
 }  // namespace phenorig::traits

@@ -149,58 +149,62 @@ Result<void> WriteCloud(const std::string& path, const Cloud& cloud, const PlyEx
   return ext == ".csv" || ext == ".xyz" || ext == ".txt" ? WriteCsv(path, cloud) : WritePly(path, cloud, extras);
 }
 
+void WritePly(std::ostream& out, const Cloud& cloud, const PlyExtras& extras) {
+  out << "ply\nformat binary_little_endian 1.0\ncomment written by phenorig\n";
+  for (const std::string& c : extras.comments) out << "comment " << c << "\n";
+  if (!cloud.crs.empty()) {
+    std::string crs = cloud.crs;  // one header line: a WKT's line breaks become spaces
+    std::replace(crs.begin(), crs.end(), '\n', ' ');
+    std::replace(crs.begin(), crs.end(), '\r', ' ');
+    out << "comment crs " << crs << "\n";
+  }
+  out << "element vertex " << cloud.size() << "\n";
+  // Away from zero (a field's UTM), positions are written as doubles: float would round them.
+  const bool field = cloud.has_origin();
+  const char* position_type = field ? "double" : "float";
+  for (const char* axis : {"x", "y", "z"}) out << "property " << position_type << " " << axis << "\n";
+  if (cloud.has_normals()) out << "property float nx\nproperty float ny\nproperty float nz\n";
+  if (cloud.has_rgb()) out << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+  for (const auto& [name, values] : cloud.scalars)
+    out << "property " << (extras.integer_fields.count(name) ? "int " : "float ") << name << "\n";
+  out << "end_header\n";
+  // Records are little-endian: this host is (x86-64 and the usual ARM boards). Packed a block
+  // of records at a time into one reused buffer: a write per point costs more than the data,
+  // and a buffer for the whole cloud costs its page faults (0.2 s for 48 MB here).
+  const size_t stride = (field ? 24 : 12) + (cloud.has_normals() ? 12 : 0) + (cloud.has_rgb() ? 3 : 0) + 4 * cloud.scalars.size();
+  const size_t block = std::max<size_t>(1, (1u << 20) / stride);
+  std::vector<const std::vector<float>*> scalars;
+  std::vector<bool> integer;
+  for (const auto& [name, values] : cloud.scalars) scalars.push_back(&values), integer.push_back(extras.integer_fields.count(name) > 0);
+  std::vector<char> buffer(stride * block);
+  for (size_t begin = 0; begin < cloud.size() && out; begin += block) {
+    const size_t end = std::min(cloud.size(), begin + block);
+    char* w = buffer.data();
+    for (size_t i = begin; i < end; ++i) {
+      if (field) {
+        const Eigen::Vector3d p = cloud.World(i);
+        std::memcpy(w, p.data(), 24), w += 24;
+      } else {
+        std::memcpy(w, cloud.xyz[i].data(), 12), w += 12;
+      }
+      if (cloud.has_normals()) std::memcpy(w, cloud.normals[i].data(), 12), w += 12;
+      if (cloud.has_rgb()) std::memcpy(w, cloud.rgb[i].data(), 3), w += 3;
+      for (size_t f = 0; f < scalars.size(); ++f) {
+        const float v = (*scalars[f])[i];
+        const int32_t whole = static_cast<int32_t>(std::lround(v));
+        std::memcpy(w, integer[f] ? static_cast<const void*>(&whole) : static_cast<const void*>(&v), 4), w += 4;
+      }
+    }
+    out.write(buffer.data(), static_cast<std::streamsize>(w - buffer.data()));
+  }
+}
+
 Result<void> WritePly(const std::string& path, const Cloud& cloud, const PlyExtras& extras) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) return Fail(ErrorCode::kIo, path + ": cannot write (" + std::strerror(errno) + ")");
-    out << "ply\nformat binary_little_endian 1.0\ncomment written by phenorig\n";
-    for (const std::string& c : extras.comments) out << "comment " << c << "\n";
-    if (!cloud.crs.empty()) {
-      std::string crs = cloud.crs;  // one header line: a WKT's line breaks become spaces
-      std::replace(crs.begin(), crs.end(), '\n', ' ');
-      std::replace(crs.begin(), crs.end(), '\r', ' ');
-      out << "comment crs " << crs << "\n";
-    }
-    out << "element vertex " << cloud.size() << "\n";
-    // Away from zero (a field's UTM), positions are written as doubles: float would round them.
-    const bool field = cloud.has_origin();
-    const char* position_type = field ? "double" : "float";
-    for (const char* axis : {"x", "y", "z"}) out << "property " << position_type << " " << axis << "\n";
-    if (cloud.has_normals()) out << "property float nx\nproperty float ny\nproperty float nz\n";
-    if (cloud.has_rgb()) out << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
-    for (const auto& [name, values] : cloud.scalars)
-      out << "property " << (extras.integer_fields.count(name) ? "int " : "float ") << name << "\n";
-    out << "end_header\n";
-    // Records are little-endian: this host is (x86-64 and the usual ARM boards). Packed a block
-    // of records at a time into one reused buffer: a write per point costs more than the data,
-    // and a buffer for the whole cloud costs its page faults (0.2 s for 48 MB here).
-    const size_t stride = (field ? 24 : 12) + (cloud.has_normals() ? 12 : 0) + (cloud.has_rgb() ? 3 : 0) + 4 * cloud.scalars.size();
-    const size_t block = std::max<size_t>(1, (1u << 20) / stride);
-    std::vector<const std::vector<float>*> scalars;
-    std::vector<bool> integer;
-    for (const auto& [name, values] : cloud.scalars) scalars.push_back(&values), integer.push_back(extras.integer_fields.count(name) > 0);
-    std::vector<char> buffer(stride * block);
-    for (size_t begin = 0; begin < cloud.size() && out; begin += block) {
-      const size_t end = std::min(cloud.size(), begin + block);
-      char* w = buffer.data();
-      for (size_t i = begin; i < end; ++i) {
-        if (field) {
-          const Eigen::Vector3d p = cloud.World(i);
-          std::memcpy(w, p.data(), 24), w += 24;
-        } else {
-          std::memcpy(w, cloud.xyz[i].data(), 12), w += 12;
-        }
-        if (cloud.has_normals()) std::memcpy(w, cloud.normals[i].data(), 12), w += 12;
-        if (cloud.has_rgb()) std::memcpy(w, cloud.rgb[i].data(), 3), w += 3;
-        for (size_t f = 0; f < scalars.size(); ++f) {
-          const float v = (*scalars[f])[i];
-          const int32_t whole = static_cast<int32_t>(std::lround(v));
-          std::memcpy(w, integer[f] ? static_cast<const void*>(&whole) : static_cast<const void*>(&v), 4), w += 4;
-        }
-      }
-      out.write(buffer.data(), static_cast<std::streamsize>(w - buffer.data()));
-    }
+    WritePly(out, cloud, extras);
     out.flush();
     if (!out) {
       std::filesystem::remove(tmp);

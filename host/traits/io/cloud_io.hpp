@@ -7,6 +7,7 @@
 // names (CloudCompare and Open3D open it), written atomically. Text clouds (.xyz, .csv, .txt)
 // are read by text_cloud.hpp, LAS by las.hpp (LAZ is refused, saying how to decompress it).
 #pragma once
+#include <ostream>
 #include <set>
 #include <string>
 #include <string_view>
@@ -58,6 +59,8 @@ struct PlyExtras {
 // origin), nx ny nz, red green blue, then each scalar as float
 // (or int, for the extras' integer fields).
 Result<void> WritePly(const std::string& path, const Cloud& cloud, const PlyExtras& extras = {});
+// The same bytes into a stream (a reply); the caller checks the stream.
+void WritePly(std::ostream& out, const Cloud& cloud, const PlyExtras& extras = {});
 // CSV with a header line: x,y,z[,nx,ny,nz][,r,g,b][,scalar...] (world coordinates to 0.1 mm for
 // a cloud with an origin); readable back by ReadCloud.
 Result<void> WriteCsv(const std::string& path, const Cloud& cloud);

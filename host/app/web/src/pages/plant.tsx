@@ -1,0 +1,169 @@
+// One plant: its scans by date with a frame of each, the 3D view of one scan or two side by
+// side, every trait as a time series (by date, days after sowing or thermal time) with its
+// uncertainty where the rig's repeatability gives one, and each scan's quality figures.
+import { useEffect, useMemo, useState } from 'preact/hooks';
+import { ApiError, get, imageUrl, type Growth, type Plant, type Scan, type TraitRow } from '../api';
+import { useApi } from '../hooks';
+import { Chart, type Line } from '../components/chart';
+import { CloudView, type Colouring } from '../components/cloud_view';
+import { day, num } from '../format';
+
+function Thumbnail({ scan }: { scan: Scan }) {
+  const [src, setSrc] = useState('');
+  useEffect(() => {
+    let url = '';
+    get<{ frames: { name: string }[] }>(`/api/scans/${scan.id}/frames`)
+      .then((f) => (f.frames.length ? imageUrl(`/api/scans/${scan.id}/frames/${encodeURIComponent(f.frames[0].name)}?width=160`) : ''))
+      .then((u) => setSrc((url = u)))
+      .catch(() => setSrc(''));
+    return () => url && URL.revokeObjectURL(url);
+  }, [scan.id]);
+  return src ? <img class="thumb" src={src} alt={`scan ${scan.id}, first frame`} /> : <div class="thumb empty">no frame</div>;
+}
+
+function Quality({ id }: { id: number }) {
+  const scan = useApi(() => get<Scan>(`/api/scans/${id}`), [id]);
+  const q = scan.data?.quality as Record<string, unknown> | null | undefined;
+  if (!q) return <p class="muted">scan {id}: no reconstruction yet</p>;
+  const rows: [string, unknown][] = [
+    ['frames registered', `${q.images_registered} of ${q.images_total}`],
+    ['reference disagreement', typeof q.reference_disagreement === 'number' ? `${num(q.reference_disagreement * 100, 2)} %` : '—'],
+    ['reprojection error', `${num(q.reprojection_error_px)} px`],
+    ['silhouette coverage', typeof q.silhouette_coverage === 'number' ? `${num(q.silhouette_coverage * 100, 3)} %` : '—'],
+  ];
+  return (
+    <div class={q.suspect ? 'quality suspect' : 'quality'} data-testid="quality">
+      <h4>Scan {id} quality {q.suspect ? '(suspect)' : ''}</h4>
+      {typeof q.suspect_reason === 'string' && q.suspect_reason && <p class="error">{q.suspect_reason}</p>}
+      <dl>
+        {rows.map(([k, v]) => (
+          <>
+            <dt>{k}</dt>
+            <dd>{String(v)}</dd>
+          </>
+        ))}
+      </dl>
+    </div>
+  );
+}
+
+type Axis = 'date' | 'days' | 'gdd';
+
+function TraitChart({ plant, rows, trait }: { plant: string; rows: TraitRow[]; trait: string }) {
+  const [axis, setAxis] = useState<Axis>('date');
+  const [growth, setGrowth] = useState<Growth | null>(null);
+  const [note, setNote] = useState('');
+  const [sem, setSem] = useState<number | undefined>();
+  useEffect(() => {
+    setSem(undefined);
+    get<Record<string, { sem?: number }>>(`/api/repeatability?trait=${encodeURIComponent(trait)}`)
+      .then((r) => setSem(r[trait]?.sem))
+      .catch(() => setSem(undefined));
+  }, [trait]);
+  useEffect(() => {
+    setGrowth(null);
+    setNote('');
+    if (axis === 'date') return;
+    get<Growth>(`/api/growth?trait=${encodeURIComponent(trait)}&plant=${encodeURIComponent(plant)}&x=${axis}`)
+      .then((g) => (setGrowth(g), setNote([g.error, ...(g.notes ?? [])].filter(Boolean).join('; '))))
+      .catch((e) => setNote(e instanceof ApiError ? e.message : String(e)));
+  }, [plant, trait, axis]);
+  const own = rows.filter((r) => r.trait === trait).sort((a, b) => a.date_utc.localeCompare(b.date_utc));
+  const line: Line =
+    axis === 'date'
+      ? { label: trait, x: own.map((r) => Date.parse(r.date_utc) / 1000), y: own.map((r) => r.value) }
+      : { label: trait, x: (growth?.points ?? []).map((p) => p.x), y: (growth?.points ?? []).map((p) => p.y) };
+  if (sem !== undefined && Number.isFinite(sem)) line.spread = line.y.map(() => sem);
+  const unit = own[0]?.unit ?? '';
+  const lines = useMemo(() => [line], [JSON.stringify(line)]);
+  return (
+    <div>
+      <div class="toolbar">
+        <h4>{trait}</h4>
+        <label>
+          x{' '}
+          <select value={axis} onChange={(e) => setAxis(e.currentTarget.value as Axis)} aria-label="x axis">
+            <option value="date">date</option>
+            <option value="days">days after sowing</option>
+            <option value="gdd">thermal time (°C d)</option>
+          </select>
+        </label>
+      </div>
+      <Chart lines={lines} xLabel={axis === 'date' ? 'date' : axis === 'days' ? 'days after sowing' : '°C d since sowing'} yLabel={unit ? `${trait} (${unit})` : trait} time={axis === 'date'} />
+      <p class="muted">
+        {sem !== undefined ? `band: ± the rig's standard error of measurement, ${num(sem)} ${unit} (from repeated scans)` : 'no uncertainty yet: scan plants several times on one day to measure the rig\'s repeatability'}
+        {note && ` — ${note}`}
+      </p>
+    </div>
+  );
+}
+
+export function PlantPage({ id }: { id: string }) {
+  const plants = useApi(() => get<Plant[]>('/api/plants'), []);
+  const scans = useApi(() => get<Scan[]>(`/api/scans?plant=${encodeURIComponent(id)}`), [id], 10000);
+  const traits = useApi(() => get<TraitRow[]>(`/api/traits?plant=${encodeURIComponent(id)}`), [id], 10000);
+  const [shown, setShown] = useState<number[]>([]);
+  const [colouring, setColouring] = useState<Colouring>('rgb');
+  const [trait, setTrait] = useState('');
+  const plant = plants.data?.find((p) => p.id === id);
+  const stored = (scans.data ?? []).filter((s) => s.state === 'stored').sort((a, b) => a.created_utc.localeCompare(b.created_utc));
+  const names = [...new Set((traits.data ?? []).map((r) => r.trait))].sort();
+  const chosen = trait || names[0] || '';
+  const toggle = (scan: number) => setShown((s) => (s.includes(scan) ? s.filter((x) => x !== scan) : [...s.slice(-1), scan]));
+  if (plants.data && !plant) return <p class="error">no plant {id} is registered</p>;
+  return (
+    <div>
+      <h2>
+        {id} {plant && <span class="muted">{[plant.genotype, plant.treatment, plant.group, plant.sowing_date && `sown ${plant.sowing_date}`].filter(Boolean).join(' · ')}</span>}
+      </h2>
+      <section class="card wide">
+        <h3>Scans</h3>
+        <div class="scans" data-testid="scans">
+          {stored.map((s) => (
+            <button class={shown.includes(s.id) ? 'scan selected' : 'scan'} onClick={() => toggle(s.id)} title="show in 3D (two side by side)">
+              <Thumbnail scan={s} />
+              <span>
+                {day(s.created_utc)} · {s.stage} · scan {s.id}
+              </span>
+            </button>
+          ))}
+          {stored.length === 0 && <p class="muted">no stored scan yet</p>}
+        </div>
+      </section>
+      {shown.length > 0 && (
+        <section class="card wide">
+          <div class="toolbar">
+            <h3>3D</h3>
+            <label>
+              colour by{' '}
+              <select value={colouring} onChange={(e) => setColouring(e.currentTarget.value as Colouring)} aria-label="colour by">
+                <option value="rgb">RGB</option>
+                <option value="height">height</option>
+                <option value="organ">organ</option>
+              </select>
+            </label>
+          </div>
+          <div class="side-by-side">
+            {shown.map((s) => (
+              <div>
+                <CloudView scan={s} colouring={colouring} />
+                <Quality id={s} />
+              </div>
+            ))}
+          </div>
+        </section>
+      )}
+      <section class="card wide">
+        <div class="toolbar">
+          <h3>Traits</h3>
+          <select value={chosen} onChange={(e) => setTrait(e.currentTarget.value)} aria-label="trait">
+            {names.map((n) => (
+              <option value={n}>{n}</option>
+            ))}
+          </select>
+        </div>
+        {chosen ? <TraitChart plant={id} rows={traits.data ?? []} trait={chosen} /> : <p class="muted">no traits measured yet</p>}
+      </section>
+    </div>
+  );
+}
