@@ -61,9 +61,13 @@ test('a plant registered in the dashboard is scanned, and its progress and trait
   await expect(page.getByLabel('trait')).toContainText('plant_height_m');
 });
 
-test('the 3D view draws the scanned cloud', async ({ page, request }) => {
+test('the 3D view draws the scanned cloud, with nothing fetched from elsewhere', async ({ page, request, baseURL }) => {
   const scans = await (await request.get('/api/scans?plant=B-1')).json();
   expect(scans.length).toBe(1);
+  const elsewhere: string[] = [];
+  page.on('request', (r) => {
+    if (!r.url().startsWith(baseURL!) && !r.url().startsWith('blob:') && !r.url().startsWith('data:')) elsewhere.push(r.url());
+  });
   await page.goto('/#/plant/B-1');
   await page.getByTestId('scans').getByRole('button').first().click();
   await expect(page.getByTestId('cloud-view')).toHaveAttribute('data-drawn', /\d+/, { timeout: 30_000 });
@@ -73,6 +77,11 @@ test('the 3D view draws the scanned cloud', async ({ page, request }) => {
   expect(await drawnPixels(page, '[data-testid=cloud-view] canvas')).toBeGreaterThan(2000);
   await expect(page.getByTestId('quality')).toContainText('frames registered');
   await shoot(page, 'plant-3d');
+  expect(elsewhere).toEqual([]);  // three.js and every asset come from phenorigd itself
+  // The same page on a tablet beside the rig.
+  await page.setViewportSize({ width: 768, height: 1024 });
+  await expect(page.getByTestId('cloud-view')).toBeVisible();
+  await shoot(page, 'plant-tablet');
 });
 
 test("a plant's weekly scans make a chart whose points are the API's values", async ({ page, request }) => {
@@ -143,7 +152,8 @@ test('schedules: an added one shows its slot, a due slot and then a missed one a
   await expect(calendar).toContainText('weekly-a');
   const once_slot = calendar.locator('.slot', { hasText: 'once-a' });
   await expect(once_slot).toHaveAttribute('data-state', 'planned');
-  await expect(once_slot).toHaveAttribute('data-state', 'due', { timeout: 90_000 });  // the page polls every 15 s
+  // The slot is up to 90 s ahead, and the page polls the scans every 15 s.
+  await expect(once_slot).toHaveAttribute('data-state', 'due', { timeout: 150_000 });
   await shoot(page, 'schedules-due');
   await expect(once_slot).toHaveAttribute('data-state', 'missed', { timeout: 60_000 });
   await shoot(page, 'schedules');

@@ -1,19 +1,23 @@
 // Seeds a data folder with a short season for the dashboard's tests: three plants of two
 // genotypes, each scanned on days 14, 21 and 28 after sowing with known trait values, as the
-// daemon's jobs would have stored them. Run before phenorigd opens the folder.
-//   browser-seed DATA_DIR
+// daemon's jobs would have stored them. With --cloud NAME=PLY ..., also a plant NAME per cloud
+// with one scan whose measurement (a finished job's folder) holds that cloud as plant.ply, for
+// the dashboard's benchmark. Run before phenorigd opens the folder.
+//   browser-seed DATA_DIR [--cloud NAME=PLY ...]
 #include <SQLiteCpp/SQLiteCpp.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 
+#include <nlohmann/json.hpp>
+
 #include "store/database.hpp"
 
 int main(int argc, char** argv) {
   using namespace phenorig;
-  if (argc != 2) {
-    std::cerr << "usage: browser-seed DATA_DIR\n";
+  if (argc < 2 || (argc > 2 && std::string(argv[2]) != "--cloud")) {
+    std::cerr << "usage: browser-seed DATA_DIR [--cloud NAME=PLY ...]\n";
     return 2;
   }
   const std::string data = argv[1];
@@ -45,6 +49,29 @@ int main(int argc, char** argv) {
       q.exec();
     }
   }
-  std::printf("seeded %s: 3 plants, 9 scans\n", data.c_str());
+  int clouds = 0;
+  for (int i = 2; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--cloud") continue;
+    ++clouds;
+    const auto eq = arg.find('=');
+    if (eq == std::string::npos) return std::cerr << "--cloud takes NAME=PLY, not " << arg << "\n", 2;
+    const std::string name = arg.substr(0, eq), ply = arg.substr(eq + 1);
+    const std::string workdir = data + "/seeded/" + name;
+    std::filesystem::create_directories(workdir);
+    std::error_code ec;
+    std::filesystem::copy_file(ply, workdir + "/plant.ply", std::filesystem::copy_options::overwrite_existing, ec);
+    if (ec) return std::cerr << ply << ": " << ec.message() << "\n", 1;
+    if (auto ok = (*db)->AddPlant({name, "", "benchmark", "", "", "2026-11-02", "V5", ""}); !ok) return std::cerr << ok.error().message << "\n", 1;
+    auto scan = (*db)->CreateScan(name, "V5", "", 36, store::ScanState::kStored);
+    if (!scan) return std::cerr << scan.error().message << "\n", 1;
+    auto job = (*db)->EnqueueJob("recon", *scan, nlohmann::json{{"workdir", std::filesystem::absolute(workdir).string()}}.dump());
+    auto claimed = (*db)->ClaimJob();  // the only queued job: this one, as a runner would take it
+    if (!job || !claimed || !*claimed || (*claimed)->id != *job || !(*db)->FinishJob(*job, true))
+      return std::cerr << "cannot record the job of " << name << "\n", 1;
+    if (auto ok = (*db)->StoreTraits(*scan, {*job, "seeded", ""}, {{"plant_height_m", {0.3, "m"}}}); !ok)
+      return std::cerr << ok.error().message << "\n", 1;
+  }
+  std::printf("seeded %s: 3 plants, 9 scans, %d clouds\n", data.c_str(), clouds);
   return 0;
 }

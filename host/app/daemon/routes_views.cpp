@@ -7,7 +7,7 @@
 #include <charconv>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <memory>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -84,11 +84,18 @@ void InstallViewRoutes(httplib::Server& server, RigService& service) {
     if (!folder) return;
     const fs::path file = *folder / "images" / name;
     if (*width == 0) {
-      std::ifstream in(file, std::ios::binary);
-      if (!in) return SendError(res, 404, "scan " + std::to_string(*id) + " has no frame " + name);
-      std::stringstream data;
-      data << in.rdbuf();
-      return res.set_content(data.str(), "image/png");
+      // Streamed from the file a block at a time: a full frame is megabytes.
+      auto in = std::make_shared<std::ifstream>(file, std::ios::binary);
+      if (!*in) return SendError(res, 404, "scan " + std::to_string(*id) + " has no frame " + name);
+      std::error_code ec;
+      const auto size = fs::file_size(file, ec);
+      if (ec) return SendError(res, 404, "scan " + std::to_string(*id) + " has no frame " + name);
+      return res.set_content_provider(static_cast<size_t>(size), "image/png", [in](size_t offset, size_t length, httplib::DataSink& sink) {
+        std::vector<char> block(std::min<size_t>(length, 1 << 16));
+        in->seekg(static_cast<std::streamoff>(offset));
+        in->read(block.data(), static_cast<std::streamsize>(block.size()));
+        return in->gcount() > 0 && sink.write(block.data(), static_cast<size_t>(in->gcount()));
+      });
     }
     const cv::Mat image = cv::imread(file.string(), cv::IMREAD_COLOR);
     if (image.empty()) return SendError(res, 404, "scan " + std::to_string(*id) + " has no readable frame " + name);
@@ -123,12 +130,16 @@ void InstallViewRoutes(httplib::Server& server, RigService& service) {
     traits::PlyExtras extras;
     for (const char* label : {"organ", "instance"})
       if (cloud->scalars.count(label)) extras.integer_fields.insert(label);
-    std::ostringstream out;
-    traits::WritePly(out, *cloud, extras);
     res.set_header("X-Phenorig-Source", file.filename().string());
     res.set_header("X-Phenorig-Points", std::to_string(cloud->size()) + " of " + std::to_string(total));
     res.set_header("X-Phenorig-Voxel-M", std::to_string(voxel_m));
-    res.set_content(out.str(), "application/octet-stream");
+    // Written straight into the reply (chunked), a block of records at a time.
+    auto shared = std::make_shared<traits::Cloud>(std::move(*cloud));
+    res.set_chunked_content_provider("application/octet-stream", [shared, extras](size_t, httplib::DataSink& sink) {
+      traits::WritePly(sink.os, *shared, extras);
+      sink.done();
+      return true;
+    });
   });
 }
 

@@ -102,21 +102,29 @@ std::vector<bool> ThinToAtMost(const Cloud& cloud, size_t max_points, double* vo
     *keep = VoxelThin(cloud, voxel, 1, 0);
     return static_cast<size_t>(std::count(keep->begin(), keep->end(), true));
   };
-  // Bisection on the voxel size between a size that keeps too many (tiny) and one that keeps
-  // few enough (the whole extent: one point).
+  // A search on the voxel size, bracketed by a size that keeps too many (`small`) and one that
+  // keeps few enough (`large`, at first the whole extent: one point). Each trial is where the
+  // count would reach max_points if it went as voxel^-2 (a surface) from the last trial, kept
+  // inside the bracket; plants and canopies are surfaces, so two to four trials usually do,
+  // where halving the bracket took a dozen.
   Eigen::Vector3f lo = cloud.xyz[0], hi = cloud.xyz[0];
   for (const auto& p : cloud.xyz) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   double small = 0, large = std::max(1e-6, static_cast<double>((hi - lo).maxCoeff()) * 1.001);
-  std::vector<bool> best, trial;
-  kept(large, &best);
-  while (large - small > 0.02 * large) {
-    const double mid = small == 0 ? large / 2 : std::sqrt(small * large);
-    if (kept(mid, &trial) <= max_points) {
-      large = mid;
+  std::vector<bool> best(cloud.size(), false), trial;
+  best[0] = true;
+  double voxel = large / std::sqrt(static_cast<double>(max_points));
+  for (int step = 0; step < 40 && large - small > 0.02 * large; ++step) {
+    voxel = std::clamp(voxel, small + 0.01 * (large - small), large - 0.01 * (large - small));
+    const size_t count = kept(voxel, &trial);
+    if (count <= max_points) {
+      large = voxel;
       best.swap(trial);
+      if (count >= 0.98 * max_points) break;  // as close as the 2 % on the size would get
     } else {
-      small = mid;
+      small = voxel;
     }
+    // The next trial: the power law's answer, aimed 1 % under the cap.
+    voxel *= std::sqrt(static_cast<double>(count) / (0.99 * static_cast<double>(max_points)));
   }
   if (voxel_m != nullptr) *voxel_m = large;
   return best;

@@ -19,8 +19,9 @@ Cloud VoxelDownsample(const Cloud& cloud, double voxel_m);
 // in input order), and voxels holding min_to_keep points or fewer dropped entirely.
 std::vector<bool> VoxelThin(const Cloud& cloud, double voxel_m, size_t max_per_voxel = 10, size_t min_to_keep = 2);
 // At most max_points of the cloud's own points, one per voxel of the smallest voxel size (found
-// within 2 %) that leaves no more: the points stay real (their colours and labels untouched),
-// spread evenly over the surface. *voxel_m gets the size (0 when nothing had to go).
+// within 2 %, or the count within 2 % of max_points) that leaves no more: the points stay real
+// (their colours and labels untouched), spread evenly over the surface. *voxel_m gets the size
+// (0 when nothing had to go).
 std::vector<bool> ThinToAtMost(const Cloud& cloud, size_t max_points, double* voxel_m = nullptr);
 
 }  // namespace phenorig::traits

@@ -31,11 +31,13 @@ function aligned(lines: Line[]): { data: uPlot.AlignedData; bands: [number, numb
 }
 
 // A lone x (one scan so far) gets room either side: a day on a time axis, one unit elsewhere.
+// (uPlot's own padding of a lone time stamp spans 1,000 days when stamps are in seconds.)
 function padded(time: boolean) {
-  return (_u: uPlot, min: number, max: number): uPlot.Range.MinMax => {
-    if (min !== max) return [min, max];
+  return (u: uPlot, min: number, max: number): uPlot.Range.MinMax => {
+    const xs = u.data[0];
+    if (xs.length === 0 || xs[0] !== xs[xs.length - 1]) return [min, max];
     const pad = time ? 86400 : 1;
-    return [min - pad, max + pad];
+    return [xs[0] - pad, xs[0] + pad];
   };
 }
 

@@ -63,7 +63,7 @@ export function CloudView({ scan, colouring, maxPoints = 200000 }: { scan: numbe
       // preserveDrawingBuffer: a test (or a user's screenshot) can read what was drawn.
       const renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
       renderer.setPixelRatio(Math.min(2, devicePixelRatio));
-      renderer.setSize(width, height);
+      renderer.setSize(width, height, false);  // the stylesheet sizes the canvas; the buffer follows below
       renderer.setClearColor(0xffffff);
       box.current.replaceChildren(renderer.domElement);
       const scene = new THREE.Scene();
@@ -72,7 +72,7 @@ export function CloudView({ scan, colouring, maxPoints = 200000 }: { scan: numbe
       const size = bb.getSize(new THREE.Vector3()).length();
       const material = new THREE.PointsMaterial({ size: size / 250, vertexColors: true });
       scene.add(new THREE.Points(geometry, material));
-      const camera = new THREE.PerspectiveCamera(45, width / height, size / 100, size * 10);
+      const camera = new THREE.PerspectiveCamera(45, 4 / 3, size / 100, size * 10);
       camera.up.set(0, 0, 1);  // the plant stands on z
       camera.position.set(centre.x + size, centre.y - size, centre.z + size * 0.4);
       const controls = new OrbitControls(camera, renderer.domElement);
@@ -84,11 +84,31 @@ export function CloudView({ scan, colouring, maxPoints = 200000 }: { scan: numbe
         frame = 0;
       };
       controls.addEventListener('change', () => (frame ||= requestAnimationFrame(draw)));
+      // A rotated tablet or a resized window: the drawing buffer follows the canvas's size.
+      const resized = new ResizeObserver(() => {
+        const w = renderer.domElement.clientWidth;
+        if (!w || w === renderer.domElement.width / renderer.getPixelRatio()) return;
+        renderer.setSize(w, Math.round(w * 0.75), false);
+        camera.aspect = 4 / 3;
+        camera.updateProjectionMatrix();
+        frame ||= requestAnimationFrame(draw);
+      });
+      resized.observe(renderer.domElement);
       draw();
       const points = reply.headers.get('X-Phenorig-Points') ?? `${n}`;
       setInfo(`${points} points from ${reply.headers.get('X-Phenorig-Source') ?? 'the cloud'}`);
       box.current.dataset.drawn = String(n);
+      // For benchmarks: one frame drawn and waited for (a pixel read back makes the GL finish),
+      // its milliseconds returned. rAF timing cannot tell: the GL draws after the call returns.
+      (box.current as HTMLElement & { drawOnce?: () => number }).drawOnce = () => {
+        const t0 = performance.now();
+        renderer.render(scene, camera);
+        const gl = renderer.getContext();
+        gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
+        return performance.now() - t0;
+      };
       cleanup = () => {
+        resized.disconnect();
         cancelAnimationFrame(frame);
         controls.dispose();
         geometry.dispose();

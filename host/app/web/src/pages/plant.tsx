@@ -104,6 +104,7 @@ export function PlantPage({ id }: { id: string }) {
   const traits = useApi(() => get<TraitRow[]>(`/api/traits?plant=${encodeURIComponent(id)}`), [id], 10000);
   const [shown, setShown] = useState<number[]>([]);
   const [colouring, setColouring] = useState<Colouring>('rgb');
+  const [maxPoints, setMaxPoints] = useState(200000);
   const [trait, setTrait] = useState('');
   const plant = plants.data?.find((p) => p.id === id);
   const stored = (scans.data ?? []).filter((s) => s.state === 'stored').sort((a, b) => a.created_utc.localeCompare(b.created_utc));
@@ -142,11 +143,20 @@ export function PlantPage({ id }: { id: string }) {
                 <option value="organ">organ</option>
               </select>
             </label>
+            <label>
+              points{' '}
+              <select value={maxPoints} onChange={(e) => setMaxPoints(Number(e.currentTarget.value))} aria-label="points">
+                <option value={50000}>50,000</option>
+                <option value={200000}>200,000</option>
+                <option value={1000000}>1,000,000</option>
+                <option value={5000000}>all (up to 5 million)</option>
+              </select>
+            </label>
           </div>
           <div class="side-by-side">
             {shown.map((s) => (
               <div>
-                <CloudView scan={s} colouring={colouring} />
+                <CloudView scan={s} colouring={colouring} maxPoints={maxPoints} />
                 <Quality id={s} />
               </div>
             ))}
