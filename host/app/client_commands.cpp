@@ -27,6 +27,7 @@ struct ClientArgs {
   std::vector<std::string> plants, groups;
   std::string weekly, at = "09:00", once, name;
   int64_t schedule_id = 0;
+  int64_t scan_id = 0;
   std::string code;
   bool wait = false, json_out = false;
   int timeout_s = 1800;
@@ -170,6 +171,13 @@ int RepeatScans(const ClientArgs& a) {
   std::printf("%d repeats of %s:", a.repeat, a.plant.c_str());
   for (int64_t id : ids) std::printf(" scan %lld", static_cast<long long>(id));
   std::printf("\n(phenorig repeatability --plants %s, once their traits are in)\n", a.plant.c_str());
+  return 0;
+}
+
+int Cancel(const ClientArgs& a) {
+  const Reply r = Call(a, "POST", "/api/scans/" + std::to_string(a.scan_id) + "/cancel", "{}");
+  if (!r.error.empty()) return Report("cancel", r.error);
+  std::printf("cancelling scan %lld (a running turn stops; its frames are kept)\n", static_cast<long long>(a.scan_id));
   return 0;
 }
 
@@ -351,6 +359,11 @@ void AddClientCommands(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   url(scan);
   scan->callback([a, exit_code] { *exit_code = Scan(*a); });
+
+  CLI::App* cancel = app.add_subcommand("cancel", "Cancel a queued scan, or stop the running one's turn (its frames are kept)");
+  cancel->add_option("scan", a->scan_id, "Scan id")->required();
+  url(cancel);
+  cancel->callback([a, exit_code] { *exit_code = Cancel(*a); });
 
   CLI::App* status = app.add_subcommand("status", "phenorigd's status: rig, current scan, jobs");
   url(status);

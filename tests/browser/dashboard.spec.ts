@@ -76,12 +76,28 @@ test('the 3D view draws the scanned cloud, with nothing fetched from elsewhere',
   // A 480x360 view of the plant covers far more than 2,000 pixels; an empty canvas has none.
   expect(await drawnPixels(page, '[data-testid=cloud-view] canvas')).toBeGreaterThan(2000);
   await expect(page.getByTestId('quality')).toContainText('frames registered');
+  // Every stored frame as a thumbnail, in angle order.
+  await expect(page.getByTestId('frames').getByRole('button')).toHaveCount(36);
+  await expect(page.getByTestId('frames').getByRole('button').first()).toContainText('0°');
+  await expect(page.getByTestId('frames').locator('img').first()).toBeVisible();
   await shoot(page, 'plant-3d');
   expect(elsewhere).toEqual([]);  // three.js and every asset come from phenorigd itself
   // The same page on a tablet beside the rig.
   await page.setViewportSize({ width: 768, height: 1024 });
   await expect(page.getByTestId('cloud-view')).toBeVisible();
   await shoot(page, 'plant-tablet');
+});
+
+test('a running scan is cancelled from the rig page, which says so', async ({ page, request }) => {
+  const started = await (await request.post('/api/scans', { data: { plant: 'S-W82-2' } })).json();
+  await page.goto('/#/rig');
+  await expect(page.getByText(/[1-9]\d* of 36 frames/)).toBeVisible({ timeout: 60_000 });
+  await page.getByRole('button', { name: 'Cancel scan' }).click();
+  await expect(page.getByTestId('scan-state')).toHaveText('cancelled', { timeout: 60_000 });
+  const scan = await (await request.get(`/api/scans/${started.id}`)).json();
+  expect(scan.state).toBe('cancelled');
+  expect(scan.images_taken).toBeLessThan(36);
+  await shoot(page, 'rig-cancelled');
 });
 
 test("a plant's weekly scans make a chart whose points are the API's values", async ({ page, request }) => {

@@ -78,6 +78,8 @@ TEST(DaemonDashboard, AnUnreachableControllerIsSaidSoAndItsActionsGet503) {
   int rc = 0;
   Cli(d, "rig home", &rc);
   EXPECT_EQ(rc, 1);
+  Cli(d, "cancel 99999", &rc);
+  EXPECT_EQ(rc, 1) << "no such scan";
 }
 
 TEST(DaemonDashboard, APlantIsEditedFieldByFieldAndItsIdAndOthersBarcodesStayTheirs) {

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <mutex>
 
 #include "http_util.hpp"
 
@@ -14,6 +16,28 @@ namespace {
 double Median(std::vector<double> v) {
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
   return v[v.size() / 2];
+}
+
+// A recon.json's quality figures, parsed once per version of the file: the status (and every
+// dashboard polling it) asks for the last 20 scans' figures each time, and a stored scan's
+// recon.json changes only when it is reconstructed again. Null when there is none.
+nlohmann::json QualityOfFile(const std::filesystem::path& recon) {
+  namespace fs = std::filesystem;
+  static std::mutex mutex;
+  static std::map<std::string, std::pair<fs::file_time_type, nlohmann::json>> cache;
+  std::error_code ec;
+  const auto stamp = fs::last_write_time(recon, ec);
+  if (ec) return nullptr;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (auto it = cache.find(recon.string()); it != cache.end() && it->second.first == stamp) return it->second.second;
+  }
+  std::ifstream in(recon);
+  if (!in) return nullptr;
+  nlohmann::json q = http::QualityOf(nlohmann::json::parse(in, nullptr, false));
+  std::lock_guard<std::mutex> lock(mutex);
+  cache[recon.string()] = {stamp, q};
+  return q;
 }
 
 }  // namespace
@@ -32,10 +56,7 @@ nlohmann::json DriftReport(RigService& service, size_t last_n) {
   if (last_n > 0 && stored.size() > last_n) stored.erase(stored.begin(), stored.end() - static_cast<long>(last_n));
   std::vector<double> reference, reprojection;
   for (const auto& s : stored) {
-    const fs::path recon = fs::path(service.options().data_dir) / s.folder / "recon" / "recon.json";
-    std::ifstream in(recon);
-    if (!in) continue;
-    const nlohmann::json q = http::QualityOf(nlohmann::json::parse(in, nullptr, false));
+    const nlohmann::json q = QualityOfFile(fs::path(service.options().data_dir) / s.folder / "recon" / "recon.json");
     if (!q.is_object()) continue;
     nlohmann::json row = {{"scan", s.id}, {"plant", s.plant_id}, {"created_utc", s.created_utc}};
     row["reference_disagreement"] = q.value("reference_disagreement", nlohmann::json(nullptr));

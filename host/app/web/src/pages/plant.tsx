@@ -1,7 +1,7 @@
 // One plant: its scans by date with a frame of each, the 3D view of one scan or two side by
 // side, every trait as a time series (by date, days after sowing or thermal time) with its
 // uncertainty where the rig's repeatability gives one, and each scan's quality figures.
-import { useEffect, useMemo, useState } from 'preact/hooks';
+import { useEffect, useMemo, useRef, useState } from 'preact/hooks';
 import { ApiError, get, imageUrl, type Growth, type Plant, type Scan, type TraitRow } from '../api';
 import { useApi } from '../hooks';
 import { Chart, type Line } from '../components/chart';
@@ -19,6 +19,45 @@ function Thumbnail({ scan }: { scan: Scan }) {
     return () => url && URL.revokeObjectURL(url);
   }, [scan.id]);
   return src ? <img class="thumb" src={src} alt={`scan ${scan.id}, first frame`} /> : <div class="thumb empty">no frame</div>;
+}
+
+// Every frame of a scan as a thumbnail strip, each loaded as it scrolls into view; a click opens
+// the frame whole.
+function Frames({ scan }: { scan: number }) {
+  const frames = useApi(() => get<{ frames: { name: string; angle_deg?: number }[] }>(`/api/scans/${scan}/frames`), [scan]);
+  return (
+    <div class="frames" data-testid="frames">
+      {(frames.data?.frames ?? []).map((f) => (
+        <FrameThumb scan={scan} name={f.name} angle={f.angle_deg} />
+      ))}
+      {frames.error && <p class="muted">{frames.error}</p>}
+    </div>
+  );
+}
+
+function FrameThumb({ scan, name, angle }: { scan: number; name: string; angle?: number }) {
+  const [src, setSrc] = useState('');
+  const box = useRef<HTMLButtonElement>(null);
+  useEffect(() => {
+    let url = '';
+    const seen = new IntersectionObserver(([e]) => {
+      if (!e.isIntersecting || url) return;
+      url = 'loading';
+      imageUrl(`/api/scans/${scan}/frames/${encodeURIComponent(name)}?width=120`).then((u) => setSrc((url = u)), () => setSrc(''));
+    });
+    if (box.current) seen.observe(box.current);
+    return () => {
+      seen.disconnect();
+      if (url.startsWith('blob:')) URL.revokeObjectURL(url);
+    };
+  }, [scan, name]);
+  const open = async () => window.open(await imageUrl(`/api/scans/${scan}/frames/${encodeURIComponent(name)}`), '_blank');
+  return (
+    <button ref={box} class="frame" onClick={open} title={`${name}: open the whole frame`}>
+      {src ? <img src={src} alt={name} /> : <span class="thumb-space" />}
+      <small>{angle !== undefined ? `${num(angle, 3)}°` : name}</small>
+    </button>
+  );
 }
 
 function Quality({ id }: { id: number }) {
@@ -158,6 +197,7 @@ export function PlantPage({ id }: { id: string }) {
               <div>
                 <CloudView scan={s} colouring={colouring} maxPoints={maxPoints} />
                 <Quality id={s} />
+                <Frames scan={s} />
               </div>
             ))}
           </div>

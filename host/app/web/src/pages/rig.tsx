@@ -100,7 +100,7 @@ function ControllerCard({ c, busy, onAction }: { c?: Controller; busy?: string; 
   );
 }
 
-function ScanProgress({ live, current }: { live: Live; current: RigState['scan'] }) {
+function ScanProgress({ live, current, onCancel }: { live: Live; current: RigState['scan']; onCancel: (scan: number) => void }) {
   const scan = current?.id ?? live.scan;
   if (!scan) return <section class="card">No scan is running.</section>;
   const frames = current?.frames ?? live.frames ?? 0;
@@ -123,6 +123,11 @@ function ScanProgress({ live, current }: { live: Live; current: RigState['scan']
             {frames} of {planned} frames, table at {num(current?.angle_deg ?? live.angle_deg, 4)}°
           </p>
         </>
+      )}
+      {current?.id === scan && (
+        <div class="actions">
+          <button onClick={() => onCancel(scan)}>Cancel scan</button>
+        </div>
       )}
       {live.job && (
         <p data-testid="job-progress">
@@ -164,10 +169,10 @@ export function RigPage() {
   }, []);
 
   const act = async (path: string) => {
-    setMessage(path.endsWith('home') ? 'homing…' : 'clearing…');
+    setMessage(path.endsWith('home') ? 'homing…' : path.endsWith('cancel') ? 'cancelling…' : 'clearing…');
     try {
       await send('POST', path, {});
-      setMessage('done');
+      setMessage(path.endsWith('cancel') ? 'the table is stopping; the frames taken are kept' : 'done');
     } catch (e) {
       setMessage((e as Error).message);
     }
@@ -197,7 +202,7 @@ export function RigPage() {
           <p class="muted">no sample yet</p>
         )}
       </section>
-      <ScanProgress live={live} current={rig.data?.scan ?? null} />
+      <ScanProgress live={live} current={rig.data?.scan ?? null} onCancel={(scan) => act(`/api/scans/${scan}/cancel`)} />
       {message && <p class="note">{message}</p>}
       {(rig.error || status.error) && <p class="error">{rig.error || status.error}</p>}
       {s && s.warnings?.length > 0 && (
