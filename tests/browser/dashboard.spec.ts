@@ -9,8 +9,9 @@ async function shoot(page: Page, name: string) {
   await page.screenshot({ path: `${shots}/pages/${name}.png`, fullPage: true });
 }
 
-// Non-white pixels in a screenshot of one element, decoded in the page (no PNG package needed).
-async function drawnPixels(page: Page, selector: string): Promise<number> {
+// Pixels in a screenshot of one element, decoded in the page (no PNG package needed): those not
+// white (drawn), and those green (a leaf) or brown (a stem, in the organ colours) among them.
+async function pixels(page: Page, selector: string): Promise<{ drawn: number; green: number; brown: number }> {
   const png = await page.locator(selector).screenshot();
   return page.evaluate(async (b64) => {
     const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
@@ -19,8 +20,14 @@ async function drawnPixels(page: Page, selector: string): Promise<number> {
     const g = canvas.getContext('2d')!;
     g.drawImage(bitmap, 0, 0);
     const { data } = g.getImageData(0, 0, bitmap.width, bitmap.height);
-    let n = 0;
-    for (let i = 0; i < data.length; i += 4) if (data[i] < 235 || data[i + 1] < 235 || data[i + 2] < 235) n++;
+    const n = { drawn: 0, green: 0, brown: 0 };
+    for (let i = 0; i < data.length; i += 4) {
+      const [r, gr, b] = [data[i], data[i + 1], data[i + 2]];
+      if (r >= 235 && gr >= 235 && b >= 235) continue;
+      n.drawn++;
+      if (gr > r + 10 && gr > b + 10) n.green++;
+      if (r > gr + 20 && gr > b + 20) n.brown++;
+    }
     return n;
   }, png.toString('base64'));
 }
@@ -73,8 +80,23 @@ test('the 3D view draws the scanned cloud, with nothing fetched from elsewhere',
   await expect(page.getByTestId('cloud-view')).toHaveAttribute('data-drawn', /\d+/, { timeout: 30_000 });
   const points = Number(await page.getByTestId('cloud-view').getAttribute('data-drawn'));
   expect(points).toBeGreaterThan(1000);  // a V3 soybean carved at the rig's voxel: thousands of points
-  // A 480x360 view of the plant covers far more than 2,000 pixels; an empty canvas has none.
-  expect(await drawnPixels(page, '[data-testid=cloud-view] canvas')).toBeGreaterThan(2000);
+  // The view of the plant covers far more than 2,000 pixels, a good share of them its leaves'
+  // green (the rest the stem's and the points' dark edges); an empty canvas has none.
+  const rgb = await pixels(page, '[data-testid=cloud-view] canvas');
+  console.log(`3D view, RGB: ${JSON.stringify(rgb)}`);
+  expect(rgb.drawn).toBeGreaterThan(2000);
+  expect(rgb.green).toBeGreaterThan(rgb.drawn * 0.3);
+  // By organ (the rig file names the species, so the job found them): the stem in brown.
+  await page.getByTestId('cloud-view').evaluate((e) => delete e.dataset.drawn);
+  await page.getByLabel('colour by').selectOption('organ');
+  await expect(page.getByTestId('cloud-view')).toHaveAttribute('data-drawn', /\d+/, { timeout: 30_000 });
+  await expect(page.locator('figure.cloud figcaption')).toContainText('organs.ply');
+  const organs = await pixels(page, '[data-testid=cloud-view] canvas');
+  console.log(`3D view, by organ: ${JSON.stringify(organs)}`);
+  expect(organs.brown).toBeGreaterThan(50);  // a stem some 15 cm tall, a pixel or two wide at this zoom
+  expect(organs.green).toBeGreaterThan(organs.drawn * 0.3);
+  await shoot(page, 'plant-3d-organs');
+  await page.getByLabel('colour by').selectOption('rgb');
   await expect(page.getByTestId('quality')).toContainText('frames registered');
   // Every stored frame as a thumbnail, in angle order.
   await expect(page.getByTestId('frames').getByRole('button')).toHaveCount(36);

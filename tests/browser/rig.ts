@@ -46,7 +46,9 @@ async function waitForPort(port: number, what: ChildProcess) {
 export default async function setup(): Promise<() => Promise<void>> {
   const dir = mkdtempSync(join(tmpdir(), 'phenorig-browser-'));
   const rig = join(dir, 'rig.toml');
-  writeFileSync(rig, readFileSync(join(source, 'rigs/sim.toml'), 'utf8').replace('tcp://127.0.0.1:1502', `tcp://127.0.0.1:${MODBUS_PORT}`));
+  // A soybean rig: each job also finds the plant's organs (for the 3D view's organ colours).
+  const text = readFileSync(join(source, 'rigs/sim.toml'), 'utf8').replace('tcp://127.0.0.1:1502', `tcp://127.0.0.1:${MODBUS_PORT}`);
+  writeFileSync(rig, `${text}\n[plant]\nspecies = "soybean"\n`);
   const seeded = spawnSync(join(bin, 'browser-seed'), [join(dir, 'data')], { encoding: 'utf8' });
   if (seeded.status !== 0) throw new Error(`browser-seed: ${seeded.stderr}`);
 

@@ -50,12 +50,17 @@ export function CloudView({ scan, colouring, maxPoints = 200000 }: { scan: numbe
       const bb = geometry.boundingBox!;
       const span = Math.max(1e-6, bb.max.z - bb.min.z);
       const rgb = geometry.getAttribute('color');
+      // Every palette is in sRGB, as the cloud's own colours are; three.js works in linear light
+      // and converts back on output, so each is taken to linear first (else every colour would
+      // be drawn lighter than the camera saw it).
+      const linear = new THREE.Color();
       for (let i = 0; i < n; i++) {
         let c: [number, number, number];
         if (colouring === 'organ' && organ) c = ORGAN_COLOURS[Math.round(organ.getX(i))] ?? [0.6, 0.6, 0.6];
         else if (colouring === 'rgb' && rgb) c = [rgb.getX(i), rgb.getY(i), rgb.getZ(i)];
         else c = heightColour((position.getZ(i) - bb.min.z) / span);
-        colours.set(c, 3 * i);
+        linear.setRGB(c[0], c[1], c[2], THREE.SRGBColorSpace);
+        colours.set([linear.r, linear.g, linear.b], 3 * i);
       }
       geometry.setAttribute('color', new THREE.BufferAttribute(colours, 3));
       const width = box.current.clientWidth || 480;
