@@ -68,9 +68,11 @@ std::string LatestWorkdir(RigService& service, int64_t scan_id) {
   auto measured = service.db().ListMeasurements(scan_id);
   auto jobs = service.db().ListJobs();
   if (!measured || !jobs || measured->empty()) return "";
-  for (const auto& j : *jobs)
-    if (const json spec = json::parse(j.spec, nullptr, false); j.id == measured->back().job_id && spec.is_object())
-      return spec.value("workdir", "");
+  for (const auto& j : *jobs) {
+    if (j.id != measured->back().job_id) continue;
+    const json spec = json::parse(j.spec, nullptr, false);  // only that job's: a season holds thousands
+    return spec.is_object() ? spec.value("workdir", "") : "";
+  }
   return "";
 }
 

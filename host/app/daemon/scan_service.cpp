@@ -54,13 +54,18 @@ Result<nlohmann::json> ScanService::WithIdleRig(const std::string& what,
     if (!operating_.empty()) return Fail(ErrorCode::kRefused, "the rig is busy " + operating_);
     operating_ = what;
   }
-  auto result = operate();
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    operating_.clear();
-  }
-  wake_.notify_all();
-  return result;
+  // Released however `operate` ends (a throw among it): a mark left set would hold every scan.
+  struct Release {
+    ScanService* s;
+    ~Release() {
+      {
+        std::lock_guard<std::mutex> lock(s->mutex_);
+        s->operating_.clear();
+      }
+      s->wake_.notify_all();
+    }
+  } release{this};
+  return operate();
 }
 
 std::string ScanService::Operating() {
