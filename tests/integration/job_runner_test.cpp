@@ -73,6 +73,16 @@ class JobRunnerContract : public ::testing::TestWithParam<std::string> {
   std::string dir_;
 };
 
+// A job's long-running process: bash execs `sleep 600` under the name `marker`. Only the exec'd
+// sleeper is looked for ("MARKER\0600\0" in its /proc cmdline), never bash before its exec:
+// bash's own cmdline names the marker too, and one read that falls inside the exec finds no
+// command line at all, so a job seen as bash could look gone a moment later.
+std::vector<std::string> Sleeper(const std::string& marker) { return {"/bin/bash", "-c", "exec -a " + marker + " sleep 600"}; }
+std::string SleeperCmdline(const std::string& marker) { return marker + std::string("\0" "600", 4); }
+bool SleeperRuns(const std::string& marker, double timeout_s) {
+  return daemon_harness::WaitForProcessesMentioning(SleeperCmdline(marker), true, timeout_s);
+}
+
 TEST_P(JobRunnerContract, AJobThatSucceedsLeavesItsResult) {
   auto id = runner_->Submit(Spec({{"/bin/sh", "-c", "echo 42 > result.txt"}}, {"result.txt"}));
   ASSERT_TRUE(id) << id.error().message;
@@ -107,11 +117,9 @@ TEST_P(JobRunnerContract, AJobThatLeavesAResultMissingFails) {
 
 TEST_P(JobRunnerContract, ACancelledJobEndsWithEveryProcess) {
   const std::string marker = "phenorig-runner-test-" + GetParam() + "-" + std::to_string(getpid());
-  auto id = runner_->Submit(Spec({{"/bin/bash", "-c", "exec -a " + marker + " sleep 600"}}));
+  auto id = runner_->Submit(Spec({Sleeper(marker)}));
   ASSERT_TRUE(id) << id.error().message;
-  for (int i = 0; i < 300 && daemon_harness::ProcessesMentioning(marker).empty(); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  ASSERT_FALSE(daemon_harness::ProcessesMentioning(marker).empty()) << "the job never started";
+  ASSERT_TRUE(SleeperRuns(marker, 30)) << "the job never started: " << runner_->Status(*id)->reason;
   EXPECT_EQ(runner_->Status(*id)->state, RunState::kRunning);
   ASSERT_TRUE(runner_->Cancel(*id));
   const RunStatus s = Finished(*id, 20);
@@ -125,7 +133,7 @@ TEST_P(JobRunnerContract, JobsSubmittedTogetherEachRunEndAndCancelOnTheirOwn) {
   const std::string marker = "phenorig-array-test-" + GetParam() + "-" + std::to_string(getpid());
   std::vector<JobSpec> specs = {Spec({{"/bin/sh", "-c", "echo 1 > result.txt"}}, {"result.txt"}),
                                 Spec({{"/bin/sh", "-c", "echo failing; exit 5"}}),
-                                Spec({{"/bin/bash", "-c", "exec -a " + marker + " sleep 600"}})};
+                                Spec({Sleeper(marker)})};
   for (size_t i = 0; i < specs.size(); ++i) {
     specs[i].scan_id = static_cast<int64_t>(i + 1);
     specs[i].workdir = dir_ + "/job" + std::to_string(i);
@@ -148,8 +156,7 @@ TEST_P(JobRunnerContract, JobsSubmittedTogetherEachRunEndAndCancelOnTheirOwn) {
   std::ifstream log(dir_ + "/job1/job.log");
   const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("failing"), std::string::npos) << "each task's output is in its own job's log: " << text;
-  for (int i = 0; i < 300 && daemon_harness::ProcessesMentioning(marker).empty(); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_TRUE(SleeperRuns(marker, 30)) << "task 2 never started";
   EXPECT_EQ(runner_->Status(*ids[2])->state, RunState::kRunning);
   ASSERT_TRUE(runner_->Cancel(*ids[2]));
   EXPECT_EQ(Finished(*ids[2], 20).state, RunState::kCancelled);
