@@ -17,7 +17,7 @@ add_library(phenorig_traits STATIC traits/cloud.cpp traits/io/cloud_io.cpp trait
   traits/filter/voxel_grid.cpp traits/filter/kdtree.cpp traits/filter/morton.cpp traits/filter/outliers.cpp
   traits/segment/clustering.cpp traits/filter/colour.cpp traits/filter/transform.cpp traits/filter/level.cpp
   traits/filter/reference_scale.cpp traits/filter/crop.cpp traits/measure/platform_traits.cpp
-  traits/stats/validation.cpp traits/measure/presets.cpp traits/field/roughness.cpp traits/field/cloth_ground.cpp
+  traits/stats/validation.cpp traits/measure/presets.cpp traits/measure/trait_uncertainty.cpp traits/field/roughness.cpp traits/field/cloth_ground.cpp
   traits/organs/plant_graph.cpp traits/organs/level_set_tree.cpp traits/organs/organ_segmentation.cpp
   traits/organs/octree_baseline.cpp traits/organs/leaflets.cpp traits/organs/leaf_geometry.cpp traits/organs/organ_traits.cpp traits/organs/organ_evaluation.cpp traits/organs/labelled_truth.cpp traits/organs/segmentation_from_labels.cpp)
 target_include_directories(phenorig_traits PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PCL_INCLUDE_DIRS})
@@ -86,7 +86,7 @@ target_link_libraries(phenorig-imaging PRIVATE phenorig_allocator phenorig_rig p
 add_dependencies(phenorig phenorig-imaging)
 
 # phenorigd: the daemon.
-add_library(phenorig_daemon STATIC app/daemon/rig_service.cpp app/daemon/scan_service.cpp app/daemon/job_service.cpp app/daemon/schedule_service.cpp app/daemon/http_api.cpp app/daemon/http_util.cpp app/daemon/routes_plants.cpp app/daemon/routes_scans.cpp app/daemon/routes_jobs.cpp app/daemon/routes_analysis.cpp app/daemon/routes_rig.cpp app/daemon/routes_views.cpp app/daemon/rig_control.cpp app/daemon/climate_service.cpp app/daemon/drift.cpp app/daemon/guarded_server.cpp app/daemon/recon_job.cpp app/daemon/barcode_reader.cpp
+add_library(phenorig_daemon STATIC app/daemon/rig_service.cpp app/daemon/scan_service.cpp app/daemon/job_service.cpp app/daemon/schedule_service.cpp app/daemon/http_api.cpp app/daemon/http_util.cpp app/daemon/routes_plants.cpp app/daemon/routes_scans.cpp app/daemon/routes_jobs.cpp app/daemon/routes_analysis.cpp app/daemon/routes_rig.cpp app/daemon/routes_views.cpp app/daemon/rig_control.cpp app/daemon/climate_service.cpp app/daemon/drift.cpp app/daemon/guarded_server.cpp app/daemon/recon_job.cpp app/daemon/stored_uncertainty.cpp app/daemon/barcode_reader.cpp
             app/daemon/barcode_decoder.cpp)
 target_include_directories(phenorig_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
 target_compile_definitions(phenorig_daemon PRIVATE PHENORIG_VERSION="${PROJECT_VERSION}")  # a measurement's provenance

@@ -50,6 +50,8 @@ Result<void> WriteScanFolder(const std::string& dir, const TurnResult& turn, con
                  {"pixel_format", rig.camera.pixel_format}, {"width", width}, {"height", height},
                  {"fx", pin.fx}, {"fy", pin.fy}, {"cx", pin.cx}, {"cy", pin.cy}, {"distortion", geometry.distortion},
                  {"calibration", rig.camera.calibrated ? rig.camera.calibrated->path : "none (the rig file's nominal camera)"},
+                 {"calibration_hash", rig.camera.calibrated ? store::FileHash(rig.camera.calibrated->path) : ""},
+                 {"calibration_rms_px", rig.camera.calibrated ? nlohmann::json(rig.camera.calibrated->rms_px) : nlohmann::json(nullptr)},
                  {"world_to_camera", store::MatrixJson(geometry.world_to_camera)},
                  {"table_rotation", "+angle about z: a table point p is at Rz(angle) p in the world"}};
   j["images_planned"] = images_planned;

@@ -137,9 +137,15 @@ Result<DataTable> WidenTraits(const DataTable& in) {
   if (trait < 0 || value < 0) return in;
   DataTable out;
   out.name = in.name;
-  std::vector<size_t> keys;  // the columns naming a row: all but trait, value and unit
+  // The columns naming a row: all but trait, value, and what belongs to one value (its unit and
+  // uncertainty).
+  auto of_the_value = [&](size_t c) {
+    return static_cast<int>(c) == trait || static_cast<int>(c) == value || in.columns[c] == "unit" || in.columns[c] == "uncertainty" ||
+           in.columns[c] == "uncertainty_source";
+  };
+  std::vector<size_t> keys;
   for (size_t c = 0; c < in.columns.size(); ++c)
-    if (static_cast<int>(c) != trait && static_cast<int>(c) != value && in.columns[c] != "unit") keys.push_back(c), out.columns.push_back(in.columns[c]);
+    if (!of_the_value(c)) keys.push_back(c), out.columns.push_back(in.columns[c]);
   std::map<std::vector<std::string>, size_t> row_of;
   std::map<std::string, size_t> column_of;
   std::vector<std::vector<std::string>> rows;  // per row, per column

@@ -35,7 +35,8 @@ DataTable TableFromRows(const std::string& name, std::vector<std::string> column
 
 // A long table (one row per scan and trait, with `trait` and `value` columns, as `phenorig
 // export traits` writes it) made wide: one row per scan, one column per trait, the other
-// identifying columns kept (a unit column is dropped: the trait names carry their units). A
+// identifying columns kept (unit and uncertainty columns are dropped: the trait names carry
+// their units, and a value's uncertainty is not a key of its row). A
 // table without those columns is returned as it is.
 Result<DataTable> WidenTraits(const DataTable& long_table);
 

@@ -395,7 +395,7 @@ void AddClientCommands(CLI::App& app, int* exit_code) {
 
   CLI::App* exp = app.add_subcommand("export", "Export from phenorigd's database");
   exp->require_subcommand(1);
-  CLI::App* traits = exp->add_subcommand("traits", "Every stored trait, one row per scan and trait");
+  CLI::App* traits = exp->add_subcommand("traits", "Every stored trait, one row per scan and trait, with its uncertainty (one SD) and its source");
   traits->add_option("--format", a->format, "csv or json")->check(CLI::IsMember({"csv", "json"}))->capture_default_str();
   traits->add_option("--plant", a->plant, "Only this plant");
   traits->add_option("--genotype", a->genotype_filter, "Only this genotype");

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -88,6 +89,14 @@ const std::vector<const char*> kMigrations = {
       id INTEGER PRIMARY KEY AUTOINCREMENT, time_utc TEXT NOT NULL, temperature_c REAL, humidity_pct REAL,
       status TEXT NOT NULL, source TEXT NOT NULL);
     CREATE INDEX climate_time ON climate_samples(time_utc);
+    )sql",
+    // v8: each trait value carries its uncertainty (one standard deviation, in its unit) and
+    // where that came from (the rig's repeatability, a bootstrap); a measurement names the camera
+    // calibration its scan was reconstructed with.
+    R"sql(
+    ALTER TABLE trait_values ADD COLUMN uncertainty REAL;
+    ALTER TABLE trait_values ADD COLUMN uncertainty_source TEXT NOT NULL DEFAULT '';
+    ALTER TABLE measurements ADD COLUMN calibration TEXT NOT NULL DEFAULT '';
     )sql",
 };
 
@@ -521,7 +530,8 @@ Result<void> Database::RequeueJob(int64_t id, const std::string& reason) {
 
 Result<int64_t> Database::StoreTraits(int64_t scan_id, const Provenance& provenance,
                                       const std::vector<std::pair<std::string, std::pair<double, std::string>>>& traits,
-                                      const std::vector<OrganValue>& organs) {
+                                      const std::vector<OrganValue>& organs,
+                                      const std::map<std::string, TraitUncertainty>& uncertainty) {
   return Locked(path_ + ": traits of scan " + std::to_string(scan_id), [&]() -> int64_t {
     SQLite::Transaction t(*db_);
     if (provenance.job_id != 0) {
@@ -529,20 +539,30 @@ Result<int64_t> Database::StoreTraits(int64_t scan_id, const Provenance& provena
       seen.bind(1, static_cast<int64_t>(provenance.job_id));
       if (seen.executeStep()) return seen.getColumn(0).getInt64();  // stored once per job
     }
-    SQLite::Statement m(*db_, "INSERT INTO measurements (scan_id, job_id, program_version, options, created_utc) VALUES (?, ?, ?, ?, ?)");
+    SQLite::Statement m(*db_, "INSERT INTO measurements (scan_id, job_id, program_version, options, created_utc, calibration) "
+                              "VALUES (?, ?, ?, ?, ?, ?)");
     m.bind(1, static_cast<int64_t>(scan_id));
     if (provenance.job_id != 0) m.bind(2, static_cast<int64_t>(provenance.job_id));
     m.bind(3, provenance.program_version);
     m.bind(4, provenance.options);
     m.bind(5, UtcNowIso());
+    m.bind(6, provenance.calibration);
     m.exec();
     const int64_t id = db_->getLastInsertRowid();
     for (const auto& [name, vu] : traits) {
-      SQLite::Statement q(*db_, "INSERT INTO trait_values VALUES (?, ?, ?, ?)");
+      SQLite::Statement q(*db_, "INSERT INTO trait_values (measurement_id, name, value, unit, uncertainty, uncertainty_source) "
+                                "VALUES (?, ?, ?, ?, ?, ?)");
       q.bind(1, static_cast<int64_t>(id));
       q.bind(2, name);
       q.bind(3, vu.first);
       q.bind(4, vu.second);
+      if (const auto u = uncertainty.find(name); u != uncertainty.end() && std::isfinite(u->second.sd)) {
+        q.bind(5, u->second.sd);
+        q.bind(6, u->second.source);
+      } else {
+        q.bind(5);
+        q.bind(6, "");
+      }
       q.exec();
     }
     for (const OrganValue& o : organs) {
@@ -562,13 +582,13 @@ Result<int64_t> Database::StoreTraits(int64_t scan_id, const Provenance& provena
 
 Result<std::vector<Measurement>> Database::ListMeasurements(int64_t scan_id) {
   return Locked(path_, [&] {
-    SQLite::Statement q(*db_, "SELECT id, scan_id, job_id, program_version, options, created_utc FROM measurements "
+    SQLite::Statement q(*db_, "SELECT id, scan_id, job_id, program_version, options, created_utc, calibration FROM measurements "
                               "WHERE scan_id = ? ORDER BY id");
     q.bind(1, static_cast<int64_t>(scan_id));
     std::vector<Measurement> out;
     while (q.executeStep())
       out.push_back({q.getColumn(0).getInt64(), q.getColumn(1).getInt64(), q.getColumn(2).isNull() ? 0 : q.getColumn(2).getInt64(),
-                     Text(q.getColumn(3)), Text(q.getColumn(4)), Text(q.getColumn(5))});
+                     Text(q.getColumn(3)), Text(q.getColumn(4)), Text(q.getColumn(5)), Text(q.getColumn(6))});
     return out;
   });
 }
@@ -594,14 +614,17 @@ void BindFilter(SQLite::Statement& q, const TraitFilter& f) {
 
 Result<std::vector<TraitRow>> Database::QueryTraits(const TraitFilter& f) {
   return Locked(path_, [&] {
-    SQLite::Statement q(*db_, std::string("SELECT m.scan_id, s.plant_id, p.genotype, s.created_utc, v.name, v.value, v.unit, m.id "
+    SQLite::Statement q(*db_, std::string("SELECT m.scan_id, s.plant_id, p.genotype, s.created_utc, v.name, v.value, v.unit, m.id, "
+                                          "v.uncertainty, v.uncertainty_source "
                                           "FROM trait_values v JOIN measurements m ON m.id = v.measurement_id ") +
                                   kFilteredScans + "ORDER BY s.plant_id, s.created_utc, m.id, v.name");
     BindFilter(q, f);
     std::vector<TraitRow> out;
-    while (q.executeStep())
+    while (q.executeStep()) {
       out.push_back({q.getColumn(0).getInt64(), Text(q.getColumn(1)), Text(q.getColumn(2)), Text(q.getColumn(3)),
                      Text(q.getColumn(4)), q.getColumn(5).getDouble(), Text(q.getColumn(6)), q.getColumn(7).getInt64()});
+      if (!q.getColumn(8).isNull()) out.back().uncertainty = {q.getColumn(8).getDouble(), Text(q.getColumn(9))};
+    }
     return out;
   });
 }

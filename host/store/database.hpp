@@ -57,12 +57,21 @@ struct Job {
   std::string reason;      // the backend's last word on it (pending because ..., retried because ...)
 };
 
+// A trait value's uncertainty: one standard deviation in the trait's unit, and where it came
+// from ("repeatability": the rig's standard error of measurement from repeated scans;
+// "bootstrap": the parametric bootstrap of the scan's own cloud).
+struct TraitUncertainty {
+  double sd = 0;
+  std::string source;
+};
+
 struct TraitRow {
   int64_t scan_id = 0;
   std::string plant_id, genotype, date_utc, name;
   double value = 0;
   std::string unit;
   int64_t measurement_id = 0;
+  std::optional<TraitUncertainty> uncertainty;  // none for values stored without one
 };
 
 // Where a scan's traits came from: the job that measured them, the program that ran it and
@@ -71,11 +80,12 @@ struct Provenance {
   int64_t job_id = 0;  // 0: not a job's (an import, a test)
   std::string program_version;
   std::string options;
+  std::string calibration;  // the camera calibration file (and its hash) the scan was reconstructed with
 };
 
 struct Measurement {
   int64_t id = 0, scan_id = 0, job_id = 0;
-  std::string program_version, options, created_utc;
+  std::string program_version, options, created_utc, calibration;
 };
 
 // One trait of one organ of a scan's plant (a leaf's length, a stem's height), stored with the
@@ -179,7 +189,8 @@ class Database {
   // storing again for the same job id changes nothing and returns the first measurement's id.
   Result<int64_t> StoreTraits(int64_t scan_id, const Provenance& provenance,
                               const std::vector<std::pair<std::string, std::pair<double, std::string>>>& traits,
-                              const std::vector<OrganValue>& organs = {});
+                              const std::vector<OrganValue>& organs = {},
+                              const std::map<std::string, TraitUncertainty>& uncertainty = {});
   Result<std::vector<Measurement>> ListMeasurements(int64_t scan_id);
   Result<std::vector<TraitRow>> QueryTraits(const TraitFilter& filter);
   // Organ traits of each scan's latest measurement (or every one), by plant, scan, organ, trait.

@@ -239,6 +239,16 @@ TEST(DaemonScan, ScansReconstructsAndMeasuresAPlantThroughTheCli) {
   const json truth = json::parse(in);
   // The e2e test's tolerance for height (the hull's lens over the top leaflets): 8 mm.
   EXPECT_NEAR(scan["traits"]["plant_height_m"].get<double>(), truth["plant_height_m"].get<double>(), 0.008);
+  // Each value is stored with its uncertainty. This rig has no repeated scans yet, so it is the
+  // job's bootstrap of its own cloud (its scale's disagreement with the sphere, its surface
+  // noise): for the height, more than nothing and less than the 8 mm the truth is held to.
+  ASSERT_TRUE(scan.contains("uncertainty") && scan["uncertainty"].contains("plant_height_m")) << scan.dump().substr(0, 600);
+  EXPECT_EQ(scan["uncertainty"]["plant_height_m"]["source"], "bootstrap");
+  EXPECT_GT(scan["uncertainty"]["plant_height_m"]["sd"].get<double>(), 5e-5);
+  EXPECT_LT(scan["uncertainty"]["plant_height_m"]["sd"].get<double>(), 0.008);
+  // Its provenance names the camera calibration: this rig file has none, so the nominal camera.
+  ASSERT_TRUE(scan.contains("measurements") && !scan["measurements"].empty());
+  EXPECT_EQ(scan["measurements"].back()["calibration"], "none (the rig file's nominal camera)");
   std::ifstream record(dir + "/data/" + scan["folder"].get<std::string>() + "/scan.json");
   ASSERT_TRUE(record.good());
   const json recorded = json::parse(record);
@@ -257,7 +267,9 @@ TEST(DaemonScan, ScansReconstructsAndMeasuresAPlantThroughTheCli) {
   EXPECT_NEAR(recon["scale"]["reference_factor"].get<double>(), 1.0, 0.005) << recon["scale"].dump();
   const std::string csv = Cli(d, "export traits --plant soy-1", &rc);
   EXPECT_EQ(rc, 0);
+  EXPECT_EQ(csv.rfind("scan,plant,genotype,date_utc,trait,value,unit,uncertainty,uncertainty_source\n", 0), 0u) << csv.substr(0, 200);
   EXPECT_NE(csv.find(",soy-1,W82,"), std::string::npos) << csv.substr(0, 200);
+  EXPECT_NE(csv.find(",bootstrap\n"), std::string::npos);
   EXPECT_NE(csv.find("plant_height_m"), std::string::npos);
   // The organ step: plant-level organ traits among the scan's traits, one row per leaf and trait
   // in the organ export, and the labelled cloud to download. A V5 soybean has 17 leaflets; the

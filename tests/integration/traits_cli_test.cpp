@@ -71,6 +71,49 @@ TEST_F(TraitsCli, BadInputIsOneLineWithAnExitCode) {
   EXPECT_NE(r.text.find("layered_convex_hull_volume_m3 [m3]: "), std::string::npos) << "definitions in --help";
 }
 
+// --bootstrap: each parameter's uncertainty from the cloud drawn again and again with its scale
+// error and its noise, the errors taken from the reconstruction's report where given.
+TEST_F(TraitsCli, TheBootstrapGivesEachParameterItsUncertaintyFromTheReconstructionsErrors) {
+  const std::string dir = path_ + ".d";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/recon.json") << R"({"scale": {"disagreement": -0.01}, "carving": {"voxel_m": 0.002}})";
+  // Scale only (--point-sd-m 0): a 1 % scale error spreads the 0.3 m height by 3 mm. 40 draws
+  // give the SD to 1/sqrt(78) = 11 %; 35 % is three times that.
+  Output r = Shell(kCli + " traits " + path_ + " --bootstrap 40 --recon " + dir + "/recon.json --point-sd-m 0 --out " + dir + "/t.json");
+  ASSERT_EQ(r.status, 0) << r.text;
+  EXPECT_NE(r.text.find("bootstrap of 40 draws"), std::string::npos) << "progress on standard error: " << r.text;
+  std::ifstream in(dir + "/t.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["uncertainty_method"]["method"], "parametric bootstrap");
+  EXPECT_DOUBLE_EQ(j["uncertainty_method"]["scale_sd"].get<double>(), 0.01) << "the disagreement's size";
+  EXPECT_NEAR(j["uncertainty"]["plant_height_m"].get<double>(), 0.003, 0.35 * 0.003);
+  EXPECT_NEAR(j["uncertainty"]["convex_hull_volume_m3"].get<double>(), 0.03 * 0.006, 0.35 * 0.03 * 0.006) << "3 x the scale's";
+  for (const auto& [key, unit] : j["units"].items())
+    if (j[key].is_number()) EXPECT_TRUE(j["uncertainty"].contains(key)) << key;
+  // A surface without noise (a 1 cm grid on the box's top face): the voxel's quantisation
+  // (2 mm / sqrt 12) stands in for the noise it does not show.
+  phenorig::traits::Cloud top;
+  for (int i = 0; i <= 20; ++i)
+    for (int j = 0; j <= 10; ++j) top.xyz.emplace_back(i * 0.01f, j * 0.01f, 0.3f);
+  ASSERT_TRUE(phenorig::traits::WritePly(dir + "/top.ply", top));
+  r = Shell(kCli + " traits " + dir + "/top.ply --bootstrap 5 --recon " + dir + "/recon.json --format csv --out " + dir + "/t.csv");
+  ASSERT_EQ(r.status, 0) << r.text;
+  EXPECT_NE(r.text.find("point sd 0.57735 mm"), std::string::npos) << r.text;
+  std::ifstream csv(dir + "/t.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_NE(header.find(",plant_height_m_sd,"), std::string::npos) << header;
+  // A report that is not there, or not one: one line naming it.
+  r = Shell(kCli + " traits " + path_ + " --bootstrap 5 --recon " + dir + "/none.json");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.text, "phenorig traits: --bootstrap: " + dir + "/none.json: cannot be read\n");
+  std::ofstream(dir + "/bad.json") << "{scale";
+  r = Shell(kCli + " traits " + path_ + " --bootstrap 5 --recon " + dir + "/bad.json");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.text.find("bad.json: not a reconstruction report"), std::string::npos) << r.text;
+  std::filesystem::remove_all(dir);
+}
+
 TEST_F(TraitsCli, FilterAndClusterCommandsWriteClouds) {
   const std::string out = path_ + ".out.ply";
   Output r = Shell(kCli + " filter sor " + path_ + " " + out + " --k 20 --std-ratio 2.0");

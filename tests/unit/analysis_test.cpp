@@ -246,15 +246,15 @@ TEST(DataTable, ColumnsAreNumericOrCarriedAndBadCellsAreNamed) {
 
 TEST(DataTable, AnExportedLongTableIsWidenedAndJoinedWithHandMeasuredYields) {
   auto exported = ParseDataTable("traits.csv",
-                                 "scan,plant,genotype,date_utc,trait,value,unit\n"
-                                 "1,P1,W82,2026-07-01,plant_height_m,0.41,m\n"
-                                 "1,P1,W82,2026-07-01,convex_hull_volume_m3,0.012,m3\n"
-                                 "2,P2,W82,2026-07-01,plant_height_m,0.38,m\n"
-                                 "2,P2,W82,2026-07-01,convex_hull_volume_m3,0.010,m3\n");
+                                 "scan,plant,genotype,date_utc,trait,value,unit,uncertainty,uncertainty_source\n"
+                                 "1,P1,W82,2026-07-01,plant_height_m,0.41,m,0.004,repeatability\n"
+                                 "1,P1,W82,2026-07-01,convex_hull_volume_m3,0.012,m3,0.0002,bootstrap\n"
+                                 "2,P2,W82,2026-07-01,plant_height_m,0.38,m,0.004,repeatability\n"
+                                 "2,P2,W82,2026-07-01,convex_hull_volume_m3,0.010,m3,,\n");
   ASSERT_TRUE(exported);
   auto wide = WidenTraits(*exported);
   ASSERT_TRUE(wide) << wide.error().message;
-  ASSERT_EQ(wide->rows(), 2u);
+  ASSERT_EQ(wide->rows(), 2u) << "each value's uncertainty is not a key of its scan's row";
   EXPECT_EQ(wide->ColumnList(), "scan, plant, genotype, date_utc, plant_height_m, convex_hull_volume_m3");
   EXPECT_DOUBLE_EQ(wide->values[wide->Find("convex_hull_volume_m3")][1], 0.010);
   auto yields = ParseDataTable("yields.csv", "plant,yield\nP2,31.5\nP1,40\n");

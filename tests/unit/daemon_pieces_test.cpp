@@ -1,12 +1,15 @@
-// The daemon's pieces on their own: the event bus, and the schedules against a real store.
+// The daemon's pieces on their own: the event bus, the schedules against a real store, and the
+// uncertainty a measured trait is stored with.
 #include <gtest/gtest.h>
 
 #include <ctime>
 #include <filesystem>
 #include <thread>
 
+#include "analysis/repeatability.hpp"
 #include "daemon/event_bus.hpp"
 #include "daemon/schedule_service.hpp"
+#include "daemon/stored_uncertainty.hpp"
 #include "schedule_now.hpp"
 
 namespace phenorig::daemon {
@@ -77,6 +80,44 @@ TEST(ScheduleService, AWaitingScanNobodyServesInTimeIsMarkedMissed) {
   EXPECT_EQ(scan.state, store::ScanState::kFailed);
   EXPECT_TRUE(scan.missed) << "marked, not told by its reason's words";
   EXPECT_NE(scan.reason.find("not placed on the table"), std::string::npos) << scan.reason;
+}
+
+
+TEST(StoredUncertainty, TheRigsRepeatabilityStandsBeforeTheBootstrapAndTheBootstrapInWhereItHasNone) {
+  auto db = FreshStore("uncertainty");
+  ASSERT_TRUE(db);
+  auto none = RigMeasurementErrors(*db);
+  ASSERT_TRUE(none) << none.error().message;
+  EXPECT_TRUE(none->empty()) << "an empty store knows no repeatability";
+  // Three plants scanned three times each today (lifted and replaced between): their heights.
+  const std::vector<std::vector<double>> heights = {{0.300, 0.304, 0.297}, {0.250, 0.247, 0.255}, {0.410, 0.402, 0.406}};
+  for (size_t p = 0; p < heights.size(); ++p) {
+    const std::string id = "R" + std::to_string(p);
+    ASSERT_TRUE(db->AddPlant({id, "", "G"}));
+    for (double h : heights[p]) {
+      auto scan = db->CreateScan(id, "V3", id + std::to_string(h), 36);
+      ASSERT_TRUE(scan);
+      ASSERT_TRUE(db->StoreTraits(*scan, {}, {{"plant_height_m", {h, "m"}}}));
+    }
+  }
+  auto sem = RigMeasurementErrors(*db);
+  ASSERT_TRUE(sem) << sem.error().message;
+  auto direct = analysis::MeasureRepeatability(heights);
+  ASSERT_TRUE(direct);
+  ASSERT_TRUE(sem->count("plant_height_m"));
+  EXPECT_NEAR(sem->at("plant_height_m"), direct->sem, 1e-12) << "the SEM of the same repeats";
+  EXPECT_EQ(sem->size(), 1u) << "only the trait with repeats";
+
+  const std::vector<MeasuredTrait> measured = {{"plant_height_m", "m", 0.31, 0.0008},
+                                               {"convex_hull_volume_m3", "m3", 0.002, 0.00004},
+                                               {"voxel_area_m2", "m2", 0.05, std::nullopt}};
+  const auto chosen = ChooseUncertainty(measured, {"leaf_count", "haun_stage"}, {{"plant_height_m", 0.004}, {"leaf_count", 0.3}});
+  ASSERT_EQ(chosen.size(), 3u) << "voxel_area_m2 and haun_stage have neither";
+  EXPECT_EQ(chosen.at("plant_height_m").source, "repeatability");
+  EXPECT_DOUBLE_EQ(chosen.at("plant_height_m").sd, 0.004);
+  EXPECT_EQ(chosen.at("convex_hull_volume_m3").source, "bootstrap");
+  EXPECT_DOUBLE_EQ(chosen.at("convex_hull_volume_m3").sd, 0.00004);
+  EXPECT_EQ(chosen.at("leaf_count").source, "repeatability") << "an organ count has the rig's repeatability or nothing";
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 #include <sqlite3.h>
 
 #include <atomic>
+#include <cmath>
+#include <map>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -437,6 +439,37 @@ TEST(Database, TraitsAreQueriedByPlantGenotypeAndDate) {
   auto future = (*db)->QueryTraits({"", "", "2999-01-01", ""});
   ASSERT_TRUE(future);
   EXPECT_TRUE(future->empty());
+}
+
+TEST(Database, ATraitKeepsItsUncertaintyAndAMeasurementItsCalibration) {
+  auto db = Database::Open(FreshPath("uncertainty"));
+  ASSERT_TRUE(db);
+  ASSERT_TRUE((*db)->AddPlant({"A", "", "G1"}));
+  auto scan = (*db)->CreateScan("A", "V3", "a", 36);
+  ASSERT_TRUE(scan);
+  const std::string calibration = R"({"hash":"fnv1a64:0123","path":"cam.toml","rms_px":0.21})";
+  ASSERT_TRUE((*db)->StoreTraits(*scan, {0, "0.1.0", "spec", calibration},
+                                 {{"plant_height_m", {0.27, "m"}}, {"voxel_area_m2", {0.05, "m2"}}, {"leaf_count", {4, "1"}}}, {},
+                                 {{"plant_height_m", {0.0021, "bootstrap"}}, {"leaf_count", {0.4, "repeatability"}},
+                                  {"voxel_area_m2", {std::nan(""), "bootstrap"}}}));
+  auto rows = (*db)->QueryTraits({"A", "", "", ""});
+  ASSERT_TRUE(rows);
+  ASSERT_EQ(rows->size(), 3u);
+  std::map<std::string, TraitRow> by_name;
+  for (const auto& r : *rows) by_name[r.name] = r;
+  ASSERT_TRUE(by_name["plant_height_m"].uncertainty);
+  EXPECT_DOUBLE_EQ(by_name["plant_height_m"].uncertainty->sd, 0.0021);
+  EXPECT_EQ(by_name["plant_height_m"].uncertainty->source, "bootstrap");
+  EXPECT_EQ(by_name["leaf_count"].uncertainty->source, "repeatability");
+  EXPECT_FALSE(by_name["voxel_area_m2"].uncertainty) << "a NaN is no uncertainty: none is stored";
+  auto m = (*db)->ListMeasurements(*scan);
+  ASSERT_TRUE(m && m->size() == 1u);
+  EXPECT_EQ((*m)[0].calibration, calibration);
+  // Values stored without one (an import, or before uncertainties were kept) have none.
+  ASSERT_TRUE((*db)->StoreTraits(*scan, {}, {{"plant_height_m", {0.28, "m"}}}));
+  auto latest = (*db)->QueryTraits({"A", "", "", ""});
+  ASSERT_TRUE(latest && latest->size() == 1u);
+  EXPECT_FALSE((*latest)[0].uncertainty);
 }
 
 TEST(Database, AJobsTraitsAreStoredOnceHoweverOftenItIsFinished) {

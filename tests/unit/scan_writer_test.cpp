@@ -10,10 +10,13 @@
 
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <random>
 
 #include "acquire/scan_writer.hpp"
+#include "daemon/recon_job.hpp"
 #include "recon/recon_pipeline.hpp"
+#include "store/scan_folder.hpp"
 
 namespace phenorig::acquire {
 namespace {
@@ -86,6 +89,36 @@ TEST(ScanWriter, TheRigsReferenceObjectIsRecordedAndReadBackForReconstruction) {
   EXPECT_EQ(options.segmentation.reference_rgb, (std::array<double, 3>{40, 70, 220}));
   EXPECT_DOUBLE_EQ(options.reference_size_m, 0.08);
   EXPECT_FALSE(recon::ScanReference(dir + "/nowhere")) << "no scan, no reference: the command line's settings stand";
+}
+
+// The camera calibration a scan was taken with is recorded with its hash, so every measurement
+// made from the scan names the calibration file as it was (a file edited later hashes otherwise).
+TEST(ScanWriter, TheCalibrationFileIsRecordedWithItsHashForTheMeasurementsProvenance) {
+  const std::string dir = ::testing::TempDir() + "/scan_calibration";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  rig::RigFile rig = rig::LoadRigFile(PHENORIG_SOURCE_DIR "/rigs/sim.toml");
+  ASSERT_TRUE(WriteScanFolder(dir + "/nominal", Frames(2), {"P1", "V3", "", {}}, rig, 2));
+  EXPECT_EQ(daemon::CalibrationOfScan(dir + "/nominal"), "none (the rig file's nominal camera)");
+  // A measured camera as `phenorig calibrate` writes one: the nominal geometry will do.
+  const rig::CameraRig nominal = rig::CameraRigFromFile(rig);
+  rig::Calibration calibration;
+  calibration.path = dir + "/camera.toml";
+  calibration.width = nominal.intrinsics.width, calibration.height = nominal.intrinsics.height;
+  calibration.fx = nominal.intrinsics.fx, calibration.fy = nominal.intrinsics.fy;
+  calibration.cx = nominal.intrinsics.cx, calibration.cy = nominal.intrinsics.cy;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 4; ++j) calibration.world_to_camera.push_back(nominal.world_to_camera.matrix()(i, j));
+  calibration.rms_px = 0.23;
+  std::ofstream(calibration.path) << "# a calibration file's bytes\n";
+  rig.camera.calibrated = calibration;
+  ASSERT_TRUE(WriteScanFolder(dir + "/calibrated", Frames(2), {"P1", "V3", "", {}}, rig, 2));
+  const nlohmann::json recorded = nlohmann::json::parse(daemon::CalibrationOfScan(dir + "/calibrated"));
+  EXPECT_EQ(recorded["path"], calibration.path);
+  EXPECT_EQ(recorded["hash"], store::FileHash(calibration.path));
+  EXPECT_EQ(recorded["hash"].get<std::string>().rfind("fnv1a64:", 0), 0u);
+  EXPECT_DOUBLE_EQ(recorded["rms_px"].get<double>(), 0.23);
+  EXPECT_EQ(daemon::CalibrationOfScan(dir + "/no-such-scan").rfind("unknown (", 0), 0u);
 }
 
 }  // namespace

@@ -59,6 +59,10 @@ components:
         created_utc: {type: string}
         updated_utc: {type: string}
         traits: {type: object, additionalProperties: {type: number}, description: the latest measurement's}
+        uncertainty:
+          type: object
+          description: "The latest measurement's uncertainty per trait (traits stored without one are absent): sd, one standard deviation in the trait's unit, and source: repeatability (the rig's standard error of measurement from plants scanned several times on one day, as known when the value was stored) or bootstrap (the job's parametric bootstrap of its own cloud: its scale's disagreement with the reference object and its surface noise)."
+          additionalProperties: {type: object, properties: {sd: {type: number}, source: {type: string, enum: [repeatability, bootstrap]}}}
         measurements:
           type: array
           description: Every measurement of the scan, oldest first, with where it came from.
@@ -70,6 +74,7 @@ components:
               program_version: {type: string}
               created_utc: {type: string}
               options: {description: "the job's specification: its commands with every reconstruction and trait option"}
+              calibration: {description: "the camera calibration the scan was taken with: {path, hash, rms_px}, or a sentence (none: the rig file's nominal camera; unknown for older scans)"}
         jobs: {type: array, items: {$ref: "#/components/schemas/Job"}}
         recon: {type: object, description: the reconstruction's recon.json}
         quality:
@@ -225,7 +230,7 @@ paths:
         "404": {description: no stored scan matches}
   /api/traits:
     get:
-      summary: Stored traits, one row per scan and trait.
+      summary: "Stored traits, one row per scan and trait: scan, plant, genotype, date_utc, trait, value, unit, uncertainty (one standard deviation in the unit; null where none was stored), uncertainty_source (repeatability or bootstrap). CSV columns in that order, with measurement before uncertainty when measurements=all."
       parameters:
         - {name: plant, in: query, schema: {type: string}}
         - {name: genotype, in: query, schema: {type: string}}

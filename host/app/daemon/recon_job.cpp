@@ -74,7 +74,11 @@ jobs::JobSpec ReconJobSpec(const std::string& phenorig, const std::string& folde
   std::vector<std::string> recon = {phenorig, "recon", "--scan", folder, "--out", out};
   recon.insert(recon.end(), recon_flags.begin(), recon_flags.end());
   spec.commands = {recon,
-                   {phenorig, "traits", out + "/plant.ply", "--format", "json", "--out", out + "/traits.json"}};
+                   // Each trait's uncertainty from a bootstrap of the cloud's own errors (its scale's
+                   // disagreement with the reference object, its surface noise): 30 draws give an SD
+                   // to about 13 % (1 / sqrt(2 x 29)), in about a second on a rig cloud.
+                   {phenorig, "traits", out + "/plant.ply", "--format", "json", "--out", out + "/traits.json", "--bootstrap",
+                    "30", "--recon", out + "/recon.json"}};
   spec.results = {"recon.json", "plant.ply", "traits.json"};
   if (!species.empty()) {
     spec.commands.push_back({phenorig, "organs", out + "/plant.ply", "--species", species, "--out", out, "--format", "csv"});
@@ -100,12 +104,27 @@ Result<std::vector<MeasuredTrait>> ReadJobTraits(const jobs::JobSpec& spec) {
   const nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, false);
   if (j.is_discarded() || !j.is_object() || !j.contains("units") || !j["units"].is_object() || j["units"].empty())
     return Fail(ErrorCode::kInvalidArgument, path + ": incomplete (no units of the traits)");
+  const nlohmann::json sd = j.value("uncertainty", nlohmann::json::object());
   std::vector<MeasuredTrait> out;
   for (const auto& [name, unit] : j["units"].items()) {
     if (!j.contains(name)) return Fail(ErrorCode::kInvalidArgument, path + ": incomplete (no value or null for " + name + ")");
-    if (j[name].is_number()) out.push_back({name, unit.get<std::string>(), j[name].get<double>()});
+    if (!j[name].is_number()) continue;
+    out.push_back({name, unit.get<std::string>(), j[name].get<double>(), std::nullopt});
+    if (sd.is_object() && sd.contains(name) && sd[name].is_number()) out.back().bootstrap_sd = sd[name].get<double>();
   }
   return out;
+}
+
+std::string CalibrationOfScan(const std::string& scan_folder) {
+  std::ifstream in(fs::path(scan_folder) / "scan.json");
+  const nlohmann::json scan = nlohmann::json::parse(in, nullptr, false);
+  if (scan.is_discarded() || !scan.is_object()) return "unknown (" + scan_folder + "/scan.json unreadable)";
+  const nlohmann::json camera = scan.value("camera", nlohmann::json::object());
+  const nlohmann::json path = camera.value("calibration", nlohmann::json());
+  if (!path.is_string()) return "unknown (the scan predates calibration records)";
+  const std::string hash = camera.value("calibration_hash", std::string());
+  if (hash.empty()) return path.get<std::string>();  // "none (the rig file's nominal camera)", or a scan written before hashes
+  return nlohmann::json{{"path", path}, {"hash", hash}, {"rms_px", camera.value("calibration_rms_px", nlohmann::json())}}.dump();
 }
 
 namespace {

@@ -3,6 +3,7 @@
 // (phenorig traits). Its specification is built when the scan is stored and kept with the job;
 // its results are files in the scan's folder, which the daemon reads back and stores.
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,10 +37,14 @@ std::string ReprocessFolderName(int64_t job_id);
 struct MeasuredTrait {
   std::string name, unit;
   double value = 0;
+  std::optional<double> bootstrap_sd;  // the job's bootstrap of its cloud, where it ran one
 };
 // The traits a finished job left in its traits.json (those with a value); an error when the
 // file is missing or incomplete, so a job that did not finish its work is failed.
 Result<std::vector<MeasuredTrait>> ReadJobTraits(const jobs::JobSpec& spec);
+// The camera calibration a scan folder's scan.json names, as the provenance of its measurements
+// keeps it: {"path", "hash", "rms_px"} as JSON text, or the nominal camera's sentence.
+std::string CalibrationOfScan(const std::string& scan_folder);
 
 // The organ step's results, where the job had one (its results name organs.json): the plant's
 // organ traits (leaf_count, haun_stage, ...) as traits, and one value per organ and trait.

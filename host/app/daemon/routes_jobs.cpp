@@ -47,12 +47,15 @@ void InstallJobRoutes(httplib::Server& server, RigService& service) {
     auto rows = service.db().QueryTraits(f);
     if (!rows) return SendError(res, 500, rows.error().message);
     if (req.get_param_value("format") == "csv") {
-      std::string csv = std::string("scan,plant,genotype,date_utc,trait,value,unit") + (every ? ",measurement\n" : "\n");
+      std::string csv = std::string("scan,plant,genotype,date_utc,trait,value,unit") + (every ? ",measurement" : "") +
+                        ",uncertainty,uncertainty_source\n";
       for (const auto& r : *rows) {
-        char v[32];
+        char v[32], u[32] = "";
         std::snprintf(v, sizeof v, "%.9g", r.value);
+        if (r.uncertainty) std::snprintf(u, sizeof u, "%.6g", r.uncertainty->sd);
         csv += std::to_string(r.scan_id) + "," + r.plant_id + "," + r.genotype + "," + r.date_utc + "," + r.name + "," + v +
-               "," + r.unit + (every ? "," + std::to_string(r.measurement_id) : "") + "\n";
+               "," + r.unit + (every ? "," + std::to_string(r.measurement_id) : "") + "," + u + "," +
+               (r.uncertainty ? r.uncertainty->source : "") + "\n";
       }
       res.set_content(csv, "text/csv");
       return;
@@ -60,7 +63,9 @@ void InstallJobRoutes(httplib::Server& server, RigService& service) {
     json out = json::array();
     for (const auto& r : *rows) {
       out.push_back({{"scan", r.scan_id}, {"plant", r.plant_id}, {"genotype", r.genotype}, {"date_utc", r.date_utc},
-                     {"trait", r.name}, {"value", r.value}, {"unit", r.unit}});
+                     {"trait", r.name}, {"value", r.value}, {"unit", r.unit},
+                     {"uncertainty", r.uncertainty ? json(r.uncertainty->sd) : json(nullptr)},
+                     {"uncertainty_source", r.uncertainty ? json(r.uncertainty->source) : json(nullptr)}});
       if (every) out.back()["measurement"] = r.measurement_id;
     }
     Reply(res, 200, out);

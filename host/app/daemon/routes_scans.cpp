@@ -31,10 +31,14 @@ void InstallScanRoutes(httplib::Server& server, RigService& service) {
     if (!*scan) return SendError(res, 404, "no scan " + std::to_string(id));
     json out = ScanJson(**scan);
     if (auto traits = service.db().QueryTraits({(*scan)->plant_id, "", "", ""})) {
-      json t = json::object();
-      for (const auto& row : *traits)
-        if (row.scan_id == id) t[row.name] = row.value;
+      json t = json::object(), u = json::object();
+      for (const auto& row : *traits) {
+        if (row.scan_id != id) continue;
+        t[row.name] = row.value;
+        if (row.uncertainty) u[row.name] = {{"sd", row.uncertainty->sd}, {"source", row.uncertainty->source}};
+      }
       out["traits"] = t;
+      out["uncertainty"] = u;  // trait: one standard deviation in its unit, and where it came from
     }
     // Every measurement of the scan, latest last: which job, program and options made each.
     if (auto measured = service.db().ListMeasurements(id)) {
@@ -42,8 +46,10 @@ void InstallScanRoutes(httplib::Server& server, RigService& service) {
       for (const auto& row : *measured) {
         json options = json::parse(row.options, nullptr, false);  // a job's specification; older rows hold a sentence
         if (options.is_discarded()) options = row.options;
+        json calibration = json::parse(row.calibration, nullptr, false);  // {path, hash, rms_px}, or a sentence
+        if (calibration.is_discarded() || !calibration.is_object()) calibration = row.calibration;
         m.push_back({{"id", row.id}, {"job", row.job_id}, {"program_version", row.program_version},
-                     {"created_utc", row.created_utc}, {"options", options}});
+                     {"created_utc", row.created_utc}, {"options", options}, {"calibration", calibration}});
       }
       out["measurements"] = m;
     }

@@ -53,7 +53,10 @@ std::array<Eigen::Vector3d, 3> MinimumBoundingBox(const std::vector<Eigen::Vecto
   in.reserve(searched.size());
   for (const auto& p : searched) in.emplace_back(p.x(), p.y(), p.z());
   std::array<K::Point_3, 8> box;
-  CGAL::oriented_bounding_box(in, box, CGAL::parameters::use_convex_hull(true));
+  // A fixed seed for the optimiser's random start: CGAL's default generator is seeded from the
+  // clock, so the same plant measured twice gave boxes a few tenths of a percent apart.
+  // (random_seed is the parameter CGAL 5.5's oriented_bounding_box reads; its manual omits it.)
+  CGAL::oriented_bounding_box(in, box, CGAL::parameters::use_convex_hull(true).random_seed(0));
   // Corners in CGAL::make_hexahedron() order: corner 0 is joined to corners 1, 3 and 5.
   auto edge = [&](int k) {
     return Eigen::Vector3d(box[k].x() - box[0].x(), box[k].y() - box[0].y(), box[k].z() - box[0].z());
