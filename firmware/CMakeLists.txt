@@ -1,7 +1,7 @@
 # core/: freestanding controller logic. Built without exceptions and RTTI on the host too, so
 # what the MCU image needs is proven on every build, not only the cross one.
 add_library(fw_core STATIC
-  core/register_bank.cpp core/motion.cpp core/trigger_plan.cpp core/controller.cpp core/modbus_slave.cpp core/rtu_framer.cpp)
+  core/register_bank.cpp core/motion.cpp core/trigger_plan.cpp core/controller.cpp core/modbus_slave.cpp core/rtu_framer.cpp core/ds18b20.cpp)
 target_include_directories(fw_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fw_core PUBLIC phenorig_common)
 target_compile_options(fw_core PRIVATE -fno-exceptions -fno-rtti)

@@ -72,6 +72,21 @@ class ClimateSensor {
   ~ClimateSensor() = default;
 };
 
+// A 1-Wire bus on one open-drain pin (a DS18B20 on a microcontroller without the kernel's w1
+// driver). Each call is one of the bus's time slots, its microsecond timing the port's to keep
+// (interrupts held off inside the slot's sampling window): a reset is split in two so that its
+// 480 us low phase needs no busy wait, the caller coming back at least 480 us later.
+class OneWireBus {
+ public:
+  virtual void BeginReset() = 0;        // pull the line low
+  virtual bool EndReset() = 0;          // release it; true when a device answered (presence pulse)
+  virtual void WriteBit(bool bit) = 0;  // one write slot
+  virtual bool ReadBit() = 0;           // one read slot: the bit the device sends
+
+ protected:
+  ~OneWireBus() = default;
+};
+
 // Everything the controller drives or reads. feedback and climate may be null.
 struct Board {
   StepperDriver& stepper;

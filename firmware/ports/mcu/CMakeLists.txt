@@ -9,7 +9,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(FW ${PHENORIG_ROOT}/firmware)
 add_executable(turntable-fw.elf
   ${FW}/core/register_bank.cpp ${FW}/core/motion.cpp ${FW}/core/trigger_plan.cpp
-  ${FW}/core/controller.cpp ${FW}/core/modbus_slave.cpp ${FW}/core/rtu_framer.cpp
+  ${FW}/core/controller.cpp ${FW}/core/modbus_slave.cpp ${FW}/core/rtu_framer.cpp ${FW}/core/ds18b20.cpp
   startup.cpp board.cpp freestanding.cpp)
 target_include_directories(turntable-fw.elf PRIVATE ${FW} ${PHENORIG_ROOT}/common ${CMAKE_CURRENT_SOURCE_DIR})
 set(CPU -mcpu=cortex-m4 -mthumb -mfloat-abi=soft)
