@@ -80,4 +80,48 @@ ThermalTime AccumulateThermalTime(const std::vector<TemperatureSample>& s, doubl
   return out;
 }
 
+HourlyThermalIndex::HourlyThermalIndex(std::vector<TemperatureSample> samples, const ThermalOptions& o)
+    : s_(std::move(samples)), base_c_(o.base_c), max_gap_days_(o.max_gap_s / 86400.0) {
+  sum_.assign(s_.size(), 0);
+  gaps_.assign(s_.size() + 1, 0);
+  for (size_t k = 0; k + 1 < s_.size(); ++k) {
+    const bool gap = IsGap(k);
+    sum_[k + 1] = sum_[k] + (gap ? 0 : AboveBase(s_[k].day, s_[k].celsius, s_[k + 1].day, s_[k + 1].celsius, base_c_));
+    gaps_[k + 1] = gaps_[k] + (gap ? 1 : 0);
+  }
+}
+
+// As AccumulateThermalTime: a segment longer than the gap is one; a repeated time adds nothing
+// but is no gap.
+bool HourlyThermalIndex::IsGap(size_t k) const { return s_[k + 1].day - s_[k].day > max_gap_days_; }
+
+size_t HourlyThermalIndex::SegmentOf(double t) const {
+  const auto after = std::upper_bound(s_.begin(), s_.end(), t, [](double v, const TemperatureSample& x) { return v < x.day; });
+  const size_t k = after == s_.begin() ? 0 : static_cast<size_t>(after - s_.begin()) - 1;
+  return std::min(k, s_.size() - 2);
+}
+
+double HourlyThermalIndex::SumTo(double t) const {
+  if (t <= s_.front().day) return 0;
+  if (t >= s_.back().day) return sum_.back();
+  const size_t k = SegmentOf(t);
+  const TemperatureSample &a = s_[k], &b = s_[k + 1];
+  if (IsGap(k) || b.day <= a.day) return sum_[k];
+  return sum_[k] + AboveBase(a.day, a.celsius, t, Lerp(a, b, t), base_c_);
+}
+
+HourlyThermalIndex::Span HourlyThermalIndex::Between(double from, double to) const {
+  Span out;
+  if (s_.size() < 2 || !(to > from)) return out;
+  out.gdd = SumTo(to) - SumTo(from);
+  // The segments the interval touches: from the one holding `from` to the one ending at or
+  // after `to`.
+  const bool covered = from >= s_.front().day && to <= s_.back().day;
+  size_t last = SegmentOf(to);
+  if (last > 0 && s_[last].day >= to) --last;
+  const size_t first = SegmentOf(from);
+  out.complete = covered && gaps_[last + 1] - gaps_[std::min(first, last)] == 0;
+  return out;
+}
+
 }  // namespace phenorig::analysis

@@ -8,6 +8,7 @@
 // integrated across it, and a day it touches is marked incomplete), so a missing night never
 // silently becomes thermal time. Days are UTC days shifted by utc_offset_h (the site's).
 #pragma once
+#include <cstddef>
 #include <vector>
 
 namespace phenorig::analysis {
@@ -46,5 +47,30 @@ struct ThermalTime {
 // samples sorted by time; the interval [from_day, to_day).
 ThermalTime AccumulateThermalTime(const std::vector<TemperatureSample>& samples, double from_day, double to_day,
                                   const ThermalOptions& options);
+
+// The hourly method's total between any two instants of one log, each in O(log n) rather than a
+// walk of the log: the integral's running sum at every sample (a gap's segment adds nothing and
+// is counted), so an interval's total is the difference of two sums, and it is complete when no
+// gap lies within it and the log covers both ends. The same figures as AccumulateThermalTime's
+// hourly_gdd and complete, for a season's scans each asking from their plant's sowing.
+class HourlyThermalIndex {
+ public:
+  HourlyThermalIndex(std::vector<TemperatureSample> samples, const ThermalOptions& options);
+  struct Span {
+    double gdd = 0;
+    bool complete = false;
+  };
+  Span Between(double from_day, double to_day) const;
+
+ private:
+  size_t SegmentOf(double t) const;  // the segment [s_[k], s_[k+1]) holding t (clamped)
+  double SumTo(double t) const;       // the integral from the first sample to t
+  bool IsGap(size_t k) const;
+
+  std::vector<TemperatureSample> s_;
+  std::vector<double> sum_;        // sum_[i]: the integral from s_[0] to s_[i]
+  std::vector<size_t> gaps_;       // gaps_[i]: gap segments among the first i
+  double base_c_ = 0, max_gap_days_ = 0;
+};
 
 }  // namespace phenorig::analysis

@@ -2,7 +2,9 @@
 // closed form, gaps reported and never bridged, the site's day boundary respected.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "analysis/calendar.hpp"
 #include "analysis/climate_log.hpp"
@@ -76,6 +78,32 @@ TEST(ThermalTime, AGapIsReportedAndNotBridged) {
   ASSERT_FALSE(late.gaps.empty());
   EXPECT_NEAR(late.gaps[0].from_day, -1, 1e-9);
   EXPECT_NEAR(late.gaps[0].to_day, 0, 1e-9);
+}
+
+// The index a season's scans ask (each from its plant's sowing) gives what the walk of the log
+// gives, interval by interval: on a log with gaps, a repeated time, readings crossing the base
+// inside segments, and intervals starting before it, ending after it, or on a sample exactly.
+TEST(ThermalTime, TheIndexGivesTheWalksTotalsForAnyInterval) {
+  std::mt19937_64 random(11);
+  std::vector<TemperatureSample> s;
+  for (const TemperatureSample& p : Diurnal(30, 11, 8, 600))
+    if (!(p.day > 7.3 && p.day < 7.9) && !(p.day > 19.0 && p.day < 19.05)) s.push_back(p);
+  s.insert(s.begin() + 100, s[100]);  // the same time twice (a logger's repeated row)
+  for (double utc_offset_h : {0.0, 5.5}) {
+    const ThermalOptions o{10, 1800, utc_offset_h};
+    const HourlyThermalIndex index(s, o);
+    std::uniform_real_distribution<double> day(-1, 31);
+    for (int i = 0; i < 400; ++i) {
+      double from = day(random), to = day(random);
+      if (i % 10 == 0) from = s[static_cast<size_t>(i) % s.size()].day;  // on a sample
+      if (i % 7 == 0) to = s[(static_cast<size_t>(i) * 13) % s.size()].day;
+      if (to < from) std::swap(from, to);
+      const ThermalTime walked = AccumulateThermalTime(s, from, to, o);
+      const HourlyThermalIndex::Span indexed = index.Between(from, to);
+      ASSERT_NEAR(indexed.gdd, walked.hourly_gdd, 1e-9 * std::max(1.0, walked.hourly_gdd)) << from << " to " << to;
+      ASSERT_EQ(indexed.complete, walked.complete) << from << " to " << to;
+    }
+  }
 }
 
 TEST(ThermalTime, DaysBeginAtTheSitesMidnight) {

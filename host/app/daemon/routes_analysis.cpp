@@ -54,10 +54,13 @@ analysis::ThermalOptions ThermalOptionsFor(RigService& service, const std::vecto
   return o;
 }
 
-// A plant's thermal time from its sowing (the site's midnight) to `to_day`.
+// Where a plant's thermal time starts: the site's midnight of its sowing date.
+double SownAt(const analysis::ThermalOptions& o, double sown_day) { return sown_day - o.utc_offset_h / 24; }
+
+// A plant's thermal time from its sowing to `to_day`.
 analysis::ThermalTime SinceSowing(const std::vector<analysis::TemperatureSample>& log, const analysis::ThermalOptions& o,
                                   double sown_day, double to_day) {
-  return analysis::AccumulateThermalTime(log, sown_day - o.utc_offset_h / 24, to_day, o);
+  return analysis::AccumulateThermalTime(log, SownAt(o, sown_day), to_day, o);
 }
 
 json ThermalJson(const analysis::ThermalTime& t, double base_c) {
@@ -80,6 +83,8 @@ Result<analysis::DataTable> TraitsTable(RigService& service, const store::TraitF
   auto log = TemperatureLog(service);
   if (!log) return tl::unexpected(log.error());
   const analysis::ThermalOptions thermal = ThermalOptionsFor(service, *log);
+  // One index of the log for every scan's thermal time, not a walk of the log per scan.
+  const analysis::HourlyThermalIndex thermal_index(*log, thermal);
   std::map<std::string, std::string> sown;
   for (const auto& p : *plants) sown[p.id] = p.sowing_date;
   // Each scan's thermal time since its plant's sowing (hourly method), where the log covers it
@@ -101,9 +106,9 @@ Result<analysis::DataTable> TraitsTable(RigService& service, const store::TraitF
     const auto from = analysis::DaysSinceEpoch(sown[r.plant_id]);
     std::string gdd;
     if (at && from && !log->empty()) {
-      const analysis::ThermalTime t = SinceSowing(*log, thermal, *from, *at);
+      const auto t = thermal_index.Between(SownAt(thermal, *from), *at);
       if (t.complete) {
-        std::snprintf(v, sizeof v, "%.17g", t.hourly_gdd);
+        std::snprintf(v, sizeof v, "%.17g", t.gdd);
         gdd = v;
       }
     }
