@@ -7,6 +7,7 @@ packages=(
   libmodbus-dev libgpiod-dev libexpected-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev
   libeigen3-dev libpcl-dev libcgal-dev libnanoflann-dev  # the trait engine
+  libgdal-dev gdal-bin                          # field plot maps (GeoJSON, Shapefile, GeoPackage) and their CRS; ogr2ogr as a peer
   libboost-math-dev python3-statsmodels             # models: distributions; statsmodels as their peer
   cloudcompare                                  # peer: point roughness (headless, -ROUGH)
   libjemalloc-dev                               # the allocator: large blocks on huge pages

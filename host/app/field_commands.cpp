@@ -14,6 +14,10 @@
 
 namespace phenorig::app {
 
+double Since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 namespace {
 
 struct RoughnessArgs {
@@ -21,20 +25,6 @@ struct RoughnessArgs {
   double radius = 0.10;
 };
 
-double Since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-// A field cloud read with what a long command says of it on stderr: points dropped, and the time.
-Result<traits::Cloud> ReadFieldCloud(const std::string& path, const std::string& columns) {
-  const auto t0 = std::chrono::steady_clock::now();
-  traits::ReadReport report;
-  auto cloud = traits::ReadCloud(path, {.columns = columns}, &report);
-  if (!cloud) return cloud;
-  if (const std::string dropped = traits::DroppedSummary(report); !dropped.empty()) std::cerr << path << ": " << dropped << "\n";
-  std::fprintf(stderr, "read %zu points of %s in %.2f s\n", cloud->size(), path.c_str(), Since(t0));
-  return cloud;
-}
 
 struct GroundArgs {
   std::string in, out, model, columns;
@@ -142,6 +132,16 @@ int RunRoughness(const RoughnessArgs& a) {
 }
 
 }  // namespace
+
+Result<traits::Cloud> ReadFieldCloud(const std::string& path, const std::string& columns) {
+  const auto t0 = std::chrono::steady_clock::now();
+  traits::ReadReport report;
+  auto cloud = traits::ReadCloud(path, {.columns = columns}, &report);
+  if (!cloud) return cloud;
+  if (const std::string dropped = traits::DroppedSummary(report); !dropped.empty()) std::cerr << path << ": " << dropped << "\n";
+  std::fprintf(stderr, "read %zu points of %s in %.2f s\n", cloud->size(), path.c_str(), Since(t0));
+  return cloud;
+}
 
 void AddFieldCommands(CLI::App& app, int* exit_code) {
   auto g = std::make_shared<GroundArgs>();
