@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "traits/field/cloth_ground.hpp"
+#include "traits/field/regularise.hpp"
 #include "traits/field/roughness.hpp"
 #include "traits/filter/morton.hpp"
 #include "traits/io/cloud_io.hpp"
@@ -131,6 +132,32 @@ int RunRoughness(const RoughnessArgs& a) {
   return 0;
 }
 
+struct RegulariseArgs {
+  std::string in, out, columns;
+  traits::RegulariseOptions options;
+};
+
+int RunRegularise(const RegulariseArgs& a) {
+  auto fail = [](const std::string& m) {
+    std::cerr << "phenorig regularise: " << m << "\n";
+    return 1;
+  };
+  auto cloud = ReadFieldCloud(a.in, a.columns);
+  if (!cloud) return fail(cloud.error().message);
+  const auto t0 = std::chrono::steady_clock::now();
+  traits::RegulariseReport r;
+  auto regular = traits::Regularise(*cloud, a.options, &r);
+  if (!regular) return fail(a.in + ": " + regular.error().message);
+  std::fprintf(stderr, "regularised in %.2f s\n", Since(t0));
+  if (auto ok = traits::WriteCloud(a.out, *regular); !ok) return fail(ok.error().message);
+  const nlohmann::ordered_json j = {{"cloud", a.in}, {"points", cloud->size()}, {"surface_points", r.surface_points},
+                                    {"triangles", r.triangles}, {"repair_triangles", r.repair_triangles},
+                                    {"smoothed_vertices", r.smoothed_vertices}, {"mesh_area_m2", r.mesh_area_m2},
+                                    {"sampled", r.sampled}, {"kept", r.kept}, {"out", a.out}};
+  std::cout << j.dump(2) << "\n";
+  return 0;
+}
+
 }  // namespace
 
 Result<traits::Cloud> ReadFieldCloud(const std::string& path, const std::string& columns) {
@@ -176,6 +203,25 @@ void AddFieldCommands(CLI::App& app, int* exit_code) {
   c->add_option("--columns", a->columns, "Column spec of a text input, e.g. x,y,z,r,g,b");
   c->add_option("--format", a->format, "json or csv")->check(CLI::IsMember({"json", "csv"}))->capture_default_str();
   c->callback([a, exit_code] { *exit_code = RunRoughness(*a); });
+
+  auto r = std::make_shared<RegulariseArgs>();
+  CLI::App* reg = app.add_subcommand(
+      "regularise",
+      "Regularise a field cloud's point density (Herrero-Huerta et al. 2020): the top surface meshed (Delaunay in x, y), "
+      "holes closed by the triangulation and smoothed around, points sampled on the mesh at a fixed density, then "
+      "Poisson-disk thinning");
+  reg->add_option("cloud", r->in, "The field cloud (.las, .ply, .pcd, .xyz, .csv)")->required();
+  reg->add_option("out", r->out, "The regularised cloud (.las, .ply, .csv); colours kept, other fields not")->required();
+  reg->add_option("--density", r->options.density_per_m2, "Points sampled per square metre of the mesh")->capture_default_str();
+  reg->add_option("--min-distance", r->options.min_distance_m, "Poisson-disk radius, metres")->capture_default_str();
+  reg->add_option("--surface-cell", r->options.surface_cell_m, "The top surface: the highest point of each column this wide, metres")
+      ->capture_default_str();
+  reg->add_option("--max-edge", r->options.max_edge_m, "Triangles with a longer edge (m) are no surface: voids stay open")->capture_default_str();
+  reg->add_option("--hole-edge", r->options.hole_edge_m, "Triangles with a longer edge (m) repair a hole")->capture_default_str();
+  reg->add_option("--smoothing-radius", r->options.smoothing_radius_m, "Vertices this near a repair (m) are smoothed")->capture_default_str();
+  reg->add_option("--seed", r->options.seed, "Of the sampling and the thinning")->capture_default_str();
+  reg->add_option("--columns", r->columns, "Column spec of a text input, e.g. x,y,z,r,g,b");
+  reg->callback([r, exit_code] { *exit_code = RunRegularise(*r); });
 }
 
 }  // namespace phenorig::app

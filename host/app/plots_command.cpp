@@ -17,6 +17,7 @@
 #include "geo/plot_map.hpp"
 #include "traits/field/cloth_ground.hpp"
 #include "traits/field/plot_traits.hpp"
+#include "traits/field/regularise.hpp"
 #include "traits/filter/morton.hpp"
 #include "traits/io/cloud_io.hpp"
 #include "util/atomic_file.hpp"
@@ -29,6 +30,7 @@ struct PlotsArgs {
   std::string cloud, map, crs, out, format = "csv", columns;
   traits::ClothOptions cloth;
   traits::PlotTraitOptions traits;
+  bool regularise = false;
 };
 
 // The results' keys, after the map's attributes (a contract: scripts read them by name).
@@ -103,6 +105,14 @@ int Run(const PlotsArgs& a) {
   if (!map->reprojected_from.empty())
     std::cerr << a.map << ": reprojected from " << map->reprojected_from << " to the cloud's " << geo::CrsName(map->crs) << "\n";
   if (cloud->crs.empty() && a.crs.empty()) std::cerr << "phenorig plots: neither the cloud nor " << a.map << " names a CRS: taken as the same\n";
+  if (a.regularise) {
+    traits::RegulariseReport report;
+    auto regular = traits::Regularise(*cloud, {}, &report);
+    if (!regular) return fail(a.cloud + ": --regularise: " + regular.error().message);
+    std::fprintf(stderr, "regularised: %zu surface points, %.1f m^2 of mesh (%zu triangles repair holes), %zu sampled, %zu kept\n",
+                 report.surface_points, report.mesh_area_m2, report.repair_triangles, report.sampled, report.kept);
+    *cloud = std::move(*regular);
+  }
   // Morton order: the neighbour searches of roughness and the cloth run faster on a coherent cloud.
   traits::SortMorton(*cloud);
   const auto t0 = std::chrono::steady_clock::now();
@@ -214,6 +224,9 @@ void AddPlotsCommand(CLI::App& app, int* exit_code) {
   c->add_option("--ground-resolution", a->cloth.resolution_m, "The ground's cloth grid step, metres")->capture_default_str();
   c->add_option("--class-threshold", a->cloth.class_threshold_m, "A point this close to the cloth (m) is ground")->capture_default_str();
   c->add_flag("--hue", a->cloth.hue, "HCSF: points of vegetation's hue neither stop the cloth nor are ground (needs colours)");
+  c->add_flag("--regularise", a->regularise,
+              "First regularise the field's point density as `phenorig regularise` does with its defaults (a photogrammetric "
+              "cloud's holes and dense patches otherwise weigh on the roughness)");
   c->callback([a, exit_code] { *exit_code = Run(*a); });
 }
 

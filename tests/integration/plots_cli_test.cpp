@@ -14,6 +14,8 @@
 #include <random>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "shell.hpp"
 #include "traits/io/cloud_io.hpp"
 
@@ -238,6 +240,33 @@ TEST_F(PlotsCli, TheGeoJsonKeepsEachPolygonWithItsResultsForAGis) {
   EXPECT_NE(info.text.find("UTM zone 14N"), std::string::npos) << info.text;
   for (const char* key : {"genotype:", "canopy_roughness:", "height_m:", "cover:", "lai:", "inclination:", "plant_count:"})
     EXPECT_NE(info.text.find(key), std::string::npos) << key << "\n" << info.text;
+}
+
+// The paper's order: the field's density regularised first, then the plots. The regularised
+// field keeps its CRS and its metres in UTM, and its plots measure as the raw field's do: the
+// same rows, B still the rougher (its 10 cm bumps barely resolved at 500 points per m^2, 4.5 cm
+// apart), heights within 3 cm (the sampled points lie on the triangles between B's bumps' tops,
+// up to half their 5 cm below them).
+TEST_F(PlotsCli, ARegularisedFieldKeepsItsPlaceAndItsPlotsTheirTraits) {
+  Output r = Shell(Quiet(kCli + " regularise " + dir_ + "/field.las " + dir_ + "/regular.las"));
+  ASSERT_EQ(r.status, 0) << r.text;
+  const auto report = nlohmann::json::parse(r.text);
+  EXPECT_GT(report["kept"].get<int>(), 10000);
+  EXPECT_LE(report["kept"].get<int>(), report["sampled"].get<int>());
+  auto regular = traits::ReadCloud(dir_ + "/regular.las");
+  ASSERT_TRUE(regular) << regular.error().message;
+  EXPECT_EQ(regular->crs, "EPSG:32614");
+  EXPECT_NEAR(regular->World(0).x(), kEast + 4, 4.1) << "still in the field, east of 712 km";
+  const Output raw = Shell(Quiet(kCli + " plots " + dir_ + "/field.las --plots " + dir_ + "/plots.geojson --drop-border-rows --voxel 0.06"));
+  const Output reg = Shell(Quiet(kCli + " plots " + dir_ + "/field.las --plots " + dir_ + "/plots.geojson --drop-border-rows --voxel 0.06 --regularise"));
+  ASSERT_EQ(raw.status, 0);
+  ASSERT_EQ(reg.status, 0) << reg.text;
+  auto a = ReadTable(raw.text), b = ReadTable(reg.text);
+  for (const std::string plot : {"A", "B"}) {
+    EXPECT_EQ(b[plot]["rows"], "3") << plot;
+    EXPECT_NEAR(std::stod(b[plot]["height_m"]), std::stod(a[plot]["height_m"]), 0.03) << plot;
+  }
+  EXPECT_GT(std::stod(b["B"]["point_roughness_median_m"]), std::stod(b["A"]["point_roughness_median_m"]));
 }
 
 TEST_F(PlotsCli, BadMapsAndCloudsAreOneLineEach) {
