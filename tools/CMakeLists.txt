@@ -37,3 +37,7 @@ add_executable(bench_organs bench/bench_organs.cpp)
 # needs no other part of them).
 target_link_libraries(bench_organs PRIVATE phenorig_traits ${PCL_LIBRARIES} pcl_segmentation pcl_features pcl_search pcl_kdtree)
 target_include_directories(bench_organs PRIVATE ${PCL_INCLUDE_DIRS})
+# PCL's progressive morphological filter, the ground peer (pcl_segmentation and what it calls).
+add_executable(bench_ground bench/bench_ground.cpp)
+target_link_libraries(bench_ground PRIVATE phenorig_traits ${PCL_LIBRARIES} pcl_segmentation pcl_filters pcl_search pcl_kdtree)
+target_include_directories(bench_ground PRIVATE ${PCL_INCLUDE_DIRS})
