@@ -1,5 +1,7 @@
 #include "plot_traits.hpp"
 
+#include "traits/segment/grid_cells.hpp"
+
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -15,24 +17,7 @@ namespace phenorig::traits {
 
 namespace {
 
-// A grid cell's three indices packed in 63 bits (21 each, offset to stay positive): a plot
-// spans far fewer than 2^20 cells of any useful size.
-int64_t CellKey(int64_t i, int64_t j, int64_t k) {
-  constexpr int64_t kBias = 1 << 20, kMask = (1 << 21) - 1;
-  return ((i + kBias) & kMask) << 42 | ((j + kBias) & kMask) << 21 | ((k + kBias) & kMask);
-}
-
 int64_t Floor(float v, double step) { return static_cast<int64_t>(std::floor(static_cast<double>(v) / step)); }
-
-struct UnionFind {
-  std::vector<uint32_t> parent;
-  explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  uint32_t Find(uint32_t a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
-  }
-  void Join(uint32_t a, uint32_t b) { parent[Find(a)] = Find(b); }
-};
 
 // The direction of the rows: the principal horizontal axis of the points (of the largest row).
 Eigen::Vector2d PrincipalAxis(const Cloud& cloud, const std::vector<uint32_t>& points) {
@@ -56,7 +41,7 @@ std::vector<int> GridComponents(const Cloud& cloud, const std::vector<uint32_t>&
   for (size_t n = 0; n < points.size(); ++n) {
     const Eigen::Vector3f& p = cloud.xyz[points[n]];
     const std::array<int64_t, 3> c = {Floor(p.x(), step), Floor(p.y(), step), Floor(p.z(), step)};
-    auto [it, fresh] = cell_of.emplace(CellKey(c[0], c[1], c[2]), static_cast<uint32_t>(cells.size()));
+    auto [it, fresh] = cell_of.emplace(GridCellKey(c[0], c[1], c[2]), static_cast<uint32_t>(cells.size()));
     if (fresh) cells.push_back(c);
     cell_of_point[n] = it->second;
   }
@@ -67,7 +52,7 @@ std::vector<int> GridComponents(const Cloud& cloud, const std::vector<uint32_t>&
       for (int dj = -1; dj <= 1; ++dj)
         for (int dk = -1; dk <= 1; ++dk) {
           if (std::make_tuple(di, dj, dk) <= std::make_tuple(0, 0, 0)) continue;
-          const auto b = cell_of.find(CellKey(cells[a][0] + di, cells[a][1] + dj, cells[a][2] + dk));
+          const auto b = cell_of.find(GridCellKey(cells[a][0] + di, cells[a][1] + dj, cells[a][2] + dk));
           if (b != cell_of.end()) sets.Join(a, b->second);
         }
   std::unordered_map<uint32_t, size_t> size_of_root;
@@ -112,8 +97,8 @@ Result<PlotTraits> MeasurePlot(const Cloud& plot, double area_m2, const PlotTrai
   for (uint32_t i : vegetation) {
     heights.push_back(hag[i]);
     const Eigen::Vector3f& p = plot.xyz[i];
-    columns.insert(CellKey(Floor(p.x(), o.voxel_m), Floor(p.y(), o.voxel_m), 0));
-    voxels.insert(CellKey(Floor(p.x(), o.voxel_m), Floor(p.y(), o.voxel_m), Floor(p.z(), o.voxel_m)));
+    columns.insert(GridCellKey(Floor(p.x(), o.voxel_m), Floor(p.y(), o.voxel_m), 0));
+    voxels.insert(GridCellKey(Floor(p.x(), o.voxel_m), Floor(p.y(), o.voxel_m), Floor(p.z(), o.voxel_m)));
   }
   const size_t top = std::max<size_t>(1, static_cast<size_t>(std::ceil(o.top_fraction * static_cast<double>(heights.size()))));
   std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(top - 1), heights.end(), std::greater<float>());
@@ -132,7 +117,11 @@ Result<PlotTraits> MeasurePlot(const Cloud& plot, double area_m2, const PlotTrai
   std::vector<std::vector<uint32_t>> members(static_cast<size_t>(t.rows_found));
   for (uint32_t i : vegetation)
     if (component[i] >= 0) members[static_cast<size_t>(component[i])].push_back(i);
-  const Eigen::Vector2d along = PrincipalAxis(plot, members[0]), across(-along.y(), along.x());
+  const Eigen::Vector2d along = PrincipalAxis(plot, members[0]);
+  // Numbered from the west (rows running north-south) or the south (east-west), whichever the
+  // axis across them is nearer to.
+  Eigen::Vector2d across(-along.y(), along.x());
+  if ((std::abs(across.x()) >= std::abs(across.y()) ? across.x() : across.y()) < 0) across = -across;
   std::vector<std::pair<double, size_t>> order;  // (position across, component)
   for (size_t c = 0; c < members.size(); ++c) {
     double sum = 0;

@@ -37,7 +37,7 @@ struct PlotTraits {
   int rows_found = 0, rows_kept = 0;
   std::optional<CanopyRoughness> roughness;  // none when no kept row has a point with a plane
   double height_m = 0, cover = 0, lai = 0, inclination = 0;
-  std::vector<int> row;                 // per point: its row (0.., by position across the rows, border rows too), -1 none
+  std::vector<int> row;                 // per point: its row (0.. from the west, or the south, across the rows; border rows too), -1 none
   std::vector<float> point_roughness;   // per point: NaN outside the kept rows
   std::string note;                     // why a value is missing, when one is
 };

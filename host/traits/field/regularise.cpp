@@ -14,6 +14,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "traits/segment/grid_cells.hpp"
+
 namespace phenorig::traits {
 
 namespace {
@@ -24,17 +26,12 @@ using VertexBase = CGAL::Triangulation_vertex_base_with_info_2<uint32_t, Traits>
 using Tds = CGAL::Triangulation_data_structure_2<VertexBase>;
 using Delaunay = CGAL::Delaunay_triangulation_2<Traits, Tds>;
 
-int64_t Key(int64_t i, int64_t j, int64_t k = 0) {
-  constexpr int64_t kBias = 1 << 20, kMask = (1 << 21) - 1;
-  return ((i + kBias) & kMask) << 42 | ((j + kBias) & kMask) << 21 | ((k + kBias) & kMask);
-}
-
 // The highest point of each column of `cell` (in x, y): the surface a camera above sees.
 std::vector<uint32_t> TopSurface(const Cloud& cloud, double cell) {
   std::unordered_map<int64_t, uint32_t> top;
   for (uint32_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f& p = cloud.xyz[i];
-    const int64_t key = Key(static_cast<int64_t>(std::floor(p.x() / cell)), static_cast<int64_t>(std::floor(p.y() / cell)));
+    const int64_t key = GridCellKey(static_cast<int64_t>(std::floor(p.x() / cell)), static_cast<int64_t>(std::floor(p.y() / cell)));
     auto [it, fresh] = top.emplace(key, i);
     if (!fresh && cloud.xyz[it->second].z() < p.z()) it->second = i;
   }
@@ -88,7 +85,7 @@ void SmoothAroundRepairs(Mesh& mesh, const RegulariseOptions& o, RegulariseRepor
   const double r = o.smoothing_radius_m;
   std::unordered_map<int64_t, std::vector<uint32_t>> grid;
   for (uint32_t v = 0; v < n; ++v)
-    grid[Key(static_cast<int64_t>(std::floor(mesh.vertices[v].x() / r)), static_cast<int64_t>(std::floor(mesh.vertices[v].y() / r)))].push_back(v);
+    grid[GridCellKey(static_cast<int64_t>(std::floor(mesh.vertices[v].x() / r)), static_cast<int64_t>(std::floor(mesh.vertices[v].y() / r)))].push_back(v);
   std::vector<bool> seed(n, false);
   for (size_t t = 0; t < mesh.triangles.size(); ++t)
     if (mesh.repair[t])
@@ -98,7 +95,7 @@ void SmoothAroundRepairs(Mesh& mesh, const RegulariseOptions& o, RegulariseRepor
     const int64_t cx = static_cast<int64_t>(std::floor(mesh.vertices[v].x() / r)), cy = static_cast<int64_t>(std::floor(mesh.vertices[v].y() / r));
     for (int64_t dx = -1; dx <= 1; ++dx)
       for (int64_t dy = -1; dy <= 1; ++dy) {
-        const auto cell = grid.find(Key(cx + dx, cy + dy));
+        const auto cell = grid.find(GridCellKey(cx + dx, cy + dy));
         if (cell == grid.end()) continue;
         for (uint32_t w : cell->second)
           if ((mesh.vertices[w] - mesh.vertices[v]).head<2>().norm() <= r) chosen[w] = true;
@@ -205,14 +202,14 @@ Result<Cloud> Regularise(const Cloud& cloud, const RegulariseOptions& o, Regular
     for (int64_t dx = -1; dx <= 1 && !near; ++dx)
       for (int64_t dy = -1; dy <= 1 && !near; ++dy)
         for (int64_t dz = -1; dz <= 1 && !near; ++dz) {
-          const auto it = kept_in.find(Key(c[0] + dx, c[1] + dy, c[2] + dz));
+          const auto it = kept_in.find(GridCellKey(c[0] + dx, c[1] + dy, c[2] + dz));
           if (it == kept_in.end()) continue;
           for (uint32_t j : it->second)
             if ((sampled.xyz[j] - sampled.xyz[i]).norm() < d) near = true;
         }
     if (near) continue;
     keep[i] = true;
-    kept_in[Key(c[0], c[1], c[2])].push_back(i);
+    kept_in[GridCellKey(c[0], c[1], c[2])].push_back(i);
   }
   sampled.Filter(keep);
   report.kept = sampled.size();

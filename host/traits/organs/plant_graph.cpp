@@ -11,20 +11,11 @@
 
 #include "traits/filter/kdtree.hpp"
 #include "traits/filter/voxel_grid.hpp"
+#include "traits/segment/grid_cells.hpp"
 
 namespace phenorig::traits {
 
 namespace {
-
-struct UnionFind {
-  std::vector<uint32_t> up;
-  explicit UnionFind(size_t n) : up(n) { std::iota(up.begin(), up.end(), 0u); }
-  uint32_t Find(uint32_t a) {
-    while (up[a] != a) a = up[a] = up[up[a]];
-    return a;
-  }
-  void Join(uint32_t a, uint32_t b) { up[Find(a)] = Find(b); }
-};
 
 // Normal and sheetness of each node from the covariance of its neighbours.
 void EstimateShape(PlantGraph& g) {
