@@ -22,7 +22,7 @@ using nlohmann::json;
 
 struct ClientArgs {
   std::string url;
-  std::string id, barcode, genotype, treatment, pot, sowing_date, stage, group, csv;
+  std::string id, barcode, genotype, treatment, pot, sowing_date, stage, group, species, csv;
   std::string plant, format = "csv", genotype_filter, from, to, out;
   std::vector<std::string> plants, groups;
   std::string weekly, at = "09:00", once, name;
@@ -50,7 +50,7 @@ int Report(const char* command, const std::string& message) {
 
 int PlantsAdd(const ClientArgs& a) {
   const json body = {{"id", a.id}, {"barcode", a.barcode}, {"genotype", a.genotype}, {"treatment", a.treatment},
-                     {"pot", a.pot}, {"sowing_date", a.sowing_date}, {"stage", a.stage}, {"group", a.group}};
+                     {"pot", a.pot}, {"sowing_date", a.sowing_date}, {"stage", a.stage}, {"group", a.group}, {"species", a.species}};
   const Reply r = Call(a, "POST", "/api/plants", body.dump());
   if (!r.error.empty()) return Report("plants add", r.error);
   std::printf("registered %s\n", a.id.c_str());
@@ -62,9 +62,10 @@ int PlantsEdit(const ClientArgs& a, const CLI::App& edit) {
   json body = json::object();
   for (auto [flag, key, value] : {std::tuple{"--barcode", "barcode", &a.barcode}, {"--genotype", "genotype", &a.genotype},
                                   {"--treatment", "treatment", &a.treatment}, {"--pot", "pot", &a.pot},
-                                  {"--sown", "sowing_date", &a.sowing_date}, {"--stage", "stage", &a.stage}, {"--group", "group", &a.group}})
+                                  {"--sown", "sowing_date", &a.sowing_date}, {"--stage", "stage", &a.stage}, {"--group", "group", &a.group},
+                                  {"--species", "species", &a.species}})
     if (edit.count(flag) > 0) body[key] = *value;
-  if (body.empty()) return Report("plants edit", "nothing to change: give --genotype, --treatment, --pot, --sown, --stage, --group or --barcode");
+  if (body.empty()) return Report("plants edit", "nothing to change: give --genotype, --treatment, --pot, --sown, --stage, --group, --species or --barcode");
   const Reply r = Call(a, "PATCH", "/api/plants/" + a.id, body.dump());
   if (!r.error.empty()) return Report("plants edit", r.error);
   std::printf("updated %s\n", a.id.c_str());
@@ -79,11 +80,13 @@ int PlantsList(const ClientArgs& a) {
     return 0;
   }
   const json plants = json::parse(r.body);
-  std::printf("%-16s %-16s %-20s %-12s %-8s %-12s %-6s %s\n", "id", "barcode", "genotype", "treatment", "pot", "sown", "stage", "group");
+  std::printf("%-16s %-16s %-20s %-12s %-8s %-12s %-6s %-12s %s\n", "id", "barcode", "genotype", "treatment", "pot", "sown", "stage", "group",
+              "species");
   for (const auto& p : plants)
-    std::printf("%-16s %-16s %-20s %-12s %-8s %-12s %-6s %s\n", p["id"].get<std::string>().c_str(), p["barcode"].get<std::string>().c_str(),
-                p["genotype"].get<std::string>().c_str(), p["treatment"].get<std::string>().c_str(), p["pot"].get<std::string>().c_str(),
-                p["sowing_date"].get<std::string>().c_str(), p["stage"].get<std::string>().c_str(), p["group"].get<std::string>().c_str());
+    std::printf("%-16s %-16s %-20s %-12s %-8s %-12s %-6s %-12s %s\n", p["id"].get<std::string>().c_str(),
+                p["barcode"].get<std::string>().c_str(), p["genotype"].get<std::string>().c_str(), p["treatment"].get<std::string>().c_str(),
+                p["pot"].get<std::string>().c_str(), p["sowing_date"].get<std::string>().c_str(), p["stage"].get<std::string>().c_str(),
+                p["group"].get<std::string>().c_str(), p.value("species", std::string()).c_str());
   return 0;
 }
 
@@ -328,6 +331,8 @@ void AddClientCommands(CLI::App& app, int* exit_code) {
     c->add_option("--sown", a->sowing_date, "Sowing date, YYYY-MM-DD");
     c->add_option("--stage", a->stage, "Current growth stage (V1.., R1..)");
     c->add_option("--group", a->group, "Trial group, for schedules that scan a whole group");
+    c->add_option("--species", a->species,
+                  "soybean, cotton, wheat, maize, sorghum or generic: its organs and thermal time's base (default: the rig file's [plant] species)");
     url(c);
   };
   CLI::App* add = plants->add_subcommand("add", "Register a plant");
@@ -342,7 +347,7 @@ void AddClientCommands(CLI::App& app, int* exit_code) {
   list->add_flag("--json", a->json_out, "Print JSON");
   url(list);
   list->callback([a, exit_code] { *exit_code = PlantsList(*a); });
-  CLI::App* import = plants->add_subcommand("import", "Register plants from a CSV file (header: id,barcode,genotype,treatment,pot,sowing_date,stage,group; any order, id required)");
+  CLI::App* import = plants->add_subcommand("import", "Register plants from a CSV file (header: id,barcode,genotype,treatment,pot,sowing_date,stage,group,species; any order, id required)");
   import->add_option("csv", a->csv, "CSV file")->required();
   url(import);
   import->callback([a, exit_code] { *exit_code = PlantsImport(*a); });

@@ -82,6 +82,11 @@ double PlantOptions::BaseTemperatureC() const {
   return 10;
 }
 
+double PlantOptions::BaseTemperatureFor(const std::string& plant_species) const {
+  if (plant_species.empty()) return BaseTemperatureC();
+  return PlantOptions{plant_species, std::numeric_limits<double>::quiet_NaN()}.BaseTemperatureC();
+}
+
 void QualityOptions::Check(const std::string& where) const {
   if (!(max_reference_disagreement > 0 && max_reference_disagreement < 0.5)) Bad(where, "quality.max_reference_disagreement must be between 0 and 0.5");
   if (!(max_reprojection_rise_px > 0 && max_reprojection_rise_px < 100)) Bad(where, "quality.max_reprojection_rise_px must be between 0 and 100");

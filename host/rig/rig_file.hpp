@@ -120,6 +120,9 @@ struct PlantOptions {
   double base_temperature_c = std::numeric_limits<double>::quiet_NaN();  // NaN: the species' default
 
   double BaseTemperatureC() const;
+  // A plant's base: its own species' default where the registry names one (a mixed trial),
+  // else the rig's (as set, or its species' default).
+  double BaseTemperatureFor(const std::string& plant_species) const;
   void Check(const std::string& where) const;
 };
 

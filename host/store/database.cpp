@@ -98,6 +98,10 @@ const std::vector<const char*> kMigrations = {
     ALTER TABLE trait_values ADD COLUMN uncertainty_source TEXT NOT NULL DEFAULT '';
     ALTER TABLE measurements ADD COLUMN calibration TEXT NOT NULL DEFAULT '';
     )sql",
+    // v9: a plant may name its species (a mixed trial); empty: the rig file's.
+    R"sql(
+    ALTER TABLE plants ADD COLUMN species TEXT NOT NULL DEFAULT '';
+    )sql",
 };
 
 constexpr const char* kJobColumns = "id, kind, scan_id, state, attempts, error, spec, backend, backend_id, reason";
@@ -154,15 +158,15 @@ Job ReadJob(SQLite::Statement& q) {
   return j;
 }
 
-constexpr const char* kPlantColumns = "id, barcode, genotype, treatment, pot, sowing_date, stage, plant_group";
+constexpr const char* kPlantColumns = "id, barcode, genotype, treatment, pot, sowing_date, stage, plant_group, species";
 
 Plant ReadPlant(SQLite::Statement& q) {
-  return {Text(q.getColumn(0)), Text(q.getColumn(1)), Text(q.getColumn(2)), Text(q.getColumn(3)),
-          Text(q.getColumn(4)), Text(q.getColumn(5)), Text(q.getColumn(6)), Text(q.getColumn(7))};
+  return {Text(q.getColumn(0)), Text(q.getColumn(1)), Text(q.getColumn(2)), Text(q.getColumn(3)), Text(q.getColumn(4)),
+          Text(q.getColumn(5)), Text(q.getColumn(6)), Text(q.getColumn(7)), Text(q.getColumn(8))};
 }
 
 // A plant without a barcode is found by its id.
-// Binds a plant's fields as ?1 .. ?8 in kPlantColumns' order (an absent barcode is the id).
+// Binds a plant's fields as ?1 .. ?9 in kPlantColumns' order (an absent barcode is the id).
 void BindPlant(SQLite::Statement& q, const Plant& p) {
   q.bind(1, p.id);
   q.bind(2, p.barcode.empty() ? p.id : p.barcode);
@@ -172,10 +176,11 @@ void BindPlant(SQLite::Statement& q, const Plant& p) {
   q.bind(6, p.sowing_date);
   q.bind(7, p.stage);
   q.bind(8, p.group);
+  q.bind(9, p.species);
 }
 
 void InsertPlant(SQLite::Database& db, const Plant& p) {
-  SQLite::Statement q(db, std::string("INSERT INTO plants (") + kPlantColumns + ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+  SQLite::Statement q(db, std::string("INSERT INTO plants (") + kPlantColumns + ") VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
   BindPlant(q, p);
   q.exec();
 }
@@ -262,7 +267,7 @@ Result<void> Database::UpdatePlant(const Plant& p) {
     return Fail(ErrorCode::kInvalidArgument, "barcode " + barcode + " is already plant " + (*holder)->id + "'s");
   return Locked(path_ + ": updating plant " + p.id, [&] {
     SQLite::Statement q(*db_, "UPDATE plants SET barcode = ?2, genotype = ?3, treatment = ?4, pot = ?5, "
-                              "sowing_date = ?6, stage = ?7, plant_group = ?8 WHERE id = ?1");
+                              "sowing_date = ?6, stage = ?7, plant_group = ?8, species = ?9 WHERE id = ?1");
     BindPlant(q, p);
     q.exec();
   });

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <unordered_set>
 
+#include "rig/rig_file.hpp"
 #include "util/csv_line.hpp"
 #include "util/printable.hpp"
 
@@ -58,6 +59,12 @@ Result<void> CheckPlant(const Plant& p) {
     if (auto ok = CheckText(field, *value, kMaxTextBytes); !ok) return ok;
   if (!p.sowing_date.empty() && !IsDate(p.sowing_date))
     return Fail(ErrorCode::kInvalidArgument, "sowing_date '" + Printable(p.sowing_date) + "' is not YYYY-MM-DD");
+  const auto& names = rig::PlantOptions::kSpeciesNames;
+  if (!p.species.empty() && std::find(names.begin(), names.end(), p.species) == names.end()) {
+    std::string known;
+    for (const char* n : names) known += (known.empty() ? "" : ", ") + std::string(n);
+    return Fail(ErrorCode::kInvalidArgument, "species '" + Printable(p.species) + "' is not one phenorig knows (" + known + ")");
+  }
   return {};
 }
 
@@ -85,7 +92,7 @@ Result<std::vector<Plant>> ParsePlantsCsv(const std::string& name, std::string_v
   if (!next_line(line)) return Fail(ErrorCode::kInvalidArgument, name + ": empty file (expected a header line)");
   if (line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);  // a spreadsheet's byte order mark
   const std::vector<std::string> header = SplitCsvLine(line);
-  static const std::vector<std::string> known = {"id", "barcode", "genotype", "treatment", "pot", "sowing_date", "stage", "group"};
+  static const std::vector<std::string> known = {"id", "barcode", "genotype", "treatment", "pot", "sowing_date", "stage", "group", "species"};
   std::vector<int> column(known.size(), -1);
   for (size_t c = 0; c < header.size(); ++c) {
     const auto it = std::find(known.begin(), known.end(), header[c]);
@@ -110,7 +117,7 @@ Result<std::vector<Plant>> ParsePlantsCsv(const std::string& name, std::string_v
     if (f.size() != header.size())
       return Fail(ErrorCode::kInvalidArgument, at + std::to_string(f.size()) + " fields, the header has " + std::to_string(header.size()));
     auto get = [&](size_t k) { return column[k] >= 0 ? f[column[k]] : std::string(); };
-    Plant p{get(0), get(1), get(2), get(3), get(4), get(5), get(6), get(7)};
+    Plant p{get(0), get(1), get(2), get(3), get(4), get(5), get(6), get(7), get(8)};
     if (auto ok = CheckPlant(p); !ok) return Fail(ErrorCode::kInvalidArgument, at + ok.error().message);
     if (!ids.insert(p.id).second) return Fail(ErrorCode::kInvalidArgument, at + "plant " + p.id + " appears twice in the file");
     plants.push_back(std::move(p));

@@ -20,6 +20,7 @@ struct Plant {
   std::string sowing_date;  // YYYY-MM-DD
   std::string stage;        // current growth stage, e.g. V3, R2
   std::string group;        // a trial group (e.g. "drought-2027"); schedules can name groups
+  std::string species;      // soybean, cotton, wheat, maize, sorghum, generic; empty: the rig file's [plant] species
 };
 
 inline constexpr size_t kMaxIdChars = 64;         // id and barcode: ASCII

@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
   const SeedPlant plants[] = {{"S-W82-1", "Williams 82", 1.0}, {"S-W82-2", "Williams 82", 1.1}, {"S-PI-1", "PI 416937", 0.8}};
   SQLite::Database raw(data + "/database.sqlite", SQLite::OPEN_READWRITE);
   for (const SeedPlant& p : plants) {
-    if (auto ok = (*db)->AddPlant({p.id, "", p.genotype, "well-watered", "", "2026-11-02", "V3", "season-a"}); !ok)
+    if (auto ok = (*db)->AddPlant({p.id, "", p.genotype, "well-watered", "", "2026-11-02", "V3", "season-a", ""}); !ok)
       return std::cerr << ok.error().message << "\n", 1;
     for (int week = 2; week <= 4; ++week) {
       auto scan = (*db)->CreateScan(p.id, "V3", "", 36, store::ScanState::kStored);
@@ -62,14 +62,14 @@ int main(int argc, char** argv) {
     std::error_code ec;
     std::filesystem::copy_file(ply, workdir + "/plant.ply", std::filesystem::copy_options::overwrite_existing, ec);
     if (ec) return std::cerr << ply << ": " << ec.message() << "\n", 1;
-    if (auto ok = (*db)->AddPlant({name, "", "benchmark", "", "", "2026-11-02", "V5", ""}); !ok) return std::cerr << ok.error().message << "\n", 1;
+    if (auto ok = (*db)->AddPlant({name, "", "benchmark", "", "", "2026-11-02", "V5", "", ""}); !ok) return std::cerr << ok.error().message << "\n", 1;
     auto scan = (*db)->CreateScan(name, "V5", "", 36, store::ScanState::kStored);
     if (!scan) return std::cerr << scan.error().message << "\n", 1;
     auto job = (*db)->EnqueueJob("recon", *scan, nlohmann::json{{"workdir", std::filesystem::absolute(workdir).string()}}.dump());
     auto claimed = (*db)->ClaimJob();  // the only queued job: this one, as a runner would take it
     if (!job || !claimed || !*claimed || (*claimed)->id != *job || !(*db)->FinishJob(*job, true))
       return std::cerr << "cannot record the job of " << name << "\n", 1;
-    if (auto ok = (*db)->StoreTraits(*scan, {*job, "seeded", ""}, {{"plant_height_m", {0.3, "m"}}}); !ok)
+    if (auto ok = (*db)->StoreTraits(*scan, {*job, "seeded", "", ""}, {{"plant_height_m", {0.3, "m"}}}); !ok)
       return std::cerr << ok.error().message << "\n", 1;
   }
   std::printf("seeded %s: 3 plants, 9 scans, %d clouds\n", data.c_str(), clouds);

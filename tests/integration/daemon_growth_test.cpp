@@ -136,6 +136,15 @@ TEST(DaemonGrowth, TheClimateLogGivesThermalTimeAndGrowthOnIt) {
   EXPECT_NEAR(t["gdd_daily_mean"].get<double>(), 80, 1e-9);
   EXPECT_TRUE(t["complete"].get<bool>()) << t.dump();
   EXPECT_EQ(t["base_temperature_c"], 10);
+  // A cotton plant of the same trial takes cotton's base (15.6 C) on the same log: the
+  // triangle's parts above it, 8.4 hours either side of noon rising to 8.4 C above, are
+  // 2 x 8.4 x 8.4 / 2 degree-hours a day (2.94 degree-days); the daily mean 18 - 15.6 = 2.4.
+  auto cotton = c.Post("/api/plants", R"({"id": "C1", "sowing_date": "2026-05-01", "species": "cotton"})", "application/json");
+  ASSERT_TRUE(cotton && cotton->status == 201) << (cotton ? cotton->body : "no reply");
+  const json ct = json::parse(c.Get("/api/thermal-time?plant=C1&to=2026-05-10T22:00:00Z")->body);
+  EXPECT_EQ(ct["base_temperature_c"], 15.6);
+  EXPECT_NEAR(ct["gdd_hourly"].get<double>(), 10 * 8.4 * 8.4 / 24, 1e-9);
+  EXPECT_NEAR(ct["gdd_daily_mean"].get<double>(), 10 * 2.4, 1e-9);
 
   // Growth on thermal time: each scan's x is its degree-days since sowing (scans at 00:00 UTC,
   // 02:00 local: 7 days and 2 hours in, the first two hours of the eighth day at 12-14 C).

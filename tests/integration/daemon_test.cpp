@@ -221,15 +221,18 @@ TEST(DaemonScan, ScansReconstructsAndMeasuresAPlantThroughTheCli) {
     const size_t at = text.find("colour_rgb = [230, 40, 40]");
     ASSERT_NE(at, std::string::npos) << "rigs/sim.toml's reference colour moved";
     text.replace(at, std::string("colour_rgb = [230, 40, 40]").size(), "colour_rgb = [40, 70, 220]");
-    // A soybean rig: the job finds the plant's organs after its canopy parameters.
-    std::ofstream(rig) << text << "\n[plant]\nspecies = \"soybean\"\n";
+    // No [plant] species in the rig file: the plant's own (the registry's, below) makes the job
+    // find its organs after its canopy parameters.
+    std::ofstream(rig) << text << "\n";
   }
   // The camera misses the 12th trigger: the daemon must re-shoot that angle and still store 36.
   RigSimProcess sim(rig, dir + "/truth.json", {"--drop-pulse", "12"});
   Daemon d(rig, dir + "/data", 18763);
   int rc = 0;
-  Cli(d, "plants add soy-1 --genotype W82 --stage V5", &rc);
+  Cli(d, "plants add soy-1 --genotype W82 --stage V5 --species soybean", &rc);
   ASSERT_EQ(rc, 0);
+  Cli(d, "plants add odd-1 --species banana", &rc);
+  EXPECT_NE(rc, 0) << "a species phenorig does not know is refused";
   const std::string out = Cli(d, "scan --plant soy-1 --wait --json", &rc);
   ASSERT_EQ(rc, 0) << out;
   const json scan = json::parse(out);

@@ -197,9 +197,10 @@ TEST(Database, WritesFromManyThreadsAtOnceAllLandAndTheFileStaysWhole) {
   sqlite3_close(raw);
 }
 
-// Back to version 4: the climate log (v7), organ values (v6) and measurements (v5) undone.
+// Back to version 4: the plants' species (v9), the climate log (v7), organ values (v6) and
+// measurements (v5, with v8's uncertainty and calibration columns) undone.
 constexpr const char* kUndoMeasurements =
-    "DROP TABLE climate_samples; DROP TABLE organ_values; DROP VIEW traits; DROP TABLE trait_values; DROP TABLE measurements; ALTER TABLE scans DROP COLUMN missed; "
+    "ALTER TABLE plants DROP COLUMN species; DROP TABLE climate_samples; DROP TABLE organ_values; DROP VIEW traits; DROP TABLE trait_values; DROP TABLE measurements; ALTER TABLE scans DROP COLUMN missed; "
     "CREATE TABLE traits (scan_id INTEGER NOT NULL REFERENCES scans(id), name TEXT NOT NULL, value REAL, unit TEXT, "
     "PRIMARY KEY (scan_id, name)); PRAGMA user_version = 4";
 
@@ -439,6 +440,31 @@ TEST(Database, TraitsAreQueriedByPlantGenotypeAndDate) {
   auto future = (*db)->QueryTraits({"", "", "2999-01-01", ""});
   ASSERT_TRUE(future);
   EXPECT_TRUE(future->empty());
+}
+
+TEST(Database, APlantNamesItsSpeciesOrLeavesItToTheRig) {
+  auto db = Database::Open(FreshPath("species"));
+  ASSERT_TRUE(db);
+  ASSERT_TRUE((*db)->AddPlant({"A", "", "G1", "", "", "", "", "", "cotton"}));
+  ASSERT_TRUE((*db)->AddPlant({"B"}));
+  EXPECT_EQ((*(*db)->FindPlant("A"))->species, "cotton");
+  EXPECT_EQ((*(*db)->FindPlant("B"))->species, "") << "the rig file's species";
+  Plant edited = **(*db)->FindPlant("B");
+  edited.species = "wheat";
+  ASSERT_TRUE((*db)->UpdatePlant(edited));
+  EXPECT_EQ((*(*db)->FindPlant("B"))->species, "wheat");
+  auto banana = (*db)->AddPlant({"C", "", "", "", "", "", "", "", "banana"});
+  ASSERT_FALSE(banana);
+  EXPECT_NE(banana.error().message.find("species 'banana' is not one phenorig knows (soybean, cotton, wheat, maize, sorghum, generic)"),
+            std::string::npos)
+      << banana.error().message;
+  auto csv = ParsePlantsCsv("trial.csv", "id,species\nW1,wheat\nS1,\nX1,rice\n");
+  ASSERT_FALSE(csv);
+  EXPECT_EQ(csv.error().message.rfind("trial.csv:4: species 'rice'", 0), 0u) << csv.error().message;
+  csv = ParsePlantsCsv("trial.csv", "id,species\nW1,wheat\nS1,\n");
+  ASSERT_TRUE(csv);
+  EXPECT_EQ((*csv)[0].species, "wheat");
+  EXPECT_EQ((*csv)[1].species, "");
 }
 
 TEST(Database, ATraitKeepsItsUncertaintyAndAMeasurementItsCalibration) {

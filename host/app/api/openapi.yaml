@@ -33,6 +33,7 @@ components:
         sowing_date: {type: string, example: "2026-11-02"}
         stage: {type: string, example: V3}
         group: {type: string, example: drought-2027, description: trial group; schedules can name it}
+        species: {type: string, enum: ["", soybean, cotton, wheat, maize, sorghum, generic], description: "its organs' species and thermal time's base; empty: the rig file's [plant] species"}
     Schedule:
       type: object
       description: A weekly slot (weekly + at) or a one-off (once), for plants, groups, or both.

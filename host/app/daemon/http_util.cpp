@@ -78,7 +78,7 @@ std::string LatestWorkdir(RigService& service, int64_t scan_id) {
 
 json PlantJson(const store::Plant& p) {
   return {{"id", p.id}, {"barcode", p.barcode}, {"genotype", p.genotype}, {"treatment", p.treatment},
-          {"pot", p.pot}, {"sowing_date", p.sowing_date}, {"stage", p.stage}, {"group", p.group}};
+          {"pot", p.pot}, {"sowing_date", p.sowing_date}, {"stage", p.stage}, {"group", p.group}, {"species", p.species}};
 }
 
 json JobJson(const store::Job& j) {

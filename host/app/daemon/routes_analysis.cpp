@@ -83,10 +83,21 @@ Result<analysis::DataTable> TraitsTable(RigService& service, const store::TraitF
   auto log = TemperatureLog(service);
   if (!log) return tl::unexpected(log.error());
   const analysis::ThermalOptions thermal = ThermalOptionsFor(service, *log);
-  // One index of the log for every scan's thermal time, not a walk of the log per scan.
-  const analysis::HourlyThermalIndex thermal_index(*log, thermal);
+  // One index of the log per base temperature (the plants' species) for every scan's thermal
+  // time, not a walk of the log per scan.
+  std::map<double, analysis::HourlyThermalIndex> index_of_base;
+  auto thermal_index = [&](double base) -> const analysis::HourlyThermalIndex& {
+    auto it = index_of_base.find(base);
+    if (it == index_of_base.end()) {
+      analysis::ThermalOptions o = thermal;
+      o.base_c = base;
+      it = index_of_base.emplace(base, analysis::HourlyThermalIndex(*log, o)).first;
+    }
+    return it->second;
+  };
   std::map<std::string, std::string> sown;
-  for (const auto& p : *plants) sown[p.id] = p.sowing_date;
+  std::map<std::string, double> base_of;
+  for (const auto& p : *plants) sown[p.id] = p.sowing_date, base_of[p.id] = service.options().rig.plant.BaseTemperatureFor(p.species);
   // Each scan's thermal time since its plant's sowing (hourly method), where the log covers it
   // without a gap; else empty (a growth curve on gdd then leaves that scan out).
   auto scans = service.db().ListScans(filter.plant_id);
@@ -106,7 +117,8 @@ Result<analysis::DataTable> TraitsTable(RigService& service, const store::TraitF
     const auto from = analysis::DaysSinceEpoch(sown[r.plant_id]);
     std::string gdd;
     if (at && from && !log->empty()) {
-      const auto t = thermal_index.Between(SownAt(thermal, *from), *at);
+      const double base = base_of.count(r.plant_id) ? base_of[r.plant_id] : thermal.base_c;
+      const auto t = thermal_index(base).Between(SownAt(thermal, *from), *at);
       if (t.complete) {
         std::snprintf(v, sizeof v, "%.17g", t.gdd);
         gdd = v;
@@ -326,8 +338,9 @@ void InstallAnalysisRoutes(httplib::Server& server, RigService& service) {
     }
     auto log = TemperatureLog(service);
     if (!log) return SendError(res, 500, log.error().message);
-    const double base = service.options().rig.plant.BaseTemperatureC();
-    json out = ThermalJson(SinceSowing(*log, ThermalOptionsFor(service, *log), *sown, to), base);
+    analysis::ThermalOptions thermal = ThermalOptionsFor(service, *log);
+    thermal.base_c = service.options().rig.plant.BaseTemperatureFor((*plant)->species);
+    json out = ThermalJson(SinceSowing(*log, thermal, *sown, to), thermal.base_c);
     out["plant"] = id;
     out["sowing_date"] = (*plant)->sowing_date;
     out["to_utc"] = analysis::FormatUtc(to);

@@ -21,7 +21,7 @@ void InstallPlantRoutes(httplib::Server& server, RigService& service) {
     store::Plant p;
     try {
       p = {Field(*body, "id"), Field(*body, "barcode"), Field(*body, "genotype"), Field(*body, "treatment"),
-           Field(*body, "pot"), Field(*body, "sowing_date"), Field(*body, "stage"), Field(*body, "group")};
+           Field(*body, "pot"), Field(*body, "sowing_date"), Field(*body, "stage"), Field(*body, "group"), Field(*body, "species")};
     } catch (const json::exception& e) {
       return SendError(res, 400, e.what());
     }
@@ -40,7 +40,8 @@ void InstallPlantRoutes(httplib::Server& server, RigService& service) {
     try {
       if (body->contains("id") && Field(*body, "id") != id) return SendError(res, 400, "a plant's id cannot change (register a new plant)");
       for (auto [key, field] : {std::pair{"barcode", &p.barcode}, {"genotype", &p.genotype}, {"treatment", &p.treatment},
-                                {"pot", &p.pot}, {"sowing_date", &p.sowing_date}, {"stage", &p.stage}, {"group", &p.group}})
+                                {"pot", &p.pot}, {"sowing_date", &p.sowing_date}, {"stage", &p.stage}, {"group", &p.group},
+                                {"species", &p.species}})
         if (body->contains(key)) *field = Field(*body, key);
     } catch (const json::exception& e) {
       return SendError(res, 400, e.what());

@@ -112,6 +112,7 @@ export interface Plant {
   sowing_date: string;
   stage: string;
   group: string;
+  species: string; // empty: the rig file's [plant] species
 }
 
 export interface Scan {

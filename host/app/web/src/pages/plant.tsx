@@ -154,7 +154,7 @@ export function PlantPage({ id }: { id: string }) {
   return (
     <div>
       <h2>
-        {id} {plant && <span class="muted">{[plant.genotype, plant.treatment, plant.group, plant.sowing_date && `sown ${plant.sowing_date}`].filter(Boolean).join(' · ')}</span>}
+        {id} {plant && <span class="muted">{[plant.species, plant.genotype, plant.treatment, plant.group, plant.sowing_date && `sown ${plant.sowing_date}`].filter(Boolean).join(' · ')}</span>}
       </h2>
       <section class="card wide">
         <h3>Scans</h3>

@@ -15,9 +15,10 @@ const FIELDS: [keyof Plant, string][] = [
   ['sowing_date', 'sown (YYYY-MM-DD)'],
   ['stage', 'stage'],
   ['group', 'group'],
+  ['species', "species (empty: the rig's)"],
 ];
 
-const EMPTY: Plant = { id: '', barcode: '', genotype: '', treatment: '', pot: '', sowing_date: '', stage: '', group: '' };
+const EMPTY: Plant = { id: '', barcode: '', genotype: '', treatment: '', pot: '', sowing_date: '', stage: '', group: '', species: '' };
 
 function PlantForm({ plant, onSaved, onCancel }: { plant: Plant | null; onSaved: () => void; onCancel: () => void }) {
   const [p, setP] = useState<Plant>(plant ?? EMPTY);
@@ -83,7 +84,7 @@ function CsvImport({ onDone }: { onDone: () => void }) {
   return (
     <section class="card form" data-testid="csv-import">
       <h3>Import plants from CSV</h3>
-      <p class="muted">header: id,barcode,genotype,treatment,pot,sowing_date,stage,group (any order; id required). All rows or none.</p>
+      <p class="muted">header: id,barcode,genotype,treatment,pot,sowing_date,stage,group,species (any order; id required). All rows or none.</p>
       <input type="file" accept=".csv,text/csv" onChange={pick} />
       <textarea rows={6} value={text} onInput={(e) => setText(e.currentTarget.value)} placeholder="id,genotype,sowing_date" />
       <button onClick={submit} disabled={!text}>
