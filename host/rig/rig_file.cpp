@@ -101,13 +101,17 @@ void ClimateOptions::Check(const std::string& where) const {
 void PlantOptions::Check(const std::string& where) const {
   if (!std::isnan(base_temperature_c) && !(base_temperature_c >= -10 && base_temperature_c <= 40))
     Bad(where, "plant.base_temperature_c must be -10 to 40 degrees C");
-  if (species.empty()) return;
+  if (!species.empty() && !IsKnownSpecies(species)) Bad(where, "plant.species '" + species + "' is not one of " + SpeciesList());
+}
+
+bool PlantOptions::IsKnownSpecies(const std::string& name) {
+  return std::find(kSpeciesNames.begin(), kSpeciesNames.end(), name) != kSpeciesNames.end();
+}
+
+std::string PlantOptions::SpeciesList() {
   std::string names;
-  for (const char* n : kSpeciesNames) {
-    if (species == n) return;
-    names += std::string(names.empty() ? "" : ", ") + n;
-  }
-  Bad(where, "plant.species '" + species + "' is not one of " + names);
+  for (const char* n : kSpeciesNames) names += std::string(names.empty() ? "" : ", ") + n;
+  return names;
 }
 
 void JobsOptions::Check(const std::string& where) const {

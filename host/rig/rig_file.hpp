@@ -124,6 +124,8 @@ struct PlantOptions {
   // else the rig's (as set, or its species' default).
   double BaseTemperatureFor(const std::string& plant_species) const;
   void Check(const std::string& where) const;
+  static bool IsKnownSpecies(const std::string& name);
+  static std::string SpeciesList();  // "soybean, cotton, ...", for messages
 };
 
 // [quality]: when the rig's own figures drift, scan by scan: the reference object's measured size

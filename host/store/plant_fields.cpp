@@ -59,12 +59,9 @@ Result<void> CheckPlant(const Plant& p) {
     if (auto ok = CheckText(field, *value, kMaxTextBytes); !ok) return ok;
   if (!p.sowing_date.empty() && !IsDate(p.sowing_date))
     return Fail(ErrorCode::kInvalidArgument, "sowing_date '" + Printable(p.sowing_date) + "' is not YYYY-MM-DD");
-  const auto& names = rig::PlantOptions::kSpeciesNames;
-  if (!p.species.empty() && std::find(names.begin(), names.end(), p.species) == names.end()) {
-    std::string known;
-    for (const char* n : names) known += (known.empty() ? "" : ", ") + std::string(n);
-    return Fail(ErrorCode::kInvalidArgument, "species '" + Printable(p.species) + "' is not one phenorig knows (" + known + ")");
-  }
+  if (!p.species.empty() && !rig::PlantOptions::IsKnownSpecies(p.species))
+    return Fail(ErrorCode::kInvalidArgument,
+                "species '" + Printable(p.species) + "' is not one phenorig knows (" + rig::PlantOptions::SpeciesList() + ")");
   return {};
 }
 

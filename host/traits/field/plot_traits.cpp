@@ -17,8 +17,6 @@ namespace phenorig::traits {
 
 namespace {
 
-int64_t Floor(float v, double step) { return static_cast<int64_t>(std::floor(static_cast<double>(v) / step)); }
-
 // The direction of the rows: the principal horizontal axis of the points (of the largest row).
 Eigen::Vector2d PrincipalAxis(const Cloud& cloud, const std::vector<uint32_t>& points) {
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
@@ -40,7 +38,7 @@ std::vector<int> GridComponents(const Cloud& cloud, const std::vector<uint32_t>&
   std::vector<std::array<int64_t, 3>> cells;
   for (size_t n = 0; n < points.size(); ++n) {
     const Eigen::Vector3f& p = cloud.xyz[points[n]];
-    const std::array<int64_t, 3> c = {Floor(p.x(), step), Floor(p.y(), step), Floor(p.z(), step)};
+    const std::array<int64_t, 3> c = {GridIndex(p.x(), step), GridIndex(p.y(), step), GridIndex(p.z(), step)};
     auto [it, fresh] = cell_of.emplace(GridCellKey(c[0], c[1], c[2]), static_cast<uint32_t>(cells.size()));
     if (fresh) cells.push_back(c);
     cell_of_point[n] = it->second;
@@ -97,8 +95,8 @@ Result<PlotTraits> MeasurePlot(const Cloud& plot, double area_m2, const PlotTrai
   for (uint32_t i : vegetation) {
     heights.push_back(hag[i]);
     const Eigen::Vector3f& p = plot.xyz[i];
-    columns.insert(GridCellKey(Floor(p.x(), o.voxel_m), Floor(p.y(), o.voxel_m), 0));
-    voxels.insert(GridCellKey(Floor(p.x(), o.voxel_m), Floor(p.y(), o.voxel_m), Floor(p.z(), o.voxel_m)));
+    columns.insert(GridCellKey(GridIndex(p.x(), o.voxel_m), GridIndex(p.y(), o.voxel_m), 0));
+    voxels.insert(GridCellKey(GridIndex(p.x(), o.voxel_m), GridIndex(p.y(), o.voxel_m), GridIndex(p.z(), o.voxel_m)));
   }
   const size_t top = std::max<size_t>(1, static_cast<size_t>(std::ceil(o.top_fraction * static_cast<double>(heights.size()))));
   std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(top - 1), heights.end(), std::greater<float>());

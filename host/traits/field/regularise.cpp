@@ -31,7 +31,7 @@ std::vector<uint32_t> TopSurface(const Cloud& cloud, double cell) {
   std::unordered_map<int64_t, uint32_t> top;
   for (uint32_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f& p = cloud.xyz[i];
-    const int64_t key = GridCellKey(static_cast<int64_t>(std::floor(p.x() / cell)), static_cast<int64_t>(std::floor(p.y() / cell)));
+    const int64_t key = GridCellKey(GridIndex(p.x(), cell), GridIndex(p.y(), cell));
     auto [it, fresh] = top.emplace(key, i);
     if (!fresh && cloud.xyz[it->second].z() < p.z()) it->second = i;
   }
@@ -85,14 +85,14 @@ void SmoothAroundRepairs(Mesh& mesh, const RegulariseOptions& o, RegulariseRepor
   const double r = o.smoothing_radius_m;
   std::unordered_map<int64_t, std::vector<uint32_t>> grid;
   for (uint32_t v = 0; v < n; ++v)
-    grid[GridCellKey(static_cast<int64_t>(std::floor(mesh.vertices[v].x() / r)), static_cast<int64_t>(std::floor(mesh.vertices[v].y() / r)))].push_back(v);
+    grid[GridCellKey(GridIndex(mesh.vertices[v].x(), r), GridIndex(mesh.vertices[v].y(), r))].push_back(v);
   std::vector<bool> seed(n, false);
   for (size_t t = 0; t < mesh.triangles.size(); ++t)
     if (mesh.repair[t])
       for (uint32_t v : mesh.triangles[t]) seed[v] = true;
   for (uint32_t v = 0; v < n; ++v) {
     if (!seed[v]) continue;
-    const int64_t cx = static_cast<int64_t>(std::floor(mesh.vertices[v].x() / r)), cy = static_cast<int64_t>(std::floor(mesh.vertices[v].y() / r));
+    const int64_t cx = GridIndex(mesh.vertices[v].x(), r), cy = GridIndex(mesh.vertices[v].y(), r);
     for (int64_t dx = -1; dx <= 1; ++dx)
       for (int64_t dy = -1; dy <= 1; ++dy) {
         const auto cell = grid.find(GridCellKey(cx + dx, cy + dy));
@@ -193,8 +193,7 @@ Result<Cloud> Regularise(const Cloud& cloud, const RegulariseOptions& o, Regular
   std::unordered_map<int64_t, std::vector<uint32_t>> kept_in;
   std::vector<bool> keep(sampled.size(), false);
   auto cell = [&](const Eigen::Vector3f& p) {
-    return std::array<int64_t, 3>{static_cast<int64_t>(std::floor(p.x() / d)), static_cast<int64_t>(std::floor(p.y() / d)),
-                                  static_cast<int64_t>(std::floor(p.z() / d))};
+    return std::array<int64_t, 3>{GridIndex(p.x(), d), GridIndex(p.y(), d), GridIndex(p.z(), d)};
   };
   for (uint32_t i : order) {
     const auto c = cell(sampled.xyz[i]);

@@ -7,34 +7,22 @@
 #include <limits>
 
 #include "traits/filter/kdtree.hpp"
+#include "traits/filter/local_plane.hpp"
 #include "util/parallel.hpp"
 
 namespace phenorig::traits {
 
 namespace {
 
-// Distance from p to the least-squares plane of `neighbours` (the plane through their centroid
-// normal to the covariance's smallest eigenvector). Sums are taken about p, in double, so a
-// field cloud's millimetres are not lost to cancellation.
+// Distance from p to the least-squares plane of `neighbours`, p left out (the plane through
+// their centroid normal to the covariance's smallest eigenvector).
 float DistanceToPlane(const Cloud& cloud, uint32_t self, const std::vector<uint32_t>& neighbours) {
-  const Eigen::Vector3d p = cloud.xyz[self].cast<double>();
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
-  size_t n = 0;
-  for (uint32_t j : neighbours) {
-    if (j == self) continue;
-    const Eigen::Vector3d d = cloud.xyz[j].cast<double>() - p;
-    sum += d;
-    outer += d * d.transpose();
-    ++n;
-  }
-  if (n < 3) return std::numeric_limits<float>::quiet_NaN();
-  const Eigen::Vector3d mean = sum / static_cast<double>(n);
-  const Eigen::Matrix3d covariance = outer / static_cast<double>(n) - mean * mean.transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(covariance);
+  const LocalPlane plane = LocalPlaneOf(cloud, self, neighbours.data(), neighbours.size(), true);
+  if (plane.n < 3) return std::numeric_limits<float>::quiet_NaN();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(plane.covariance);
   const Eigen::Vector3d normal = eigen.eigenvectors().col(0);  // smallest eigenvalue first
-  // p is the zero of these coordinates: its distance to the plane through `mean`.
-  return static_cast<float>(std::abs(normal.dot(mean)));
+  // p is the zero of these coordinates: its distance to the plane through the mean.
+  return static_cast<float>(std::abs(normal.dot(plane.mean)));
 }
 
 double Quantile(const std::vector<float>& sorted, double q) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "traits/filter/kdtree.hpp"
+#include "traits/filter/local_plane.hpp"
 
 namespace phenorig::traits {
 
@@ -24,18 +25,8 @@ double EstimateSurfaceNoise(const Cloud& cloud, int neighbours, size_t sample) {
   for (size_t i = 0; i < cloud.size(); i += step) {
     const size_t found = tree.Knn(cloud.xyz[i], k, index.data(), squared.data());
     if (found < k) continue;
-    // Sums about the query point, in double: a field cloud's offsets stay exact.
-    const Eigen::Vector3d p = cloud.xyz[i].cast<double>();
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
-    for (size_t j = 0; j < k; ++j) {
-      const Eigen::Vector3d d = cloud.xyz[index[j]].cast<double>() - p;
-      sum += d;
-      outer += d * d.transpose();
-    }
-    const Eigen::Vector3d mean = sum / static_cast<double>(k);
-    const Eigen::Matrix3d covariance = outer / static_cast<double>(k) - mean * mean.transpose();
-    const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance, Eigen::EigenvaluesOnly).eigenvalues()(0);
+    const LocalPlane plane = LocalPlaneOf(cloud, static_cast<uint32_t>(i), index.data(), k, false);
+    const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(plane.covariance, Eigen::EigenvaluesOnly).eigenvalues()(0);
     // k residuals about a fitted plane (3 parameters): their sum of squares is sigma^2 times a
     // chi-square with k - 3 degrees of freedom.
     variances.push_back(std::max(0.0, smallest) * static_cast<double>(k));

@@ -1,11 +1,15 @@
 // Small pieces the grid- and graph-based segmentations share: a signed 3D grid cell packed into
 // one 64-bit key (for hash maps of occupied cells), and a union-find over indices.
 #pragma once
+#include <cmath>
 #include <cstdint>
 #include <numeric>
 #include <vector>
 
 namespace phenorig::traits {
+
+// The index of the grid cell of edge `step` holding coordinate v (cells [n step, (n + 1) step)).
+inline int64_t GridIndex(double v, double step) { return static_cast<int64_t>(std::floor(v / step)); }
 
 // Cell (i, j, k) as 21 bits each, offset to stay positive: distinct for |i|, |j|, |k| < 2^20,
 // far more cells than any plot or plant spans at a useful size.
