@@ -3,6 +3,7 @@
 // The ground is found once for the whole field (the cloth's model: heights above the local
 // ground), then each plot is clipped by its polygon and measured on its own; a plot that cannot
 // be (an invalid polygon, no points inside) is named in one line and the others go on.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -67,22 +68,41 @@ std::string PlotsCsv(const geo::PlotMap& map, const std::vector<nlohmann::ordere
   return out;
 }
 
-// The points of the cloud inside any of the plot's polygons (world coordinates), not yet taken
-// by an earlier plot.
-std::vector<uint32_t> PointsInside(const traits::Cloud& cloud, const geo::Plot& plot, std::vector<int>& plot_of, int index) {
-  std::vector<uint32_t> out;
-  for (const geo::Polygon& polygon : plot.polygons) {
-    Eigen::Vector2d lo = polygon.outer.front(), hi = lo;
-    for (const auto& p : polygon.outer) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-    for (uint32_t i = 0; i < cloud.size(); ++i) {
-      if (plot_of[i] >= 0) continue;
-      const Eigen::Vector3d w = cloud.World(i);
-      if (w.x() < lo.x() || w.x() > hi.x() || w.y() < lo.y() || w.y() > hi.y() || !geo::Contains(polygon, w.x(), w.y())) continue;
-      plot_of[i] = index;
-      out.push_back(i);
+// Each point's plot (its index in the map; -1 in none), in one pass over the cloud: a point in
+// two plots' polygons goes to the earlier. Each polygon's bounding box is entered in the cells of
+// a coarse grid it covers, so a point is tested only against the polygons near it.
+std::vector<int> PlotOfEachPoint(const traits::Cloud& cloud, const geo::PlotMap& map) {
+  struct Candidate {
+    int plot;
+    const geo::Polygon* polygon;
+  };
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
+  for (const geo::Plot& plot : map.plots)
+    for (const geo::Polygon& polygon : plot.polygons)
+      for (const auto& p : polygon.outer) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  std::vector<int> plot_of(cloud.size(), -1);
+  if (!(hi.x() >= lo.x())) return plot_of;  // no usable polygon
+  constexpr int kCells = 256;  // per side; a plot of a 100-plot map spans a few
+  const Eigen::Vector2d cell = ((hi - lo) / kCells).cwiseMax(Eigen::Vector2d::Constant(1e-6));
+  auto cell_of = [&](double v, int axis) { return std::clamp(static_cast<int>(std::floor((v - lo[axis]) / cell[axis])), 0, kCells - 1); };
+  std::vector<std::vector<Candidate>> grid(kCells * kCells);
+  for (size_t k = 0; k < map.plots.size(); ++k)
+    for (const geo::Polygon& polygon : map.plots[k].polygons) {
+      Eigen::Vector2d a = polygon.outer.front(), b = a;
+      for (const auto& p : polygon.outer) a = a.cwiseMin(p), b = b.cwiseMax(p);
+      for (int cx = cell_of(a.x(), 0); cx <= cell_of(b.x(), 0); ++cx)
+        for (int cy = cell_of(a.y(), 1); cy <= cell_of(b.y(), 1); ++cy) grid[cy * kCells + cx].push_back({static_cast<int>(k), &polygon});
     }
+  for (uint32_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3d w = cloud.World(i);
+    if (w.x() < lo.x() || w.x() > hi.x() || w.y() < lo.y() || w.y() > hi.y()) continue;
+    for (const Candidate& c : grid[cell_of(w.y(), 1) * kCells + cell_of(w.x(), 0)])  // in map order
+      if (geo::Contains(*c.polygon, w.x(), w.y())) {
+        plot_of[i] = c.plot;
+        break;
+      }
   }
-  return out;
+  return plot_of;
 }
 
 nlohmann::ordered_json Unmeasured(const std::string& why) {
@@ -120,7 +140,11 @@ int Run(const PlotsArgs& a) {
   if (!ground) return fail(a.cloud + ": " + ground.error().message);
   std::fprintf(stderr, "ground: %zu of %zu points, %.2f s\n", ground->ground_points, cloud->size(), Since(t0));
 
-  std::vector<int> plot_of(cloud->size(), -1), row_of(cloud->size(), -1);
+  const std::vector<int> plot_of = PlotOfEachPoint(*cloud, *map);
+  std::vector<std::vector<uint32_t>> points_of(map->plots.size());
+  for (uint32_t i = 0; i < cloud->size(); ++i)
+    if (plot_of[i] >= 0) points_of[static_cast<size_t>(plot_of[i])].push_back(i);
+  std::vector<int> row_of(cloud->size(), -1);
   std::vector<float> roughness_of(cloud->size(), std::numeric_limits<float>::quiet_NaN());
   std::vector<nlohmann::ordered_json> results;
   size_t measured = 0;
@@ -132,7 +156,7 @@ int Run(const PlotsArgs& a) {
       results.push_back(Unmeasured(plot.problem));
       continue;
     }
-    const std::vector<uint32_t> inside = PointsInside(*cloud, plot, plot_of, static_cast<int>(k));
+    const std::vector<uint32_t>& inside = points_of[k];
     if (inside.empty()) {
       const std::string why = "no point of the cloud inside its polygon (does it lie outside the cloud?)";
       std::cerr << name << ": " << why << "\n";

@@ -56,16 +56,15 @@ void JobService::Stop() {
 }
 
 // The plant's own species where the registry names one (a mixed trial), else the rig file's.
-std::string JobService::SpeciesOfScan(int64_t scan_id) {
-  auto scan = db_.GetScan(scan_id);
-  if (!scan || !*scan) return options_.species;
-  auto plant = db_.FindPlant((*scan)->plant_id);
+std::string JobService::SpeciesOfPlant(const std::string& plant_id) {
+  auto plant = db_.FindPlant(plant_id);
   return plant && *plant && !(*plant)->species.empty() ? (*plant)->species : options_.species;
 }
 
 Result<int64_t> JobService::QueueScanJob(int64_t scan_id, const std::string& folder) {
-  const jobs::JobSpec spec =
-      ReconJobSpec(options_.phenorig, folder, "recon", scan_id, ReconFlags(options_.recon), resources_, SpeciesOfScan(scan_id));
+  auto scan = db_.GetScan(scan_id);
+  const std::string species = scan && *scan ? SpeciesOfPlant((*scan)->plant_id) : options_.species;
+  const jobs::JobSpec spec = ReconJobSpec(options_.phenorig, folder, "recon", scan_id, ReconFlags(options_.recon), resources_, species);
   auto id = db_.EnqueueJob("recon", scan_id, spec.ToJson().dump(), DefaultBackend());
   if (id) Wake();
   return id;
@@ -137,7 +136,7 @@ Result<std::vector<QueuedJob>> JobService::Reprocess(const ReprocessRequest& r) 
       if (!id) return tl::unexpected(id.error());
       const std::string folder = (fs::path(options_.data_dir) / s.folder).string();
       const jobs::JobSpec spec =
-          ReconJobSpec(options_.phenorig, folder, ReprocessFolderName(*id), s.id, *flags, resources, SpeciesOfScan(s.id));
+          ReconJobSpec(options_.phenorig, folder, ReprocessFolderName(*id), s.id, *flags, resources, SpeciesOfPlant(s.plant_id));
       if (auto ok = db_.SetJobSpec(*id, spec.ToJson().dump()); !ok) return tl::unexpected(ok.error());
       queued.push_back({*id, s.id});
     }
@@ -320,7 +319,7 @@ std::optional<JobService::ActiveJob> JobService::Prepare(const store::Job& job) 
   if (job.kind != "recon") return fail("unknown job kind '" + job.kind + "'");
   // A job queued before jobs kept their specification gets one now, and keeps it.
   if (job.spec.empty()) {
-    a.spec = ReconJobSpec(options_.phenorig, folder, "recon", scan.id, ReconFlags(options_.recon), resources_, SpeciesOfScan(scan.id));
+    a.spec = ReconJobSpec(options_.phenorig, folder, "recon", scan.id, ReconFlags(options_.recon), resources_, SpeciesOfPlant(scan.plant_id));
     (void)db_.SetJobSpec(job.id, a.spec.ToJson().dump());
   } else {
     const auto parsed = nlohmann::json::parse(job.spec, nullptr, false);

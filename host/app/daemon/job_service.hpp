@@ -71,7 +71,7 @@ class JobService {
   std::string Current();               // "recon of scan 3 (slurm 12); ...", for the status
 
  private:
-  std::string SpeciesOfScan(int64_t scan_id);
+  std::string SpeciesOfPlant(const std::string& plant_id);
   struct ActiveJob;
   void Loop();
   void Wake();
