@@ -17,7 +17,7 @@ add_library(phenorig_traits STATIC traits/cloud.cpp traits/io/cloud_io.cpp trait
   traits/filter/voxel_grid.cpp traits/filter/kdtree.cpp traits/filter/morton.cpp traits/filter/outliers.cpp
   traits/segment/clustering.cpp traits/filter/colour.cpp traits/filter/transform.cpp traits/filter/level.cpp
   traits/filter/reference_scale.cpp traits/filter/crop.cpp traits/measure/platform_traits.cpp
-  traits/stats/validation.cpp traits/measure/presets.cpp traits/measure/trait_uncertainty.cpp traits/field/roughness.cpp traits/field/cloth_ground.cpp traits/field/plot_traits.cpp traits/field/regularise.cpp
+  traits/stats/validation.cpp traits/measure/presets.cpp traits/measure/trait_uncertainty.cpp traits/field/roughness.cpp traits/field/cloth_ground.cpp traits/field/plot_traits.cpp traits/field/regularise.cpp traits/field/plant_instances.cpp traits/field/growth_grid.cpp traits/field/leaf_attachment.cpp traits/field/instance_evaluation.cpp traits/field/instance_traits.cpp traits/field/instance_baselines.cpp traits/segment/hdbscan.cpp
   traits/organs/plant_graph.cpp traits/organs/level_set_tree.cpp traits/organs/organ_segmentation.cpp
   traits/organs/octree_baseline.cpp traits/organs/leaflets.cpp traits/organs/leaf_geometry.cpp traits/organs/organ_traits.cpp traits/organs/organ_evaluation.cpp traits/organs/labelled_truth.cpp traits/organs/segmentation_from_labels.cpp)
 target_include_directories(phenorig_traits PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PCL_INCLUDE_DIRS})
@@ -79,7 +79,7 @@ target_link_libraries(phenorig_jobs PUBLIC phenorig_util nlohmann_json::nlohmann
 add_library(phenorig_allocator OBJECT util/jemalloc_config.cpp)
 target_link_libraries(phenorig_allocator PUBLIC PkgConfig::JEMALLOC)
 
-add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp app/traits_command.cpp app/cloud_commands.cpp app/field_commands.cpp app/plots_command.cpp
+add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp app/traits_command.cpp app/cloud_commands.cpp app/field_commands.cpp app/plots_command.cpp app/plants_in_plot_command.cpp app/json_csv.cpp
   app/client_commands.cpp app/job_command.cpp app/organs_command.cpp app/organs_report.cpp app/model_command.cpp app/growth_command.cpp
   app/climate_commands.cpp app/daemon_client.cpp app/rig_command.cpp)
 target_link_libraries(phenorig PRIVATE phenorig_allocator phenorig_rig phenorig_plc phenorig_traits phenorig_geo phenorig_analysis phenorig_jobs PkgConfig::HTTPLIB CLI11::CLI11

@@ -11,10 +11,10 @@ add_custom_target(registers_md ALL DEPENDS ${CMAKE_BINARY_DIR}/registers_md.stam
 
 # plant-synth: synthetic plants with ground truth (a library, for rig-sim and the tests too).
 add_library(phenorig_synth STATIC plant-synth/mesh.cpp plant-synth/shapes.cpp plant-synth/plant.cpp
-  plant-synth/sample.cpp plant-synth/ground_truth.cpp plant-synth/mesh_distance.cpp)
+  plant-synth/sample.cpp plant-synth/ground_truth.cpp plant-synth/mesh_distance.cpp plant-synth/field.cpp)
 target_include_directories(phenorig_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(phenorig_synth PUBLIC phenorig_traits nlohmann_json::nlohmann_json PRIVATE CGAL::CGAL)
-add_executable(plant-synth plant-synth/plant_synth_main.cpp)
+add_executable(plant-synth plant-synth/plant_synth_main.cpp plant-synth/field_command.cpp)
 target_link_libraries(plant-synth PRIVATE phenorig_synth CLI11::CLI11)
 
 # rig-sim: the simulated rig (turntable firmware + GigE camera + trigger line) in one process.

@@ -16,6 +16,7 @@ packages=(
   libsqlite3-dev libsqlitecpp-dev               # the rig's database
   libcpp-httplib-dev libsystemd-dev             # phenorigd's HTTP API; sd_notify
   python3-open3d                                # peer: Open3D reads what we write
+  r-cran-dbscan                                 # peer: R's hdbscan checks ours
   libaravis-dev aravis-tools-cli                # GigE Vision / USB3 Vision cameras, and arv-tool as a peer
   libcamera-dev                                 # Raspberry Pi class cameras (V4L2 comes with the kernel headers)
   clang libclang-rt-14-dev                      # libFuzzer and the sanitizers

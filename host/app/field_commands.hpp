@@ -1,5 +1,6 @@
 // The trait engine on field clouds: `phenorig ground` (cloth simulation), `phenorig roughness`
-// (canopy roughness of a plot's cloud) and `phenorig plots` (every plot of a field by its map).
+// (canopy roughness of a plot's cloud), `phenorig plots` (every plot of a field by its map) and
+// `phenorig plants-in-plot` (each plant of a row or plot as its own instance).
 #pragma once
 #include <CLI/CLI.hpp>
 
@@ -13,6 +14,7 @@ namespace phenorig::app {
 
 void AddFieldCommands(CLI::App& app, int* exit_code);
 void AddPlotsCommand(CLI::App& app, int* exit_code);
+void AddPlantsInPlotCommand(CLI::App& app, int* exit_code);
 
 // A field cloud read with what a long command says of it on stderr: points dropped, and the time.
 Result<traits::Cloud> ReadFieldCloud(const std::string& path, const std::string& columns);

@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   phenorig::app::AddOrgansCommand(app, &exit_code);
   phenorig::app::AddFieldCommands(app, &exit_code);
   phenorig::app::AddPlotsCommand(app, &exit_code);
+  phenorig::app::AddPlantsInPlotCommand(app, &exit_code);
   phenorig::app::AddModelCommand(app, &exit_code);
   phenorig::app::AddGrowthCommand(app, &exit_code);
   phenorig::app::AddClimateCommands(app, &exit_code);

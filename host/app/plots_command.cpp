@@ -15,6 +15,7 @@
 
 #include "field_commands.hpp"
 #include "geo/plot_geojson.hpp"
+#include "json_csv.hpp"
 #include "geo/plot_map.hpp"
 #include "traits/field/cloth_ground.hpp"
 #include "traits/field/plot_traits.hpp"
@@ -37,24 +38,6 @@ struct PlotsArgs {
 // The results' keys, after the map's attributes (a contract: scripts read them by name).
 const std::vector<std::string> kResultKeys = {"canopy_roughness", "point_roughness_median_m", "point_roughness_iqr_m", "height_m",
                                               "cover", "lai", "inclination", "plant_count", "points", "rows", "area_m2", "note"};
-
-std::string CsvCell(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string out = "\"";
-  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
-std::string CsvValue(const nlohmann::ordered_json& v) {
-  if (v.is_null()) return "";
-  if (v.is_string()) return CsvCell(v.get<std::string>());
-  if (v.is_number_float()) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.9g", v.get<double>());
-    return text;
-  }
-  return v.dump();
-}
 
 std::string PlotsCsv(const geo::PlotMap& map, const std::vector<nlohmann::ordered_json>& results) {
   std::string out;

@@ -18,7 +18,8 @@ endfunction()
 
 # The host's client against the firmware's sim port over loopback Modbus TCP and an RTU pty pair.
 add_executable(integration_tests turntable_link_test.cpp link_fault_test.cpp turntable_cli_test.cpp
-  modbus_wire_test.cpp traits_cli_test.cpp organs_cli_test.cpp model_cli_test.cpp field_cli_test.cpp plots_cli_test.cpp)
+  modbus_wire_test.cpp traits_cli_test.cpp organs_cli_test.cpp model_cli_test.cpp field_cli_test.cpp plots_cli_test.cpp
+  plants_in_plot_cli_test.cpp)
 target_link_libraries(integration_tests PRIVATE phenorig_plc phenorig_traits nlohmann_json::nlohmann_json GTest::gtest_main)
 target_include_directories(integration_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
 target_compile_definitions(integration_tests PRIVATE PHENORIG_BIN_DIR="${CMAKE_BINARY_DIR}/bin"

@@ -8,8 +8,8 @@ set_tests_properties(peers.mbpoll peers.pymodbus PROPERTIES TIMEOUT 60)
 add_test(NAME peers.statsmodels COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/statsmodels_test.py $<TARGET_FILE:phenorig>)
 set_tests_properties(peers.statsmodels PROPERTIES TIMEOUT 120)
 
-# Open3D reads the clouds the trait engine writes.
-add_executable(peer_tests open3d_ply_test.cpp open3d_filters_test.cpp)
+# Open3D reads the clouds the trait engine writes and checks its filters; R's dbscan package checks its HDBSCAN.
+add_executable(peer_tests open3d_ply_test.cpp open3d_filters_test.cpp hdbscan_r_test.cpp)
 target_link_libraries(peer_tests PRIVATE phenorig_traits GTest::gtest_main)
 target_include_directories(peer_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
 gtest_discover_tests(peer_tests TEST_PREFIX "peers." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "field_command.hpp"
 #include "ground_truth.hpp"
 #include "mesh_distance.hpp"
 #include "plant.hpp"
@@ -35,7 +36,9 @@ int main(int argc, char** argv) {
                  "JSON (points, median_m, p95_m, max_m, normal_median_deg)");
   app.footer("plant.ply holds the plant alone (for the trait engine); scene.ply adds pot, table or soil and the\n"
              "reference object. Every cloud carries per-point 'organ' and 'instance' fields and colours.");
+  const auto field_command = AddFieldCommand(app);
   CLI11_PARSE(app, argc, argv);
+  if (const int status = field_command(); status >= 0) return status;
   spec.reference = !no_reference;
   sample.seed = spec.seed;
 

@@ -10,10 +10,7 @@
 
 namespace phenorig::traits {
 
-namespace {
-
-// Renumbers clusters by decreasing size (ties by first point), noise stays -1.
-void Renumber(Clustering& c) {
+void RenumberBySize(Clustering& c) {
   std::vector<size_t> sizes(static_cast<size_t>(c.clusters), 0);
   for (int l : c.labels)
     if (l >= 0) ++sizes[static_cast<size_t>(l)];
@@ -28,8 +25,6 @@ void Renumber(Clustering& c) {
     else ++c.noise;
   }
 }
-
-}  // namespace
 
 Clustering Dbscan(const Cloud& cloud, double eps_m, int min_points) {
   const size_t n = cloud.size();
@@ -68,7 +63,7 @@ Clustering Dbscan(const Cloud& cloud, double eps_m, int min_points) {
       }
     }
   }
-  Renumber(c);
+  RenumberBySize(c);
   return c;
 }
 
@@ -100,7 +95,7 @@ Clustering EuclideanClusters(const Cloud& cloud, double tolerance_m, size_t min_
     else
       ++c.clusters;
   }
-  Renumber(c);
+  RenumberBySize(c);
   return c;
 }
 

@@ -20,6 +20,8 @@ Clustering Dbscan(const Cloud& cloud, double eps_m, int min_points);
 // Euclidean clustering (PCL's EuclideanClusterExtraction): connected components of the graph
 // joining points closer than tolerance; components outside [min_size, max_size] become noise.
 Clustering EuclideanClusters(const Cloud& cloud, double tolerance_m, size_t min_size = 1, size_t max_size = SIZE_MAX);
+// Renumbers clusters 0, 1, ... by decreasing size (ties by first point) and counts the noise.
+void RenumberBySize(Clustering& clustering);
 // The data-driven DBSCAN radius of the cotton paper (Liu et al. 2026):
 // eps = (T * MinPts * Gamma(n/2 + 1) / (m * sqrt(pi^n)))^(1/n), T the bounding volume of the
 // points in n = 3 dimensions and m their count.

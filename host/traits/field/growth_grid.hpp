@@ -1,0 +1,46 @@
+// The voxel grid plant instances are found on: each voxel's neighbours within a distance, its
+// height above the ground, and its local shape (a surface with a normal, or a line with a
+// direction: a stem or petiole thinner than the neighbourhood).
+#pragma once
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "traits/cloud.hpp"
+
+namespace phenorig::traits {
+
+struct GrowthGrid {
+  std::vector<Eigen::Vector3f> centre;
+  std::vector<float> height;               // mean height above the ground of its points
+  std::vector<Eigen::Vector3f> normal;     // zero for a line or a lone voxel
+  std::vector<Eigen::Vector3f> direction;  // a line's direction; zero for a surface
+  std::vector<float> curvature;            // lambda_0 / (lambda_0 + lambda_1 + lambda_2)
+  std::vector<uint32_t> first;             // neighbours of v: next[first[v] .. first[v + 1])
+  std::vector<uint32_t> next;
+  std::vector<uint32_t> voxel_of_point;    // UINT32_MAX for ground points
+
+  size_t size() const { return centre.size(); }
+  bool IsLine(uint32_t v) const { return normal[v].isZero(); }
+  // Whether two voxels' normals agree (|cos| >= cos_min); a line agrees with any.
+  bool NormalsAgree(uint32_t a, uint32_t b, double cos_min) const;
+};
+
+// The grid of edge voxel_m (0: the points themselves) over the points that are not ground,
+// neighbours within link_m, shapes from each voxel's nearest few.
+GrowthGrid BuildGrowthGrid(const Cloud& cloud, const std::vector<uint8_t>& ground, const std::vector<float>& height,
+                           double voxel_m, double link_m);
+
+}  // namespace phenorig::traits
+
+namespace phenorig::traits {
+
+// Every voxel without a label (-1) that a labelled one reaches along the grid gets the label of
+// the nearest, where allowed(label, voxel): a shortest-path competition in which a step between
+// normals that disagree costs up to normal_penalty times its length. Returns how many it settled.
+size_t SettleByPaths(const GrowthGrid& g, const std::function<bool(int, uint32_t)>& allowed, double normal_penalty,
+                     std::vector<int>& label);
+
+}  // namespace phenorig::traits

@@ -1,0 +1,30 @@
+// Traits of each plant found in a plot (Liu et al. 2026, step 7): its height above the ground,
+// cotyledon node height, leaf count and leaf area, the last three from the plant's organs (the
+// single-plant organ segmentation, run on the plant moved to stand at the origin).
+#pragma once
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+#include "plant_instances.hpp"
+#include "traits/cloud.hpp"
+
+namespace phenorig::traits {
+
+struct FieldPlantTraits {
+  int instance = -1;
+  Eigen::Vector2d location{0, 0};  // cloud x, y
+  double height_m = 0;             // its highest point above the ground beneath it
+  double cotyledon_node_height_m = 0;  // NaN where its organs show no branch off the main stem
+  int leaf_count = 0;
+  double leaf_area_m2 = 0;         // the leaves' meshed areas
+  size_t points = 0;
+  std::vector<std::string> notes;
+};
+
+// points: the plant's points in cloud; height: every cloud point's height above the ground.
+FieldPlantTraits MeasureFieldPlant(const Cloud& cloud, const std::vector<uint32_t>& points, const std::vector<float>& height,
+                                   const PlantInstance& plant, int instance, const std::string& species);
+
+}  // namespace phenorig::traits

@@ -1,0 +1,157 @@
+#include "leaf_attachment.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <queue>
+
+namespace phenorig::traits {
+
+namespace {
+
+// Surfaces join neighbours whose normals are within about 25 degrees.
+constexpr float kSurfaceCos = 0.9f;
+// Along the lines, a step longer than the contact distance costs this many times its excess:
+// a stem or petiole runs unbroken, a gap between two of them is where plants meet.
+constexpr double kGapCost = 20;
+// Lines are found along paths on which a step on a surface costs this many times its length.
+constexpr double kSurfaceCost = 5;
+// A shortest-path step between disagreeing normals costs up to this many times its length.
+constexpr double kNormalPenalty = 4;
+
+double ContactDistance(const InstanceOptions& o) { return std::max(2 * o.voxel_m, 0.005); }
+
+// Step 1: lines from the stems. The paths may cross surfaces where organs join (a stem is no
+// line where a leaf leaves it), but a step on a surface costs kSurfaceCost times its length, so
+// a path from a neighbour across its leaves loses to one up the plant's own stem.
+void AssignLines(const GrowthGrid& g, const std::vector<PlantInstance>& plants, double contact, std::vector<int>& label) {
+  using Entry = std::pair<double, uint32_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> frontier;
+  std::vector<double> cost(g.size(), std::numeric_limits<double>::infinity());
+  std::vector<int> reached(label), path_label(label);
+  for (uint32_t v = 0; v < g.size(); ++v)
+    if (label[v] >= 0) cost[v] = 0, frontier.emplace(0, v);
+  while (!frontier.empty()) {
+    const auto [c, p] = frontier.top();
+    frontier.pop();
+    if (c > cost[p]) continue;
+    path_label[p] = reached[p];
+    const int k = path_label[p];
+    for (uint32_t e = g.first[p]; e < g.first[p + 1]; ++e) {
+      const uint32_t q = g.next[e];
+      if (path_label[q] >= 0 || !plants[static_cast<size_t>(k)].Holds(g.centre[q])) continue;
+      const double d = (g.centre[q] - g.centre[p]).norm();
+      const double step = d * (g.IsLine(q) ? 1 : kSurfaceCost) + kGapCost * std::max(0.0, d - contact);
+      if (c + step < cost[q]) cost[q] = c + step, reached[q] = k, frontier.emplace(c + step, q);
+    }
+  }
+  for (uint32_t v = 0; v < g.size(); ++v)
+    if (g.IsLine(v)) label[v] = path_label[v];
+}
+
+// Step 2: smooth surfaces; -1 for lines.
+std::vector<int> Surfaces(const GrowthGrid& g, double contact, size_t* count) {
+  std::vector<int> surface(g.size(), -1);
+  const float join2 = static_cast<float>(contact * contact);
+  int next = 0;
+  std::vector<uint32_t> stack;
+  for (uint32_t v = 0; v < g.size(); ++v) {
+    if (surface[v] >= 0 || g.IsLine(v)) continue;
+    surface[v] = next;
+    stack.assign(1, v);
+    while (!stack.empty()) {
+      const uint32_t p = stack.back();
+      stack.pop_back();
+      for (uint32_t e = g.first[p]; e < g.first[p + 1]; ++e) {
+        const uint32_t q = g.next[e];
+        if (surface[q] >= 0 || g.IsLine(q) || (g.centre[q] - g.centre[p]).squaredNorm() > join2 ||
+            std::abs(g.normal[p].dot(g.normal[q])) < kSurfaceCos)
+          continue;
+        surface[q] = next;
+        stack.push_back(q);
+      }
+    }
+    ++next;
+  }
+  *count = static_cast<size_t>(next);
+  return surface;
+}
+
+// The plant with the most votes; -1 with none.
+int Winner(const std::map<int, double>& votes) {
+  int best = -1;
+  double most = 0;
+  for (const auto& [k, v] : votes)
+    if (v > most) most = v, best = k;
+  return best;
+}
+
+}  // namespace
+
+void AssignByAttachment(const GrowthGrid& g, const std::vector<PlantInstance>& plants, const InstanceOptions& o,
+                        std::vector<int>& label, AttachmentReport* report) {
+  const double contact = ContactDistance(o);
+  const float contact2 = static_cast<float>(contact * contact);
+  AssignLines(g, plants, contact, label);
+  size_t count = 0;
+  const std::vector<int> surface = Surfaces(g, contact, &count);
+  report->surfaces = count;
+  std::vector<std::vector<uint32_t>> members(count);
+  for (uint32_t v = 0; v < g.size(); ++v)
+    if (surface[v] >= 0) members[static_cast<size_t>(surface[v])].push_back(v);
+
+  // Step 3: each surface's votes from the lines that touch it, each by how nearly it lies in the
+  // surface's plane. A plant whose line is found on both sides of the surface passes through it
+  // (a stem through a neighbour's leaf) and gets no vote.
+  std::vector<int> owner(count, -1);
+  const double side = std::max(o.voxel_m, 0.003);
+  for (size_t s = 0; s < count; ++s) {
+    struct Contact {
+      double votes = 0, below = 0, above = 0;
+    };
+    std::map<int, Contact> contacts;
+    for (uint32_t v : members[s])
+      for (uint32_t e = g.first[v]; e < g.first[v + 1]; ++e) {
+        const uint32_t q = g.next[e];
+        if (!g.IsLine(q) || label[q] < 0 || (g.centre[q] - g.centre[v]).squaredNorm() > contact2) continue;
+        if (!plants[static_cast<size_t>(label[q])].Holds(g.centre[v])) continue;
+        Contact& c = contacts[label[q]];
+        c.votes += 1 - std::abs(g.direction[q].dot(g.normal[v]));
+        const double offset = g.normal[v].dot(g.centre[q] - g.centre[v]);
+        c.below = std::min(c.below, offset), c.above = std::max(c.above, offset);
+      }
+    std::map<int, double> votes;
+    for (const auto& [k, c] : contacts)
+      if (!(c.below < -side && c.above > side)) votes[k] = c.votes;
+    owner[s] = Winner(votes);
+    if (owner[s] >= 0) ++report->attached;
+  }
+  // Step 4: pieces no line enters, from the surfaces they continue, until nothing changes.
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (size_t s = 0; s < count; ++s) {
+      if (owner[s] >= 0) continue;
+      std::map<int, double> votes;
+      for (uint32_t v : members[s])
+        for (uint32_t e = g.first[v]; e < g.first[v + 1]; ++e) {
+          const uint32_t q = g.next[e];
+          const int t = surface[q];
+          if (t < 0 || t == static_cast<int>(s) || owner[static_cast<size_t>(t)] < 0 ||
+              (g.centre[q] - g.centre[v]).squaredNorm() > contact2 || !g.NormalsAgree(v, q, o.normal_cos))
+            continue;
+          votes[owner[static_cast<size_t>(t)]] += 1;
+        }
+      if ((owner[s] = Winner(votes)) >= 0) changed = true, ++report->continued;
+    }
+  }
+  for (size_t s = 0; s < count; ++s)
+    if (owner[s] >= 0)
+      for (uint32_t v : members[s])
+        if (plants[static_cast<size_t>(owner[s])].Holds(g.centre[v])) label[v] = owner[s];
+  // Step 5: the rest, inside the constraint of the plant that reaches it.
+  report->settled_by_path = SettleByPaths(
+      g, [&](int k, uint32_t q) { return plants[static_cast<size_t>(k)].Holds(g.centre[q]); }, kNormalPenalty, label);
+}
+
+}  // namespace phenorig::traits

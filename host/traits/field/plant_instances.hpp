@@ -1,0 +1,87 @@
+// Plants in a row or plot, one instance each, by the geometry-aware dynamic constraint of Liu et
+// al. (2026), "PhenotypeAI: 3D Gaussian splatting and geometry-aware instance segmentation of
+// field cotton populations": every step of theirs, on a ground-classified cloud.
+//  1. Localisation: the points in a height layer [L_l, L_h] above the ground, where only stems
+//     stand, clustered by DBSCAN; each cluster's mean x, y is a plant's localisation point.
+//  2. Constraint: R_h, the highest point within a cylinder of radius d about it, and the
+//     plant's constraint volume, the vertical cylinder of radius R_h tan(alpha) above the ground.
+//  3. Region growing from the localisation cluster: to a neighbour q of p when |p - q| < delta,
+//     their normals agree (|cos| >= tau_N) and q is inside the plant's constraint.
+//  4. Overlap correction: a point several plants grew into goes to the plant whose own points
+//     about it (within R_loc, normals agreeing) fit a RANSAC plane within gamma_2 of it and
+//     whose curvature it matches within gamma_1 standard deviations.
+// Three choices of ours, where the paper is silent: growth runs on a voxel grid of the cloud
+// (labels go back to every point through its voxel); a voxel whose neighbourhood is a line (a
+// stem or petiole thinner than delta) has no normal, so growth along it goes by distance alone;
+// and points no test settles (claimed by several plants and fitting none or several, or reached
+// by none though inside a constraint) go to the plant nearest along the cloud, a shortest-path
+// competition in which steps across differing normals cost more.
+#pragma once
+#include <Eigen/Core>
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "traits/cloud.hpp"
+#include "util/result.hpp"
+
+namespace phenorig::traits {
+
+enum class InstanceMethod {
+  kAttachment,     // ours: leaves go to the plant whose petiole or stem enters them (leaf_attachment.hpp)
+  kRegionGrowing,  // Liu et al.'s steps 3 and 4, as written
+};
+
+struct InstanceOptions {
+  InstanceMethod method = InstanceMethod::kAttachment;
+  double layer_low_m = 0.01;       // L_l: the localisation layer above the ground (below the lowest leaves)
+  double layer_high_m = 0.025;     // L_h
+  double eps_m = 0.012;            // DBSCAN radius in the layer (0: from the data, the paper's formula)
+  int min_points = 6;              // DBSCAN MinPts
+  int min_stem_points = 10;        // a layer cluster smaller than this is noise, not a stem
+  double cylinder_radius_m = 0.03; // d
+  double cone_angle_deg = 35;      // alpha
+  double growth_distance_m = 0.015;  // delta
+  double normal_cos = 0.85;        // tau_N
+  double overlap_radius_m = 0.02;  // R_loc
+  double curvature_sd = 2.0;       // gamma_1
+  double plane_distance_m = 0.004; // gamma_2
+  double voxel_m = 0.004;          // the growth grid; 0 grows on the points themselves
+
+  Result<void> Set(const std::string& name, double value);
+  Result<void> Check() const;
+  std::vector<std::pair<std::string, double>> Echo() const;  // name (with its unit suffix), value
+};
+
+struct PlantInstance {
+  Eigen::Vector2d location{0, 0};  // cloud x, y of its localisation point
+  double ground_z = 0;             // the ground's cloud z beneath it
+  double region_height_m = 0;      // R_h, above the ground
+  double constraint_radius_m = 0;  // R_h tan(alpha)
+  size_t points = 0;
+  // Whether cloud position c is inside the plant's constraint (the cylinder above the ground).
+  bool Holds(const Eigen::Vector3f& c) const {
+    return (c.head<2>().cast<double>() - location).squaredNorm() <= constraint_radius_m * constraint_radius_m;
+  }
+};
+
+struct InstanceSegmentation {
+  std::vector<int> instance_of_point;  // -1: ground, or a point no plant took
+  std::vector<PlantInstance> plants;
+  size_t claimed_by_several = 0;   // voxels after growth
+  size_t settled_by_plane = 0;     // of those, settled by the overlap test
+  size_t settled_by_path = 0;      // voxels settled by the shortest-path competition
+  size_t surfaces = 0, surfaces_attached = 0, surfaces_continued = 0;  // the attachment method's surfaces
+  std::vector<std::string> notes;  // what makes the result doubtful
+};
+
+// cloud: the plot; ground: 1 per ground point; height: each point above the ground; ground_z:
+// the ground's z (cloud coordinates) at a cloud x, y.
+Result<InstanceSegmentation> SegmentPlantInstances(const Cloud& cloud, const std::vector<uint8_t>& ground,
+                                                   const std::vector<float>& height,
+                                                   const std::function<double(double, double)>& ground_z,
+                                                   const InstanceOptions& options = {});
+
+}  // namespace phenorig::traits

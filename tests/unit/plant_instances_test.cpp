@@ -1,0 +1,133 @@
+// Plant instances in synthetic cotton rows (plant-synth fields: V6 plants 0.33-0.36 m tall whose
+// leaves reach 15-17 cm from the stem, so at 10 cm in the row every canopy runs through its
+// neighbours', and leaves pierce neighbouring stems; soil sloping 3 degrees with 1 cm relief).
+// Known answers: which plant each point is, where each stands, how tall it is.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "plant-synth/field.hpp"
+#include "traits/field/cloth_ground.hpp"
+#include "traits/field/instance_baselines.hpp"
+#include "traits/field/instance_evaluation.hpp"
+#include "traits/field/instance_traits.hpp"
+#include "traits/field/plant_instances.hpp"
+
+namespace phenorig::traits {
+namespace {
+
+struct Found {
+  synth::Field field;
+  Cloud cloud;
+  GroundResult ground;
+  InstanceSegmentation instances;
+  std::vector<int> truth;
+};
+
+Found Segment(double plant_spacing_m, InstanceMethod method, uint64_t seed) {
+  synth::FieldSpec spec;
+  spec.rows = 2;
+  spec.plants_per_row = 6;
+  spec.plant_spacing_m = plant_spacing_m;
+  spec.seed = seed;
+  Found f;
+  f.field = *synth::GenerateField(spec);
+  f.cloud = synth::SampleField(f.field, {});
+  for (float v : f.cloud.scalars.at("instance")) f.truth.push_back(static_cast<int>(v));
+  ClothOptions cloth;
+  cloth.resolution_m = 0.05;
+  cloth.class_threshold_m = 0.008;
+  cloth.hue = true;
+  f.ground = *ClothGround(f.cloud, cloth);
+  const GroundModel& model = f.ground.model;
+  const Eigen::Vector3d o = f.cloud.origin;
+  InstanceOptions options;
+  options.method = method;
+  auto found = SegmentPlantInstances(f.cloud, f.ground.ground, f.ground.height_above_ground_m,
+                                     [&](double x, double y) { return model.HeightAt(o.x() + x, o.y() + y) - o.z(); }, options);
+  EXPECT_TRUE(found) << (found ? "" : found.error().message);
+  if (found) f.instances = std::move(*found);
+  return f;
+}
+
+TEST(PlantInstances, TheGroundOfSlopedSoilUnderTouchingRowsIsFoundByHeightAndHue) {
+  const Found f = Segment(0.10, InstanceMethod::kAttachment, 1);
+  size_t right = 0;
+  for (size_t i = 0; i < f.cloud.size(); ++i) right += f.ground.ground[i] == (f.truth[i] < 0 ? 1 : 0);
+  // The bound: 99 % of points right on sloped soil.
+  EXPECT_GE(static_cast<double>(right) / static_cast<double>(f.cloud.size()), 0.99);
+}
+
+TEST(PlantInstances, EveryPlantIsFoundWhereItStandsAndMostAreMeasuredToACentimetre) {
+  for (double spacing : {0.10, 0.20}) {
+    const Found f = Segment(spacing, InstanceMethod::kAttachment, 2);
+    ASSERT_EQ(f.instances.plants.size(), f.field.truth.size()) << spacing << " m apart: one stem per plant in the layer";
+    std::vector<std::vector<uint32_t>> members(f.instances.plants.size());
+    for (uint32_t i = 0; i < f.cloud.size(); ++i)
+      if (f.instances.instance_of_point[i] >= 0) members[static_cast<size_t>(f.instances.instance_of_point[i])].push_back(i);
+    size_t height_within_1cm = 0, node_within_1cm = 0;
+    for (size_t k = 0; k < f.instances.plants.size(); ++k) {
+      const PlantInstance& p = f.instances.plants[k];
+      double nearest = INFINITY;
+      const synth::FieldPlantTruth* t = nullptr;
+      for (const auto& truth : f.field.truth)
+        if ((truth.position - p.location).norm() < nearest) nearest = (truth.position - p.location).norm(), t = &truth;
+      // The localisation point is the mean of a stem's layer: within the stem's 3 mm radius and
+      // its few-millimetre bow of the base.
+      EXPECT_LT(nearest, 0.006) << "plant " << k;
+      const FieldPlantTraits traits = MeasureFieldPlant(f.cloud, members[k], f.ground.height_above_ground_m, p, static_cast<int>(k), "cotton");
+      // Height: the highest point above the cloth, which lies within the points' spacing (2 mm)
+      // and the cloth's bilinear error over 1 cm relief (a few mm) of the soil; a neighbour's
+      // leaf given to the plant may stand above its top, so every plant is held to 2.5 cm, and
+      // 1 cm (the paper's goal) is asked of most.
+      EXPECT_NEAR(traits.height_m, t->height_m, 0.025) << spacing << " m apart, plant " << k;
+      height_within_1cm += std::abs(traits.height_m - t->height_m) <= 0.01;
+      // Cotyledon node: the organs' lowest branch off the main stem, within their 4 mm slices.
+      node_within_1cm += std::abs(traits.cotyledon_node_height_m - t->cotyledon_node_height_m) <= 0.01;
+    }
+    // Measured: 11 and 12 of 12 heights, 11 and 11 of 12 cotyledon nodes (the organs of a
+    // plant that was given a neighbour's leaf, or lost its own low one, go astray).
+    EXPECT_GE(height_within_1cm, 10u) << spacing << " m apart";
+    EXPECT_GE(node_within_1cm, 9u) << spacing << " m apart";
+    std::printf("%.2f m apart: %zu of 12 heights and %zu of 12 cotyledon nodes within 1 cm\n", spacing, height_within_1cm, node_within_1cm);
+  }
+}
+
+TEST(PlantInstances, AttachmentBeatsRegionGrowingAndEveryBaselineOnTouchingRows) {
+  const Found ours = Segment(0.10, InstanceMethod::kAttachment, 1);
+  const Found paper = Segment(0.10, InstanceMethod::kRegionGrowing, 1);
+  const InstanceScores a = ScoreInstances(ours.truth, ours.instances.instance_of_point);
+  const InstanceScores r = ScoreInstances(paper.truth, paper.instances.instance_of_point);
+  // Measured on this field: attachment IoU 0.80, region growing 0.67 (see the closing note of
+  // the plants-in-plot work); the bounds leave room for the sampling of another seed.
+  EXPECT_GE(a.iou, 0.72);
+  EXPECT_GT(a.iou, r.iou);
+  for (const BaselineResult& b : RunInstanceBaselines(ours.cloud, ours.ground.ground)) {
+    const InstanceScores s = ScoreInstances(ours.truth, b.instance_of_point);
+    EXPECT_GT(a.iou, s.iou + 0.2) << b.name;
+    EXPECT_GE(a.f_score, s.f_score) << b.name;
+  }
+}
+
+TEST(PlantInstances, AFieldWithoutStemsInTheLayerSaysSo) {
+  Cloud c;
+  std::vector<uint8_t> ground;
+  std::vector<float> height;
+  for (int i = 0; i < 400; ++i) {  // a flat leaf 20 cm up, nothing below it
+    c.xyz.emplace_back(0.005f * static_cast<float>(i % 20), 0.005f * static_cast<float>(i / 20), 0.2f);
+    ground.push_back(0), height.push_back(0.2f);
+  }
+  auto found = SegmentPlantInstances(c, ground, height, [](double, double) { return 0.0; });
+  ASSERT_TRUE(found);
+  EXPECT_TRUE(found->plants.empty());
+  ASSERT_FALSE(found->notes.empty());
+  EXPECT_NE(found->notes.back().find("no stem stands in the localisation layer"), std::string::npos) << found->notes.back();
+  InstanceOptions o;
+  EXPECT_FALSE(o.Set("layer_hgh_m", 0.03)) << "a typo is refused";
+  EXPECT_FALSE(o.Set("layer_high_m", 0.005)) << "under layer_low_m";
+  EXPECT_FALSE(o.Set("voxel_m", 0.02)) << "a voxel as wide as the growth distance";
+}
+
+}  // namespace
+}  // namespace phenorig::traits
