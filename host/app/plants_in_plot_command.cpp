@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "apply_settings.hpp"
 #include "field_commands.hpp"
 #include "json_csv.hpp"
 #include "traits/field/cloth_ground.hpp"
@@ -93,17 +94,7 @@ int RunSegment(const SegmentArgs& a) {
   };
   traits::InstanceOptions options;
   options.method = a.method == "region-growing" ? traits::InstanceMethod::kRegionGrowing : traits::InstanceMethod::kAttachment;
-  for (const std::string& s : a.settings) {
-    const size_t eq = s.find('=');
-    if (eq == std::string::npos) return fail("--set wants name=value, not '" + s + "'");
-    double value = 0;
-    try {
-      value = std::stod(s.substr(eq + 1));
-    } catch (const std::exception&) {
-      return fail("--set " + s + ": the value is not a number");
-    }
-    if (auto ok = options.Set(s.substr(0, eq), value); !ok) return fail("--set " + s + ": " + ok.error().message);
-  }
+  if (!ApplySettings("plants-in-plot", a.settings, options)) return 1;
   if (auto ok = a.cloth.Check(); !ok) return fail(ok.error().message);
   auto cloud = ReadFieldCloud(a.cloud, a.columns);
   if (!cloud) return fail(cloud.error().message);

@@ -18,6 +18,7 @@
 #include "json_csv.hpp"
 #include "geo/plot_map.hpp"
 #include "traits/field/cloth_ground.hpp"
+#include "traits/field/plant_instances.hpp"
 #include "traits/field/plot_traits.hpp"
 #include "traits/field/regularise.hpp"
 #include "traits/filter/morton.hpp"
@@ -33,7 +34,25 @@ struct PlotsArgs {
   traits::ClothOptions cloth;
   traits::PlotTraitOptions traits;
   bool regularise = false;
+  bool count_plants = false;
 };
+
+// plant_count: plants-in-plot's instances in the plot, on a ground found again for them (a
+// finer cloth, and a threshold under the stems' lowest layer, which the plots' ground is not).
+Result<size_t> CountPlants(const traits::Cloud& plot) {
+  traits::ClothOptions cloth;
+  cloth.resolution_m = 0.05;
+  cloth.class_threshold_m = 0.008;
+  cloth.hue = plot.has_rgb();
+  auto ground = traits::ClothGround(plot, cloth);
+  if (!ground) return tl::unexpected(ground.error());
+  const traits::GroundModel& model = ground->model;
+  const Eigen::Vector3d o = plot.origin;
+  auto found = traits::SegmentPlantInstances(plot, ground->ground, ground->height_above_ground_m,
+                                             [&](double x, double y) { return model.HeightAt(o.x() + x, o.y() + y) - o.z(); });
+  if (!found) return tl::unexpected(found.error());
+  return found->plants.size();
+}
 
 // The results' keys, after the map's attributes (a contract: scripts read them by name).
 const std::vector<std::string> kResultKeys = {"canopy_roughness", "point_roughness_median_m", "point_roughness_iqr_m", "height_m",
@@ -151,6 +170,8 @@ int Run(const PlotsArgs& a) {
     part.crs = cloud->crs;
     std::vector<float>& hag = part.scalars["height_above_ground_m"];
     for (uint32_t i : inside) part.xyz.push_back(cloud->xyz[i]), hag.push_back(ground->height_above_ground_m[i]);
+    if (a.count_plants && cloud->has_rgb())
+      for (uint32_t i : inside) part.rgb.push_back(cloud->rgb[i]);
     auto t = traits::MeasurePlot(part, plot.area_m2, a.traits);
     if (!t) {
       std::cerr << name << ": " << t.error().message << "\n";
@@ -167,7 +188,12 @@ int Run(const PlotsArgs& a) {
     r["cover"] = number(t->cover);
     r["lai"] = number(t->lai);
     r["inclination"] = number(t->inclination);
-    r["plant_count"] = nullptr;  // plant instances are not separated by this command
+    r["plant_count"] = nullptr;
+    if (a.count_plants) {
+      auto count = CountPlants(part);
+      if (count) r["plant_count"] = *count;
+      else std::cerr << name << ": plant_count: " << count.error().message << "\n";
+    }
     r["points"] = t->points;
     r["rows"] = t->rows_kept;
     r["area_m2"] = plot.area_m2;
@@ -215,7 +241,7 @@ void AddPlotsCommand(CLI::App& app, int* exit_code) {
       "Every plot of a field cloud by its plot map: one row per plot with the map's attributes, then canopy_roughness, "
       "point_roughness_median_m, point_roughness_iqr_m (Herrero-Huerta et al. 2020: rows by connected components, point "
       "roughness in each row), height_m (top 10 % above the local ground), cover, lai, inclination (Shreeshan et al. 2020's "
-      "voxels), plant_count (empty: plant instances are not separated here), points, rows, area_m2, note");
+      "voxels), plant_count (with --count-plants: plants-in-plot's instances), points, rows, area_m2, note");
   c->add_option("cloud", a->cloud, "The field cloud, in a projected CRS in metres (.las, .ply, .pcd, .xyz, .csv)")->required();
   c->add_option("--plots", a->map, "The plot map: GeoJSON, Shapefile, GeoPackage (polygons with attributes)")->required();
   c->add_option("--crs", a->crs, "The CRS of whichever of the cloud and the map names none, e.g. EPSG:32614");
@@ -231,6 +257,9 @@ void AddPlotsCommand(CLI::App& app, int* exit_code) {
   c->add_option("--ground-resolution", a->cloth.resolution_m, "The ground's cloth grid step, metres")->capture_default_str();
   c->add_option("--class-threshold", a->cloth.class_threshold_m, "A point this close to the cloth (m) is ground")->capture_default_str();
   c->add_flag("--hue", a->cloth.hue, "HCSF: points of vegetation's hue neither stop the cloth nor are ground (needs colours)");
+  c->add_flag("--count-plants", a->count_plants,
+              "Fill plant_count with the plants found in each plot as `phenorig plants-in-plot` finds them (stems in a layer "
+              "1-2.5 cm above a finer ground of each plot's own)");
   c->add_flag("--regularise", a->regularise,
               "First regularise the field's point density as `phenorig regularise` does with its defaults (a photogrammetric "
               "cloud's holes and dense patches otherwise weigh on the roughness)");

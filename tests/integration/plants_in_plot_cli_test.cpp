@@ -4,6 +4,7 @@
 // ours and each baseline; and bad input refused in one line that names the file.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -104,6 +105,31 @@ TEST_F(PlantsInPlotCli, ALasFieldGivesTheSamePlants) {
   const Output r = Shell(kCli + " plants-in-plot " + dir_ + "/field.las --out " + dir_ + "/las");
   ASSERT_EQ(r.status, 0) << r.text;
   EXPECT_NE(r.text.find("instances: 10 plants"), std::string::npos) << r.text;
+}
+
+TEST_F(PlantsInPlotCli, PlotsCountsThePlantsOfEachPlotOfItsMap) {
+  const std::string two = dir_ + "/two";
+  ASSERT_EQ(Shell(kSynth + " field --plots 2 --rows 1 --plants-per-row 4 --plant-spacing 0.2 --seed 6 --out " + two).status, 0);
+  const Output r = Shell("(" + kCli + " plots " + two + "/field.las --plots " + two + "/plots.geojson --count-plants 2>/dev/null)");
+  ASSERT_EQ(r.status, 0) << r.text;
+  std::istringstream lines(r.text);
+  std::string header, line;
+  std::getline(lines, header);
+  const auto columns = [](const std::string& text) {
+    std::vector<std::string> out;
+    std::stringstream in(text);
+    for (std::string cell; std::getline(in, cell, ',');) out.push_back(cell);
+    return out;
+  };
+  const std::vector<std::string> names = columns(header);
+  const size_t at = std::find(names.begin(), names.end(), "plant_count") - names.begin();
+  ASSERT_LT(at, names.size()) << header;
+  int plots = 0;
+  while (std::getline(lines, line)) {
+    EXPECT_EQ(columns(line).at(at), "4") << line;
+    ++plots;
+  }
+  EXPECT_EQ(plots, 2);
 }
 
 TEST_F(PlantsInPlotCli, BadInputIsRefusedInOneLineNamingIt) {
