@@ -23,3 +23,7 @@ set_tests_properties(peers.arv_tool PROPERTIES TIMEOUT 120 RESOURCE_LOCK gige_lo
 add_test(NAME peers.cloudcompare_roughness COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cloudcompare_roughness_test.py
          $<TARGET_FILE:phenorig>)
 set_tests_properties(peers.cloudcompare_roughness PROPERTIES TIMEOUT 120)
+
+# copc (npm: an independent LAS reader) reads the LAS files phenorig writes.
+add_test(NAME peers.las_copc COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/las_copc_test.sh $<TARGET_FILE:plant-synth> ${CMAKE_SOURCE_DIR})
+set_tests_properties(peers.las_copc PROPERTIES TIMEOUT 180)
