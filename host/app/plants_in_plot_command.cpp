@@ -115,8 +115,9 @@ int RunSegment(const SegmentArgs& a) {
     std::fprintf(stderr, "instances: %zu plants, %zu voxels claimed by several (%zu settled by a plane), %zu settled by paths, %.2f s\n",
                  found->plants.size(), found->claimed_by_several, found->settled_by_plane, found->settled_by_path, Since(t1));
   else
-    std::fprintf(stderr, "instances: %zu plants, %zu surfaces (%zu entered by a plant's line, %zu continuing another), %zu voxels settled by paths, %.2f s\n",
-                 found->plants.size(), found->surfaces, found->surfaces_attached, found->surfaces_continued, found->settled_by_path, Since(t1));
+    std::fprintf(stderr, "instances: %zu plants, %zu surfaces (%zu entered by a plant's line, %zu of them by several, %zu continuing another), %zu voxels settled by paths, %.2f s\n",
+                 found->plants.size(), found->surfaces, found->surfaces_attached, found->surfaces_shared, found->surfaces_continued,
+                 found->settled_by_path, Since(t1));
   for (const auto& note : found->notes) std::cerr << a.cloud << ": " << note << "\n";
 
   const char axis = a.rows_along == "auto" ? RowAxis(found->plants) : a.rows_along[0];

@@ -86,7 +86,7 @@ TEST(PlantInstances, EveryPlantIsFoundWhereItStandsAndMostAreMeasuredToACentimet
       // Cotyledon node: the organs' lowest branch off the main stem, within their 4 mm slices.
       node_within_1cm += std::abs(traits.cotyledon_node_height_m - t->cotyledon_node_height_m) <= 0.01;
     }
-    // Measured: 11 and 12 of 12 heights, 11 and 11 of 12 cotyledon nodes (the organs of a
+    // Measured: 12 and 12 of 12 heights, 10 and 11 of 12 cotyledon nodes (the organs of a
     // plant that was given a neighbour's leaf, or lost its own low one, go astray).
     EXPECT_GE(height_within_1cm, 10u) << spacing << " m apart";
     EXPECT_GE(node_within_1cm, 9u) << spacing << " m apart";
@@ -99,10 +99,13 @@ TEST(PlantInstances, AttachmentBeatsRegionGrowingAndEveryBaselineOnTouchingRows)
   const Found paper = Segment(0.10, InstanceMethod::kRegionGrowing, 1);
   const InstanceScores a = ScoreInstances(ours.truth, ours.instances.instance_of_point);
   const InstanceScores r = ScoreInstances(paper.truth, paper.instances.instance_of_point);
-  // Measured on this field: attachment IoU 0.80, region growing 0.67 (see the closing note of
-  // the plants-in-plot work); the bounds leave room for the sampling of another seed.
-  EXPECT_GE(a.iou, 0.72);
-  EXPECT_GT(a.iou, r.iou);
+  // Measured on this field: attachment IoU 0.91 and F 0.70, region growing IoU 0.62 and F 0 (it
+  // hands every plant a piece of its neighbours); other seeds of the same spec gave attachment
+  // IoU 0.83 and 0.75, F 0.43 and 0.36. The bounds hold this seed's result, with room for the
+  // kd-tree's order of ties, not the 97 % F the rows are meant to reach one day.
+  EXPECT_GE(a.iou, 0.85);
+  EXPECT_GE(a.f_score, 0.5);
+  EXPECT_GT(a.iou, r.iou + 0.1);
   for (const BaselineResult& b : RunInstanceBaselines(ours.cloud, ours.ground.ground)) {
     const InstanceScores s = ScoreInstances(ours.truth, b.instance_of_point);
     EXPECT_GT(a.iou, s.iou + 0.2) << b.name;

@@ -21,6 +21,10 @@ constexpr size_t kShapeNeighbours = 12;
 // A neighbourhood whose spread across its length (one standard deviation) is under this is a
 // line, a stem or petiole: points on a tube of radius r spread r / sqrt(2), on a blade much more.
 constexpr double kLineSpreadM = 0.004;
+// A tube's cross-section is round: its smaller spread at least this fraction of the larger (a
+// blade's margin, a half disc, is flat: 0); one thinner than kThinSpreadM is a line whatever it is.
+constexpr double kRoundRatio = 0.3;
+constexpr double kThinSpreadM = 0.0015;
 // ... of everything within this of it: a few voxels along a stem, but close enough to where a
 // leaf leaves it that the stem stays a line up to there.
 constexpr double kLineRadiusM = 0.011;
@@ -92,7 +96,10 @@ GrowthGrid BuildGrowthGrid(const Cloud& cloud, const std::vector<uint8_t>& groun
         if ((g.centre[u] - g.centre[v]).squaredNorm() <= line_r2) close.push_back(u);
       const auto [wide, wide_vectors] = Spread(g.centre, close.data(), close.size());
       if (wide(2) <= 0) continue;
-      if (std::sqrt(wide(1)) < kLineSpreadM) {
+      // A tube is round across (its two small spreads alike) or too thin to tell; a blade's
+      // margin spreads as little across but is flat.
+      const double across = std::sqrt(wide(1)), flat = std::sqrt(wide(0));
+      if (across < kLineSpreadM && (flat > kRoundRatio * across || across < kThinSpreadM)) {
         g.direction[v] = wide_vectors.col(2).cast<float>();
         continue;
       }

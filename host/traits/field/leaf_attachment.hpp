@@ -8,7 +8,8 @@
 //     plant's line counts by how nearly the line lies in the surface's plane (a petiole runs
 //     into its blade along it; a neighbour's stem or petiole that pierces a blade crosses it).
 //  4. A surface no line enters (a piece of a blade that another leaf cut off) goes to the
-//     surface it continues smoothly (neighbours with agreeing normals), repeatedly.
+//     surface it continues smoothly (neighbours with agreeing normals), repeatedly; one that
+//     several plants' lines enter is shared out from where each enters, along the surface.
 //  5. Whatever is left goes to the plant nearest along the cloud (the shortest-path competition).
 #pragma once
 #include <vector>
@@ -22,6 +23,7 @@ struct AttachmentReport {
   size_t surfaces = 0;           // smooth surfaces found
   size_t attached = 0;           // of those, entered by a plant's line
   size_t continued = 0;          // settled by the surface they continue
+  size_t shared = 0;             // entered by several plants' lines, and shared out among them
   size_t settled_by_path = 0;    // voxels left to the shortest-path competition
 };
 

@@ -316,6 +316,7 @@ Result<InstanceSegmentation> SegmentPlantInstances(const Cloud& cloud, const std
     out.surfaces = report.surfaces;
     out.surfaces_attached = report.attached;
     out.surfaces_continued = report.continued;
+    out.surfaces_shared = report.shared;
     out.settled_by_path = report.settled_by_path;
   }
 

@@ -73,7 +73,7 @@ struct InstanceSegmentation {
   size_t claimed_by_several = 0;   // voxels after growth
   size_t settled_by_plane = 0;     // of those, settled by the overlap test
   size_t settled_by_path = 0;      // voxels settled by the shortest-path competition
-  size_t surfaces = 0, surfaces_attached = 0, surfaces_continued = 0;  // the attachment method's surfaces
+  size_t surfaces = 0, surfaces_attached = 0, surfaces_continued = 0, surfaces_shared = 0;  // the attachment method's
   std::vector<std::string> notes;  // what makes the result doubtful
 };
 
