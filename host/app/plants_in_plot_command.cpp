@@ -134,7 +134,7 @@ int RunSegment(const SegmentArgs& a) {
   nlohmann::ordered_json notes = found->notes;
   for (size_t k = 0; k < order.size(); ++k) {
     const size_t p = order[k];
-    const traits::FieldPlantTraits t = traits::MeasureFieldPlant(*cloud, members[p], ground->height_above_ground_m, found->plants[p],
+    const traits::FieldPlantTraits t = traits::MeasureFieldPlant(*cloud, members[p], ground->height_above_ground_m, found->leaf_of_point, found->plants[p],
                                                                  static_cast<int>(k), a.species);
     for (const auto& note : t.notes) notes.push_back("plant " + std::to_string(k) + ": " + note);
     rows.push_back({{"instance", static_cast<int>(k)}, {"x", origin.x() + t.location.x()}, {"y", origin.y() + t.location.y()},

@@ -66,7 +66,7 @@ TEST(PlantInstances, EveryPlantIsFoundWhereItStandsAndMostAreMeasuredToACentimet
     std::vector<std::vector<uint32_t>> members(f.instances.plants.size());
     for (uint32_t i = 0; i < f.cloud.size(); ++i)
       if (f.instances.instance_of_point[i] >= 0) members[static_cast<size_t>(f.instances.instance_of_point[i])].push_back(i);
-    size_t height_within_1cm = 0, node_within_1cm = 0;
+    size_t height_within_1cm = 0, node_within_1cm = 0, area_within = 0;
     for (size_t k = 0; k < f.instances.plants.size(); ++k) {
       const PlantInstance& p = f.instances.plants[k];
       double nearest = INFINITY;
@@ -76,7 +76,7 @@ TEST(PlantInstances, EveryPlantIsFoundWhereItStandsAndMostAreMeasuredToACentimet
       // The localisation point is the mean of a stem's layer: within the stem's 3 mm radius and
       // its few-millimetre bow of the base.
       EXPECT_LT(nearest, 0.006) << "plant " << k;
-      const FieldPlantTraits traits = MeasureFieldPlant(f.cloud, members[k], f.ground.height_above_ground_m, p, static_cast<int>(k), "cotton");
+      const FieldPlantTraits traits = MeasureFieldPlant(f.cloud, members[k], f.ground.height_above_ground_m, f.instances.leaf_of_point, p, static_cast<int>(k), "cotton");
       // Height: the highest point above the cloth, which lies within the points' spacing (2 mm)
       // and the cloth's bilinear error over 1 cm relief (a few mm) of the soil; a neighbour's
       // leaf given to the plant may stand above its top, so every plant is held to 2.5 cm, and
@@ -85,12 +85,22 @@ TEST(PlantInstances, EveryPlantIsFoundWhereItStandsAndMostAreMeasuredToACentimet
       height_within_1cm += std::abs(traits.height_m - t->height_m) <= 0.01;
       // Cotyledon node: the organs' lowest branch off the main stem, within their 4 mm slices.
       node_within_1cm += std::abs(traits.cotyledon_node_height_m - t->cotyledon_node_height_m) <= 0.01;
+      // Leaves: the attachment's leaf surfaces; a leaf shared with a neighbour may count as one
+      // of its or be split, so each plant is held to two leaves either way.
+      EXPECT_NEAR(traits.leaf_count, t->leaf_count, 2) << spacing << " m apart, plant " << k;
+      const double area = traits.leaf_area_m2 / t->leaf_area_m2;
+      // A leaf meshed flat in its plane loses the cosine of its droop (about 5 % for these), its
+      // alpha shape half a point spacing of margin; leaves given to neighbours take more.
+      area_within += area > 0.75 && area < 1.1;
     }
     // Measured: 12 and 12 of 12 heights, 10 and 11 of 12 cotyledon nodes (the organs of a
     // plant that was given a neighbour's leaf, or lost its own low one, go astray).
     EXPECT_GE(height_within_1cm, 10u) << spacing << " m apart";
     EXPECT_GE(node_within_1cm, 9u) << spacing << " m apart";
-    std::printf("%.2f m apart: %zu of 12 heights and %zu of 12 cotyledon nodes within 1 cm\n", spacing, height_within_1cm, node_within_1cm);
+    // Measured: 6 of 12 at 10 cm (where whole leaves still go to neighbours), 10 of 12 at 20 cm.
+    EXPECT_GE(area_within, spacing < 0.15 ? 5u : 9u) << spacing << " m apart";
+    std::printf("%.2f m apart: %zu of 12 heights and %zu of 12 cotyledon nodes within 1 cm, %zu of 12 leaf areas within -25 %% and +10 %%\n",
+                spacing, height_within_1cm, node_within_1cm, area_within);
   }
 }
 

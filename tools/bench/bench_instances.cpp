@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
     if (ours.instance_of_point[i] >= 0) members[static_cast<size_t>(ours.instance_of_point[i])].push_back(i);
   t0 = Clock::now();
   for (size_t k = 0; k < ours.plants.size(); ++k)
-    MeasureFieldPlant(cloud, members[k], ground.height_above_ground_m, ours.plants[k], static_cast<int>(k), "cotton");
+    MeasureFieldPlant(cloud, members[k], ground.height_above_ground_m, ours.leaf_of_point, ours.plants[k], static_cast<int>(k), "cotton");
   const double traits_s = Since(t0);
   std::printf("\nper-plant traits (height, organs: cotyledon node, leaves and their meshed areas): %.3f s a plant (%zu plants)\n",
               traits_s / static_cast<double>(std::max<size_t>(1, ours.plants.size())), ours.plants.size());

@@ -1,15 +1,44 @@
 #include "instance_traits.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 
+#include "traits/measure/cgal_geometry.hpp"
 #include "traits/organs/organ_traits.hpp"
 
 namespace phenorig::traits {
 
+namespace {
+
+// The alpha-shape radius of a leaf's mesh: a few point spacings of a field cloud.
+constexpr double kLeafAlphaM = 0.005;
+
+// One leaf's area: its points projected on their least-squares plane, meshed by a 2D alpha shape.
+double LeafArea(const Cloud& cloud, const std::vector<uint32_t>& points) {
+  if (points.size() < 3) return 0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (uint32_t i : points) mean += cloud.xyz[i].cast<double>();
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (uint32_t i : points) cov += (cloud.xyz[i].cast<double>() - mean) * (cloud.xyz[i].cast<double>() - mean).transpose();
+  const Eigen::Matrix3d axes = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors();
+  std::vector<Eigen::Vector2d> flat;
+  for (uint32_t i : points) {
+    const Eigen::Vector3d d = cloud.xyz[i].cast<double>() - mean;
+    flat.emplace_back(d.dot(axes.col(2)), d.dot(axes.col(1)));
+  }
+  return AlphaShapeArea2d(flat, kLeafAlphaM);
+}
+
+}  // namespace
+
 FieldPlantTraits MeasureFieldPlant(const Cloud& cloud, const std::vector<uint32_t>& points, const std::vector<float>& height,
-                                   const PlantInstance& plant, int instance, const std::string& species) {
+                                   const std::vector<int>& leaf_of_point, const PlantInstance& plant, int instance,
+                                   const std::string& species) {
   FieldPlantTraits t;
   t.instance = instance;
   t.location = plant.location;
@@ -29,9 +58,21 @@ FieldPlantTraits MeasureFieldPlant(const Cloud& cloud, const std::vector<uint32_
     return t;
   }
   const OrganTraits traits = MeasureOrganTraits(alone, *organs);
-  t.leaf_count = traits.plant.leaf_count;
   t.cotyledon_node_height_m = traits.plant.cotyledon_node_height_m;
-  for (const LeafTraits& leaf : traits.leaves) t.leaf_area_m2 += leaf.geometry.mesh_area_m2;
+  if (leaf_of_point.empty()) {
+    t.leaf_count = traits.plant.leaf_count;
+    for (const LeafTraits& leaf : traits.leaves) t.leaf_area_m2 += leaf.geometry.mesh_area_m2;
+  } else {
+    std::map<int, std::vector<uint32_t>> leaves;
+    for (uint32_t i : points)
+      if (leaf_of_point[i] >= 0) leaves[leaf_of_point[i]].push_back(i);
+    for (const auto& [id, members] : leaves) {
+      const double area = LeafArea(cloud, members);
+      if (area < kSmallestLeafM2) continue;
+      ++t.leaf_count;
+      t.leaf_area_m2 += area;
+    }
+  }
   for (const std::string& note : organs->notes) t.notes.push_back(note);
   return t;
 }

@@ -1,6 +1,8 @@
-// Traits of each plant found in a plot (Liu et al. 2026, step 7): its height above the ground,
-// cotyledon node height, leaf count and leaf area, the last three from the plant's organs (the
-// single-plant organ segmentation, run on the plant moved to stand at the origin).
+// Traits of each plant found in a plot (Liu et al. 2026, step 7): its height above the ground;
+// its cotyledon node height from its organs (the single-plant organ segmentation, run on the
+// plant moved to stand at the origin); its leaves, as the paper clusters them by normals and
+// meshes them: the attachment method's leaf surfaces where it ran, each meshed in its own plane
+// by a 2D alpha shape, else the organs' leaves.
 #pragma once
 #include <Eigen/Core>
 
@@ -18,13 +20,18 @@ struct FieldPlantTraits {
   double height_m = 0;             // its highest point above the ground beneath it
   double cotyledon_node_height_m = 0;  // NaN where its organs show no branch off the main stem
   int leaf_count = 0;
-  double leaf_area_m2 = 0;         // the leaves' meshed areas
+  double leaf_area_m2 = 0;         // the leaves' meshed areas (one side)
   size_t points = 0;
   std::vector<std::string> notes;
 };
 
-// points: the plant's points in cloud; height: every cloud point's height above the ground.
+// points: the plant's points in cloud; height: every cloud point's height above the ground;
+// leaf_of_point: the segmentation's leaves per cloud point (empty: take the organs' leaves).
 FieldPlantTraits MeasureFieldPlant(const Cloud& cloud, const std::vector<uint32_t>& points, const std::vector<float>& height,
-                                   const PlantInstance& plant, int instance, const std::string& species);
+                                   const std::vector<int>& leaf_of_point, const PlantInstance& plant, int instance,
+                                   const std::string& species);
+
+// A leaf smaller than this (one side) is a scrap of one, not counted.
+inline constexpr double kSmallestLeafM2 = 1e-4;
 
 }  // namespace phenorig::traits

@@ -101,7 +101,7 @@ int Winner(const std::map<int, double>& votes) {
 }  // namespace
 
 void AssignByAttachment(const GrowthGrid& g, const std::vector<PlantInstance>& plants, const InstanceOptions& o,
-                        std::vector<int>& label, AttachmentReport* report) {
+                        std::vector<int>& label, std::vector<int>& leaf, AttachmentReport* report) {
   const double contact = ContactDistance(o);
   const float contact2 = static_cast<float>(contact * contact);
   const float vote2 = static_cast<float>(kVoteRadiusM * kVoteRadiusM);
@@ -117,7 +117,7 @@ void AssignByAttachment(const GrowthGrid& g, const std::vector<PlantInstance>& p
   // Step 3: each surface's votes from the lines that reach it, each by how nearly it lies in the
   // surface's plane. A plant whose line is found on both sides of the surface passes through it
   // (a stem through a neighbour's leaf) and gets no vote.
-  std::vector<int> owner(count, -1);
+  std::vector<int> owner(count, -1), leaf_of(count, -1);
   std::vector<std::vector<int>> sharers(count);  // plants whose lines enter a surface, when several do
   const double side = std::max(o.voxel_m, 0.003);
   for (size_t s = 0; s < count; ++s) {
@@ -140,6 +140,7 @@ void AssignByAttachment(const GrowthGrid& g, const std::vector<PlantInstance>& p
     owner[s] = Winner(votes);
     if (owner[s] < 0) continue;
     ++report->attached;
+    leaf_of[s] = static_cast<int>(s);
     for (const auto& [k, v] : votes)
       if (k != owner[s] && v >= kShareFraction * votes[owner[s]]) sharers[s].push_back(k);
     if (!sharers[s].empty()) sharers[s].push_back(owner[s]);
@@ -151,6 +152,7 @@ void AssignByAttachment(const GrowthGrid& g, const std::vector<PlantInstance>& p
     for (size_t s = 0; s < count; ++s) {
       if (owner[s] >= 0) continue;
       std::map<int, double> votes;
+      std::map<int, double> continues;  // the surfaces it continues, by contacts
       for (uint32_t v : members[s])
         for (uint32_t e = g.first[v]; e < g.first[v + 1]; ++e) {
           const uint32_t q = g.next[e];
@@ -160,14 +162,23 @@ void AssignByAttachment(const GrowthGrid& g, const std::vector<PlantInstance>& p
               std::abs(g.normal[v].dot(g.centre[q] - g.centre[v])) > kContinueOffPlaneM)
             continue;
           votes[owner[static_cast<size_t>(t)]] += 1;
+          continues[t] += 1;
         }
-      if ((owner[s] = Winner(votes)) >= 0) changed = true, ++report->continued;
+      if ((owner[s] = Winner(votes)) < 0) continue;
+      changed = true, ++report->continued;
+      int best = -1;
+      for (const auto& [t, n] : continues)
+        if (owner[static_cast<size_t>(t)] == owner[s] && (best < 0 || n > continues[best])) best = t;
+      leaf_of[s] = leaf_of[static_cast<size_t>(best)];
     }
   }
+  leaf.assign(g.size(), -1);
   for (size_t s = 0; s < count; ++s)
     if (owner[s] >= 0)
-      for (uint32_t v : members[s])
+      for (uint32_t v : members[s]) {
+        leaf[v] = leaf_of[s];
         if (holds(owner[s], v)) label[v] = owner[s];
+      }
   // A surface that several plants' lines enter (two leaves that grew through each other at a
   // shallow angle) is shared out from where each line enters it, along the surface.
   std::vector<int> shared(g.size(), -1);
@@ -190,8 +201,12 @@ void AssignByAttachment(const GrowthGrid& g, const std::vector<PlantInstance>& p
                                                                                      sharers[static_cast<size_t>(shared[q])].end(), k) !=
                                                                            sharers[static_cast<size_t>(shared[q])].end(); },
       kNormalPenalty, label);
-  // Step 5: the rest, inside the constraint of the plant that reaches it.
+  // Step 5: the rest, inside the constraint of the plant that reaches it; a surface settled so
+  // (a cotyledon on the stem, which the stem passes on both sides of) is a leaf of its own.
   report->settled_by_path = SettleByPaths(g, holds, kNormalPenalty, label);
+  for (size_t s = 0; s < count; ++s)
+    if (leaf_of[s] < 0)
+      for (uint32_t v : members[s]) leaf[v] = static_cast<int>(s);
 }
 
 }  // namespace phenorig::traits

@@ -27,8 +27,10 @@ struct AttachmentReport {
   size_t settled_by_path = 0;    // voxels left to the shortest-path competition
 };
 
-// label: per voxel, the seeds' plants set (every other voxel -1); filled in.
+// label: per voxel, the seeds' plants set (every other voxel -1); filled in. leaf: per voxel,
+// the leaf it is part of (a surface a line enters, with the pieces that continue it), -1 for
+// lines and what no surface holds.
 void AssignByAttachment(const GrowthGrid& g, const std::vector<PlantInstance>& plants, const InstanceOptions& options,
-                        std::vector<int>& label, AttachmentReport* report);
+                        std::vector<int>& label, std::vector<int>& leaf, AttachmentReport* report);
 
 }  // namespace phenorig::traits

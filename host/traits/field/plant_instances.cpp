@@ -312,7 +312,11 @@ Result<InstanceSegmentation> SegmentPlantInstances(const Cloud& cloud, const std
     AssignByRegionGrowing(g, out.plants, seeds, o, label, out);
   } else {
     AttachmentReport report;
-    AssignByAttachment(g, out.plants, o, label, &report);
+    std::vector<int> leaf;
+    AssignByAttachment(g, out.plants, o, label, leaf, &report);
+    out.leaf_of_point.assign(cloud.size(), -1);
+    for (size_t i = 0; i < cloud.size(); ++i)
+      if (g.voxel_of_point[i] != UINT32_MAX) out.leaf_of_point[i] = leaf[g.voxel_of_point[i]];
     out.surfaces = report.surfaces;
     out.surfaces_attached = report.attached;
     out.surfaces_continued = report.continued;

@@ -69,6 +69,7 @@ struct PlantInstance {
 
 struct InstanceSegmentation {
   std::vector<int> instance_of_point;  // -1: ground, or a point no plant took
+  std::vector<int> leaf_of_point;      // the attachment method's leaves (ids shared by no two); -1 elsewhere
   std::vector<PlantInstance> plants;
   size_t claimed_by_several = 0;   // voxels after growth
   size_t settled_by_plane = 0;     // of those, settled by the overlap test
