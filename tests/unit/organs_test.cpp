@@ -2,6 +2,8 @@
 // against their ground truth, the evaluation's scores on known mistakes, and bad input.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <Eigen/Geometry>
 #include <cmath>
 #include <map>
@@ -172,6 +174,44 @@ INSTANTIATE_TEST_SUITE_P(Species, SyntheticOrgans,
                                            Case{"maize", "V3", 0.9}, Case{"maize", "V5", 0.85}, Case{"sorghum", "V3", 0.85},
                                            Case{"sorghum", "V8", 0.85}),
                          [](const auto& info) { return std::string(info.param.species) + "_" + info.param.stage; });
+
+// The same plants sampled at 200,000 points per m^2 (points a median 1 mm apart, as a field
+// cloud or a coarse scan has them): the graph grows with the spacing (1.25 times here). Measured
+// mean leaf-instance F with and without that: cotton V6 0.83 and 0.45, soybean V3 0.77 and 0.65,
+// wheat V5 0.98 and 0.96, maize V5 0.985 and 0.67 (a graph as fine as the points cuts leaves
+// into pieces). Held: never worse than without, and the floors below.
+TEST(SparseOrgans, TheGraphGrowsWithThePointSpacing) {
+  const std::map<std::string, double> floor = {{"cotton", 0.75}, {"soybean", 0.7}, {"wheat", 0.9}, {"maize", 0.9}};
+  for (const char* species : {"cotton", "soybean", "wheat", "maize"}) {
+    const char* stage = std::string(species) == "cotton" ? "V6" : std::string(species) == "soybean" ? "V3" : "V5";
+    double scaled = 0, fixed = 0;
+    for (uint64_t seed = 1; seed <= 6; ++seed) {
+      synth::PlantSpec spec;
+      spec.species = species;
+      spec.stage = stage;
+      spec.seed = seed;
+      auto plant = synth::GeneratePlant(spec);
+      synth::SampleOptions sample;
+      sample.density_per_m2 = 200000;
+      sample.seed = seed;
+      const Cloud cloud = synth::SampleMesh(plant->plant, sample);
+      LabelledPoints truth{cloud.xyz, {}, {}};
+      for (float v : cloud.scalars.at("organ")) truth.organ.push_back(static_cast<int>(v));
+      for (float v : cloud.scalars.at("instance")) truth.instance.push_back(static_cast<int>(v));
+      for (double scale : {1.0, 0.0}) {
+        OrganOptions o = OrganOptionsFor(species);
+        o.scale_to_spacing = scale;
+        auto seg = SegmentOrgans(cloud, o);
+        ASSERT_TRUE(seg);
+        const double f = EvaluateOrgans({cloud.xyz, seg->organ_of_point, seg->instance_of_point}, truth).instances.f_score / 6;
+        (scale > 0 ? scaled : fixed) += f;
+      }
+    }
+    std::printf("%s %s at 200k/m^2: mean leaf F %.3f scaled to the spacing, %.3f not\n", species, stage, scaled, fixed);
+    EXPECT_GE(scaled, fixed - 0.01) << species;
+    EXPECT_GE(scaled, floor.at(species)) << species;
+  }
+}
 
 // Three organs of 100 points each, 1 cm apart on a line: a stem and two leaves.
 LabelledPoints ThreeOrgans() {

@@ -93,8 +93,8 @@ TEST(PlantInstances, EveryPlantIsFoundWhereItStandsAndMostAreMeasuredToACentimet
       // alpha shape half a point spacing of margin; leaves given to neighbours take more.
       area_within += area > 0.75 && area < 1.1;
     }
-    // Measured: 12 and 12 of 12 heights, 10 and 11 of 12 cotyledon nodes (the organs of a
-    // plant that was given a neighbour's leaf, or lost its own low one, go astray).
+    // Measured: 12 and 12 of 12 heights, 12 and 12 of 12 cotyledon nodes; the bounds leave two
+    // plants (whose organs go astray when given a neighbour's leaf, or robbed of a low one).
     EXPECT_GE(height_within_1cm, 10u) << spacing << " m apart";
     EXPECT_GE(node_within_1cm, 9u) << spacing << " m apart";
     // Measured: 6 of 12 at 10 cm (where whole leaves still go to neighbours), 10 of 12 at 20 cm.

@@ -1,9 +1,11 @@
 #include "organ_segmentation.hpp"
 
 #include "leaflets.hpp"
+#include "traits/filter/kdtree.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <limits>
 #include <queue>
@@ -31,6 +33,7 @@ constexpr OptionField kOptionFields[] = {
     {"leaf_min_length_m", &OrganOptions::leaf_min_length_m, nullptr},
     {"crown_height_m", &OrganOptions::crown_height_m, nullptr},
     {"split_leaflets", &OrganOptions::split_leaflets, nullptr},
+    {"scale_to_spacing", &OrganOptions::scale_to_spacing, nullptr},
     {"junction_m", &OrganOptions::junction_m, nullptr},
 };
 
@@ -364,7 +367,7 @@ Result<void> OrganOptions::Check() const {
   for (const OptionField& f : kOptionFields) {
     const double v = Field(*this, f);
     const std::string name = f.name;
-    const bool ratio = name == "min_roundness" || name == "normal_penalty" || name == "split_leaflets";
+    const bool ratio = name == "min_roundness" || name == "normal_penalty" || name == "split_leaflets" || name == "scale_to_spacing";
     if (!(v >= 0 && v < (ratio ? 100 : 10)) || (!ratio && v == 0))
       return Fail(ErrorCode::kInvalidArgument, std::string(f.name) + " must be " + (ratio ? "0 or more" : "a length in metres above 0") +
                                                    ", not " + std::to_string(v));
@@ -380,10 +383,40 @@ std::vector<std::pair<std::string, double>> OrganOptions::Echo() const {
   return out;
 }
 
-Result<OrganSegmentation> SegmentOrgans(const Cloud& cloud, const OrganOptions& o) {
-  if (auto ok = o.Check(); !ok) return tl::unexpected(ok.error());
+namespace {
+
+// The median distance from a point to its nearest neighbour, over up to 2,000 of them.
+double MedianSpacing(const Cloud& cloud) {
+  const KdTree tree(cloud.xyz);
+  const size_t step = std::max<size_t>(1, cloud.size() / 2000);
+  std::vector<float> d;
+  uint32_t idx[2];
+  float d2[2];
+  for (size_t i = 0; i < cloud.size(); i += step)
+    if (tree.Knn(cloud.xyz[i], 2, idx, d2) == 2) d.push_back(std::sqrt(d2[1]));
+  if (d.empty()) return 0;
+  std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
+  return d[d.size() / 2];
+}
+
+}  // namespace
+
+Result<OrganSegmentation> SegmentOrgans(const Cloud& cloud, const OrganOptions& options) {
+  if (auto ok = options.Check(); !ok) return tl::unexpected(ok.error());
   if (cloud.empty()) return Fail(ErrorCode::kInvalidArgument, "the cloud has no points: there are no organs to find");
   OrganSegmentation s;
+  OrganOptions o = options;
+  if (o.scale_to_spacing > 0) {
+    const double spacing = MedianSpacing(cloud);
+    const double scale = std::min(kMostSpacingScale, spacing / kSpacingForSettingsM);
+    if (scale > 1) {
+      o.graph.node_grid_m *= scale, o.graph.link_radius_m *= scale, o.slice_m *= scale;
+      char note[160];
+      std::snprintf(note, sizeof note, "the points lie a median %.1f mm apart: the graph's cells, links and slices were made %.2f times as large",
+                    spacing * 1000, scale);
+      s.notes.push_back(note);
+    }
+  }
   s.graph = BuildPlantGraph(cloud, o.graph);
   s.tree = BuildLevelSetTree(s.graph, o.slice_m);
   if (!s.graph.base_note.empty()) s.notes.push_back(s.graph.base_note);

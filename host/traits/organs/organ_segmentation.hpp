@@ -31,6 +31,10 @@ struct OrganOptions {
   double crown_height_m = 0.04;        // tillers start below this; the stem may be any shape here
   double junction_m = 0.012;           // a stem may run this far through thick slices where organs leave it
   double split_leaflets = 0;           // 1: a leaf with several tips is a compound leaf's leaflets
+  // 1: on a cloud sparser than the settings are for (its points' median spacing over
+  // kSpacingForSettingsM), the graph's cells, links and level sets grow with the spacing (at most
+  // kMostSpacingScale times), so a sparse cloud's leaves stay whole; 0: the settings as they are.
+  double scale_to_spacing = 1;
 
   Result<void> Set(const std::string& name, double value);
   Result<void> Check() const;
@@ -64,6 +68,11 @@ struct OrganSegmentation {
   std::vector<int> instance_of_point;   // -1 for none
   std::vector<std::string> notes;       // what makes the result doubtful
 };
+
+// The settings are for points a median 0.7 mm from their nearest neighbour (a laser scan, or
+// plant-synth at 500,000 points per m^2).
+inline constexpr double kSpacingForSettingsM = 0.0007;
+inline constexpr double kMostSpacingScale = 1.25;
 
 Result<OrganSegmentation> SegmentOrgans(const Cloud& cloud, const OrganOptions& options = {});
 
