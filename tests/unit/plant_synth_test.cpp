@@ -12,6 +12,7 @@
 #include <cmath>
 #include <map>
 
+#include "plant-synth/field.hpp"
 #include "plant-synth/ground_truth.hpp"
 #include "plant-synth/plant.hpp"
 #include "plant-synth/sample.hpp"
@@ -117,3 +118,52 @@ TEST(PlantSynth, SampledPointsCarryTheirLeafAndAreaShare) {
 
 }  // namespace
 }  // namespace phenorig::synth
+
+namespace phenorig {
+
+// A synthetic field: every plant sampled and labelled, its truth what its own points show, each
+// plot's polygon around its plants, ground points on the soil's surface; a spec that cannot be
+// planted refused.
+TEST(PlantSynthField, TruthMatchesTheLabelledPointsAndThePlotsHoldTheirPlants) {
+  synth::FieldSpec spec;
+  spec.plots = 2;
+  spec.rows = 2;
+  spec.plants_per_row = 3;
+  auto field = synth::GenerateField(spec);
+  ASSERT_TRUE(field) << field.error().message;
+  ASSERT_EQ(field->truth.size(), 12u);
+  const traits::Cloud cloud = synth::SampleField(*field, {});
+  EXPECT_EQ(cloud.crs, "EPSG:32614");
+  std::vector<double> top(12, 0);
+  std::vector<size_t> points(12, 0);
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const int k = static_cast<int>(cloud.scalars.at("instance")[i]);
+    const double x = cloud.xyz[i].x(), y = cloud.xyz[i].y(), z = cloud.xyz[i].z();
+    const double above = z + cloud.origin.z() - spec.origin.z() - field->SoilHeight(x, y);
+    if (k < 0) {
+      EXPECT_EQ(cloud.scalars.at("ground")[i], 1.0f);
+      // The soil is meshed in 2 cm cells: a flat triangle departs from the relief (1 cm waves of
+      // 0.35 m, curvature up to 3.2 /m) by at most 3.2 x 0.02^2 / 8 = 0.16 mm.
+      EXPECT_NEAR(above, 0, 3e-4) << "a soil point on the soil's surface";
+      continue;
+    }
+    ++points[static_cast<size_t>(k)];
+    top[static_cast<size_t>(k)] = std::max(top[static_cast<size_t>(k)], above);
+  }
+  for (const auto& t : field->truth) {
+    EXPECT_GT(points[static_cast<size_t>(t.instance)], 1000u) << "plant " << t.instance;
+    // The truth is the mesh's highest vertex; the sampled points reach within a few millimetres of it.
+    EXPECT_NEAR(top[static_cast<size_t>(t.instance)], t.height_m, 0.006) << "plant " << t.instance;
+    EXPECT_NEAR(t.cotyledon_node_height_m, 0.035, 1e-9) << "cotton's cotyledons at 4 cm on a stem 5 mm in the soil";
+    EXPECT_GT(t.biomass_kg, 0);
+    const synth::FieldPlot& plot = field->plot_map[static_cast<size_t>(t.plot)];
+    EXPECT_TRUE(t.position.x() > plot.corners[0].x() && t.position.x() < plot.corners[2].x() &&
+                t.position.y() > plot.corners[0].y() && t.position.y() < plot.corners[2].y())
+        << "plant " << t.instance << " inside its plot " << plot.id;
+  }
+  synth::FieldSpec bad = spec;
+  bad.jitter_m = 0.06;  // over half of 10 cm: neighbours could swap places
+  EXPECT_FALSE(synth::GenerateField(bad));
+}
+
+}  // namespace phenorig
