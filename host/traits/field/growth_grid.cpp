@@ -125,7 +125,15 @@ GrowthGrid BuildGrowthGrid(const Cloud& cloud, const std::vector<uint8_t>& groun
 
 namespace phenorig::traits {
 
-size_t SettleByPaths(const GrowthGrid& g, const std::function<bool(int, uint32_t)>& allowed, double normal_penalty,
+StepCost NormalPenaltyStep(const GrowthGrid& g, double normal_penalty) {
+  return [&g, normal_penalty](uint32_t p, uint32_t q) {
+    const double d = (g.centre[q] - g.centre[p]).norm();
+    if (g.IsLine(p) || g.IsLine(q)) return d;
+    return d * (1 + normal_penalty * (1 - std::abs(g.normal[p].dot(g.normal[q]))));
+  };
+}
+
+size_t SettleByPaths(const GrowthGrid& g, const std::function<bool(int, uint32_t)>& allowed, const StepCost& step_cost,
                      std::vector<int>& label) {
   using Entry = std::pair<double, uint32_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> frontier;
@@ -143,8 +151,7 @@ size_t SettleByPaths(const GrowthGrid& g, const std::function<bool(int, uint32_t
     for (uint32_t e = g.first[p]; e < g.first[p + 1]; ++e) {
       const uint32_t q = g.next[e];
       if (label[q] >= 0 || !allowed(k, q)) continue;
-      double step = (g.centre[q] - g.centre[p]).norm();
-      if (!g.IsLine(p) && !g.IsLine(q)) step *= 1 + normal_penalty * (1 - std::abs(g.normal[p].dot(g.normal[q])));
+      const double step = step_cost(p, q);
       if (c + step < cost[q]) cost[q] = c + step, reached[q] = k, frontier.emplace(c + step, q);
     }
   }

@@ -37,10 +37,15 @@ GrowthGrid BuildGrowthGrid(const Cloud& cloud, const std::vector<uint8_t>& groun
 
 namespace phenorig::traits {
 
+// What a step from voxel p to its neighbour q costs in a shortest-path competition.
+using StepCost = std::function<double(uint32_t p, uint32_t q)>;
+// Its length, times up to 1 + normal_penalty where both are surfaces whose normals disagree.
+StepCost NormalPenaltyStep(const GrowthGrid& g, double normal_penalty);
+
 // Every voxel without a label (-1) that a labelled one reaches along the grid gets the label of
-// the nearest, where allowed(label, voxel): a shortest-path competition in which a step between
-// normals that disagree costs up to normal_penalty times its length. Returns how many it settled.
-size_t SettleByPaths(const GrowthGrid& g, const std::function<bool(int, uint32_t)>& allowed, double normal_penalty,
+// the nearest by the sum of step costs, where allowed(label, voxel): a shortest-path competition
+// from every labelled voxel at once. Returns how many it settled.
+size_t SettleByPaths(const GrowthGrid& g, const std::function<bool(int, uint32_t)>& allowed, const StepCost& step,
                      std::vector<int>& label);
 
 }  // namespace phenorig::traits

@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <map>
-#include <queue>
 
 namespace phenorig::traits {
 
@@ -36,26 +34,14 @@ double ContactDistance(const InstanceOptions& o) { return std::max(2 * o.voxel_m
 // line where a leaf leaves it), but a step on a surface costs kSurfaceCost times its length, so
 // a path from a neighbour across its leaves loses to one up the plant's own stem.
 void AssignLines(const GrowthGrid& g, const std::vector<PlantInstance>& plants, double contact, std::vector<int>& label) {
-  using Entry = std::pair<double, uint32_t>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> frontier;
-  std::vector<double> cost(g.size(), std::numeric_limits<double>::infinity());
-  std::vector<int> reached(label), path_label(label);
-  for (uint32_t v = 0; v < g.size(); ++v)
-    if (label[v] >= 0) cost[v] = 0, frontier.emplace(0, v);
-  while (!frontier.empty()) {
-    const auto [c, p] = frontier.top();
-    frontier.pop();
-    if (c > cost[p]) continue;
-    path_label[p] = reached[p];
-    const int k = path_label[p];
-    for (uint32_t e = g.first[p]; e < g.first[p + 1]; ++e) {
-      const uint32_t q = g.next[e];
-      if (path_label[q] >= 0 || !plants[static_cast<size_t>(k)].Holds(g.centre[q])) continue;
-      const double d = (g.centre[q] - g.centre[p]).norm();
-      const double step = d * (g.IsLine(q) ? 1 : kSurfaceCost) + kGapCost * std::max(0.0, d - contact);
-      if (c + step < cost[q]) cost[q] = c + step, reached[q] = k, frontier.emplace(c + step, q);
-    }
-  }
+  std::vector<int> path_label(label);
+  SettleByPaths(
+      g, [&](int k, uint32_t q) { return plants[static_cast<size_t>(k)].Holds(g.centre[q]); },
+      [&](uint32_t p, uint32_t q) {
+        const double d = (g.centre[q] - g.centre[p]).norm();
+        return d * (g.IsLine(q) ? 1 : kSurfaceCost) + kGapCost * std::max(0.0, d - contact);
+      },
+      path_label);
   for (uint32_t v = 0; v < g.size(); ++v)
     if (g.IsLine(v)) label[v] = path_label[v];
 }
@@ -200,10 +186,10 @@ void AssignByAttachment(const GrowthGrid& g, const std::vector<PlantInstance>& p
       g, [&](int k, uint32_t q) { return shared[q] >= 0 && holds(k, q) && std::find(sharers[static_cast<size_t>(shared[q])].begin(),
                                                                                      sharers[static_cast<size_t>(shared[q])].end(), k) !=
                                                                            sharers[static_cast<size_t>(shared[q])].end(); },
-      kNormalPenalty, label);
+      NormalPenaltyStep(g, kNormalPenalty), label);
   // Step 5: the rest, inside the constraint of the plant that reaches it; a surface settled so
   // (a cotyledon on the stem, which the stem passes on both sides of) is a leaf of its own.
-  report->settled_by_path = SettleByPaths(g, holds, kNormalPenalty, label);
+  report->settled_by_path = SettleByPaths(g, holds, NormalPenaltyStep(g, kNormalPenalty), label);
   for (size_t s = 0; s < count; ++s)
     if (leaf_of[s] < 0)
       for (uint32_t v : members[s]) leaf[v] = static_cast<int>(s);

@@ -277,7 +277,7 @@ void AssignByRegionGrowing(const GrowthGrid& g, const std::vector<PlantInstance>
         return claims[q].empty() ? plants[static_cast<size_t>(k)].Holds(g.centre[q])
                                  : std::find(claims[q].begin(), claims[q].end(), k) != claims[q].end();
       },
-      kNormalPenalty, label);
+      NormalPenaltyStep(g, kNormalPenalty), label);
 }
 
 }  // namespace
