@@ -92,7 +92,7 @@ int RunSegment(const SegmentArgs& a) {
     std::cerr << "phenorig plants-in-plot: " << m << "\n";
     return 1;
   };
-  traits::InstanceOptions options;
+  traits::InstanceOptions options = traits::InstanceOptionsFor(a.species);
   options.method = a.method == "region-growing" ? traits::InstanceMethod::kRegionGrowing : traits::InstanceMethod::kAttachment;
   if (!ApplySettings("plants-in-plot", a.settings, options)) return 1;
   if (auto ok = a.cloth.Check(); !ok) return fail(ok.error().message);
@@ -274,7 +274,8 @@ void AddPlantsInPlotCommand(CLI::App& app, int* exit_code) {
                 "growth by distance and normals within each plant's constraint, overlaps settled by local planes)")
       ->check(CLI::IsMember({"attachment", "region-growing"}))
       ->capture_default_str();
-  c->add_option("--species", a->species, "The organ settings for each plant's leaves and cotyledon node")
+  c->add_option("--species", a->species,
+                "The species' settings: the constraint's angle (wheat 60, maize and sorghum 70 degrees, else 35) and the organ step's")
       ->check(CLI::IsMember(std::vector<std::string>(std::begin(traits::kOrganSpecies), std::end(traits::kOrganSpecies))))
       ->capture_default_str();
   c->add_option("--set", a->settings,

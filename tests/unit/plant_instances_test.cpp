@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "plant-synth/field.hpp"
 #include "traits/field/cloth_ground.hpp"
@@ -25,8 +26,11 @@ struct Found {
   std::vector<int> truth;
 };
 
-Found Segment(double plant_spacing_m, InstanceMethod method, uint64_t seed) {
+Found Segment(double plant_spacing_m, InstanceMethod method, uint64_t seed, const std::string& species = "cotton",
+              const std::string& stage = "V6", double cone_angle_deg = 0) {
   synth::FieldSpec spec;
+  spec.species = species;
+  spec.stage = stage;
   spec.rows = 2;
   spec.plants_per_row = 6;
   spec.plant_spacing_m = plant_spacing_m;
@@ -42,8 +46,9 @@ Found Segment(double plant_spacing_m, InstanceMethod method, uint64_t seed) {
   f.ground = *ClothGround(f.cloud, cloth);
   const GroundModel& model = f.ground.model;
   const Eigen::Vector3d o = f.cloud.origin;
-  InstanceOptions options;
+  InstanceOptions options = InstanceOptionsFor(species);
   options.method = method;
+  if (cone_angle_deg > 0) options.cone_angle_deg = cone_angle_deg;
   auto found = SegmentPlantInstances(f.cloud, f.ground.ground, f.ground.height_above_ground_m,
                                      [&](double x, double y) { return model.HeightAt(o.x() + x, o.y() + y) - o.z(); }, options);
   EXPECT_TRUE(found) << (found ? "" : found.error().message);
@@ -121,6 +126,26 @@ TEST(PlantInstances, AttachmentBeatsRegionGrowingAndEveryBaselineOnTouchingRows)
     EXPECT_GT(a.iou, s.iou + 0.2) << b.name;
     EXPECT_GE(a.f_score, s.f_score) << b.name;
   }
+}
+
+// Grasses' leaves arch out beyond the cotton paper's cone (a wheat V4 plant 13 cm tall has leaves
+// reaching 11 cm from its stem, past R_h tan 35 = 9 cm): with the cotton angle an eighth of their
+// points fall outside every plant's constraint; with the grasses' own angles (wheat 60, maize 70
+// degrees) the plants are whole. Measured at 15 cm: wheat F 1.0 (IoU 0.98), maize F 0.83 (0.92).
+TEST(PlantInstances, GrassLeavesAreKeptWithinTheirSpeciesWiderConstraint) {
+  const auto unassigned = [](const Found& f) {
+    size_t n = 0, plant = 0;
+    for (size_t i = 0; i < f.truth.size(); ++i)
+      if (f.truth[i] >= 0) ++plant, n += f.instances.instance_of_point[i] < 0;
+    return static_cast<double>(n) / static_cast<double>(plant);
+  };
+  const Found narrow = Segment(0.15, InstanceMethod::kAttachment, 1, "wheat", "V4", 35);
+  EXPECT_GT(unassigned(narrow), 0.05);
+  const Found wheat = Segment(0.15, InstanceMethod::kAttachment, 1, "wheat", "V4");
+  EXPECT_LT(unassigned(wheat), 0.01);
+  EXPECT_GE(ScoreInstances(wheat.truth, wheat.instances.instance_of_point).f_score, 0.9);
+  const Found maize = Segment(0.15, InstanceMethod::kAttachment, 1, "maize", "V4");
+  EXPECT_GE(ScoreInstances(maize.truth, maize.instances.instance_of_point).f_score, 0.7);
 }
 
 TEST(PlantInstances, AFieldWithoutStemsInTheLayerSaysSo) {

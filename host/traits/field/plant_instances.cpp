@@ -199,6 +199,13 @@ int SettleOverlap(const GrowthGrid& g, const KdTree& tree, const std::vector<std
 
 }  // namespace
 
+InstanceOptions InstanceOptionsFor(const std::string& species) {
+  InstanceOptions o;
+  if (species == "wheat") o.cone_angle_deg = 60;
+  if (species == "maize" || species == "sorghum") o.cone_angle_deg = 70;
+  return o;
+}
+
 Result<void> InstanceOptions::Set(const std::string& name, double value) {
   for (const LengthField& f : kLengths)
     if (name == f.name) {

@@ -55,6 +55,11 @@ struct InstanceOptions {
   std::vector<std::pair<std::string, double>> Echo() const;  // name (with its unit suffix), value
 };
 
+// The species' settings: grasses' leaves arch out well beyond the cotton paper's 35-degree cone
+// (a wheat leaf reaches about as far as the plant is tall, a maize leaf further), so wheat's
+// constraint opens at 60 degrees and maize's and sorghum's at 70; any other species: the defaults.
+InstanceOptions InstanceOptionsFor(const std::string& species);
+
 struct PlantInstance {
   Eigen::Vector2d location{0, 0};  // cloud x, y of its localisation point
   double ground_z = 0;             // the ground's cloud z beneath it
