@@ -35,11 +35,12 @@ struct PlotsArgs {
   traits::PlotTraitOptions traits;
   bool regularise = false;
   bool count_plants = false;
+  std::string species = "generic";  // the plant-instance settings of --count-plants
 };
 
 // plant_count: plants-in-plot's instances in the plot, on a ground found again for them (a
 // finer cloth, and a threshold under the stems' lowest layer, which the plots' ground is not).
-Result<size_t> CountPlants(const traits::Cloud& plot) {
+Result<size_t> CountPlants(const traits::Cloud& plot, const std::string& species) {
   traits::ClothOptions cloth;
   cloth.resolution_m = 0.05;
   cloth.class_threshold_m = 0.008;
@@ -49,7 +50,8 @@ Result<size_t> CountPlants(const traits::Cloud& plot) {
   const traits::GroundModel& model = ground->model;
   const Eigen::Vector3d o = plot.origin;
   auto found = traits::SegmentPlantInstances(plot, ground->ground, ground->height_above_ground_m,
-                                             [&](double x, double y) { return model.HeightAt(o.x() + x, o.y() + y) - o.z(); });
+                                             [&](double x, double y) { return model.HeightAt(o.x() + x, o.y() + y) - o.z(); },
+                                             traits::InstanceOptionsFor(species));
   if (!found) return tl::unexpected(found.error());
   return found->plants.size();
 }
@@ -190,7 +192,7 @@ int Run(const PlotsArgs& a) {
     r["inclination"] = number(t->inclination);
     r["plant_count"] = nullptr;
     if (a.count_plants) {
-      auto count = CountPlants(part);
+      auto count = CountPlants(part, a.species);
       if (count) r["plant_count"] = *count;
       else std::cerr << name << ": plant_count: " << count.error().message << "\n";
     }
@@ -260,6 +262,8 @@ void AddPlotsCommand(CLI::App& app, int* exit_code) {
   c->add_flag("--count-plants", a->count_plants,
               "Fill plant_count with the plants found in each plot as `phenorig plants-in-plot` finds them (stems in a layer "
               "1-2.5 cm above a finer ground of each plot's own)");
+  c->add_option("--species", a->species, "The crop, for --count-plants (wheat, maize and sorghum leaves reach further)")
+      ->capture_default_str();
   c->add_flag("--regularise", a->regularise,
               "First regularise the field's point density as `phenorig regularise` does with its defaults (a photogrammetric "
               "cloud's holes and dense patches otherwise weigh on the roughness)");
