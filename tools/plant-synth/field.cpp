@@ -138,16 +138,8 @@ traits::Cloud SampleField(const Field& field, const SampleOptions& options) {
   };
   append(field.soil, -1, true, options.seed);
   for (size_t p = 0; p < field.plants.size(); ++p) append(field.plants[p], static_cast<int>(p), false, options.seed + 1 + p);
-  if (options.outlier_fraction > 0 && !cloud.empty()) {
-    std::mt19937_64 rng(options.seed ^ 0x5eed);
-    std::uniform_real_distribution<float> u(0, 1);
-    Eigen::Vector3f lo = cloud.xyz[0], hi = cloud.xyz[0];
-    for (const auto& p : cloud.xyz) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-    const auto extra = static_cast<size_t>(options.outlier_fraction * static_cast<double>(cloud.size()));
-    for (size_t i = 0; i < extra; ++i) {
-      cloud.xyz.push_back(lo + (hi - lo).cwiseProduct(Eigen::Vector3f(u(rng), u(rng), u(rng))));
-      cloud.rgb.push_back({static_cast<uint8_t>(u(rng) * 255), static_cast<uint8_t>(u(rng) * 255), static_cast<uint8_t>(u(rng) * 255)});
-    }
+  std::mt19937_64 rng(options.seed ^ 0x5eed);
+  if (options.outlier_fraction > 0 && AddUniformOutliers(cloud, options.outlier_fraction, rng) > 0) {
     cloud.scalars["organ"].resize(cloud.size(), -1);
     cloud.scalars["instance"].resize(cloud.size(), -1);
     cloud.scalars["ground"].resize(cloud.size(), 0);

@@ -40,18 +40,24 @@ traits::Cloud SampleMesh(const Mesh& mesh, const SampleOptions& o) {
         if ((c.xyz[i] - centre).squaredNorm() < r2) keep[i] = false;
     c.Filter(keep);
   }
-  if (o.outlier_fraction > 0 && !c.empty()) {
-    Eigen::Vector3f lo = c.xyz[0], hi = c.xyz[0];
-    for (const auto& p : c.xyz) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-    const auto extra = static_cast<size_t>(o.outlier_fraction * static_cast<double>(c.size()));
-    for (size_t i = 0; i < extra; ++i) {
-      c.xyz.push_back(lo + (hi - lo).cwiseProduct(Eigen::Vector3f(u(rng), u(rng), u(rng))));
-      c.rgb.push_back({static_cast<uint8_t>(u(rng) * 255), static_cast<uint8_t>(u(rng) * 255), static_cast<uint8_t>(u(rng) * 255)});
-      c.scalars["organ"].push_back(-1);
-      c.scalars["instance"].push_back(-1);
-    }
+  if (o.outlier_fraction > 0 && AddUniformOutliers(c, o.outlier_fraction, rng) > 0) {
+    c.scalars["organ"].resize(c.size(), -1);
+    c.scalars["instance"].resize(c.size(), -1);
   }
   return c;
+}
+
+size_t AddUniformOutliers(traits::Cloud& c, double fraction, std::mt19937_64& rng) {
+  if (c.empty()) return 0;
+  std::uniform_real_distribution<double> u(0, 1);
+  Eigen::Vector3f lo = c.xyz[0], hi = c.xyz[0];
+  for (const auto& p : c.xyz) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const auto extra = static_cast<size_t>(fraction * static_cast<double>(c.size()));
+  for (size_t i = 0; i < extra; ++i) {
+    c.xyz.push_back(lo + (hi - lo).cwiseProduct(Eigen::Vector3f(u(rng), u(rng), u(rng))));
+    c.rgb.push_back({static_cast<uint8_t>(u(rng) * 255), static_cast<uint8_t>(u(rng) * 255), static_cast<uint8_t>(u(rng) * 255)});
+  }
+  return extra;
 }
 
 }  // namespace phenorig::synth

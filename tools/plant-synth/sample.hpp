@@ -1,6 +1,7 @@
 // Point clouds sampled from a mesh, with the imperfections of a real scan on demand.
 #pragma once
 #include <cstdint>
+#include <random>
 
 #include "mesh.hpp"
 #include "traits/cloud.hpp"
@@ -19,5 +20,9 @@ struct SampleOptions {
 // Area-weighted uniform sampling; every point keeps its face's colour, organ (scalar "organ",
 // outliers -1) and instance (scalar "instance").
 traits::Cloud SampleMesh(const Mesh& mesh, const SampleOptions& options);
+
+// Appends fraction x its size points uniform in the cloud's bounding box, with random colours,
+// and returns how many; the caller gives them their labels.
+size_t AddUniformOutliers(traits::Cloud& cloud, double fraction, std::mt19937_64& rng);
 
 }  // namespace phenorig::synth
