@@ -105,11 +105,9 @@ int RunSegment(const SegmentArgs& a) {
   if (!ground) return fail(a.cloud + ": " + ground.error().message);
   std::fprintf(stderr, "ground: %zu of %zu points%s, %.2f s\n", ground->ground_points, cloud->size(), cloth.hue ? " (by height and hue)" : "",
                Since(t0));
-  const traits::GroundModel& model = ground->model;
   const Eigen::Vector3d origin = cloud->origin;
-  const auto ground_z = [&model, origin](double x, double y) { return model.HeightAt(origin.x() + x, origin.y() + y) - origin.z(); };
   const auto t1 = std::chrono::steady_clock::now();
-  auto found = traits::SegmentPlantInstances(*cloud, ground->ground, ground->height_above_ground_m, ground_z, options);
+  auto found = traits::SegmentPlantInstances(*cloud, *ground, options);
   if (!found) return fail(a.cloud + ": " + found.error().message);
   if (options.method == traits::InstanceMethod::kRegionGrowing)
     std::fprintf(stderr, "instances: %zu plants, %zu voxels claimed by several (%zu settled by a plane), %zu settled by paths, %.2f s\n",
@@ -243,7 +241,10 @@ int RunEvaluate(const EvaluateArgs& a) {
       r.update(ScoresJson(s));
       rows.push_back(r);
     }
-    std::cout << JsonRowsCsv({"method", "truth", "predicted", "tp", "fp", "fn", "precision", "recall", "f_score", "iou"}, rows);
+    std::vector<std::string> columns{"method"};
+    const nlohmann::ordered_json keys = ScoresJson({});
+    for (const auto& [key, value] : keys.items()) columns.push_back(key);  // the JSON's keys, in its order
+    std::cout << JsonRowsCsv(columns, rows);
   } else {
     std::cout << out.dump(2) << "\n";
   }
@@ -254,10 +255,8 @@ int RunEvaluate(const EvaluateArgs& a) {
 
 void AddPlantsInPlotCommand(CLI::App& app, int* exit_code) {
   auto a = std::make_shared<SegmentArgs>();
-  // Crops: a cloth about the soil points' spacing, and a threshold under the lowest stem layer
-  // the plants are found in (the hue keeps green points off the ground where heights do not).
-  a->cloth.resolution_m = 0.05;
-  a->cloth.class_threshold_m = 0.008;
+  // The hue (HCSF) is set once the cloud shows whether it has colours.
+  a->cloth = traits::InstanceGroundOptions(false);
   CLI::App* c = app.add_subcommand(
       "plants-in-plot",
       "Every plant of a row or plot as its own instance (Liu et al. 2026: stems found in a height layer, grown within a "

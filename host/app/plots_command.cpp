@@ -41,17 +41,9 @@ struct PlotsArgs {
 // plant_count: plants-in-plot's instances in the plot, on a ground found again for them (a
 // finer cloth, and a threshold under the stems' lowest layer, which the plots' ground is not).
 Result<size_t> CountPlants(const traits::Cloud& plot, const std::string& species) {
-  traits::ClothOptions cloth;
-  cloth.resolution_m = 0.05;
-  cloth.class_threshold_m = 0.008;
-  cloth.hue = plot.has_rgb();
-  auto ground = traits::ClothGround(plot, cloth);
+  auto ground = traits::ClothGround(plot, traits::InstanceGroundOptions(plot.has_rgb()));
   if (!ground) return tl::unexpected(ground.error());
-  const traits::GroundModel& model = ground->model;
-  const Eigen::Vector3d o = plot.origin;
-  auto found = traits::SegmentPlantInstances(plot, ground->ground, ground->height_above_ground_m,
-                                             [&](double x, double y) { return model.HeightAt(o.x() + x, o.y() + y) - o.z(); },
-                                             traits::InstanceOptionsFor(species));
+  auto found = traits::SegmentPlantInstances(plot, *ground, traits::InstanceOptionsFor(species));
   if (!found) return tl::unexpected(found.error());
   return found->plants.size();
 }

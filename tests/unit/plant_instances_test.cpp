@@ -39,18 +39,11 @@ Found Segment(double plant_spacing_m, InstanceMethod method, uint64_t seed, cons
   f.field = *synth::GenerateField(spec);
   f.cloud = synth::SampleField(f.field, {});
   for (float v : f.cloud.scalars.at("instance")) f.truth.push_back(static_cast<int>(v));
-  ClothOptions cloth;
-  cloth.resolution_m = 0.05;
-  cloth.class_threshold_m = 0.008;
-  cloth.hue = true;
-  f.ground = *ClothGround(f.cloud, cloth);
-  const GroundModel& model = f.ground.model;
-  const Eigen::Vector3d o = f.cloud.origin;
+  f.ground = *ClothGround(f.cloud, InstanceGroundOptions(true));
   InstanceOptions options = InstanceOptionsFor(species);
   options.method = method;
   if (cone_angle_deg > 0) options.cone_angle_deg = cone_angle_deg;
-  auto found = SegmentPlantInstances(f.cloud, f.ground.ground, f.ground.height_above_ground_m,
-                                     [&](double x, double y) { return model.HeightAt(o.x() + x, o.y() + y) - o.z(); }, options);
+  auto found = SegmentPlantInstances(f.cloud, f.ground, options);
   EXPECT_TRUE(found) << (found ? "" : found.error().message);
   if (found) f.instances = std::move(*found);
   return f;
@@ -60,7 +53,8 @@ TEST(PlantInstances, TheGroundOfSlopedSoilUnderTouchingRowsIsFoundByHeightAndHue
   const Found f = Segment(0.10, InstanceMethod::kAttachment, 1);
   size_t right = 0;
   for (size_t i = 0; i < f.cloud.size(); ++i) right += f.ground.ground[i] == (f.truth[i] < 0 ? 1 : 0);
-  // The bound: 99 % of points right on sloped soil.
+  // Height and hue together: 99 % of points right on sloped soil (the cloth alone gets 98.5-99.6 %
+  // under crowns that hide the soil; the hue parts the green points the heights cannot).
   EXPECT_GE(static_cast<double>(right) / static_cast<double>(f.cloud.size()), 0.99);
 }
 

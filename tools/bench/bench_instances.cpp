@@ -54,15 +54,8 @@ int main(int argc, char** argv) {
   std::printf("field: %zu plants, %zu points, %.2f m plant spacing\n\n", field->truth.size(), cloud.size(), spec.plant_spacing_m);
 
   auto t0 = Clock::now();
-  ClothOptions cloth;
-  cloth.resolution_m = 0.05;
-  cloth.class_threshold_m = 0.008;
-  cloth.hue = true;
-  const GroundResult ground = *ClothGround(cloud, cloth);
+  const GroundResult ground = *ClothGround(cloud, InstanceGroundOptions(true));
   const double ground_s = Since(t0);
-  const GroundModel& model = ground.model;
-  const Eigen::Vector3d o = cloud.origin;
-  const auto ground_z = [&](double x, double y) { return model.HeightAt(o.x() + x, o.y() + y) - o.z(); };
   std::printf("ground (HCSF, 5 cm cloth): %.2f s\n\n", ground_s);
   std::printf("| method | s | instances | TP | FP | FN | F | IoU |\n|---|---|---|---|---|---|---|---|\n");
 
@@ -71,7 +64,7 @@ int main(int argc, char** argv) {
     InstanceOptions options;
     options.method = method;
     t0 = Clock::now();
-    InstanceSegmentation s = *SegmentPlantInstances(cloud, ground.ground, ground.height_above_ground_m, ground_z, options);
+    InstanceSegmentation s = *SegmentPlantInstances(cloud, ground, options);
     const double seconds = Since(t0);
     Row(method == InstanceMethod::kAttachment ? "phenorig attachment" : "phenorig region growing (Liu et al.)", seconds,
         ScoreInstances(truth, s.instance_of_point));

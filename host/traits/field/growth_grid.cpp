@@ -1,13 +1,12 @@
 #include "growth_grid.hpp"
 
-#include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <queue>
 
 #include "traits/filter/kdtree.hpp"
+#include "traits/filter/local_plane.hpp"
 #include "traits/filter/voxel_grid.hpp"
 #include "util/parallel.hpp"
 
@@ -28,21 +27,6 @@ constexpr double kThinSpreadM = 0.0015;
 // ... of everything within this of it: a few voxels along a stem, but close enough to where a
 // leaf leaves it that the stem stays a line up to there.
 constexpr double kLineRadiusM = 0.011;
-
-// The variances (ascending) and axes of the points idx[0 .. n).
-std::pair<Eigen::Vector3d, Eigen::Matrix3d> Spread(const std::vector<Eigen::Vector3f>& points, const uint32_t* idx, size_t n) {
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (size_t k = 0; k < n; ++k) mean += points[idx[k]].cast<double>();
-  mean /= static_cast<double>(std::max<size_t>(n, 1));
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (size_t k = 0; k < n; ++k) {
-    const Eigen::Vector3d d = points[idx[k]].cast<double>() - mean;
-    cov += d * d.transpose();
-  }
-  cov /= static_cast<double>(std::max<size_t>(n, 1));
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-  return {eig.eigenvalues().cwiseMax(0), eig.eigenvectors()};
-}
 
 }  // namespace
 
@@ -94,21 +78,22 @@ GrowthGrid BuildGrowthGrid(const Cloud& cloud, const std::vector<uint8_t>& groun
       close.clear();
       for (uint32_t u : near[v])
         if ((g.centre[u] - g.centre[v]).squaredNorm() <= line_r2) close.push_back(u);
-      const auto [wide, wide_vectors] = Spread(g.centre, close.data(), close.size());
+      const PointSpread around = SpreadOf(g.centre, close);
+      const Eigen::Vector3d& wide = around.variances;
       if (wide(2) <= 0) continue;
       // A tube is round across (its two small spreads alike) or too thin to tell; a blade's
       // margin spreads as little across but is flat.
       const double across = std::sqrt(wide(1)), flat = std::sqrt(wide(0));
       if (across < kLineSpreadM && (flat > kRoundRatio * across || across < kThinSpreadM)) {
-        g.direction[v] = wide_vectors.col(2).cast<float>();
+        g.direction[v] = around.axes.col(2).cast<float>();
         continue;
       }
       // A surface's normal and curvature from its nearest few.
       const size_t found = tree.Knn(g.centre[v], kShapeNeighbours, knn.data(), d2.data());
       if (found < 5) continue;
-      const auto [l, vectors] = Spread(g.centre, knn.data(), found);
-      g.curvature[v] = static_cast<float>(l(0) / std::max(1e-30, l.sum()));
-      g.normal[v] = vectors.col(0).cast<float>();
+      const PointSpread shape = SpreadOf(g.centre, knn.data(), found);
+      g.curvature[v] = static_cast<float>(shape.variances(0) / std::max(1e-30, shape.variances.sum()));
+      g.normal[v] = shape.axes.col(0).cast<float>();
     }
   });
   g.first.reserve(n + 1);

@@ -39,8 +39,12 @@ namespace phenorig::traits {
 
 // What a step from voxel p to its neighbour q costs in a shortest-path competition.
 using StepCost = std::function<double(uint32_t p, uint32_t q)>;
+// A step between surfaces whose normals differ costs up to this many times its length more:
+// enough that a path across two touching leaves loses to one along either leaf, not so much
+// that a leaf curling about its midrib is cut off.
+inline constexpr double kPathNormalPenalty = 4;
 // Its length, times up to 1 + normal_penalty where both are surfaces whose normals disagree.
-StepCost NormalPenaltyStep(const GrowthGrid& g, double normal_penalty);
+StepCost NormalPenaltyStep(const GrowthGrid& g, double normal_penalty = kPathNormalPenalty);
 
 // Every voxel without a label (-1) that a labelled one reaches along the grid gets the label of
 // the nearest by the sum of step costs, where allowed(label, voxel): a shortest-path competition

@@ -8,28 +8,20 @@ namespace phenorig::traits {
 
 InstanceScores ScoreInstances(const std::vector<int>& truth, const std::vector<int>& predicted, double tolerance) {
   std::map<int, size_t> truth_size, predicted_size;
-  std::map<std::pair<int, int>, size_t> shared;  // (truth, predicted) -> points; either may be -1
+  std::map<std::pair<int, int>, size_t> shared;  // (truth, predicted) -> points both hold
   const size_t n = std::min(truth.size(), predicted.size());
   for (size_t i = 0; i < n; ++i) {
     if (truth[i] >= 0) ++truth_size[truth[i]];
     if (predicted[i] >= 0) ++predicted_size[predicted[i]];
-    if (truth[i] >= 0 || predicted[i] >= 0) ++shared[{truth[i], predicted[i]}];
+    if (truth[i] >= 0 && predicted[i] >= 0) ++shared[{truth[i], predicted[i]}];
   }
-  // Each true plant's instance: the one holding most of its points.
-  std::map<int, std::pair<int, size_t>> match;  // truth -> (predicted, shared points)
+  // Each true plant's instance (the one holding most of its points), and each instance's owner
+  // (the true plant it holds most of).
+  std::map<int, std::pair<int, size_t>> match, owner;  // truth -> (predicted, shared); predicted -> (truth, shared)
   for (const auto& [key, count] : shared) {
     const auto [t, p] = key;
-    if (t < 0 || p < 0) continue;
-    auto& m = match[t];
-    if (count > m.second) m = {p, count};
-  }
-  // Each instance's owner: the true plant it holds most of.
-  std::map<int, std::pair<int, size_t>> owner;  // predicted -> (truth, shared points)
-  for (const auto& [key, count] : shared) {
-    const auto [t, p] = key;
-    if (t < 0 || p < 0) continue;
-    auto& o = owner[p];
-    if (count > o.second) o = {t, count};
+    if (auto& m = match[t]; count > m.second) m = {p, count};
+    if (auto& o = owner[p]; count > o.second) o = {t, count};
   }
   InstanceScores s;
   s.truth = truth_size.size();

@@ -1,12 +1,11 @@
 #include "instance_traits.hpp"
 
-#include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
 
+#include "traits/filter/local_plane.hpp"
 #include "traits/measure/cgal_geometry.hpp"
 #include "traits/organs/organ_traits.hpp"
 
@@ -20,16 +19,11 @@ constexpr double kLeafAlphaM = 0.005;
 // One leaf's area: its points projected on their least-squares plane, meshed by a 2D alpha shape.
 double LeafArea(const Cloud& cloud, const std::vector<uint32_t>& points) {
   if (points.size() < 3) return 0;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (uint32_t i : points) mean += cloud.xyz[i].cast<double>();
-  mean /= static_cast<double>(points.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (uint32_t i : points) cov += (cloud.xyz[i].cast<double>() - mean) * (cloud.xyz[i].cast<double>() - mean).transpose();
-  const Eigen::Matrix3d axes = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors();
+  const PointSpread spread = SpreadOf(cloud.xyz, points);
   std::vector<Eigen::Vector2d> flat;
   for (uint32_t i : points) {
-    const Eigen::Vector3d d = cloud.xyz[i].cast<double>() - mean;
-    flat.emplace_back(d.dot(axes.col(2)), d.dot(axes.col(1)));
+    const Eigen::Vector3d d = cloud.xyz[i].cast<double>() - spread.mean;
+    flat.emplace_back(d.dot(spread.axes.col(2)), d.dot(spread.axes.col(1)));
   }
   return AlphaShapeArea2d(flat, kLeafAlphaM);
 }

@@ -25,8 +25,6 @@ constexpr double kShareFraction = 0.25;
 constexpr double kGapCost = 20;
 // Lines are found along paths on which a step on a surface costs this many times its length.
 constexpr double kSurfaceCost = 5;
-// A shortest-path step between disagreeing normals costs up to this many times its length.
-constexpr double kNormalPenalty = 4;
 
 double ContactDistance(const InstanceOptions& o) { return std::max(2 * o.voxel_m, 0.005); }
 
@@ -182,14 +180,15 @@ void AssignByAttachment(const GrowthGrid& g, const std::vector<PlantInstance>& p
       }
     }
   }
-  SettleByPaths(
-      g, [&](int k, uint32_t q) { return shared[q] >= 0 && holds(k, q) && std::find(sharers[static_cast<size_t>(shared[q])].begin(),
-                                                                                     sharers[static_cast<size_t>(shared[q])].end(), k) !=
-                                                                           sharers[static_cast<size_t>(shared[q])].end(); },
-      NormalPenaltyStep(g, kNormalPenalty), label);
+  const auto shares = [&](int k, uint32_t q) {
+    if (shared[q] < 0 || !holds(k, q)) return false;
+    const std::vector<int>& who = sharers[static_cast<size_t>(shared[q])];
+    return std::find(who.begin(), who.end(), k) != who.end();
+  };
+  SettleByPaths(g, shares, NormalPenaltyStep(g), label);
   // Step 5: the rest, inside the constraint of the plant that reaches it; a surface settled so
   // (a cotyledon on the stem, which the stem passes on both sides of) is a leaf of its own.
-  report->settled_by_path = SettleByPaths(g, holds, NormalPenaltyStep(g, kNormalPenalty), label);
+  report->settled_by_path = SettleByPaths(g, holds, NormalPenaltyStep(g), label);
   for (size_t s = 0; s < count; ++s)
     if (leaf_of[s] < 0)
       for (uint32_t v : members[s]) leaf[v] = static_cast<int>(s);

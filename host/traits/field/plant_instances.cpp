@@ -1,7 +1,5 @@
 #include "plant_instances.hpp"
 
-#include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,6 +8,7 @@
 #include "growth_grid.hpp"
 #include "leaf_attachment.hpp"
 #include "traits/filter/kdtree.hpp"
+#include "traits/filter/local_plane.hpp"
 #include "traits/segment/clustering.hpp"
 #include "traits/segment/grid_cells.hpp"
 #include "util/parallel.hpp"
@@ -33,10 +32,6 @@ constexpr LengthField kLengths[] = {
     {"voxel_m", &InstanceOptions::voxel_m},
 };
 
-// A step between voxels whose normals differ costs up to this many times its length in the
-// shortest-path competition: enough that a path across two touching leaves loses to one along
-// either leaf, not so much that a leaf curling about its midrib is cut off.
-constexpr double kNormalPenalty = 4;
 
 // Step 1: localisation clusters in the layer. Returns, per plant, the growth voxels it starts from.
 std::vector<std::vector<uint32_t>> Localise(const Cloud& cloud, const std::vector<uint8_t>& ground,
@@ -153,15 +148,6 @@ int SettleOverlap(const GrowthGrid& g, const KdTree& tree, const std::vector<std
     if (fit.size() < 5) continue;
     // RANSAC: planes through three of the points (chosen by a fixed sequence, so a run repeats),
     // the one with the most points within gamma_2 refitted to them by least squares.
-    const auto plane_through = [&](const std::vector<uint32_t>& pts, Eigen::Vector3d* n, double* d0) {
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      for (uint32_t u : pts) mean += g.centre[u].cast<double>();
-      mean /= static_cast<double>(pts.size());
-      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-      for (uint32_t u : pts) cov += (g.centre[u].cast<double>() - mean) * (g.centre[u].cast<double>() - mean).transpose();
-      *n = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0);
-      *d0 = -n->dot(mean);
-    };
     size_t best_inliers = 0;
     std::vector<uint32_t> inliers, trial;
     uint64_t state = 0x9e3779b97f4a7c15ULL ^ q;
@@ -180,10 +166,8 @@ int SettleOverlap(const GrowthGrid& g, const KdTree& tree, const std::vector<std
       if (trial.size() > best_inliers) best_inliers = trial.size(), inliers = trial;
     }
     if (inliers.size() < 3) continue;
-    Eigen::Vector3d n;
-    double d0 = 0;
-    plane_through(inliers, &n, &d0);
-    const double distance = std::abs(n.dot(g.centre[q].cast<double>()) + d0);
+    const PointSpread plane = SpreadOf(g.centre, inliers);
+    const double distance = std::abs(plane.axes.col(0).dot(g.centre[q].cast<double>() - plane.mean));
     double mean = 0, sq = 0;
     for (uint32_t u : fit) mean += g.curvature[u];
     mean /= static_cast<double>(fit.size());
@@ -284,7 +268,7 @@ void AssignByRegionGrowing(const GrowthGrid& g, const std::vector<PlantInstance>
         return claims[q].empty() ? plants[static_cast<size_t>(k)].Holds(g.centre[q])
                                  : std::find(claims[q].begin(), claims[q].end(), k) != claims[q].end();
       },
-      NormalPenaltyStep(g, kNormalPenalty), label);
+      NormalPenaltyStep(g), label);
 }
 
 }  // namespace
@@ -344,6 +328,22 @@ Result<InstanceSegmentation> SegmentPlantInstances(const Cloud& cloud, const std
     out.notes.push_back(std::to_string(unassigned) + " of " + std::to_string(plant_points) +
                         " points above the ground are in no plant (outside every constraint, or cut off from every stem)");
   return out;
+}
+
+Result<InstanceSegmentation> SegmentPlantInstances(const Cloud& cloud, const GroundResult& ground, const InstanceOptions& options) {
+  const GroundModel& model = ground.model;
+  const Eigen::Vector3d o = cloud.origin;
+  return SegmentPlantInstances(
+      cloud, ground.ground, ground.height_above_ground_m,
+      [&model, o](double x, double y) { return model.HeightAt(o.x() + x, o.y() + y) - o.z(); }, options);
+}
+
+ClothOptions InstanceGroundOptions(bool hue) {
+  ClothOptions cloth;
+  cloth.resolution_m = 0.05;
+  cloth.class_threshold_m = 0.008;
+  cloth.hue = hue;
+  return cloth;
 }
 
 }  // namespace phenorig::traits

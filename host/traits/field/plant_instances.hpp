@@ -24,6 +24,7 @@
 #include <utility>
 #include <vector>
 
+#include "cloth_ground.hpp"
 #include "traits/cloud.hpp"
 #include "util/result.hpp"
 
@@ -89,5 +90,11 @@ Result<InstanceSegmentation> SegmentPlantInstances(const Cloud& cloud, const std
                                                    const std::vector<float>& height,
                                                    const std::function<double(double, double)>& ground_z,
                                                    const InstanceOptions& options = {});
+// The same above the ground the cloth found for this cloud (its model gives ground_z).
+Result<InstanceSegmentation> SegmentPlantInstances(const Cloud& cloud, const GroundResult& ground, const InstanceOptions& options = {});
+
+// The ground plants are found above: a cloth of 5 cm (a few soil points' spacing) and a class
+// threshold of 8 mm, under the 1-2.5 cm layer their stems are found in; with hue, HCSF.
+ClothOptions InstanceGroundOptions(bool hue);
 
 }  // namespace phenorig::traits
