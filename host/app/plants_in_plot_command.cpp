@@ -32,6 +32,7 @@ struct SegmentArgs {
   std::string cloud, out, columns, rows_along = "auto", species = "cotton", method = "attachment";
   std::vector<std::string> settings;
   traits::ClothOptions cloth;
+  traits::PlotOutlierOptions outliers;
   bool no_hue = false;
 };
 
@@ -98,41 +99,48 @@ int RunSegment(const SegmentArgs& a) {
   if (auto ok = a.cloth.Check(); !ok) return fail(ok.error().message);
   auto cloud = ReadFieldCloud(a.cloud, a.columns);
   if (!cloud) return fail(cloud.error().message);
+  // Everything below runs on the inliers; the outliers stay in plants.ply, marked, so that it
+  // holds the input's points in their order.
   traits::ClothOptions cloth = a.cloth;
-  cloth.hue = !a.no_hue && cloud->has_rgb();
-  const auto t0 = std::chrono::steady_clock::now();
-  auto ground = traits::ClothGround(*cloud, cloth);
-  if (!ground) return fail(a.cloud + ": " + ground.error().message);
-  std::fprintf(stderr, "ground: %zu of %zu points%s, %.2f s\n", ground->ground_points, cloud->size(), cloth.hue ? " (by height and hue)" : "",
-               Since(t0));
+  cloth.hue = !a.no_hue;
+  auto plot_instances = traits::FindPlantInstances(*cloud, cloth, options, a.outliers);
+  if (!plot_instances) return fail(a.cloud + ": " + plot_instances.error().message);
+  const traits::Cloud& plot = plot_instances->plot;
+  const std::vector<uint32_t>& input_index = plot_instances->input_index;
+  const traits::GroundResult& ground = plot_instances->ground;
+  const traits::InstanceSegmentation& found = plot_instances->instances;
+  std::fprintf(stderr, "outliers: %zu of %zu points (k %d, ratio %.1f), %.2f s\n", cloud->size() - plot.size(), cloud->size(), a.outliers.k,
+               a.outliers.ratio, plot_instances->outlier_s);
+  std::fprintf(stderr,
+               "ground: %zu of %zu points%s, %zu stray points under the soil passed over, moved up %.1f mm to the soil's middle "
+               "(its SD %.1f mm), %.2f s\n",
+               ground.ground_points, plot.size(), cloth.hue && plot.has_rgb() ? " (by height and hue)" : "", ground.low_points_passed_over,
+               ground.soil_offset_m * 1000, ground.soil_noise_m * 1000, plot_instances->ground_s);
   const Eigen::Vector3d origin = cloud->origin;
-  const auto t1 = std::chrono::steady_clock::now();
-  auto found = traits::SegmentPlantInstances(*cloud, *ground, options);
-  if (!found) return fail(a.cloud + ": " + found.error().message);
   if (options.method == traits::InstanceMethod::kRegionGrowing)
     std::fprintf(stderr, "instances: %zu plants, %zu voxels claimed by several (%zu settled by a plane), %zu settled by paths, %.2f s\n",
-                 found->plants.size(), found->claimed_by_several, found->settled_by_plane, found->settled_by_path, Since(t1));
+                 found.plants.size(), found.claimed_by_several, found.settled_by_plane, found.settled_by_path, plot_instances->instance_s);
   else
     std::fprintf(stderr, "instances: %zu plants, %zu surfaces (%zu entered by a plant's line, %zu of them by several, %zu continuing another), %zu voxels settled by paths, %.2f s\n",
-                 found->plants.size(), found->surfaces, found->surfaces_attached, found->surfaces_shared, found->surfaces_continued,
-                 found->settled_by_path, Since(t1));
-  for (const auto& note : found->notes) std::cerr << a.cloud << ": " << note << "\n";
+                 found.plants.size(), found.surfaces, found.surfaces_attached, found.surfaces_shared, found.surfaces_continued,
+                 found.settled_by_path, plot_instances->instance_s);
+  for (const auto& note : found.notes) std::cerr << a.cloud << ": " << note << "\n";
 
-  const char axis = a.rows_along == "auto" ? RowAxis(found->plants) : a.rows_along[0];
+  const char axis = a.rows_along == "auto" ? RowAxis(found.plants) : a.rows_along[0];
   std::vector<int> row;
-  const std::vector<size_t> order = OrderByRows(found->plants, axis, &row);
-  std::vector<int> number(found->plants.size());
+  const std::vector<size_t> order = OrderByRows(found.plants, axis, &row);
+  std::vector<int> number(found.plants.size());
   for (size_t k = 0; k < order.size(); ++k) number[order[k]] = static_cast<int>(k);
-  std::vector<std::vector<uint32_t>> members(found->plants.size());
-  for (uint32_t i = 0; i < cloud->size(); ++i)
-    if (found->instance_of_point[i] >= 0) members[static_cast<size_t>(found->instance_of_point[i])].push_back(i);
+  std::vector<std::vector<uint32_t>> members(found.plants.size());
+  for (uint32_t i = 0; i < plot.size(); ++i)
+    if (found.instance_of_point[i] >= 0) members[static_cast<size_t>(found.instance_of_point[i])].push_back(i);
 
   const auto t2 = std::chrono::steady_clock::now();
   std::vector<nlohmann::ordered_json> rows;
-  nlohmann::ordered_json notes = found->notes;
+  nlohmann::ordered_json notes = found.notes;
   for (size_t k = 0; k < order.size(); ++k) {
     const size_t p = order[k];
-    const traits::FieldPlantTraits t = traits::MeasureFieldPlant(*cloud, members[p], ground->height_above_ground_m, found->leaf_of_point, found->plants[p],
+    const traits::FieldPlantTraits t = traits::MeasureFieldPlant(plot, members[p], ground.height_above_ground_m, found.leaf_of_point, found.plants[p],
                                                                  static_cast<int>(k), a.species);
     for (const auto& note : t.notes) notes.push_back("plant " + std::to_string(k) + ": " + note);
     rows.push_back({{"instance", static_cast<int>(k)}, {"x", origin.x() + t.location.x()}, {"y", origin.y() + t.location.y()},
@@ -151,15 +159,29 @@ int RunSegment(const SegmentArgs& a) {
   parameters["method"] = a.method;
   parameters["rows_along"] = std::string(1, axis);
   parameters["species"] = a.species;
+  parameters["outlier_neighbours"] = a.outliers.k;
+  parameters["outlier_ratio"] = a.outliers.ratio;
   nlohmann::ordered_json doc = {{"plants", rows}, {"parameters", parameters}, {"notes", notes}};
   if (auto ok = WriteFileAtomically(a.out + "/plants.json", doc.dump(2) + "\n"); !ok) return fail(ok.error().message);
-  std::vector<float> instance(cloud->size(), -1);
-  for (size_t i = 0; i < cloud->size(); ++i)
-    if (found->instance_of_point[i] >= 0) instance[i] = static_cast<float>(number[static_cast<size_t>(found->instance_of_point[i])]);
+  // The labels, back on the input's points: an outlier is in no plant and not ground, its
+  // height above the cloth where the cloth is.
+  std::vector<float> instance(cloud->size(), -1), is_ground(cloud->size(), 0), outlier(cloud->size(), 1), height(cloud->size());
+  for (size_t i = 0; i < cloud->size(); ++i) {
+    const Eigen::Vector3d w = cloud->World(i);
+    height[i] = static_cast<float>(w.z() - ground.model.HeightAt(w.x(), w.y()));
+  }
+  for (size_t k = 0; k < plot.size(); ++k) {
+    const uint32_t i = input_index[k];
+    if (found.instance_of_point[k] >= 0) instance[i] = static_cast<float>(number[static_cast<size_t>(found.instance_of_point[k])]);
+    is_ground[i] = ground.ground[k];
+    height[i] = ground.height_above_ground_m[k];
+    outlier[i] = 0;
+  }
   cloud->scalars["instance"] = std::move(instance);
-  cloud->scalars["ground"] = std::vector<float>(ground->ground.begin(), ground->ground.end());
-  cloud->scalars["height_above_ground_m"] = ground->height_above_ground_m;
-  if (auto ok = traits::WriteCloud(a.out + "/plants.ply", *cloud, {{"instance", "ground"}, {}}); !ok) return fail(ok.error().message);
+  cloud->scalars["ground"] = std::move(is_ground);
+  cloud->scalars["outlier"] = std::move(outlier);
+  cloud->scalars["height_above_ground_m"] = std::move(height);
+  if (auto ok = traits::WriteCloud(a.out + "/plants.ply", *cloud, {{"instance", "ground", "outlier"}, {}}); !ok) return fail(ok.error().message);
   std::cerr << "wrote " << a.out << "/plants.ply, plants.csv and plants.json: " << rows.size() << " plants\n";
   return rows.empty() ? 1 : 0;
 }
@@ -207,23 +229,26 @@ int RunEvaluate(const EvaluateArgs& a) {
   if (!t) return fail(t.error().message);
 
   const traits::InstanceScores ours = traits::ScoreInstances(*t, *p, a.tolerance);
-  // The baselines see the same plant points: the predicted cloud's ground, else the cloth's.
-  std::vector<uint8_t> ground(predicted->size(), 0);
+  // The baselines see the same plant points: not the predicted cloud's ground or outliers (else
+  // not the cloth's ground).
+  std::vector<uint8_t> not_plant(predicted->size(), 0);
   if (const auto it = predicted->scalars.find("ground"); it != predicted->scalars.end()) {
-    for (size_t i = 0; i < ground.size(); ++i) ground[i] = it->second[i] > 0.5f;
+    const auto outlier = predicted->scalars.find("outlier");
+    for (size_t i = 0; i < not_plant.size(); ++i)
+      not_plant[i] = it->second[i] > 0.5f || (outlier != predicted->scalars.end() && outlier->second[i] > 0.5f);
   } else {
     auto cloth = traits::ClothGround(*predicted, {});
     if (!cloth) return fail(a.predicted + ": " + cloth.error().message);
-    ground = cloth->ground;
+    not_plant = cloth->ground;
   }
   nlohmann::ordered_json out = ScoresJson(ours);
-  const traits::PointDensities density = traits::PlantPointDensities(*predicted, ground);
+  const traits::PointDensities density = traits::PlantPointDensities(*predicted, not_plant);
   out["surface_density_per_m2"] = Number(density.per_m2);
   out["volume_density_per_m3"] = Number(density.per_m3);
   out["tolerance"] = a.tolerance;
   nlohmann::ordered_json baselines;
   std::vector<std::pair<std::string, traits::InstanceScores>> table{{"ours", ours}};
-  for (const traits::BaselineResult& b : traits::RunInstanceBaselines(*predicted, ground)) {
+  for (const traits::BaselineResult& b : traits::RunInstanceBaselines(*predicted, not_plant)) {
     const traits::InstanceScores s = traits::ScoreInstances(*t, b.instance_of_point, a.tolerance);
     nlohmann::ordered_json block = ScoresJson(s);
     nlohmann::ordered_json parameters;
@@ -259,9 +284,10 @@ void AddPlantsInPlotCommand(CLI::App& app, int* exit_code) {
   a->cloth = traits::InstanceGroundOptions(false);
   CLI::App* c = app.add_subcommand(
       "plants-in-plot",
-      "Every plant of a row or plot as its own instance (Liu et al. 2026: stems found in a height layer, grown within a "
-      "constraint by distance and normals, overlaps settled by local planes), with its location and traits; writes "
-      "plants.ply (integer instance, -1 for ground and unassigned, and ground), plants.csv and plants.json (instance, x, "
+      "Every plant of a row or plot as its own instance (Liu et al. 2026: outliers removed, the ground by cloth, stems "
+      "found in a height layer, grown within a constraint by distance and normals, overlaps settled by local planes), "
+      "with its location and traits; writes plants.ply (integer instance, -1 for ground, outliers and unassigned, "
+      "ground and outlier), plants.csv and plants.json (instance, x, "
       "y, height_m, cotyledon_node_height_m, leaf_count, leaf_area_m2, row, points)");
   c->add_option("cloud", a->cloud, "The plot's cloud (.las, .ply, .pcd, .xyz, .csv), z up");
   c->add_option("--out", a->out, "Folder for plants.ply, plants.csv and plants.json");
@@ -284,6 +310,18 @@ void AddPlantsInPlotCommand(CLI::App& app, int* exit_code) {
   c->add_option("--columns", a->columns, "Column spec of a text cloud, e.g. x,y,z,r,g,b");
   c->add_option("--ground-resolution", a->cloth.resolution_m, "The ground's cloth grid step, metres")->capture_default_str();
   c->add_option("--class-threshold", a->cloth.class_threshold_m, "A point this close to the cloth (m) is ground")->capture_default_str();
+  c->add_option("--stray-gap", a->cloth.stray_gap_m,
+                "A cell's lowest point this far (m) under its next is a stray the cloth does not rest on (0: the paper's rule, "
+                "the lowest point)")
+      ->capture_default_str();
+  c->add_option("--outlier-neighbours", a->outliers.k,
+                "Outlier removal before the ground: neighbours (0: none; outliers stay in plants.ply with outlier 1)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("--outlier-ratio", a->outliers.ratio,
+                "Outlier removal's threshold: a point whose mean distance to its neighbours is this many times their own is an outlier")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   c->add_flag("--no-hue", a->no_hue, "Find the ground by height alone, even where the cloud has colours");
 
   auto e = std::make_shared<EvaluateArgs>();

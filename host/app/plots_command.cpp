@@ -38,14 +38,13 @@ struct PlotsArgs {
   std::string species = "generic";  // the plant-instance settings of --count-plants
 };
 
-// plant_count: plants-in-plot's instances in the plot, on a ground found again for them (a
-// finer cloth, and a threshold under the stems' lowest layer, which the plots' ground is not).
+// plant_count: plants-in-plot's instances in the plot, on its inliers and on a ground found
+// again for them (a finer cloth, and a threshold under the stems' lowest layer, which the plots'
+// ground is not).
 Result<size_t> CountPlants(const traits::Cloud& plot, const std::string& species) {
-  auto ground = traits::ClothGround(plot, traits::InstanceGroundOptions(plot.has_rgb()));
-  if (!ground) return tl::unexpected(ground.error());
-  auto found = traits::SegmentPlantInstances(plot, *ground, traits::InstanceOptionsFor(species));
+  auto found = traits::FindPlantInstances(plot, traits::InstanceGroundOptions(true), traits::InstanceOptionsFor(species));
   if (!found) return tl::unexpected(found.error());
-  return found->plants.size();
+  return found->instances.plants.size();
 }
 
 // The results' keys, after the map's attributes (a contract: scripts read them by name).

@@ -71,6 +71,39 @@ TEST_F(PlantsInPlotCli, WritesALabelledCloudAndOneRowPerPlantWhereItStands) {
   EXPECT_NE(text.find("property int instance"), std::string::npos) << text;
   EXPECT_NE(text.find("property int ground"), std::string::npos) << text;
   EXPECT_NE(text.find("property double x"), std::string::npos) << "world coordinates, exact: " << text;
+  EXPECT_NE(text.find("property int outlier"), std::string::npos) << text;
+  EXPECT_EQ(j["parameters"]["outlier_neighbours"], 20);
+}
+
+// Strays the outlier step takes stay in plants.ply, in their place, marked outlier 1, in no
+// plant and not ground; with --outlier-neighbours 0 none is marked.
+TEST_F(PlantsInPlotCli, OutliersStayInTheLabelledCloudMarked) {
+  const std::string noisy = dir_ + "/noisy";
+  ASSERT_EQ(Shell(kSynth + " field --rows 1 --plants-per-row 3 --plant-spacing 0.2 --seed 4 --outliers 0.02 --out " + noisy).status, 0);
+  const Output run = Shell(kCli + " plants-in-plot " + noisy + "/field.ply --out " + noisy + "/out");
+  ASSERT_EQ(run.status, 0) << run.text;
+  EXPECT_NE(run.text.find("instances: 3 plants"), std::string::npos) << run.text;
+  auto in = phenorig::traits::ReadCloud(noisy + "/field.ply");
+  auto out = phenorig::traits::ReadCloud(noisy + "/out/plants.ply");
+  ASSERT_TRUE(in && out);
+  ASSERT_EQ(out->size(), in->size()) << "every input point, in its order";
+  const auto& outlier = out->scalars.at("outlier");
+  const auto& cls = in->scalars.at("classification");
+  size_t strays = 0, taken = 0;
+  for (size_t i = 0; i < in->size(); ++i) {
+    strays += cls[i] == 7;
+    if (outlier[i] > 0.5f) {
+      taken += cls[i] == 7;
+      EXPECT_EQ(out->scalars.at("instance")[i], -1);
+      EXPECT_EQ(out->scalars.at("ground")[i], 0);
+    }
+  }
+  EXPECT_GE(taken, strays * 8 / 10) << "of " << strays;
+  ASSERT_EQ(Shell(kCli + " plants-in-plot " + noisy + "/field.ply --outlier-neighbours 0 --out " + noisy + "/all").status, 0);
+  auto all = phenorig::traits::ReadCloud(noisy + "/all/plants.ply");
+  ASSERT_TRUE(all);
+  const auto& none = all->scalars.at("outlier");
+  EXPECT_EQ(std::count(none.begin(), none.end(), 1.0f), 0);
 }
 
 TEST_F(PlantsInPlotCli, EvaluateReportsOursAndEachBaselineWithTheSameKeys) {

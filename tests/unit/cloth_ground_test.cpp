@@ -146,6 +146,46 @@ TEST(ClothGround, HeightsAreAboveTheLocalGround) {
   EXPECT_LT(top, 0.9);
 }
 
+// Strays under the soil, as photogrammetry and multipath leave them: one in every 50 cells of
+// the sloped plot, 10-30 cm down (beyond the 5 cm class threshold). With a stray gap, each alone
+// in its cell's lowest points does not stop the cloth: the ground stays as right as on the clean
+// plot, and the strays are below it. Without one, the strays hold the cloth down.
+TEST(ClothGround, StrayPointsUnderTheSoilDoNotPullTheClothDown) {
+  Plot plot = MakePlot(0.15, 3);
+  ClothOptions o = PlotOptions();
+  o.stray_gap_m = 0.04;  // the soil's next point lies within its 5 mm noise and 0.15 x 4 cm of slope
+  auto clean = ClothGround(plot.cloud, o);
+  ASSERT_TRUE(clean);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> x(0, 12), y(0, 6), depth(0.1, 0.3);
+  const size_t strays = static_cast<size_t>(12 / o.resolution_m * 6 / o.resolution_m / 50);
+  const size_t first = plot.cloud.size();
+  for (size_t k = 0; k < strays; ++k) {
+    const double sx = x(rng), sy = y(rng);
+    plot.cloud.xyz.emplace_back(sx, sy, Soil(sx, sy, 0.15) - depth(rng));
+    plot.cloud.rgb.push_back({115, 88, 62});
+    plot.ground.push_back(0);  // not the soil's surface
+  }
+  auto r = ClothGround(plot.cloud, o);
+  ASSERT_TRUE(r);
+  // (The clean plot's own lowest soil points are passed over where three do not lie close on the slope.)
+  EXPECT_GE(r->low_points_passed_over, clean->low_points_passed_over + strays * 9 / 10)
+      << "a stray sharing a cell with another is still two points, not the three that stop the cloth";
+  size_t below = 0;
+  for (size_t i = first; i < plot.cloud.size(); ++i) below += r->height_above_ground_m[i] < -o.class_threshold_m;
+  EXPECT_GE(below, strays * 9 / 10);
+  // The clean plot's agreement, less the strays' own share of points.
+  const double clean_agreement = Agreement(MakePlot(0.15, 3), *clean);
+  EXPECT_GE(Agreement(plot, *r), clean_agreement - 1e-3);
+  o.stray_gap_m = 0;
+  auto held = ClothGround(plot.cloud, o);
+  ASSERT_TRUE(held);
+  EXPECT_EQ(held->low_points_passed_over, 0u);
+  EXPECT_LT(Agreement(plot, *held), clean_agreement - 5e-3) << "the paper's rule rests the cloth on every stray";
+  o.stray_gap_m = -1;
+  EXPECT_FALSE(ClothGround(plot.cloud, o));
+}
+
 TEST(ClothGround, BadSettingsAreRefused) {
   Cloud c;
   c.xyz = {{0, 0, 0}, {1, 1, 0}};

@@ -30,6 +30,31 @@ TEST(Filters, StatisticalOutlierRemovalDropsExactlyTheStrays) {
   for (size_t i = grid; i < c.size(); ++i) EXPECT_FALSE(keep[i]);
 }
 
+// A leaf (a plane at 1 mm spacing), a stem beside it (a line with a point every 4 mm, so its
+// points' neighbours lie ten times as far as the leaf's), and 1 % uniform strays in the box about
+// them: the local test keeps the stem and takes the strays; the global one, in standard
+// deviations, takes the stem first.
+TEST(Filters, LocalDensityOutliersKeepAThinStemAndTakeTheStrays) {
+  Cloud c;
+  for (int i = 0; i < 100; ++i)
+    for (int j = 0; j < 100; ++j) c.xyz.emplace_back(0.001f * i, 0.001f * j, 0.0f);
+  const size_t leaf = c.size();
+  for (int k = 0; k < 100; ++k) c.xyz.emplace_back(0.15f, 0.05f, 0.004f * k);
+  const size_t surfaces = c.size();
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> u(0, 1);
+  for (int i = 0; i < 100; ++i) c.xyz.emplace_back(0.2f * u(rng), 0.1f * u(rng), 0.4f * u(rng));
+  const std::vector<bool> local = LocalDensityOutliers(c, 20, 3.0, 6.0);
+  EXPECT_EQ(Kept(std::vector<bool>(local.begin(), local.begin() + static_cast<long>(surfaces))), surfaces) << "leaf and stem kept";
+  const size_t strays_kept = Kept(std::vector<bool>(local.begin() + static_cast<long>(surfaces), local.end()));
+  // A stray within a millimetre or two of the leaf has the leaf's neighbours and passes; in a
+  // 0.2 x 0.1 x 0.4 m box, about 1 in 100 lies that close.
+  EXPECT_LE(strays_kept, 3u);
+  const std::vector<bool> global = StatisticalOutliers(c, 20, 2.0);
+  EXPECT_LT(Kept(std::vector<bool>(global.begin() + static_cast<long>(leaf), global.begin() + static_cast<long>(surfaces))), 100u)
+      << "the stem is in the global threshold's tail";
+}
+
 TEST(Filters, RadiusOutlierRemovalNeedsEnoughNeighbours) {
   Cloud c = Grid(10, 0.01f);
   c.xyz.emplace_back(0.5f, 0.5f, 0.5f);

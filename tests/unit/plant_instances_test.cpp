@@ -142,6 +142,54 @@ TEST(PlantInstances, GrassLeavesAreKeptWithinTheirSpeciesWiderConstraint) {
   EXPECT_GE(ScoreInstances(maize.truth, maize.instances.instance_of_point).f_score, 0.7);
 }
 
+// The whole of it as plants-in-plot runs it (outliers, ground, instances) on clouds as real ones
+// come: 3 % uniform strays in the air and under the soil; plants sampled four times sparser with
+// 1 mm noise, whose stems hold half as many points in the layer; and 3 mm of noise on every point,
+// soil included, against the ground's 8 mm threshold. Before the outlier step and the cloth's
+// stray gap, the strays made 37 instances of 12 plants; before min_stem_points followed the
+// spacing, the sparse row lost 3 of its 12 stems; before the ground moved to the soil's middle,
+// 2 mm of noise made 129 instances of 12.
+TEST(PlantInstances, StraysAndSparsePointsStillGiveOnePlantPerStem) {
+  struct Case {
+    const char* name;
+    synth::SampleOptions sample;
+    double min_iou;  // measured 0.93 with strays, 0.90 sparse, 0.94 noisy
+    uint64_t seed;
+  };
+  synth::SampleOptions strays, sparse, noisy;
+  strays.outlier_fraction = 0.03;
+  sparse.density_per_m2 = 50000, sparse.noise_m = 0.001;
+  noisy.density_per_m2 = 100000, noisy.noise_m = 0.003;
+  for (const Case& c : {Case{"strays", strays, 0.88, 2}, Case{"sparse", sparse, 0.85, 3}, Case{"noisy", noisy, 0.88, 7}}) {
+    synth::FieldSpec spec;
+    spec.rows = 2, spec.plants_per_row = 6, spec.plant_spacing_m = 0.2, spec.seed = c.seed;
+    const synth::Field field = *synth::GenerateField(spec);
+    const Cloud cloud = synth::SampleField(field, c.sample);
+    auto found = FindPlantInstances(cloud, InstanceGroundOptions(true), InstanceOptionsFor("cotton"));
+    ASSERT_TRUE(found) << found.error().message;
+    EXPECT_EQ(found->instances.plants.size(), field.truth.size()) << c.name;
+    std::vector<int> truth, predicted(cloud.size(), -1);
+    for (float v : cloud.scalars.at("instance")) truth.push_back(static_cast<int>(v));
+    for (size_t k = 0; k < found->plot.size(); ++k) predicted[found->input_index[k]] = found->instances.instance_of_point[k];
+    size_t strays_taken = 0, strays_total = 0, plant_taken = 0;
+    const std::vector<float>& cls = cloud.scalars.at("classification");
+    for (size_t i = 0; i < cloud.size(); ++i) {
+      const bool stray = cls[i] == 7;
+      strays_total += stray;
+      strays_taken += stray && !found->inlier[i];
+      plant_taken += truth[i] >= 0 && !found->inlier[i];
+    }
+    EXPECT_EQ(plant_taken, 0u) << c.name << ": no plant point is an outlier";
+    // A stray within a few millimetres of a leaf or the soil has their neighbours and stays: 93 %
+    // were taken here.
+    if (strays_total > 0) EXPECT_GE(static_cast<double>(strays_taken) / static_cast<double>(strays_total), 0.85);
+    const InstanceScores s = ScoreInstances(truth, predicted);
+    std::printf("%s: %zu plants, IoU %.3f, F %.3f, %zu of %zu strays taken\n", c.name, found->instances.plants.size(), s.iou, s.f_score,
+                strays_taken, strays_total);
+    EXPECT_GE(s.iou, c.min_iou) << c.name;
+  }
+}
+
 TEST(PlantInstances, AFieldWithoutStemsInTheLayerSaysSo) {
   Cloud c;
   std::vector<uint8_t> ground;

@@ -9,6 +9,7 @@
 #include <pcl/segmentation/extract_clusters.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -53,7 +54,11 @@ int main(int argc, char** argv) {
   for (float v : cloud.scalars.at("instance")) truth.push_back(static_cast<int>(v));
   std::printf("field: %zu plants, %zu points, %.2f m plant spacing\n\n", field->truth.size(), cloud.size(), spec.plant_spacing_m);
 
+  // plants-in-plot's first step; this clean field has no strays, so the steps below run on all of it.
   auto t0 = Clock::now();
+  const std::vector<bool> inlier = PlotInliers(cloud);
+  std::printf("outliers (local density, k 20): %zu points, %.2f s\n", static_cast<size_t>(std::count(inlier.begin(), inlier.end(), false)), Since(t0));
+  t0 = Clock::now();
   const GroundResult ground = *ClothGround(cloud, InstanceGroundOptions(true));
   const double ground_s = Since(t0);
   std::printf("ground (HCSF, 5 cm cloth): %.2f s\n\n", ground_s);

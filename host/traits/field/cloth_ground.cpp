@@ -3,6 +3,7 @@
 #include "traits/filter/colour.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <deque>
 #include <limits>
@@ -29,20 +30,61 @@ struct Grid {
   size_t At(int c, int r) const { return static_cast<size_t>(r) * columns + c; }
 };
 
-// Each particle's intersection height: the upside-down height of the lowest point in its cell
-// (the paper takes the point nearest in x, y; the lowest keeps a stem or a low leaf that shares
-// a cell with soil from propping the cloth up). A cell with no point takes its nearest
+// With a stray gap (ClothOptions::stray_gap_m), a cell's lowest point stops its particle only
+// where the cell's next two points lie within the gap above it; else it is passed over, and the
+// next is tried (among the cell's kKept lowest). Two, because strays that survive an outlier
+// filter are those that came in pairs. A stray point under the soil (a photogrammetric or
+// multipath outlier) would otherwise pull the cloth down beneath the soil round it, and the soil
+// there would stand above the cloth as plants. It suits dense clouds, whose cells hold many soil
+// points: where a cell sees one soil point beside a plant, that point is passed over as well.
+constexpr int kKept = 5;
+
+struct CellLows {
+  std::array<float, kKept> z;  // the lowest heights seen, ascending
+  int count = 0;
+
+  void Add(float v) {
+    int k = std::min(count, kKept);
+    if (k == kKept && v >= z[kKept - 1]) return ++count, void();
+    if (k == kKept) --k;
+    while (k > 0 && z[k - 1] > v) z[k] = z[k - 1], --k;
+    z[k] = v;
+    ++count;
+  }
+  // The lowest supported height, and how many lower points it passed over.
+  float Supported(double gap, int* passed) const {
+    const int kept = std::min(count, kKept);
+    *passed = 0;
+    if (gap <= 0) return z[0];
+    for (int j = 0; j + 2 < kept; ++j)
+      if (z[j + 2] - z[j] <= gap) return *passed = j, z[j];
+    const int last = std::max(0, kept - 3);  // no three lie close: the highest that could start three
+    return *passed = last, z[last];
+  }
+};
+
+// Each particle's intersection height: the upside-down height of the lowest supported point in
+// its cell (the paper takes the point nearest in x, y; the lowest keeps a stem or a low leaf that
+// shares a cell with soil from propping the cloth up). A cell with no point takes its nearest
 // neighbour cell's, found breadth-first. Points of vegetation's hue (HCSF) are left out.
-std::vector<double> IntersectionHeights(const Cloud& cloud, const std::vector<uint8_t>& vegetation, const Grid& g) {
+std::vector<double> IntersectionHeights(const Cloud& cloud, const std::vector<uint8_t>& vegetation, const Grid& g, double support_gap,
+                                        size_t* passed_over) {
   const size_t n = static_cast<size_t>(g.columns) * g.rows;
-  std::vector<double> height(n, std::numeric_limits<double>::quiet_NaN());
+  std::vector<CellLows> lows(n);
   for (size_t i = 0; i < cloud.size(); ++i) {
     if (!vegetation.empty() && vegetation[i]) continue;
     const auto& p = cloud.xyz[i];
     const int c = static_cast<int>(std::lround((p.x() - g.corner.x()) / g.step));
     const int r = static_cast<int>(std::lround((p.y() - g.corner.y()) / g.step));
-    const size_t k = g.At(c, r);
-    if (std::isnan(height[k]) || -p.z() > height[k]) height[k] = -static_cast<double>(p.z());
+    lows[g.At(c, r)].Add(p.z());
+  }
+  std::vector<double> height(n, std::numeric_limits<double>::quiet_NaN());
+  *passed_over = 0;
+  for (size_t k = 0; k < n; ++k) {
+    if (lows[k].count == 0) continue;
+    int passed = 0;
+    height[k] = -static_cast<double>(lows[k].Supported(support_gap, &passed));
+    *passed_over += static_cast<size_t>(passed);
   }
   std::deque<size_t> queue;
   for (size_t k = 0; k < n; ++k)
@@ -110,6 +152,32 @@ void SmoothSlopes(std::vector<double>& cloth, std::vector<uint8_t>& movable, con
   }
 }
 
+// The cloth rests on each cell's lowest point, which on a noisy soil lies some two standard
+// deviations under the soil's middle (the least of hundreds of samples), so that the soil itself
+// stands above it and, with a few millimetres of noise, past a threshold of a few millimetres.
+// Moves the ground up to the soil's median height (over the points within a few thresholds of
+// the cloth that are not vegetation's hue), and widens the threshold to 3 robust standard
+// deviations of the soil about it where that is wider.
+void CentreOnSoil(GroundResult& r, const std::vector<uint8_t>& vegetation, const ClothOptions& o, double* threshold) {
+  const double near = std::max(3 * o.class_threshold_m, 0.03);
+  std::vector<float> soil;
+  for (size_t i = 0; i < r.height_above_ground_m.size(); ++i)
+    if (std::abs(r.height_above_ground_m[i]) < near && (vegetation.empty() || !vegetation[i])) soil.push_back(r.height_above_ground_m[i]);
+  if (soil.size() < 10) return;
+  auto median = [](std::vector<float> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    return static_cast<double>(v[v.size() / 2]);
+  };
+  const double middle = median(soil);
+  for (float& v : soil) v = std::abs(v - static_cast<float>(middle));
+  const double sd = 1.4826 * median(soil);
+  for (float& h : r.height_above_ground_m) h -= static_cast<float>(middle);
+  for (double& z : r.model.z) z += middle;
+  r.soil_offset_m = middle;
+  r.soil_noise_m = sd;
+  *threshold = std::max(*threshold, 3 * sd);
+}
+
 }  // namespace
 
 Result<void> ClothOptions::Check() const {
@@ -118,6 +186,7 @@ Result<void> ClothOptions::Check() const {
   if (!(time_step > 0) || time_step > 2) return Fail(ErrorCode::kInvalidArgument, "the cloth time step must be in (0, 2]");
   if (iterations < 1) return Fail(ErrorCode::kInvalidArgument, "the cloth needs at least 1 iteration");
   if (!(class_threshold_m > 0)) return Fail(ErrorCode::kInvalidArgument, "the class threshold must be above 0 m");
+  if (!(stray_gap_m >= 0)) return Fail(ErrorCode::kInvalidArgument, "the stray gap must be 0 m (none) or more");
   if (hue && !(vegetation_hue_min_deg <= vegetation_hue_max_deg))
     return Fail(ErrorCode::kInvalidArgument, "the vegetation hue range must run from its minimum up to its maximum (degrees)");
   return {};
@@ -142,6 +211,7 @@ Result<GroundResult> ClothGround(const Cloud& cloud, const ClothOptions& o) {
                                                  std::to_string(static_cast<long long>(rows)) +
                                                  " particles is too fine for this extent: raise the cloth resolution");
   g.columns = static_cast<int>(columns), g.rows = static_cast<int>(rows);
+  GroundResult result;
   // HCSF: which points the hue calls vegetation (none without it).
   std::vector<uint8_t> vegetation;
   if (o.hue) {
@@ -155,7 +225,7 @@ Result<GroundResult> ClothGround(const Cloud& cloud, const ClothOptions& o) {
     }
     if (soil == 0) return Fail(ErrorCode::kInvalidArgument, "every point has vegetation's hue: no soil for the cloth to rest on");
   }
-  const std::vector<double> ihv = IntersectionHeights(cloud, vegetation, g);
+  const std::vector<double> ihv = IntersectionHeights(cloud, vegetation, g, o.stray_gap_m, &result.low_points_passed_over);
   const size_t n = ihv.size();
 
   // The cloth starts flat above the highest upside-down point and falls.
@@ -163,7 +233,6 @@ Result<GroundResult> ClothGround(const Cloud& cloud, const ClothOptions& o) {
   std::vector<double> cloth(n, top), previous(n, top), mean(n);
   std::vector<uint8_t> movable(n, 1);
   const double pull = -kGravity * o.time_step * o.time_step;
-  GroundResult result;
   for (int step = 0; step < o.iterations; ++step) {
     result.iterations = step + 1;
     double moved = 0;
@@ -217,14 +286,17 @@ Result<GroundResult> ClothGround(const Cloud& cloud, const ClothOptions& o) {
   result.model.columns = g.columns, result.model.rows = g.rows;
   result.model.z.resize(n);
   for (size_t k = 0; k < n; ++k) result.model.z[k] = -cloth[k] + cloud.origin.z();
-  result.ground.resize(cloud.size());
   result.height_above_ground_m.resize(cloud.size());
   for (size_t i = 0; i < cloud.size(); ++i) {
     const auto& p = cloud.xyz[i];
-    const double ground_z = -Bilinear(cloth, g, (p.x() - g.corner.x()) / g.step, (p.y() - g.corner.y()) / g.step);
-    const double above = p.z() - ground_z;
-    result.height_above_ground_m[i] = static_cast<float>(above);
-    result.ground[i] = std::abs(above) < o.class_threshold_m && (vegetation.empty() || !vegetation[i]);
+    result.height_above_ground_m[i] = static_cast<float>(p.z() + Bilinear(cloth, g, (p.x() - g.corner.x()) / g.step, (p.y() - g.corner.y()) / g.step));
+  }
+  double threshold = o.class_threshold_m;
+  if (o.centre_on_soil) CentreOnSoil(result, vegetation, o, &threshold);
+  result.class_threshold_m = threshold;
+  result.ground.resize(cloud.size());
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    result.ground[i] = std::abs(result.height_above_ground_m[i]) < threshold && (vegetation.empty() || !vegetation[i]);
     result.ground_points += result.ground[i];
   }
   return result;

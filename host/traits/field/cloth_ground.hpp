@@ -5,8 +5,9 @@
 // and held to its neighbours by internal forces; points near the settled cloth are ground. The
 // cloth is kept as the ground model, so heights are above the local ground, not a plane.
 // Written here from the paper, with two changes of ours (cloth_ground.cpp says why): a cell's
-// lowest point stops its particle, and the cloth that rests on no point relaxes, without
-// gravity, to the taut surface between the particles that do.
+// lowest point stops its particle (unless, on request, it is a stray well under the cell's next); and
+// the cloth that rests on no point relaxes, without gravity, to the taut surface between the
+// particles that do.
 #pragma once
 #include <Eigen/Core>
 
@@ -25,6 +26,12 @@ struct ClothOptions {
   double time_step = 0.65;       // of the cloth's motion under gravity
   int iterations = 500;          // at most; the cloth stops when no particle moves
   double class_threshold_m = 0.5;  // a point this close to the cloth is ground
+  // 0: a cell's lowest point stops its particle (the paper's rule). Above 0: a lowest point more
+  // than this below the cell's next is a stray and is passed over (for dense close-range clouds).
+  double stray_gap_m = 0;
+  // Move the settled cloth up to the soil's median height, and widen the threshold to 3 robust
+  // SD of the soil about it where wider (cloth_ground.cpp says why). For dense, noisy clouds.
+  bool centre_on_soil = false;
   bool slope_smoothing = false;  // post-processing for steep, bare terrain: hanging cloth lowered onto the points below
   double smoothing_height_m = 0.3;  // a hanging particle this close to its ground point is moved onto it
   // HCSF (Liu et al. 2026): the hue (HSI) parts vegetation from soil where heights do not. A
@@ -55,6 +62,10 @@ struct GroundResult {
   GroundModel model;
   int iterations = 0;  // the simulation's steps until it stood still
   size_t ground_points = 0;
+  size_t low_points_passed_over = 0;  // stray points under the soil the cloth did not rest on
+  double soil_offset_m = 0;   // with centre_on_soil: how far the ground was moved up
+  double soil_noise_m = 0;    // ... and the soil's robust SD about it
+  double class_threshold_m = 0;  // the threshold the classification used
 };
 
 Result<GroundResult> ClothGround(const Cloud& cloud, const ClothOptions& options = {});

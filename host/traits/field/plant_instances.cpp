@@ -1,7 +1,9 @@
 #include "plant_instances.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <unordered_map>
 
@@ -9,6 +11,7 @@
 #include "leaf_attachment.hpp"
 #include "traits/filter/kdtree.hpp"
 #include "traits/filter/local_plane.hpp"
+#include "traits/filter/outliers.hpp"
 #include "traits/segment/clustering.hpp"
 #include "traits/segment/grid_cells.hpp"
 #include "util/parallel.hpp"
@@ -33,6 +36,12 @@ constexpr LengthField kLengths[] = {
 };
 
 
+// The plants' median point spacing that min_stem_points was set at: plant-synth's fields at
+// 200,000 points/m^2 of surface (measured 1.05 mm).
+constexpr double kSpacingForStemM = 0.0011;
+// The share of the layer's height a stem's cluster spans at least.
+constexpr double kStemThroughLayer = 1.0 / 3;
+
 // Step 1: localisation clusters in the layer. Returns, per plant, the growth voxels it starts from.
 std::vector<std::vector<uint32_t>> Localise(const Cloud& cloud, const std::vector<uint8_t>& ground,
                                             const std::vector<float>& height, const GrowthGrid& g,
@@ -51,11 +60,38 @@ std::vector<std::vector<uint32_t>> Localise(const Cloud& cloud, const std::vecto
     Eigen::Vector2d at;
     std::vector<uint32_t> seeds;
   };
+  // min_stem_points holds at the density it was set on (plant points a median kSpacingForStemM
+  // apart, 200,000 points/m^2 of surface); on sparser plants a stem's layer holds fewer points
+  // (as the square of their spacing), down to DBSCAN's own MinPts.
+  int min_stem = o.min_stem_points;
+  Cloud plant;
+  for (uint32_t i = 0; i < cloud.size(); ++i)
+    if (!ground[i] && height[i] >= o.layer_low_m) plant.xyz.push_back(cloud.xyz[i]);
+  const double spacing = MedianNeighbourSpacing(plant.xyz);
+  if (spacing > kSpacingForStemM) {
+    const double fewer = std::pow(kSpacingForStemM / spacing, 2);
+    min_stem = std::max(std::min(o.min_points, o.min_stem_points), static_cast<int>(std::lround(o.min_stem_points * fewer)));
+    if (min_stem < o.min_stem_points) {
+      char note[160];
+      std::snprintf(note, sizeof note, "the plants' points lie a median %.1f mm apart: a stem needs %d points in the layer, not %d", spacing * 1000,
+                    min_stem, o.min_stem_points);
+      out.notes.push_back(note);
+    }
+  }
+  // A stem stands through the layer; a patch of soil the cloth left a little low, or a leaf lying
+  // on the soil, only touches it, at its bottom.
+  const double through = kStemThroughLayer * (o.layer_high_m - o.layer_low_m);
   std::vector<Found> found;
-  size_t small = 0;
+  size_t small = 0, flat = 0;
   for (const auto& m : members) {
-    if (m.size() < static_cast<size_t>(o.min_stem_points)) {
+    if (m.size() < static_cast<size_t>(min_stem)) {
       ++small;
+      continue;
+    }
+    float lowest = INFINITY, highest = -INFINITY;
+    for (uint32_t i : m) lowest = std::min(lowest, height[i]), highest = std::max(highest, height[i]);
+    if (highest - lowest < through) {
+      ++flat;
       continue;
     }
     Found f{Eigen::Vector2d::Zero(), {}};
@@ -66,8 +102,12 @@ std::vector<std::vector<uint32_t>> Localise(const Cloud& cloud, const std::vecto
     found.push_back(std::move(f));
   }
   if (small > 0)
-    out.notes.push_back(std::to_string(small) + " cluster(s) in the localisation layer had under " + std::to_string(o.min_stem_points) +
+    out.notes.push_back(std::to_string(small) + " cluster(s) in the localisation layer had under " + std::to_string(min_stem) +
                         " points and were taken for noise, not stems");
+  if (flat > 0)
+    out.notes.push_back(std::to_string(flat) + " cluster(s) in the localisation layer spanned under " +
+                        std::to_string(static_cast<int>(std::lround(through * 1000))) +
+                        " mm of its height and were taken for soil or a fallen leaf, not stems");
   // Instances numbered along x, then y: the same plant keeps its number from one scan to the next.
   std::sort(found.begin(), found.end(), [](const Found& a, const Found& b) {
     return a.at.x() != b.at.x() ? a.at.x() < b.at.x() : a.at.y() < b.at.y();
@@ -338,10 +378,58 @@ Result<InstanceSegmentation> SegmentPlantInstances(const Cloud& cloud, const Gro
       [&model, o](double x, double y) { return model.HeightAt(o.x() + x, o.y() + y) - o.z(); }, options);
 }
 
+std::vector<bool> PlotInliers(const Cloud& cloud, const PlotOutlierOptions& options) {
+  if (options.k <= 0 || cloud.size() <= static_cast<size_t>(options.k)) return std::vector<bool>(cloud.size(), true);
+  return LocalDensityOutliers(cloud, options.k, options.ratio, options.global_ratio);
+}
+
+Result<PlotInstances> FindPlantInstances(const Cloud& cloud, const ClothOptions& cloth_options, const InstanceOptions& options,
+                                         const PlotOutlierOptions& outliers) {
+  using Clock = std::chrono::steady_clock;
+  auto seconds = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+  PlotInstances out;
+  auto t = Clock::now();
+  out.inlier = PlotInliers(cloud, outliers);
+  for (uint32_t i = 0; i < cloud.size(); ++i)
+    if (out.inlier[i]) out.input_index.push_back(i);
+  out.plot = cloud;
+  out.plot.Filter(out.inlier);
+  out.outlier_s = seconds(t);
+  if (out.plot.empty()) return Fail(ErrorCode::kInvalidArgument, "every point is an outlier");
+  ClothOptions cloth = cloth_options;
+  cloth.hue = cloth.hue && out.plot.has_rgb();
+  t = Clock::now();
+  auto ground = ClothGround(out.plot, cloth);
+  if (!ground) return tl::unexpected(ground.error());
+  out.ground = std::move(*ground);
+  out.ground_s = seconds(t);
+  // A noisy soil widens the ground's threshold; the layer stems are found in moves up as far, so
+  // that the soil's scatter stays under it.
+  InstanceOptions o = options;
+  const double widened = out.ground.class_threshold_m - cloth.class_threshold_m;
+  if (widened > 0) o.layer_low_m += widened, o.layer_high_m += widened;
+  t = Clock::now();
+  auto found = SegmentPlantInstances(out.plot, out.ground, o);
+  if (!found) return tl::unexpected(found.error());
+  out.instances = std::move(*found);
+  if (widened > 0) {
+    char note[200];
+    std::snprintf(note, sizeof note,
+                  "the soil's points scatter %.1f mm (robust SD) about the ground: its threshold was widened to %.1f mm and the "
+                  "localisation layer moved up as far, to %.1f-%.1f cm",
+                  out.ground.soil_noise_m * 1000, out.ground.class_threshold_m * 1000, o.layer_low_m * 100, o.layer_high_m * 100);
+    out.instances.notes.insert(out.instances.notes.begin(), note);
+  }
+  out.instance_s = seconds(t);
+  return out;
+}
+
 ClothOptions InstanceGroundOptions(bool hue) {
   ClothOptions cloth;
   cloth.resolution_m = 0.05;
   cloth.class_threshold_m = 0.008;
+  cloth.stray_gap_m = 0.002;  // a quarter of the threshold: a stray just under the soil lowers the cloth by little
+  cloth.centre_on_soil = true;
   cloth.hue = hue;
   return cloth;
 }

@@ -93,6 +93,34 @@ Result<InstanceSegmentation> SegmentPlantInstances(const Cloud& cloud, const std
 // The same above the ground the cloth found for this cloud (its model gives ground_z).
 Result<InstanceSegmentation> SegmentPlantInstances(const Cloud& cloud, const GroundResult& ground, const InstanceOptions& options = {});
 
+// Liu et al.'s first step, before the ground: outlier removal. Stray points in the air would
+// otherwise stand as plants of their own or join leaves, and those under the soil pull the cloth
+// down. The paper's statistical removal, with a global threshold, also cuts the thin stems the
+// plants are found by (2 SD took 3 % of a clean synthetic row, and its F-score from 0.87 to
+// 0.08), so the threshold here is local (LocalDensityOutliers): a point whose mean distance to
+// its k neighbours exceeds `ratio` times theirs, or whose nearest neighbour is `global_ratio` times
+// farther than the plot's median. k = 0
+// keeps every point. Returns the keep mask.
+struct PlotOutlierOptions {
+  int k = 20;
+  double ratio = 3.0;  // 2 took petiole points of a sparse synthetic row (50,000 points/m^2); 3 took none
+  double global_ratio = 6.0;
+};
+std::vector<bool> PlotInliers(const Cloud& cloud, const PlotOutlierOptions& options = {});
+
+// The whole of it on a plot as read: outliers, the ground (cloth's hue on where `cloth` asks and
+// the cloud has colours), the instances; each step's seconds for progress lines.
+struct PlotInstances {
+  std::vector<bool> inlier;        // per input point
+  std::vector<uint32_t> input_index;  // plot point k is input point input_index[k]
+  Cloud plot;                      // the inliers, which the ground and instances are of
+  GroundResult ground;
+  InstanceSegmentation instances;
+  double outlier_s = 0, ground_s = 0, instance_s = 0;
+};
+Result<PlotInstances> FindPlantInstances(const Cloud& cloud, const ClothOptions& cloth, const InstanceOptions& options = {},
+                                         const PlotOutlierOptions& outliers = {});
+
 // The ground plants are found above: a cloth of 5 cm (a few soil points' spacing) and a class
 // threshold of 8 mm, under the 1-2.5 cm layer their stems are found in; with hue, HCSF.
 ClothOptions InstanceGroundOptions(bool hue);

@@ -1,5 +1,8 @@
 #include "kdtree.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace phenorig::traits {
 
 KdTree::KdTree(const std::vector<Eigen::Vector3f>& points) : adaptor_{points} {
@@ -21,6 +24,19 @@ void KdTree::Radius(const Eigen::Vector3f& q, float radius, std::vector<uint32_t
   indices.clear();
   indices.reserve(matches.size());
   for (const auto& m : matches) indices.push_back(m.first);
+}
+
+double MedianNeighbourSpacing(const std::vector<Eigen::Vector3f>& points, size_t samples) {
+  if (points.size() < 2) return 0;
+  const KdTree tree(points);
+  const size_t step = std::max<size_t>(1, points.size() / std::max<size_t>(1, samples));
+  std::vector<float> d;
+  uint32_t idx[2];
+  float d2[2];
+  for (size_t i = 0; i < points.size(); i += step)
+    if (tree.Knn(points[i], 2, idx, d2) == 2) d.push_back(std::sqrt(d2[1]));
+  std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
+  return d[d.size() / 2];
 }
 
 }  // namespace phenorig::traits

@@ -33,4 +33,8 @@ class KdTree {
   std::unique_ptr<Tree> tree_;
 };
 
+// The median distance from a point to its nearest other point, over up to `samples` of them
+// (0 for fewer than two points): how far apart the points lie.
+double MedianNeighbourSpacing(const std::vector<Eigen::Vector3f>& points, size_t samples = 2000);
+
 }  // namespace phenorig::traits

@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <cmath>
 
 #include "kdtree.hpp"
@@ -41,9 +42,16 @@ Eigen::Matrix3d Covariance(const std::vector<Eigen::Vector3f>& points, const uin
 
 }  // namespace
 
-std::vector<bool> StatisticalOutliers(const Cloud& cloud, int k, double std_ratio) {
+namespace {
+// Each point's mean distance to its k nearest other points; with `neighbours`, also those
+// points (k per point, padded with the point itself where fewer were found), and with `nearest`
+// the distance to the nearest.
+std::vector<double> MeanNeighbourDistances(const Cloud& cloud, int k, std::vector<uint32_t>* neighbours = nullptr,
+                                           std::vector<float>* nearest = nullptr) {
   const KdTree tree(cloud.xyz);
   std::vector<double> mean_distance(cloud.size());
+  if (neighbours) neighbours->assign(cloud.size() * static_cast<size_t>(k), 0);
+  if (nearest) nearest->assign(cloud.size(), 0);
   ParallelChunks(cloud.size(), [&](size_t begin, size_t end) {
     std::vector<uint32_t> idx(k + 1);
     std::vector<float> d2(k + 1);
@@ -52,9 +60,40 @@ std::vector<bool> StatisticalOutliers(const Cloud& cloud, int k, double std_rati
       double sum = 0;
       for (size_t j = 1; j < found; ++j) sum += std::sqrt(d2[j]);  // j = 0 is the point itself
       mean_distance[i] = found > 1 ? sum / static_cast<double>(found - 1) : 0;
+      if (neighbours)
+        for (int j = 0; j < k; ++j) (*neighbours)[i * k + j] = static_cast<size_t>(j + 1) < found ? idx[j + 1] : static_cast<uint32_t>(i);
+      if (nearest) (*nearest)[i] = found > 1 ? std::sqrt(d2[1]) : INFINITY;
     }
   });
-  return KeepBelowThreshold(mean_distance, std_ratio);
+  return mean_distance;
+}
+}  // namespace
+
+std::vector<bool> StatisticalOutliers(const Cloud& cloud, int k, double std_ratio) {
+  return KeepBelowThreshold(MeanNeighbourDistances(cloud, k), std_ratio);
+}
+
+std::vector<bool> LocalDensityOutliers(const Cloud& cloud, int k, double ratio, double global_ratio) {
+  std::vector<uint32_t> neighbours;
+  std::vector<float> nearest;
+  const std::vector<double> mean_distance = MeanNeighbourDistances(cloud, k, &neighbours, &nearest);
+  std::vector<float> sorted = nearest;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+  const double sparse = global_ratio * (sorted.empty() ? 0 : sorted[sorted.size() / 2]);
+  std::vector<char> flags(cloud.size(), 1);
+  ParallelChunks(cloud.size(), [&](size_t begin, size_t end) {
+    std::vector<double> theirs(k);
+    for (size_t i = begin; i < end; ++i) {
+      if (nearest[i] > sparse) {
+        flags[i] = 0;
+        continue;
+      }
+      for (int j = 0; j < k; ++j) theirs[j] = mean_distance[neighbours[i * k + j]];
+      std::nth_element(theirs.begin(), theirs.begin() + k / 2, theirs.end());
+      flags[i] = mean_distance[i] <= ratio * theirs[k / 2];
+    }
+  });
+  return std::vector<bool>(flags.begin(), flags.end());
 }
 
 std::vector<bool> RadiusOutliers(const Cloud& cloud, double radius_m, int min_neighbours) {

@@ -383,31 +383,13 @@ std::vector<std::pair<std::string, double>> OrganOptions::Echo() const {
   return out;
 }
 
-namespace {
-
-// The median distance from a point to its nearest neighbour, over up to 2,000 of them.
-double MedianSpacing(const Cloud& cloud) {
-  const KdTree tree(cloud.xyz);
-  const size_t step = std::max<size_t>(1, cloud.size() / 2000);
-  std::vector<float> d;
-  uint32_t idx[2];
-  float d2[2];
-  for (size_t i = 0; i < cloud.size(); i += step)
-    if (tree.Knn(cloud.xyz[i], 2, idx, d2) == 2) d.push_back(std::sqrt(d2[1]));
-  if (d.empty()) return 0;
-  std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
-  return d[d.size() / 2];
-}
-
-}  // namespace
-
 Result<OrganSegmentation> SegmentOrgans(const Cloud& cloud, const OrganOptions& options) {
   if (auto ok = options.Check(); !ok) return tl::unexpected(ok.error());
   if (cloud.empty()) return Fail(ErrorCode::kInvalidArgument, "the cloud has no points: there are no organs to find");
   OrganSegmentation s;
   OrganOptions o = options;
   if (o.scale_to_spacing > 0) {
-    const double spacing = MedianSpacing(cloud);
+    const double spacing = MedianNeighbourSpacing(cloud.xyz);
     const double scale = std::min(kMostSpacingScale, spacing / kSpacingForSettingsM);
     if (scale > 1) {
       o.graph.node_grid_m *= scale, o.graph.link_radius_m *= scale, o.slice_m *= scale;
