@@ -98,6 +98,37 @@ TEST(PlantSynth, OrganCountsFollowTheStage) {
   EXPECT_NE(GeneratePlant(bad).error().message.find("use V1 to V12"), std::string::npos);
 }
 
+// A plant grown along a law: its truth (computed from the mesh, as for any plant) has the law's
+// Haun stage, thermal time / phyllochron, to the midrib's discretisation, and the law's height
+// exactly (the plant is scaled to it); a leaf appears every phyllochron.
+TEST(PlantSynth, APlantGrownAlongALawHasItsHaunStageAndHeight) {
+  for (const char* species : {"wheat", "maize"})
+    for (double tt : {200.0, 430.0, 760.0}) {  // not within 5 % of a phyllochron past a leaf, which is not yet seen
+      PlantSpec spec;
+      spec.species = species;
+      spec.growth.thermal_time_cd = tt;
+      spec.growth.phyllochron_cd = 90;
+      auto plant = GeneratePlant(spec);
+      ASSERT_TRUE(plant) << plant.error().message;
+      const auto truth = GroundTruth(*plant);
+      EXPECT_NEAR(truth["haun_stage"].get<double>(), tt / 90, 0.01) << species << " at " << tt;
+      EXPECT_NEAR(truth["plant_height_m"].get<double>(), spec.growth.HeightAt(tt), 1e-9) << species << " at " << tt;
+      int main_stem = 0;
+      for (const LeafTruth& l : plant->leaves) main_stem += l.tiller == 0;
+      EXPECT_EQ(main_stem, static_cast<int>(std::floor(tt / 90)) + 1) << species << " at " << tt;
+    }
+  PlantSpec cotton;
+  cotton.species = "cotton";
+  cotton.growth.thermal_time_cd = 300;
+  EXPECT_FALSE(GeneratePlant(cotton)) << "Haun stages are the grasses'";
+  PlantSpec early;
+  early.species = "wheat";
+  early.growth.thermal_time_cd = 50;
+  auto refused = GeneratePlant(early);
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().message.find("from 2 to 12 leaves"), std::string::npos) << refused.error().message;
+}
+
 TEST(PlantSynth, SampledPointsCarryTheirLeafAndAreaShare) {
   PlantSpec spec;
   spec.stage = "V3";

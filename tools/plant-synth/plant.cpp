@@ -155,7 +155,9 @@ void Cotton(Builder& b, int n_leaves) {
   }
 }
 
-void Wheat(Builder& b, int n_leaves) {
+// newest: how far the main stem's last leaf has grown, as a share of the one below it (1: a
+// stage's plant, its last leaf full grown).
+void Wheat(Builder& b, int n_leaves, double newest = 1) {
   const int tillers = 1 + std::min(4, std::max(0, n_leaves - 3));
   b.p.tiller_count = tillers;
   for (int t = 0; t < tillers; ++t) {
@@ -173,6 +175,8 @@ void Wheat(Builder& b, int n_leaves) {
       s.twist_rad = 1.2 + b.Jitter(0.5);
       s.length_m = std::min(0.25, 0.08 + 0.02 * k);
       s.width_m = 0.008 + 0.001 * k;
+      if (t == 0 && k == leaves && newest < 1)
+        s.length_m = newest * (k > 1 ? std::min(0.25, 0.08 + 0.02 * (k - 1)) : s.length_m), s.width_m *= std::max(0.3, newest);
       s.shape = 0;
       b.AddLeaf(s, t, k, s.base);
     }
@@ -189,7 +193,7 @@ struct GrassForm {
   double width_ratio;  // width / length
   double elevation_rad, droop_rad;
 };
-void Grass(Builder& b, int n_leaves, const GrassForm& form) {
+void Grass(Builder& b, int n_leaves, const GrassForm& form, double newest = 1) {
   const double node_step = 0.018, sheath = 0.035;
   const double top = 0.01 + node_step * n_leaves + sheath + 0.01;
   const double r_stem = 0.003 + 0.0004 * n_leaves;
@@ -213,6 +217,7 @@ void Grass(Builder& b, int n_leaves, const GrassForm& form) {
     s.droop_rad = form.droop_rad + b.Jitter(0.2);
     s.twist_rad = b.Jitter(0.3);
     s.length_m = std::min(form.max_length_m, form.first_length_m + form.length_step_m * (k - 1)) * (1 + b.Jitter(0.05));
+    if (k == n_leaves && newest < 1 && !b.p.leaves.empty()) s.length_m = newest * b.p.leaves.back().length_m;
     s.width_m = form.width_ratio * s.length_m;
     s.shape = 0;
     b.AddLeaf(s, 0, k, {0, 0, ligule});
@@ -264,7 +269,23 @@ void Brassica(Builder& b, int rosette_leaves, int flowering) {
   if (flowering >= 3) pods({0, 0, 0.005}, top, 3 + 2 * flowering);
 }
 
+// Scales the plant (not its scene) about its base so that it is `height` tall (top to bottom, as
+// the ground truth's plant_height_m measures it): lengths by the factor, areas by its square;
+// angles stay.
+void ScaleToHeight(Plant& p, double height) {
+  double top = -INFINITY, bottom = INFINITY;
+  for (const auto& v : p.plant.vertices) top = std::max(top, v.z()), bottom = std::min(bottom, v.z());
+  const double k = height / (top - bottom);
+  for (auto& v : p.plant.vertices) v *= k;
+  for (LeafTruth& l : p.leaves) {
+    l.insertion_height_m *= k, l.length_m *= k, l.width_m *= k, l.area_m2 *= k * k;
+    l.base *= k, l.tip *= k;
+  }
+}
+
 }  // namespace
+
+double GrowthLaw::HeightAt(double tt_cd) const { return height_max_m / (1 + std::exp(-height_rate_per_cd * (tt_cd - height_mid_cd))); }
 
 Result<Plant> GeneratePlant(const PlantSpec& spec) {
   if (spec.species != "soybean" && spec.species != "cotton" && spec.species != "wheat" && spec.species != "maize" &&
@@ -273,18 +294,38 @@ Result<Plant> GeneratePlant(const PlantSpec& spec) {
                 "species must be soybean, cotton, wheat, maize, sorghum or brassica, not '" + spec.species + "'");
   if (spec.setting != "table" && spec.setting != "soil")
     return Fail(ErrorCode::kInvalidArgument, "setting must be table or soil, not '" + spec.setting + "'");
+  const GrowthLaw& law = spec.growth;
+  const bool grass = spec.species == "wheat" || spec.species == "maize" || spec.species == "sorghum";
+  if (law.active() && !grass) return Fail(ErrorCode::kInvalidArgument, "a growth law is for wheat, maize or sorghum, not " + spec.species);
+  if (law.active() && !(law.phyllochron_cd > 0 && law.height_max_m > 0 && law.height_rate_per_cd > 0))
+    return Fail(ErrorCode::kInvalidArgument, "the growth law needs a phyllochron, a height and a rate above 0");
+  // Under the law: the leaves appeared so far (the newest one counted once it shows), and how far
+  // the newest has grown.
+  int leaves_by_law = 0;
+  double newest = 1;
+  if (law.active()) {
+    const double haun = law.HaunAt(law.thermal_time_cd);
+    leaves_by_law = static_cast<int>(std::floor(haun)) + 1;
+    newest = haun - std::floor(haun);
+    if (newest < 0.05) --leaves_by_law, newest = 1;  // the next leaf has not yet shown
+    if (leaves_by_law < 2 || leaves_by_law > 12)
+      return Fail(ErrorCode::kInvalidArgument, "the growth law gives a Haun stage of " + std::to_string(haun) +
+                                                   ": the plant needs from 2 to 12 leaves (between 1 and 12 phyllochrons)");
+  }
   bool reproductive = false;
-  auto stage = StageNumber(spec, &reproductive);
+  auto stage = law.active() ? Result<int>(leaves_by_law) : StageNumber(spec, &reproductive);
   if (!stage) return tl::unexpected(stage.error());
   Plant p;
   p.spec = spec;
+  if (law.active()) p.spec.stage = "V" + std::to_string(*stage);
   Builder b{p, std::mt19937_64(spec.seed)};
   if (spec.species == "soybean") Soybean(b, reproductive ? 6 + *stage + (*stage + 1) / 2 : *stage);
   else if (spec.species == "cotton") Cotton(b, *stage);
   else if (spec.species == "brassica") Brassica(b, reproductive ? 12 : *stage, reproductive ? *stage : 0);
-  else if (spec.species == "maize") Grass(b, *stage, {0.12, 0.07, 0.6, 0.09, 0.8, 1.4});
-  else if (spec.species == "sorghum") Grass(b, *stage, {0.10, 0.06, 0.5, 0.07, 1.0, 1.0});
-  else Wheat(b, *stage);
+  else if (spec.species == "maize") Grass(b, *stage, {0.12, 0.07, 0.6, 0.09, 0.8, 1.4}, newest);
+  else if (spec.species == "sorghum") Grass(b, *stage, {0.10, 0.06, 0.5, 0.07, 1.0, 1.0}, newest);
+  else Wheat(b, *stage, newest);
+  if (law.active()) ScaleToHeight(p, law.HeightAt(law.thermal_time_cd));
 
   const double pot_height = 0.15;
   if (spec.setting == "table") {

@@ -12,6 +12,23 @@
 
 namespace phenorig::synth {
 
+// A plant grown along a known law in thermal time, as a simulated season needs it: a leaf
+// appears on the main stem every phyllochron, the newest growing in proportion to the time since
+// it appeared until it is as long as the one below it (so the Haun stage, n - 1 + L_n / L_n-1,
+// is thermal time / phyllochron), and the whole plant is scaled so its height follows the
+// logistic H(t) = height_max / (1 + exp(-rate (t - mid))). For the grasses (wheat, maize, sorghum).
+struct GrowthLaw {
+  double thermal_time_cd = 0;  // since sowing, degree-days; 0: no law, the stage decides
+  double phyllochron_cd = 100;
+  double height_max_m = 0.35;
+  double height_rate_per_cd = 0.01;
+  double height_mid_cd = 450;
+
+  bool active() const { return thermal_time_cd > 0; }
+  double HeightAt(double tt_cd) const;
+  double HaunAt(double tt_cd) const { return tt_cd / phyllochron_cd; }
+};
+
 struct PlantSpec {
   std::string species = "soybean";  // soybean | cotton | wheat | maize | sorghum | brassica
   std::string stage = "V3";         // V1.. (leaf nodes), and R1..R6 for soybean and brassica (a flowering stem)
@@ -20,6 +37,7 @@ struct PlantSpec {
   bool reference = true;            // the coloured reference sphere beside the plant
   double reference_diameter_m = 0.05;
   std::array<uint8_t, 3> reference_rgb = {230, 40, 40};  // its colour (a rig file's [reference] colour_rgb)
+  GrowthLaw growth;  // when active, it sets the leaves and the height, not the stage
 };
 
 struct LeafTruth {

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "field_command.hpp"
+#include "growth_options.hpp"
 #include "ground_truth.hpp"
 #include "mesh_distance.hpp"
 #include "plant.hpp"
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   app.add_option("--stage", spec.stage, "V1..V12 (leaf nodes); R1..R6 for soybean and brassica")->capture_default_str();
   app.add_option("--seed", spec.seed, "Every random choice follows from it")->capture_default_str();
   app.add_option("--setting", spec.setting, "table (pot on a table) or soil")->capture_default_str();
+  AddGrowthLawOptions(app, spec.growth);
   bool no_reference = false;
   app.add_flag("--no-reference", no_reference, "Leave out the reference sphere");
   app.add_option("--density", sample.density_per_m2, "Cloud points per square metre of surface")->capture_default_str();
