@@ -1,4 +1,4 @@
-add_library(phenorig_util STATIC util/result.cpp util/toml_reader.cpp util/atomic_file.cpp util/subprocess.cpp)
+add_library(phenorig_util STATIC util/result.cpp util/toml_reader.cpp util/atomic_file.cpp util/subprocess.cpp util/clock.cpp)
 target_include_directories(phenorig_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(phenorig_util PUBLIC tl::expected PRIVATE tomlplusplus::tomlplusplus phenorig_common)
 

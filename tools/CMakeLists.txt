@@ -23,9 +23,9 @@ target_include_directories(phenorig_rigsim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(phenorig_rigsim PUBLIC fw_sim phenorig_camera)
 # The scene renderer: Embree ray casting of plant-synth scenes through the rig's camera.
 add_library(phenorig_render STATIC rig-sim/render/scene_renderer.cpp rig-sim/plant_scene.cpp rig-sim/view_set.cpp
-  rig-sim/board_scene.cpp)
+  rig-sim/board_scene.cpp rig-sim/growing_scene.cpp)
 target_include_directories(phenorig_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(phenorig_render PUBLIC phenorig_synth phenorig_rig phenorig_camera embree PRIVATE opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
+target_link_libraries(phenorig_render PUBLIC phenorig_synth phenorig_rig phenorig_camera fw_sim embree PRIVATE opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
 add_executable(rig-sim rig-sim/rig_sim_main.cpp)
 target_link_libraries(rig-sim PRIVATE phenorig_rigsim phenorig_render phenorig_rig CLI11::CLI11)
 

@@ -9,7 +9,9 @@
 #include "daemon/barcode_reader.hpp"
 #include "daemon/http_api.hpp"
 #include "daemon/rig_service.hpp"
+#include "sched/schedule.hpp"
 #include "store/plant_fields.hpp"
+#include "util/clock.hpp"
 // httplib (through guarded_server.hpp) last: its <resolv.h> defines a `_res` macro.
 #include "daemon/guarded_server.hpp"
 
@@ -17,6 +19,7 @@
 #include <httplib.h>
 #include <systemd/sd-daemon.h>
 
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -61,12 +64,35 @@ int main(int argc, char** argv) {
   app.add_option("--barcode-kind", barcode_kind, "auto (keyboard under /dev/input/, else serial), serial, or keyboard")
       ->check(CLI::IsMember({"auto", "serial", "keyboard"}))
       ->capture_default_str();
-  app.add_option("--schedule-tick-s", options.schedule_tick_s, "How often schedules are checked for due slots")
+  app.add_option("--schedule-tick-s", options.schedule_tick_s, "How often schedules are checked for due slots (seconds on the daemon's clock)")
       ->capture_default_str();
   app.add_option("--missed-after-s", options.missed_after_s,
-                 "A scheduled scan not started this long after its slot is reported missed")
+                 "A scheduled scan not started this long after its slot is reported missed (seconds on the daemon's clock)")
       ->capture_default_str();
+  std::string clock_start;
+  double clock_scale = 1, clock_origin = 0;
+  app.add_option("--clock-start", clock_start,
+                 "For a simulated season: the time (UTC, ISO 8601) the daemon's clock reads at --clock-origin; scans, "
+                 "schedules, climate samples and thermal time all follow this clock");
+  app.add_option("--clock-scale", clock_scale, "... how many times as fast as the wall clock it runs")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-3, 1e7));
+  app.add_option("--clock-origin", clock_origin, "... and the real Unix time (seconds) at which it reads --clock-start (default: now)");
   CLI11_PARSE(app, argc, argv);
+  if (!clock_start.empty()) {
+    const auto start = sched::ParseUtcIso(clock_start);
+    if (!start) {
+      std::cerr << "phenorigd: --clock-start must be a UTC time such as 2026-05-01T00:00:00Z, not '" << clock_start << "'\n";
+      return 2;
+    }
+    const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    SetScaledClock(static_cast<double>(*start), clock_scale, clock_origin > 0 ? clock_origin : now);
+    std::cerr << "phenorigd: the clock reads " << clock_start << " at " << std::fixed << (clock_origin > 0 ? clock_origin : now)
+              << " and runs " << clock_scale << " times as fast as the wall clock\n";
+  } else if (clock_scale != 1 || clock_origin != 0) {
+    std::cerr << "phenorigd: --clock-scale and --clock-origin need --clock-start\n";
+    return 2;
+  }
 
   const auto colon = listen.rfind(':');
   if (colon == std::string::npos) {

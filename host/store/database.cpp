@@ -1,4 +1,5 @@
 #include "database.hpp"
+#include "util/clock.hpp"
 
 #include <SQLiteCpp/SQLiteCpp.h>
 #include <sqlite3.h>
@@ -102,6 +103,11 @@ const std::vector<const char*> kMigrations = {
     R"sql(
     ALTER TABLE plants ADD COLUMN species TEXT NOT NULL DEFAULT '';
     )sql",
+    // v10: when a scan's turn began: its traits are of that moment, not of the schedule's slot
+    // that made it wait for the plant (empty until it turns; older scans: their creation).
+    R"sql(
+    ALTER TABLE scans ADD COLUMN acquired_utc TEXT NOT NULL DEFAULT '';
+    )sql",
 };
 
 constexpr const char* kJobColumns = "id, kind, scan_id, state, attempts, error, spec, backend, backend_id, reason";
@@ -138,6 +144,7 @@ ScanRecord ReadScan(SQLite::Statement& q) {
   s.missed = q.getColumn(10).getInt() != 0;
   s.created_utc = Text(q.getColumn(8));
   s.updated_utc = Text(q.getColumn(9));
+  s.acquired_utc = Text(q.getColumn(11));
   return s;
 }
 
@@ -186,7 +193,7 @@ void InsertPlant(SQLite::Database& db, const Plant& p) {
 }
 
 constexpr const char* kScanColumns =
-    "id, plant_id, stage, folder, state, reason, images_planned, images_taken, created_utc, updated_utc, missed";
+    "id, plant_id, stage, folder, state, reason, images_planned, images_taken, created_utc, updated_utc, missed, acquired_utc";
 
 }  // namespace
 
@@ -358,14 +365,15 @@ Result<int64_t> Database::CreateScan(const std::string& plant_id, const std::str
 
 Result<void> Database::SetScanState(int64_t id, ScanState state, const std::string& reason, int images_taken) {
   return Locked(path_ + ": scan " + std::to_string(id), [&]() -> void {
-    SQLite::Statement q(*db_, "UPDATE scans SET state = ?, reason = ?, images_taken = CASE WHEN ? >= 0 THEN ? ELSE images_taken "
-                              "END, updated_utc = ? WHERE id = ?");
+    // The first turn's start is the scan's moment (a rescan after a failed turn keeps it).
+    SQLite::Statement q(*db_, "UPDATE scans SET state = ?1, reason = ?2, images_taken = CASE WHEN ?3 >= 0 THEN ?3 ELSE images_taken "
+                              "END, updated_utc = ?4, acquired_utc = CASE WHEN ?1 = 'acquiring' AND acquired_utc = '' THEN ?4 "
+                              "ELSE acquired_utc END WHERE id = ?5");
     q.bind(1, ScanStateName(state));
     q.bind(2, reason);
     q.bind(3, images_taken);
-    q.bind(4, images_taken);
-    q.bind(5, UtcNowIso());
-    q.bind(6, static_cast<int64_t>(id));
+    q.bind(4, UtcNowIso());
+    q.bind(5, static_cast<int64_t>(id));
     if (q.exec() == 0) throw SQLite::Exception("no such scan");
   });
 }
@@ -601,10 +609,12 @@ Result<std::vector<Measurement>> Database::ListMeasurements(int64_t scan_id) {
 namespace {
 
 // The scans a TraitFilter picks, joined to a query's measurements m (BindFilter binds ?1 to ?5).
-constexpr const char* kFilteredScans =
+// A scan's moment: when its turn began, else (a scan from before v10) when it was made.
+const std::string kScanTime = "(CASE WHEN s.acquired_utc <> '' THEN s.acquired_utc ELSE s.created_utc END)";
+const std::string kFilteredScans =
     "JOIN scans s ON s.id = m.scan_id JOIN plants p ON p.id = s.plant_id "
     "WHERE (?1 = '' OR s.plant_id = ?1) AND (?2 = '' OR p.genotype = ?2) "
-    "AND (?3 = '' OR s.created_utc >= ?3) AND (?4 = '' OR s.created_utc <= ?4) "
+    "AND (?3 = '' OR " + kScanTime + " >= ?3) AND (?4 = '' OR " + kScanTime + " <= ?4) "
     "AND (?5 OR m.id = (SELECT max(l.id) FROM measurements l WHERE l.scan_id = m.scan_id)) ";
 
 void BindFilter(SQLite::Statement& q, const TraitFilter& f) {
@@ -619,10 +629,10 @@ void BindFilter(SQLite::Statement& q, const TraitFilter& f) {
 
 Result<std::vector<TraitRow>> Database::QueryTraits(const TraitFilter& f) {
   return Locked(path_, [&] {
-    SQLite::Statement q(*db_, std::string("SELECT m.scan_id, s.plant_id, p.genotype, s.created_utc, v.name, v.value, v.unit, m.id, "
+    SQLite::Statement q(*db_, "SELECT m.scan_id, s.plant_id, p.genotype, " + kScanTime + ", v.name, v.value, v.unit, m.id, "
                                           "v.uncertainty, v.uncertainty_source "
-                                          "FROM trait_values v JOIN measurements m ON m.id = v.measurement_id ") +
-                                  kFilteredScans + "ORDER BY s.plant_id, s.created_utc, m.id, v.name");
+                                          "FROM trait_values v JOIN measurements m ON m.id = v.measurement_id " +
+                                  kFilteredScans + "ORDER BY s.plant_id, " + kScanTime + ", m.id, v.name");
     BindFilter(q, f);
     std::vector<TraitRow> out;
     while (q.executeStep()) {
@@ -677,9 +687,9 @@ Result<std::vector<ClimateSample>> Database::QueryClimate(const std::string& fro
 
 Result<std::vector<OrganRow>> Database::QueryOrgans(const TraitFilter& f) {
   return Locked(path_, [&] {
-    SQLite::Statement q(*db_, std::string("SELECT m.scan_id, s.plant_id, p.genotype, s.created_utc, o.instance, o.organ, o.name, "
-                                          "o.value, o.unit, m.id FROM organ_values o JOIN measurements m ON m.id = o.measurement_id ") +
-                                  kFilteredScans + "ORDER BY s.plant_id, s.created_utc, m.id, o.organ, o.instance, o.name");
+    SQLite::Statement q(*db_, "SELECT m.scan_id, s.plant_id, p.genotype, " + kScanTime + ", o.instance, o.organ, o.name, "
+                                          "o.value, o.unit, m.id FROM organ_values o JOIN measurements m ON m.id = o.measurement_id " +
+                                  kFilteredScans + "ORDER BY s.plant_id, " + kScanTime + ", m.id, o.organ, o.instance, o.name");
     BindFilter(q, f);
     std::vector<OrganRow> out;
     while (q.executeStep())
@@ -727,7 +737,7 @@ Result<std::vector<std::string>> Database::ScheduledPlants(const sched::Schedule
 }
 
 Result<int64_t> Database::AddSchedule(const sched::Schedule& s) {
-  const std::time_t now_t = std::time(nullptr);
+  const std::time_t now_t = Now();
   if (auto ok = sched::Check(s, now_t); !ok) return tl::unexpected(ok.error());
   for (const auto& p : s.plants) {
     auto plant = FindPlant(p);

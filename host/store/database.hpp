@@ -38,6 +38,7 @@ struct ScanRecord {
   std::string reason;  // why it failed or was cancelled
   int images_planned = 0, images_taken = 0;
   std::string created_utc, updated_utc;
+  std::string acquired_utc;  // when its first turn began (empty before); its traits' moment
   bool missed = false;  // failed because a scheduled slot passed unserved
 };
 

@@ -1,4 +1,5 @@
 #include "scan_folder.hpp"
+#include "util/clock.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -31,7 +32,7 @@ std::string FileHash(const std::string& path) {
   return hex;
 }
 
-std::string UtcNowIso() { return sched::UtcIso(std::time(nullptr)); }
+std::string UtcNowIso() { return sched::UtcIso(Now()); }
 
 nlohmann::json MatrixJson(const Eigen::Isometry3d& t) {
   nlohmann::json m = nlohmann::json::array();

@@ -130,7 +130,12 @@ test("a plant's weekly scans make a chart whose points are the API's values", as
   const chart = page.getByTestId('chart');
   await expect(chart).toHaveAttribute('data-y', /\[\[.+\]\]/);
   const drawn: number[] = JSON.parse((await chart.getAttribute('data-y'))!)[0];
-  expect(drawn).toEqual(rows.sort((a: { date_utc: string }, b: { date_utc: string }) => a.date_utc.localeCompare(b.date_utc)).map((r: { value: number }) => r.value));
+  const sorted = rows.sort((a: { date_utc: string }, b: { date_utc: string }) => a.date_utc.localeCompare(b.date_utc));
+  expect(drawn).toEqual(sorted.map((r: { value: number }) => r.value));
+  // The band is each value's own stored uncertainty (the seed's bootstrap SD), said so below it.
+  const band: number[] = JSON.parse((await chart.getAttribute('data-spread'))!)[0];
+  expect(band).toEqual(sorted.map((r: { uncertainty: number }) => r.uncertainty));
+  await expect(page.getByText("band: ± each value's own uncertainty (one SD; the job's bootstrap of its cloud)")).toBeVisible();
   await expect(page.locator('.chart canvas')).toBeVisible();
   // By days after sowing: the scans were at 10:00 UTC on days 14, 21 and 28 (the growth API
   // counts from the sowing date's midnight, so 14 days and 10 hours).
@@ -138,6 +143,7 @@ test("a plant's weekly scans make a chart whose points are the API's values", as
   await expect(chart).toHaveAttribute('data-x', /\[\[14\.4/);
   const days: number[] = JSON.parse((await chart.getAttribute('data-x'))!)[0];
   expect(days.map((d) => Number((d - 10 / 24).toFixed(6)))).toEqual([14, 21, 28]);
+  expect(JSON.parse((await chart.getAttribute('data-spread'))!)[0]).toEqual(band);  // each growth point finds its own
   await shoot(page, 'plant-chart');
 });
 

@@ -38,7 +38,10 @@ int main(int argc, char** argv) {
       auto scan = (*db)->CreateScan(p.id, "V3", "", 36, store::ScanState::kStored);
       if (!scan) return std::cerr << scan.error().message << "\n", 1;
       const double height = p.scale * 0.05 * week, volume = p.scale * 0.001 * week * week;
-      if (auto ok = (*db)->StoreTraits(*scan, {}, {{"plant_height_m", {height, "m"}}, {"convex_hull_volume_m3", {volume, "m3"}}}); !ok)
+      // Each height with its bootstrap uncertainty, as the daemon's job stores it: 2 % of it.
+      if (auto ok = (*db)->StoreTraits(*scan, {}, {{"plant_height_m", {height, "m"}}, {"convex_hull_volume_m3", {volume, "m3"}}}, {},
+                                       {{"plant_height_m", {0.02 * height, "bootstrap"}}});
+          !ok)
         return std::cerr << ok.error().message << "\n", 1;
       char date[32];
       std::snprintf(date, sizeof date, "2026-11-%02dT10:00:00Z", 2 + 7 * week);

@@ -82,6 +82,15 @@ phenorig_process_test(daemon_growth_tests daemon_growth_test.cpp
   NEEDS phenorigd phenorig turntable-sim
   TIMEOUT 120)
 
+# A simulated season: rig-sim's plant grows in the thermal time of its controller's air, on a
+# clock it shares with phenorigd, which scans it weekly; some 8 minutes. rig-sim's camera takes
+# the GVCP port.
+phenorig_process_test(daemon_season_tests daemon_season_test.cpp
+  LIBS PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
+  NEEDS phenorigd phenorig rig-sim
+  TIMEOUT 900
+  LOCK gige_loopback)
+
 # phenorigd's jobs as processes (SIGTERM, kill -9, restarts); rig-sim's camera takes the GVCP port.
 phenorig_process_test(daemon_jobs_tests daemon_jobs_test.cpp
   LIBS PkgConfig::HTTPLIB nlohmann_json::nlohmann_json

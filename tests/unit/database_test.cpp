@@ -4,6 +4,7 @@
 #include <sqlite3.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <filesystem>
@@ -12,6 +13,7 @@
 
 #include "sched/schedule.hpp"
 #include "store/database.hpp"
+#include "util/clock.hpp"
 #include "schedule_now.hpp"
 
 namespace phenorig::store {
@@ -197,10 +199,10 @@ TEST(Database, WritesFromManyThreadsAtOnceAllLandAndTheFileStaysWhole) {
   sqlite3_close(raw);
 }
 
-// Back to version 4: the plants' species (v9), the climate log (v7), organ values (v6) and
-// measurements (v5, with v8's uncertainty and calibration columns) undone.
+// Back to version 4: the scans' turn times (v10), the plants' species (v9), the climate log (v7),
+// organ values (v6) and measurements (v5, with v8's uncertainty and calibration columns) undone.
 constexpr const char* kUndoMeasurements =
-    "ALTER TABLE plants DROP COLUMN species; DROP TABLE climate_samples; DROP TABLE organ_values; DROP VIEW traits; DROP TABLE trait_values; DROP TABLE measurements; ALTER TABLE scans DROP COLUMN missed; "
+    "ALTER TABLE scans DROP COLUMN acquired_utc; ALTER TABLE plants DROP COLUMN species; DROP TABLE climate_samples; DROP TABLE organ_values; DROP VIEW traits; DROP TABLE trait_values; DROP TABLE measurements; ALTER TABLE scans DROP COLUMN missed; "
     "CREATE TABLE traits (scan_id INTEGER NOT NULL REFERENCES scans(id), name TEXT NOT NULL, value REAL, unit TEXT, "
     "PRIMARY KEY (scan_id, name)); PRAGMA user_version = 4";
 
@@ -440,6 +442,37 @@ TEST(Database, TraitsAreQueriedByPlantGenotypeAndDate) {
   auto future = (*db)->QueryTraits({"", "", "2999-01-01", ""});
   ASSERT_TRUE(future);
   EXPECT_TRUE(future->empty());
+}
+
+// A scheduled scan is made at its slot and waits for the plant; its traits are of the moment its
+// first turn began, which a retried turn does not move. On the scaled clock a simulated season
+// keeps, so that the moments differ by hours.
+TEST(Database, AScansTraitsAreOfTheMomentItsTurnBegan) {
+  auto db = Database::Open(FreshPath("acquired"));
+  ASSERT_TRUE(db);
+  ASSERT_TRUE((*db)->AddPlant({"A", "", "G1"}));
+  const auto wall = [] { return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count(); };
+  SetScaledClock(1778241600, 1, wall());  // 2026-05-08T12:00:00Z
+  auto scan = (*db)->CreateScan("A", "V3", "a", 36, ScanState::kWaiting);
+  ASSERT_TRUE(scan);
+  SetScaledClock(1778250600, 1, wall());  // 14:30, the plant placed
+  ASSERT_TRUE((*db)->SetScanState(*scan, ScanState::kHoming));
+  ASSERT_TRUE((*db)->SetScanState(*scan, ScanState::kAcquiring));
+  SetScaledClock(1778254200, 1, wall());  // 15:30, the turn retried
+  ASSERT_TRUE((*db)->SetScanState(*scan, ScanState::kAcquiring));
+  ASSERT_TRUE((*db)->StoreTraits(*scan, {}, {{"plant_height_m", {0.27, "m"}}}));
+  auto record = (*db)->GetScan(*scan);
+  ASSERT_TRUE(record && *record);
+  EXPECT_EQ((**record).created_utc, "2026-05-08T12:00:00Z");
+  EXPECT_EQ((**record).acquired_utc, "2026-05-08T14:30:00Z");
+  auto rows = (*db)->QueryTraits({"A", "", "", ""});
+  ASSERT_TRUE(rows && rows->size() == 1u);
+  EXPECT_EQ((*rows)[0].date_utc, "2026-05-08T14:30:00Z");
+  auto before = (*db)->QueryTraits({"A", "", "", "2026-05-08T13:00:00Z"});
+  ASSERT_TRUE(before);
+  EXPECT_TRUE(before->empty()) << "filtered by the same moment";
+  const double now = wall();
+  SetScaledClock(now, 1, now);  // the wall clock again, for the tests after this one
 }
 
 TEST(Database, APlantNamesItsSpeciesOrLeavesItToTheRig) {

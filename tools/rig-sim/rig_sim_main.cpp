@@ -8,8 +8,10 @@
 #include <fstream>
 #include <iostream>
 
-#include "plant-synth/ground_truth.hpp"
 #include "board_scene.hpp"
+#include "growing_scene.hpp"
+#include "plant-synth/ground_truth.hpp"
+#include "plant-synth/growth_options.hpp"
 #include "plant_scene.hpp"
 #include "ports/sim/sim_cli.hpp"
 #include "rig/rig_file.hpp"
@@ -41,6 +43,14 @@ int main(int argc, char** argv) {
   app.add_option("--stage", spec.stage, "Growth stage: V1.., or R1..R6 for soybean and brassica")->capture_default_str();
   app.add_option("--seed", spec.seed, "Seed of the plant's random choices")->capture_default_str();
   app.add_option("--ground-truth", truth_path, "Write the plant's ground_truth.json here");
+  synth::AddGrowthLawOptions(app, spec.growth);
+  bool grow = false;
+  rigsim::GrowingOptions growing;
+  app.add_flag("--grow", grow,
+               "A season on the table: before each turn the plant is grown along the law to the thermal time the air has given "
+               "it since sowing (t = 0 of --climate-origin-unix)");
+  app.add_option("--base-c", growing.base_c, "With --grow: the species' base temperature")->capture_default_str();
+  app.add_option("--season-truth", growing.truth_path, "With --grow: append each turn's truth here (JSON lines)");
   app.add_option("--truth-dir", truth_dir, "Write each frame's label mask and true pose into this folder");
   app.add_flag("--test-pattern", test_pattern, "Show the angle-carrying test pattern instead of the plant");
   std::string board_text;
@@ -103,6 +113,7 @@ int main(int argc, char** argv) {
 
   std::unique_ptr<rigsim::PlantScene> scene;
   std::unique_ptr<rigsim::BoardScene> board_scene;
+  std::unique_ptr<rigsim::GrowingScene> growing_scene;
   rigsim::FrameFill hook = rigsim::DrawTestPattern;
   if (!board_text.empty()) {
     if (!rig::ParseChessboard(board_text, board.board)) {
@@ -111,6 +122,15 @@ int main(int argc, char** argv) {
     }
     board_scene = std::make_unique<rigsim::BoardScene>(board, rig::CameraRigFromFile(rig));
     hook = [&board_scene](const camera::SimImage& im, double angle, uint32_t pulse) { board_scene->Fill(im, angle, pulse); };
+  } else if (grow) {
+    if (!o.turntable.climate.origin_unix) {
+      std::cerr << "rig-sim: --grow needs --climate-origin-unix: the season's clock, whose t = 0 is sowing\n";
+      return 2;
+    }
+    if (spec.growth.thermal_time_cd <= 0) spec.growth.thermal_time_cd = 1;  // the law is on; each turn sets the time
+    growing.air = o.turntable.climate;
+    growing_scene = std::make_unique<rigsim::GrowingScene>(spec, rig::CameraRigFromFile(rig), render, growing);
+    hook = [&growing_scene](const camera::SimImage& im, double angle, uint32_t pulse) { growing_scene->Fill(im, angle, pulse); };
   } else if (!test_pattern) {
     auto plant = synth::GeneratePlant(spec);
     if (!plant) {
@@ -147,6 +167,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   const std::string showing = !board_text.empty() ? "chessboard " + board_text
+                              : grow                ? spec.species + " growing, seed " + std::to_string(spec.seed)
                               : test_pattern        ? std::string("test pattern")
                                                     : spec.species + " " + spec.stage + " seed " + std::to_string(spec.seed);
   std::printf("rig-sim: turntable on %s, camera %s, %s\n", (*sim)->turntable_url().c_str(), (*sim)->camera_id().c_str(),

@@ -1,6 +1,7 @@
 #include "sim_board.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace phenorig::fw::sim {
@@ -50,8 +51,14 @@ double SimClimate::HumidityAt(const SimClimateOptions& o, double t) {
   return std::clamp(o.rh_mean_pct + o.rh_amplitude_pct * std::cos(2 * M_PI * t / o.day_s), 0.0, 100.0);
 }
 
+double SimClimateOptions::TimeS(uint64_t firmware_us) const {
+  if (!origin_unix) return static_cast<double>(firmware_us) / 1e6;
+  const double wall = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  return (wall - *origin_unix) * clock_scale;
+}
+
 hal::ClimateReading SimClimate::Read() {
-  const double t = now_us_() / 1e6;
+  const double t = options_.TimeS(now_us_());
   hal::ClimateReading r;
   if (options_.mode == "absent") return r;
   const bool failed = options_.mode == "fault" || (options_.fault_at_s && t >= *options_.fault_at_s);

@@ -78,6 +78,13 @@ struct SimClimateOptions {
   double rh_mean_pct = 60, rh_amplitude_pct = 15;
   double day_s = 86400;              // virtual seconds per day (a shorter day compresses a season)
   std::optional<double> fault_at_s;  // the sensor fails from this virtual time on
+  // A clock of its own for the air, as a simulated season's daemon keeps one: t = 0 at this real
+  // Unix time, running clock_scale times as fast as the wall clock. Unset: the firmware's time.
+  std::optional<double> origin_unix;
+  double clock_scale = 1;
+
+  // The air's time now, in its virtual seconds: the season clock's, else the firmware's.
+  double TimeS(uint64_t firmware_us) const;
 };
 
 class SimClimate : public hal::ClimateSensor {

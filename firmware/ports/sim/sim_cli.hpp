@@ -24,6 +24,11 @@ inline void AddSimulationOptions(CLI::App& app, SimRigOptions& o) {
   app.add_option("--climate-amplitude-c", o.climate.amplitude_c, "Half the daily temperature range")->capture_default_str();
   app.add_option("--climate-day-s", o.climate.day_s, "Virtual seconds per day (shorter compresses a season)")->capture_default_str();
   app.add_option("--climate-fault-at-s", o.climate.fault_at_s, "Fault: the air sensor fails at this virtual time");
+  app.add_option("--climate-origin-unix", o.climate.origin_unix,
+                 "The air follows a season clock of its own: t = 0 (dawn) at this real Unix time (as phenorigd's --clock-origin)");
+  app.add_option("--climate-clock-scale", o.climate.clock_scale, "... running this many times as fast as the wall clock (phenorigd's --clock-scale)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
 }
 
 }  // namespace phenorig::fw::sim

@@ -1,4 +1,5 @@
 #include "climate_service.hpp"
+#include "util/clock.hpp"
 
 #include <chrono>
 #include <ctime>
@@ -10,7 +11,7 @@ namespace phenorig::daemon {
 namespace {
 
 std::string NowUtc() {
-  const std::time_t t = std::time(nullptr);
+  const std::time_t t = Now();
   std::tm tm{};
   gmtime_r(&t, &tm);
   char s[32];
@@ -71,12 +72,12 @@ store::ClimateSample ClimateService::SampleNow() {
 
 void ClimateService::Loop() {
   const bool rtu = rig_.turntable.connect.rfind("rtu:", 0) == 0;
-  const auto interval = std::chrono::duration<double>(rig_.climate.sample_interval_s);
+  const auto interval = std::chrono::duration<double>(RealSeconds(rig_.climate.sample_interval_s));
   while (!stopping_) {
     if (!(rtu && rig_busy_())) SampleNow();
     std::unique_lock<std::mutex> lock(mutex_);
     // On an RTU line held by a scan, look again every 10 s rather than a whole interval later.
-    const auto wait = rtu && rig_busy_() ? std::chrono::duration<double>(10) : interval;
+    const auto wait = rtu && rig_busy_() ? std::chrono::duration<double>(RealSeconds(10)) : interval;
     wake_.wait_for(lock, wait, [this] { return stopping_.load(); });
   }
 }

@@ -90,7 +90,7 @@ json JobJson(const store::Job& j) {
 json ScanJson(const store::ScanRecord& s) {
   return {{"id", s.id}, {"plant", s.plant_id}, {"stage", s.stage}, {"state", store::ScanStateName(s.state)},
           {"reason", s.reason}, {"folder", s.folder}, {"images_planned", s.images_planned},
-          {"images_taken", s.images_taken}, {"created_utc", s.created_utc}, {"updated_utc", s.updated_utc},
+          {"images_taken", s.images_taken}, {"created_utc", s.created_utc}, {"updated_utc", s.updated_utc}, {"acquired_utc", s.acquired_utc},
           {"missed", s.missed}};
 }
 

@@ -9,6 +9,7 @@
 #include <map>
 
 #include "analysis/calendar.hpp"
+#include "util/clock.hpp"
 #include "analysis/climate_log.hpp"
 #include "analysis/growth_report.hpp"
 #include "analysis/model_report.hpp"
@@ -330,7 +331,7 @@ void InstallAnalysisRoutes(httplib::Server& server, RigService& service) {
     if (!*plant) return SendError(res, 404, "no plant '" + id + "'");
     const auto sown = analysis::DaysSinceEpoch((*plant)->sowing_date);
     if (!sown) return SendError(res, 409, "plant " + id + " has no sowing date: thermal time counts from sowing");
-    double to = static_cast<double>(std::time(nullptr)) / 86400;
+    double to = NowSeconds() / 86400;
     if (req.has_param("to")) {
       const auto t = analysis::DaysSinceEpoch(req.get_param_value("to"));
       if (!t) return SendError(res, 400, "to is an ISO 8601 time, not '" + req.get_param_value("to") + "'");

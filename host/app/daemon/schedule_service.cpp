@@ -1,4 +1,5 @@
 #include "schedule_service.hpp"
+#include "util/clock.hpp"
 
 #include <ctime>
 
@@ -8,7 +9,7 @@ namespace phenorig::daemon {
 
 void ScheduleService::CheckNow() {
   std::lock_guard<std::mutex> sequence_lock(sequence_);
-  const std::time_t now = std::time(nullptr);
+  const std::time_t now = Now();
   auto schedules = db_.ListSchedules();
   if (!schedules) return;
   for (const auto& s : *schedules) {
@@ -50,7 +51,7 @@ void ScheduleService::Loop() {
   for (;;) {
     CheckNow();
     std::unique_lock<std::mutex> lock(mutex_);
-    wake_.wait_for(lock, std::chrono::duration<double>(options_.tick_s), [&] { return stopping_.load(); });
+    wake_.wait_for(lock, std::chrono::duration<double>(RealSeconds(options_.tick_s)), [&] { return stopping_.load(); });
     if (stopping_) return;
   }
 }

@@ -152,6 +152,8 @@ export interface TraitRow {
   trait: string;
   value: number;
   unit: string;
+  uncertainty?: number | null;  // one SD, in the trait's unit
+  uncertainty_source?: string;  // repeatability (the rig's repeats) or bootstrap (the job's own cloud)
 }
 
 export interface Schedule {

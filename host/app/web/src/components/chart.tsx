@@ -85,7 +85,7 @@ export function Chart({ lines, xLabel, yLabel, time }: { lines: Line[]; xLabel: 
   // What is drawn, for a test (or a user's script) to read back.
   return (
     <div>
-      <div class="chart" ref={box} data-testid="chart" data-x={JSON.stringify(lines.map((l) => l.x))} data-y={JSON.stringify(lines.map((l) => l.y))} />
+      <div class="chart" ref={box} data-testid="chart" data-x={JSON.stringify(lines.map((l) => l.x))} data-y={JSON.stringify(lines.map((l) => l.y))} data-spread={JSON.stringify(lines.map((l) => l.spread ?? []))} />
       {lines.length > 1 && (
         <p class="legend">
           {lines.map((l, i) => (

@@ -112,7 +112,13 @@ function TraitChart({ plant, rows, trait }: { plant: string; rows: TraitRow[]; t
     axis === 'date'
       ? { label: trait, x: own.map((r) => Date.parse(r.date_utc) / 1000), y: own.map((r) => r.value) }
       : { label: trait, x: (growth?.points ?? []).map((p) => p.x), y: (growth?.points ?? []).map((p) => p.y) };
-  if (sem !== undefined && Number.isFinite(sem)) line.spread = line.y.map(() => sem);
+  // The band: each value's own stored uncertainty (the rig's repeatability where it has repeats,
+  // else the job's bootstrap of that scan's cloud), else the rig's standard error of measurement.
+  // A growth point is its scan's stored value, so it finds its uncertainty by that value.
+  const own_sd = new Map(own.filter((r) => r.uncertainty != null && Number.isFinite(r.uncertainty)).map((r) => [r.value, r.uncertainty as number]));
+  const sources = [...new Set(own.map((r) => r.uncertainty_source).filter(Boolean))];
+  const spread = line.y.map((y) => own_sd.get(y) ?? sem ?? NaN);
+  if (spread.some((v) => Number.isFinite(v))) line.spread = spread.map((v) => (Number.isFinite(v) ? v : 0));
   const unit = own[0]?.unit ?? '';
   const lines = useMemo(() => [line], [JSON.stringify(line)]);
   return (
@@ -130,7 +136,11 @@ function TraitChart({ plant, rows, trait }: { plant: string; rows: TraitRow[]; t
       </div>
       <Chart lines={lines} xLabel={axis === 'date' ? 'date' : axis === 'days' ? 'days after sowing' : '°C d since sowing'} yLabel={unit ? `${trait} (${unit})` : trait} time={axis === 'date'} />
       <p class="muted">
-        {sem !== undefined ? `band: ± the rig's standard error of measurement, ${num(sem)} ${unit} (from repeated scans)` : 'no uncertainty yet: scan plants several times on one day to measure the rig\'s repeatability'}
+        {own_sd.size > 0
+          ? `band: ± each value's own uncertainty (one SD; ${sources.map((s) => (s === 'bootstrap' ? 'the job\'s bootstrap of its cloud' : 'the rig\'s repeatability')).join(', ')})`
+          : sem !== undefined
+            ? `band: ± the rig's standard error of measurement, ${num(sem)} ${unit} (from repeated scans)`
+            : 'no uncertainty yet: scan plants several times on one day to measure the rig\'s repeatability'}
         {note && ` — ${note}`}
       </p>
     </div>
