@@ -4,11 +4,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 
 #include <nlohmann/json.hpp>
 
 #include "apply_settings.hpp"
+#include "bootstrap_options.hpp"
 #include "organs_report.hpp"
 #include "traits/io/cloud_io.hpp"
 #include "traits/organs/labelled_truth.hpp"
@@ -26,6 +28,7 @@ namespace fs = std::filesystem;
 struct OrgansArgs {
   std::string cloud, species = "generic", method = "geodesic", out, format = "json", columns;
   std::vector<std::string> settings;
+  BootstrapArgs bootstrap;
 };
 
 struct EvaluateArgs {
@@ -44,16 +47,39 @@ int RunOrgans(const OrgansArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   auto cloud = traits::ReadCloud(a.cloud, {.columns = a.columns});
   if (!cloud) return Fail(cloud.error().message);
-  Result<traits::OrganSegmentation> seg = Fail(ErrorCode::kInvalidArgument, "");
-  if (a.method == "octree") {
+  if (a.method == "octree")
     if (auto ok = options.Check(); !ok) return Fail(ok.error().message);
-    seg = traits::SegmentationFromLabels(*cloud, traits::OctreeBaseline(*cloud), options.graph);
-  } else {
-    seg = traits::SegmentOrgans(*cloud, options);
-  }
+  auto segment = [&](const traits::Cloud& c) {
+    return a.method == "octree" ? traits::SegmentationFromLabels(c, traits::OctreeBaseline(c), options.graph) : traits::SegmentOrgans(c, options);
+  };
+  auto seg = segment(*cloud);
   if (!seg) return Fail(a.cloud + ": " + seg.error().message);
   const traits::OrganTraits t = traits::MeasureOrganTraits(*cloud, *seg);
   nlohmann::ordered_json j = OrgansJson(t, *seg, options, a.species);
+  if (a.bootstrap.draws > 0) {
+    // The plant-level traits of each draw (segmented afresh): their spread says how far the
+    // segmentation itself moves with the cloud's own errors (a leaf split or joined in some draws).
+    auto model = BootstrapModel(a.bootstrap, *cloud);
+    if (!model) return Fail("--bootstrap: " + model.error().message);
+    std::cerr << "phenorig organs: bootstrap of " << model->draws << " draws (scale sd " << model->scale_sd << ", point sd "
+              << model->point_sd_m * 1000 << " mm)\n";
+    auto spread = traits::PerturbedSpread(*cloud, *model, [&](const traits::Cloud& drawn) -> Result<std::map<std::string, double>> {
+      auto s = segment(drawn);
+      if (!s) return tl::unexpected(s.error());
+      std::map<std::string, double> values;
+      const nlohmann::ordered_json drawn_json = OrgansJson(traits::MeasureOrganTraits(drawn, *s), *s, options, a.species);
+      for (const auto& [key, value] : drawn_json["plant"].items())
+        if (value.is_number()) values[key] = value.get<double>();
+      return values;
+    });
+    if (!spread) return Fail(a.cloud + ": --bootstrap: " + spread.error().message);
+    nlohmann::ordered_json sd;
+    for (const auto& [key, value] : j["plant"].items())
+      sd[key] = spread->count(key) ? nlohmann::ordered_json(spread->at(key).sd) : nlohmann::ordered_json(nullptr);
+    j["uncertainty"] = {{"plant", sd}};  // key: one standard deviation, in the trait's unit
+    j["uncertainty_method"] = {{"method", "parametric bootstrap"}, {"draws", model->draws}, {"scale_sd", model->scale_sd},
+                               {"point_sd_m", model->point_sd_m}, {"seed", model->seed}};
+  }
   j["method"] = a.method;
   j["cloud"] = a.cloud;
   j["points"] = cloud->size();
@@ -206,6 +232,8 @@ void AddOrgansCommand(CLI::App& app, int* exit_code) {
       ->check(CLI::IsMember({"json", "csv"}))
       ->capture_default_str();
   c->add_option("--columns", args->columns, "Column spec of a text cloud, e.g. x,y,z,r,g,b");
+  AddBootstrapOptions(c, args->bootstrap, "plant-level organ trait (leaf_count, haun_stage, ...)",
+                      "organs.json: \"uncertainty\": {\"plant\": {...}}");
   c->add_option("--set", args->settings,
                 "Change a setting, name=value: node_grid_m (0.002), link_radius_m (0.005), bridge_max_m (0.03), "
                 "base_radius_m (0.03), normal_penalty (3), slice_m (0.004), tube_max_radius_m (0.005), thin_radius_m "

@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "apply_settings.hpp"
+#include "bootstrap_options.hpp"
 #include "traits/io/cloud_io.hpp"
 #include "traits/measure/canopy_parameters.hpp"
 #include "traits/measure/platform_traits.hpp"
@@ -32,50 +33,8 @@ struct TraitsArgs {
   double reference_size_m = 0;
   std::string truth;  // ground_truth.json (plant-synth, rig-sim): print it and the error alongside
   std::string out;    // write the JSON or CSV here (atomically) instead of to standard output
-  // The parametric bootstrap (0 draws: none): the scale's and the points' deviations, negative
-  // for "as the reconstruction's report or the cloud says".
-  int bootstrap = 0;
-  double scale_sd = -1, point_sd_m = -1;
-  std::string recon;  // recon.json of the reconstruction that made the cloud
+  BootstrapArgs bootstrap;
 };
-
-// What a reconstruction's report says of the cloud's errors: the scale's disagreement with the
-// reference object, and the carving voxel (a surface anywhere within a voxel: edge / sqrt(12)).
-struct ReconErrors {
-  double scale_sd = 0, quantisation_m = 0;
-};
-
-Result<ReconErrors> ReadReconErrors(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return Fail(ErrorCode::kIo, path + ": cannot be read");
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) return Fail(ErrorCode::kInvalidArgument, path + ": not a reconstruction report (JSON)");
-  ReconErrors e;
-  if (const auto d = j.value("/scale/disagreement"_json_pointer, nlohmann::json()); d.is_number()) e.scale_sd = std::abs(d.get<double>());
-  if (const auto v = j.value("/carving/voxel_m"_json_pointer, nlohmann::json()); v.is_number())
-    e.quantisation_m = v.get<double>() / std::sqrt(12.0);
-  return e;
-}
-
-// The bootstrap's model from the flags, the report and the cloud; one line when it cannot be made.
-Result<traits::PerturbationModel> BootstrapModel(const TraitsArgs& a, const traits::Cloud& cloud) {
-  traits::PerturbationModel m;
-  m.draws = a.bootstrap;
-  ReconErrors from_recon;
-  if (!a.recon.empty()) {
-    auto e = ReadReconErrors(a.recon);
-    if (!e) return tl::unexpected(e.error());
-    from_recon = *e;
-  }
-  m.scale_sd = a.scale_sd >= 0 ? a.scale_sd : from_recon.scale_sd;
-  if (a.point_sd_m >= 0) {
-    m.point_sd_m = a.point_sd_m;
-  } else {
-    const double noise = traits::EstimateSurfaceNoise(cloud);
-    m.point_sd_m = std::max(std::isfinite(noise) ? noise : 0.0, from_recon.quantisation_m);
-  }
-  return m;
-}
 
 int Fail(const std::string& message) {
   std::cerr << "phenorig traits: " << message << "\n";
@@ -117,8 +76,8 @@ int Run(const TraitsArgs& a) {
   if (!measured) return Fail(a.cloud + ": " + measured.error().message);
   traits::PerturbationModel model;
   std::map<std::string, traits::TraitSpread> spread;
-  if (a.bootstrap > 0) {
-    auto m = BootstrapModel(a, *cloud);
+  if (a.bootstrap.draws > 0) {
+    auto m = BootstrapModel(a.bootstrap, *cloud);
     if (!m) return Fail("--bootstrap: " + m.error().message);
     model = *m;
     std::cerr << "phenorig traits: bootstrap of " << model.draws << " draws (scale sd " << model.scale_sd << ", point sd "
@@ -169,7 +128,7 @@ int Run(const TraitsArgs& a) {
       if (t.computed()) std::snprintf(value, sizeof value, "%.9g", t.value);
       row += std::string(",") + value;
     }
-    if (a.bootstrap > 0)
+    if (a.bootstrap.draws > 0)
       for (const auto& t : *measured) {
         header += "," + t.key + "_sd";
         char value[32] = "";
@@ -195,7 +154,7 @@ int Run(const TraitsArgs& a) {
   }
   j["units"] = units;
   j["not_computed"] = not_computed;  // key: why it has no value
-  if (a.bootstrap > 0) {
+  if (a.bootstrap.draws > 0) {
     nlohmann::ordered_json sd;
     for (const auto& t : *measured) sd[t.key] = sd_of(t.key) ? nlohmann::ordered_json(*sd_of(t.key)) : nlohmann::ordered_json(nullptr);
     j["uncertainty"] = sd;  // key: one standard deviation, in the trait's unit
@@ -297,18 +256,7 @@ void AddTraitsCommand(CLI::App& app, int* exit_code) {
       ->check(CLI::IsMember({"soybean"}));
   c->add_option("--reference-size", args->reference_size_m,
                 "With --preset soybean: the reference object's size in metres, to scale a cloud that is not metric yet");
-  c->add_option("--bootstrap", args->bootstrap,
-                "Each parameter's uncertainty (one standard deviation) from N draws of a parametric bootstrap: the cloud "
-                "scaled by 1 + e (e normal with --scale-sd) and every point moved by normal noise of --point-sd-m per axis, "
-                "measured again each time (json: \"uncertainty\"; csv: KEY_sd columns); 0: none")
-      ->check(CLI::Range(0, 10000));
-  c->add_option("--scale-sd", args->scale_sd,
-                "With --bootstrap: the scale's relative standard deviation (default: the --recon report's disagreement "
-                "between its poses and the reference object, else 0)");
-  c->add_option("--point-sd-m", args->point_sd_m,
-                "With --bootstrap: the points' noise per axis in metres (default: the cloud's own surface noise about "
-                "local planes, at least the --recon report's voxel edge / sqrt(12))");
-  c->add_option("--recon", args->recon, "With --bootstrap: the recon.json of the reconstruction that made the cloud");
+  AddBootstrapOptions(c, args->bootstrap, "parameter", "json: \"uncertainty\"; csv: KEY_sd columns");
   c->footer("Parameters (the soybean rig paper's table; SI units):\n" + traits::CanopyDefinitions() +
             "\nThe side projections are taken along the top view's principal axis (side) and across it (side_yz)."
             "\nConcave hulls and the alpha shape take alpha as a radius in metres.");

@@ -249,6 +249,10 @@ TEST(DaemonScan, ScansReconstructsAndMeasuresAPlantThroughTheCli) {
   EXPECT_EQ(scan["uncertainty"]["plant_height_m"]["source"], "bootstrap");
   EXPECT_GT(scan["uncertainty"]["plant_height_m"]["sd"].get<double>(), 5e-5);
   EXPECT_LT(scan["uncertainty"]["plant_height_m"]["sd"].get<double>(), 0.008);
+  // The organ step's plant-level traits have a bootstrap of their own (each draw segmented afresh).
+  ASSERT_TRUE(scan["uncertainty"].contains("leaf_count")) << scan["uncertainty"].dump();
+  EXPECT_EQ(scan["uncertainty"]["leaf_count"]["source"], "bootstrap");
+  EXPECT_GE(scan["uncertainty"]["leaf_count"]["sd"].get<double>(), 0);
   // Its provenance names the camera calibration: this rig file has none, so the nominal camera.
   ASSERT_TRUE(scan.contains("measurements") && !scan["measurements"].empty());
   EXPECT_EQ(scan["measurements"].back()["calibration"], "none (the rig file's nominal camera)");

@@ -60,6 +60,32 @@ TEST_F(OrgansCli, WritesTheLabelledCloudAndEveryKey) {
   EXPECT_GT(leaf_points, cloud->size() / 2) << "a wheat plant is mostly leaf";
 }
 
+// The bootstrap segments each draw afresh. A 1 % scale error alone leaves this V3 plant's three
+// leaves three (the count's SD 0) and spreads its pulled height, a length, by 1 % of it: over 8
+// draws the sample SD lies within 0.41-1.6 of the true one 95 % of the time (chi-square, 7
+// degrees of freedom). Points moved by 5 cm make the plant unrecognisable: its count spreads.
+TEST_F(OrgansCli, TheBootstrapGivesThePlantsTraitsTheirSpreadOverDrawsSegmentedAfresh) {
+  const std::string out = (dir_ / "bootstrap").string(), cloud = (dir_ / "plant.ply").string();
+  const Output r = Shell("(" + kCli + " organs " + cloud + " --species wheat --bootstrap 8 --scale-sd 0.01 --point-sd-m 0 --out " + out +
+                         " 2>/dev/null)");
+  ASSERT_EQ(r.status, 0) << r.text;
+  const auto j = nlohmann::json::parse(r.text);
+  ASSERT_TRUE(j.contains("uncertainty") && j["uncertainty"].contains("plant")) << r.text.substr(0, 300);
+  const auto& sd = j["uncertainty"]["plant"];
+  for (const auto& [key, value] : j["plant"].items()) EXPECT_TRUE(sd.contains(key)) << key;
+  EXPECT_EQ(sd["leaf_count"], 0.0);
+  const double pulled = j["plant"]["plant_height_pulled_m"].get<double>();
+  EXPECT_GT(sd["plant_height_pulled_m"].get<double>(), 0.41 * 0.01 * pulled);
+  EXPECT_LT(sd["plant_height_pulled_m"].get<double>(), 1.6 * 0.01 * pulled);
+  EXPECT_EQ(j["uncertainty_method"]["draws"], 8);
+  const Output wild = Shell("(" + kCli + " organs " + cloud + " --species wheat --bootstrap 5 --point-sd-m 0.05 --out " + out + " 2>/dev/null)");
+  ASSERT_EQ(wild.status, 0) << wild.text;
+  EXPECT_GT(nlohmann::json::parse(wild.text)["uncertainty"]["plant"]["leaf_count"].get<double>(), 0.5);
+  const Output bad = Shell(kCli + " organs " + cloud + " --bootstrap 5 --recon " + (dir_ / "no-recon.json").string() + " --out " + out + " 2>&1");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.text.find("no-recon.json: cannot be read"), std::string::npos) << bad.text;
+}
+
 TEST_F(OrgansCli, EvaluateScoresTheSegmentationAgainstTheTruth) {
   const std::string out = (dir_ / "organs").string();
   ASSERT_EQ(Shell(kCli + " organs " + (dir_ / "plant.ply").string() + " --species wheat --out " + out + " > /dev/null 2>&1").status, 0);

@@ -110,14 +110,19 @@ TEST(StoredUncertainty, TheRigsRepeatabilityStandsBeforeTheBootstrapAndTheBootst
 
   const std::vector<MeasuredTrait> measured = {{"plant_height_m", "m", 0.31, 0.0008},
                                                {"convex_hull_volume_m3", "m3", 0.002, 0.00004},
-                                               {"voxel_area_m2", "m2", 0.05, std::nullopt}};
-  const auto chosen = ChooseUncertainty(measured, {"leaf_count", "haun_stage"}, {{"plant_height_m", 0.004}, {"leaf_count", 0.3}});
-  ASSERT_EQ(chosen.size(), 3u) << "voxel_area_m2 and haun_stage have neither";
+                                               {"voxel_area_m2", "m2", 0.05, std::nullopt},
+                                               {"leaf_count", "1", 7, 0.9},
+                                               {"haun_stage", "1", 3.4, 0.2},
+                                               {"tiller_count", "1", 2, std::nullopt}};
+  const auto chosen = ChooseUncertainty(measured, {{"plant_height_m", 0.004}, {"leaf_count", 0.3}});
+  ASSERT_EQ(chosen.size(), 4u) << "voxel_area_m2 and tiller_count have neither";
   EXPECT_EQ(chosen.at("plant_height_m").source, "repeatability");
   EXPECT_DOUBLE_EQ(chosen.at("plant_height_m").sd, 0.004);
   EXPECT_EQ(chosen.at("convex_hull_volume_m3").source, "bootstrap");
   EXPECT_DOUBLE_EQ(chosen.at("convex_hull_volume_m3").sd, 0.00004);
-  EXPECT_EQ(chosen.at("leaf_count").source, "repeatability") << "an organ count has the rig's repeatability or nothing";
+  EXPECT_EQ(chosen.at("leaf_count").source, "repeatability") << "the rig's repeats before the job's own bootstrap";
+  EXPECT_DOUBLE_EQ(chosen.at("leaf_count").sd, 0.3);
+  EXPECT_EQ(chosen.at("haun_stage").source, "bootstrap") << "the organ step's bootstrap where the rig has no repeats";
 }
 
 }  // namespace

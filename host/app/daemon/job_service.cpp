@@ -389,15 +389,15 @@ void JobService::Finish(const ActiveJob& a, const jobs::RunStatus& status) {
   auto organs = ReadJobOrgans(a.spec);
   if (!organs) return finish(false, "the job's results: " + organs.error().message);
   std::vector<std::pair<std::string, std::pair<double, std::string>>> rows;
-  std::vector<std::string> organ_plant_traits;
-  for (const auto& t : *measured) rows.push_back({t.name, {t.value, t.unit}});
-  for (const auto& t : organs->plant) rows.push_back({t.name, {t.value, t.unit}}), organ_plant_traits.push_back(t.name);
+  std::vector<MeasuredTrait> every = *measured;  // the canopy parameters, then the organ step's plant-level traits
+  every.insert(every.end(), organs->plant.begin(), organs->plant.end());
+  for (const auto& t : every) rows.push_back({t.name, {t.value, t.unit}});
   {
     // Each value's uncertainty as the rig knows it now: its repeatability where stored repeats
     // give one, else the job's bootstrap (a rig's first season has none of the former).
     auto rig_sem = RigMeasurementErrors(db_);
     if (!rig_sem) rig_sem = std::map<std::string, double>{};  // the store's error is for the query, not this job
-    const auto uncertainty = ChooseUncertainty(*measured, organ_plant_traits, *rig_sem);
+    const auto uncertainty = ChooseUncertainty(every, *rig_sem);
     std::string calibration = "unknown (the scan has no folder)";
     if (auto scan = db_.GetScan(a.job.scan_id); scan && *scan && !(*scan)->folder.empty())
       calibration = CalibrationOfScan((fs::path(options_.data_dir) / (*scan)->folder).string());

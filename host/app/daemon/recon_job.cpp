@@ -81,7 +81,11 @@ jobs::JobSpec ReconJobSpec(const std::string& phenorig, const std::string& folde
                     "30", "--recon", out + "/recon.json"}};
   spec.results = {"recon.json", "plant.ply", "traits.json"};
   if (!species.empty()) {
-    spec.commands.push_back({phenorig, "organs", out + "/plant.ply", "--species", species, "--out", out, "--format", "csv"});
+    // The organ step's plant-level traits (leaf count, Haun stage, ...) with a bootstrap of
+    // their own: 10 draws, each segmented afresh (some 3 s on a rig cloud), so that a count the
+    // segmentation cannot hold steady says so.
+    spec.commands.push_back({phenorig, "organs", out + "/plant.ply", "--species", species, "--out", out, "--format", "csv", "--bootstrap",
+                             "10", "--recon", out + "/recon.json"});
     spec.results.insert(spec.results.end(), {"organs.json", "organs.ply"});
   }
   spec.resources = resources;
@@ -148,8 +152,12 @@ Result<JobOrgans> ReadJobOrgans(const jobs::JobSpec& spec) {
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
   if (j.is_discarded() || !j.is_object() || !j.contains("plant") || !j["plant"].is_object())
     return Fail(ErrorCode::kInvalidArgument, path + ": incomplete (no plant object)");
-  for (const auto& [name, value] : j["plant"].items())
-    if (value.is_number()) out.plant.push_back({name, UnitOfKey(name), value.get<double>()});
+  const nlohmann::json sd = j.value("/uncertainty/plant"_json_pointer, nlohmann::json::object());
+  for (const auto& [name, value] : j["plant"].items()) {
+    if (!value.is_number()) continue;
+    out.plant.push_back({name, UnitOfKey(name), value.get<double>(), std::nullopt});
+    if (sd.is_object() && sd.contains(name) && sd[name].is_number()) out.plant.back().bootstrap_sd = sd[name].get<double>();
+  }
   // Per organ: every number it has but its instance; a leaf's stem (an instance too) as
   // stem_instance, so that a leaf's rank can be told main stem (0) from tiller.
   for (const auto& [list, organ] : {std::pair{"leaves", "leaf"}, std::pair{"stems", "stem"}}) {

@@ -30,7 +30,6 @@ Result<std::map<std::string, double>> RigMeasurementErrors(store::Database& db) 
 }
 
 std::map<std::string, store::TraitUncertainty> ChooseUncertainty(const std::vector<MeasuredTrait>& measured,
-                                                                 const std::vector<std::string>& other_traits,
                                                                  const std::map<std::string, double>& rig_sem) {
   std::map<std::string, store::TraitUncertainty> out;
   auto from_rig = [&](const std::string& name) {
@@ -41,7 +40,6 @@ std::map<std::string, store::TraitUncertainty> ChooseUncertainty(const std::vect
   };
   for (const MeasuredTrait& t : measured)
     if (!from_rig(t.name) && t.bootstrap_sd && std::isfinite(*t.bootstrap_sd)) out[t.name] = {*t.bootstrap_sd, "bootstrap"};
-  for (const std::string& name : other_traits) from_rig(name);
   return out;
 }
 

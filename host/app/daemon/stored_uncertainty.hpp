@@ -20,8 +20,8 @@ Result<std::map<std::string, double>> RigMeasurementErrors(store::Database& db);
 
 // Per trait: the rig's SEM ("repeatability") where it has one, else the job's bootstrap SD
 // ("bootstrap"); a trait with neither is absent.
+// measured: the canopy parameters and the organ step's plant-level traits alike.
 std::map<std::string, store::TraitUncertainty> ChooseUncertainty(const std::vector<MeasuredTrait>& measured,
-                                                                 const std::vector<std::string>& other_traits,
                                                                  const std::map<std::string, double>& rig_sem);
 
 }  // namespace phenorig::daemon

@@ -38,8 +38,7 @@ double EstimateSurfaceNoise(const Cloud& cloud, int neighbours, size_t sample) {
   return std::sqrt(median_sum_of_squares / median_chi_square);
 }
 
-Result<std::map<std::string, TraitSpread>> PerturbedCanopySpread(const Cloud& cloud, const CanopyOptions& options,
-                                                                 const PerturbationModel& model) {
+Result<std::map<std::string, TraitSpread>> PerturbedSpread(const Cloud& cloud, const PerturbationModel& model, const DrawMeasure& measure) {
   if (model.draws < 2) return Fail(ErrorCode::kInvalidArgument, "a bootstrap needs 2 draws or more (asked for " + std::to_string(model.draws) + ")");
   if (!(model.scale_sd >= 0) || !(model.point_sd_m >= 0) || !std::isfinite(model.scale_sd) || !std::isfinite(model.point_sd_m))
     return Fail(ErrorCode::kInvalidArgument, "the bootstrap's scale and point deviations must be finite and not negative");
@@ -61,21 +60,33 @@ Result<std::map<std::string, TraitSpread>> PerturbedCanopySpread(const Cloud& cl
       if (model.point_sd_m > 0) p += model.point_sd_m * Eigen::Vector3d(normal(random), normal(random), normal(random));
       drawn.xyz[i] = p.cast<float>();
     }
-    auto measured = MeasureCanopy(drawn, options);
+    auto measured = measure(drawn);
     if (!measured) return tl::unexpected(measured.error());
-    for (const Trait& t : *measured) {
-      if (!t.computed() || !std::isfinite(t.value)) continue;
-      Running& r = running[t.key];
+    for (const auto& [key, value] : *measured) {
+      if (!std::isfinite(value)) continue;
+      Running& r = running[key];
       ++r.n;
-      const double delta = t.value - r.mean;
+      const double delta = value - r.mean;
       r.mean += delta / r.n;
-      r.m2 += delta * (t.value - r.mean);
+      r.m2 += delta * (value - r.mean);
     }
   }
   std::map<std::string, TraitSpread> out;
   for (const auto& [key, r] : running)
     if (r.n >= 2) out[key] = {std::sqrt(r.m2 / (r.n - 1)), r.n};
   return out;
+}
+
+Result<std::map<std::string, TraitSpread>> PerturbedCanopySpread(const Cloud& cloud, const CanopyOptions& options,
+                                                                 const PerturbationModel& model) {
+  return PerturbedSpread(cloud, model, [&options](const Cloud& drawn) -> Result<std::map<std::string, double>> {
+    auto measured = MeasureCanopy(drawn, options);
+    if (!measured) return tl::unexpected(measured.error());
+    std::map<std::string, double> out;
+    for (const Trait& t : *measured)
+      if (t.computed()) out[t.key] = t.value;
+    return out;
+  });
 }
 
 }  // namespace phenorig::traits

@@ -11,6 +11,7 @@
 // figure.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 
@@ -40,8 +41,13 @@ struct TraitSpread {
   int computed = 0;   // draws in which the parameter had a value
 };
 
-// key -> spread, for every parameter MeasureCanopy computes on the cloud; one that no draw
-// computes is absent.
+// key -> spread, for every value `measure` gives on the draws (a value that is not finite is
+// left out of its key's spread); a key that fewer than two draws give is absent. The draws are
+// made as above; `measure` is run on each.
+using DrawMeasure = std::function<Result<std::map<std::string, double>>(const Cloud& drawn)>;
+Result<std::map<std::string, TraitSpread>> PerturbedSpread(const Cloud& cloud, const PerturbationModel& model, const DrawMeasure& measure);
+
+// The same for every parameter MeasureCanopy computes on the cloud.
 Result<std::map<std::string, TraitSpread>> PerturbedCanopySpread(const Cloud& cloud, const CanopyOptions& options,
                                                                  const PerturbationModel& model);
 
