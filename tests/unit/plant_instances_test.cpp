@@ -145,10 +145,10 @@ TEST(PlantInstances, GrassLeavesAreKeptWithinTheirSpeciesWiderConstraint) {
 // The whole of it as plants-in-plot runs it (outliers, ground, instances) on clouds as real ones
 // come: 3 % uniform strays in the air and under the soil; plants sampled four times sparser with
 // 1 mm noise, whose stems hold half as many points in the layer; and 3 mm of noise on every point,
-// soil included, against the ground's 8 mm threshold. Before the outlier step and the cloth's
-// stray gap, the strays made 37 instances of 12 plants; before min_stem_points followed the
-// spacing, the sparse row lost 3 of its 12 stems; before the ground moved to the soil's middle,
-// 2 mm of noise made 129 instances of 12.
+// soil included, against the ground's 8 mm threshold. Without the outlier step, the strays made 37
+// instances of 12 plants; before min_stem_points followed the spacing, the sparse row lost 3 of
+// its 12 stems; before the ground moved to the soil's middle, 2 mm of noise made 129 instances of
+// 12.
 TEST(PlantInstances, StraysAndSparsePointsStillGiveOnePlantPerStem) {
   struct Case {
     const char* name;
