@@ -19,7 +19,6 @@
 #include <httplib.h>
 #include <systemd/sd-daemon.h>
 
-#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -85,7 +84,7 @@ int main(int argc, char** argv) {
       std::cerr << "phenorigd: --clock-start must be a UTC time such as 2026-05-01T00:00:00Z, not '" << clock_start << "'\n";
       return 2;
     }
-    const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    const double now = WallSeconds();
     SetScaledClock(static_cast<double>(*start), clock_scale, clock_origin > 0 ? clock_origin : now);
     std::cerr << "phenorigd: the clock reads " << clock_start << " at " << std::fixed << (clock_origin > 0 ? clock_origin : now)
               << " and runs " << clock_scale << " times as fast as the wall clock\n";

@@ -166,10 +166,6 @@ int RunSegment(const SegmentArgs& a) {
   // The labels, back on the input's points: an outlier is in no plant and not ground, its
   // height above the cloth where the cloth is.
   std::vector<float> instance(cloud->size(), -1), is_ground(cloud->size(), 0), outlier(cloud->size(), 1), height(cloud->size());
-  for (size_t i = 0; i < cloud->size(); ++i) {
-    const Eigen::Vector3d w = cloud->World(i);
-    height[i] = static_cast<float>(w.z() - ground.model.HeightAt(w.x(), w.y()));
-  }
   for (size_t k = 0; k < plot.size(); ++k) {
     const uint32_t i = input_index[k];
     if (found.instance_of_point[k] >= 0) instance[i] = static_cast<float>(number[static_cast<size_t>(found.instance_of_point[k])]);
@@ -177,6 +173,11 @@ int RunSegment(const SegmentArgs& a) {
     height[i] = ground.height_above_ground_m[k];
     outlier[i] = 0;
   }
+  for (size_t i = 0; i < cloud->size(); ++i)
+    if (outlier[i] > 0) {
+      const Eigen::Vector3d w = cloud->World(i);
+      height[i] = static_cast<float>(w.z() - ground.model.HeightAt(w.x(), w.y()));
+    }
   cloud->scalars["instance"] = std::move(instance);
   cloud->scalars["ground"] = std::move(is_ground);
   cloud->scalars["outlier"] = std::move(outlier);

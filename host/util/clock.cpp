@@ -9,11 +9,9 @@ namespace {
 // Set once at start-up, before threads read it; atomics keep a late reader from a torn value.
 std::atomic<double> g_start{0}, g_scale{1}, g_origin{0};
 std::atomic<bool> g_scaled{false};
-
-double WallSeconds() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
 }  // namespace
+
+double WallSeconds() { return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count(); }
 
 double NowSeconds() {
   const double wall = WallSeconds();

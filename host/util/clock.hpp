@@ -7,6 +7,8 @@
 
 namespace phenorig {
 
+// The wall clock: seconds since the Unix epoch, UTC, with the fraction.
+double WallSeconds();
 // Seconds since the Unix epoch, UTC, with the fraction: the wall clock's, or the scaled clock's.
 double NowSeconds();
 inline std::time_t Now() { return static_cast<std::time_t>(NowSeconds()); }

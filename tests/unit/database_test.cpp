@@ -4,7 +4,6 @@
 #include <sqlite3.h>
 
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <map>
 #include <filesystem>
@@ -451,7 +450,7 @@ TEST(Database, AScansTraitsAreOfTheMomentItsTurnBegan) {
   auto db = Database::Open(FreshPath("acquired"));
   ASSERT_TRUE(db);
   ASSERT_TRUE((*db)->AddPlant({"A", "", "G1"}));
-  const auto wall = [] { return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count(); };
+  const auto wall = WallSeconds;
   SetScaledClock(1778241600, 1, wall());  // 2026-05-08T12:00:00Z
   auto scan = (*db)->CreateScan("A", "V3", "a", 36, ScanState::kWaiting);
   ASSERT_TRUE(scan);

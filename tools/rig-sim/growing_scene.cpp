@@ -1,18 +1,14 @@
 #include "growing_scene.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "plant-synth/ground_truth.hpp"
+#include "util/clock.hpp"
 
 namespace phenorig::rigsim {
-
-namespace {
-double WallSeconds() { return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count(); }
-}  // namespace
 
 double ThermalTimeOfAir(const fw::sim::SimClimateOptions& air, double base_c, double t_s) {
   const double step = 60;
