@@ -176,12 +176,14 @@ INSTANTIATE_TEST_SUITE_P(Species, SyntheticOrgans,
                          [](const auto& info) { return std::string(info.param.species) + "_" + info.param.stage; });
 
 // The same plants sampled at 200,000 points per m^2 (points a median 1 mm apart, as a field
-// cloud or a coarse scan has them): the graph grows with the spacing (1.25 times here). Measured
-// mean leaf-instance F with and without that: cotton V6 0.83 and 0.45, soybean V3 0.77 and 0.65,
-// wheat V5 0.98 and 0.96, maize V5 0.985 and 0.67 (a graph as fine as the points cuts leaves
-// into pieces). Held: never worse than without, and the floors below.
+// cloud or a coarse scan has them): the graph grows with the spacing (1.25 times here) for the
+// species whose settings say so. Measured mean leaf-instance F with and without that: cotton V6
+// 0.84 and 0.45, soybean V3 0.96 and 0.78, maize V5 0.985 and 0.66 (a graph as fine as the points
+// cuts leaves into pieces); wheat V5 0.95 and 0.98 (larger cells join a culm to the leaf blades
+// beside it), so wheat's settings keep the graph as it is. Held: each species' own setting is
+// within 0.01 of the better of the two, and the floors below.
 TEST(SparseOrgans, TheGraphGrowsWithThePointSpacing) {
-  const std::map<std::string, double> floor = {{"cotton", 0.75}, {"soybean", 0.7}, {"wheat", 0.9}, {"maize", 0.9}};
+  const std::map<std::string, double> floor = {{"cotton", 0.75}, {"soybean", 0.85}, {"wheat", 0.9}, {"maize", 0.9}};
   for (const char* species : {"cotton", "soybean", "wheat", "maize"}) {
     const char* stage = std::string(species) == "cotton" ? "V6" : std::string(species) == "soybean" ? "V3" : "V5";
     double scaled = 0, fixed = 0;
@@ -207,9 +209,61 @@ TEST(SparseOrgans, TheGraphGrowsWithThePointSpacing) {
         (scale > 0 ? scaled : fixed) += f;
       }
     }
-    std::printf("%s %s at 200k/m^2: mean leaf F %.3f scaled to the spacing, %.3f not\n", species, stage, scaled, fixed);
-    EXPECT_GE(scaled, fixed - 0.01) << species;
-    EXPECT_GE(scaled, floor.at(species)) << species;
+    const bool scales = OrganOptionsFor(species).scale_to_spacing > 0;
+    const double own = scales ? scaled : fixed;
+    std::printf("%s %s at 200k/m^2: mean leaf F %.3f scaled to the spacing, %.3f not (its setting: %s)\n", species, stage, scaled, fixed,
+                scales ? "scaled" : "not");
+    EXPECT_GE(own, std::max(scaled, fixed) - 0.01) << species;
+    EXPECT_GE(own, floor.at(species)) << species;
+  }
+}
+
+// Wheat's culms all rise from the crown, where they part 3-4 cm up wrapped in their leaves'
+// bases (plant-synth's culms lean 14 degrees from one base point, as tillers fan out of a real
+// crown). A true culm counts as found when one predicted stem holds at least half of its points
+// above the crown (below it every culm is one stem, which no cloud resolves) and no other culm
+// was found in that stem. Measured over seeds 1-6 (the clouds are the same on every run): V5 10
+// of 18 culms, V7 15 of 30, the main stem taken as the main one in 2 of 6 plants at each stage.
+// Tracing the crown's slices by their direction alone found 5 of 18 and 1 of 30, and the main
+// stem in 1 and 0 plants. Held: 8 and 12 culms (a fifth below the measure, for a change of
+// settings that moves a culm or two), and the main stem in 2 plants of 6. The goal is all of them.
+TEST(Tillers, WheatCulmsAreTracedFromTheCrown) {
+  for (const char* stage : {"V5", "V7"}) {
+    int culms_true = 0, culms_found = 0, mains_found = 0;
+    for (uint64_t seed = 1; seed <= 6; ++seed) {
+      synth::PlantSpec spec;
+      spec.species = "wheat";
+      spec.stage = stage;
+      spec.seed = seed;
+      auto plant = synth::GeneratePlant(spec);
+      synth::SampleOptions sample;
+      sample.seed = seed;
+      const Cloud cloud = synth::SampleMesh(plant->plant, sample);
+      auto seg = SegmentOrgans(cloud, OrganOptionsFor("wheat"));
+      ASSERT_TRUE(seg);
+      const std::vector<float>& organ = cloud.scalars.at("organ");
+      const std::vector<float>& instance = cloud.scalars.at("instance");
+      std::map<int, std::map<int, int>> held;  // true culm -> predicted stem -> points above the crown
+      std::map<int, int> culm_points;
+      for (size_t i = 0; i < cloud.size(); ++i) {
+        if (static_cast<int>(organ[i]) != static_cast<int>(OrganClass::kStem) || cloud.xyz[i].z() < 0.04f) continue;
+        const int culm = static_cast<int>(instance[i]);
+        ++culm_points[culm];
+        if (seg->organ_of_point[i] == static_cast<int>(OrganClass::kStem)) ++held[culm][seg->instance_of_point[i]];
+      }
+      std::set<int> used;
+      for (const auto& [culm, points] : culm_points) {
+        int best = -1, most = 0;
+        for (const auto& [stem, n] : held[culm])
+          if (n > most) most = n, best = stem;
+        const bool found = 2 * most >= points && used.insert(best).second;
+        ++culms_true, culms_found += found;
+        if (culm == 0) mains_found += found && best == 0;  // the main stem is the first
+      }
+    }
+    std::printf("wheat %s: %d of %d culms found, the main stem as the main one in %d of 6 plants\n", stage, culms_found, culms_true, mains_found);
+    EXPECT_GE(culms_found, std::string(stage) == "V5" ? 8 : 12) << stage;
+    EXPECT_GE(mains_found, 2) << stage;
   }
 }
 

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <map>
 #include <queue>
 
 namespace phenorig::traits {
@@ -40,6 +41,13 @@ constexpr OptionField kOptionFields[] = {
 double& Field(OrganOptions& o, const OptionField& f) { return f.member ? o.*f.member : o.graph.*f.graph_member; }
 double Field(const OrganOptions& o, const OptionField& f) { return f.member ? o.*f.member : o.graph.*f.graph_member; }
 
+// A slice across a culm and the leaf leaving it is rounder than one across a bare leaf blade
+// (about 0.03 on plant-synth's wheat): the culm's round section widens the blade's thin line.
+constexpr double kLeastJunctionRoundness = 0.1;
+// A tiller rises at least 60 degrees over the plant's base (a petiole at about 45): it leans
+// at most 30 degrees, and a trace heading 35 degrees off the vertical has left it.
+constexpr double kTillerLean = M_PI / 6, kTillerMostLean = 35 * M_PI / 180;
+
 class Segmenter {
  public:
   Segmenter(const OrganOptions& o, OrganSegmentation& out) : o_(o), t_(out.tree), out_(out) {
@@ -48,18 +56,21 @@ class Segmenter {
   }
 
   void Run() {
-    const int main = AddStem(TraceStem(t_.root), false);
-    // Tillers: thin chains that leave the main stem in the crown and go up steeply (at least
-    // 60 degrees; a petiole rises at about 45) for 3 cm or more.
-    for (size_t k = 0; k < out_.organs[main].slices.size(); ++k) {
-      const Slice& s = t_.slices[out_.organs[main].slices[k]];
-      if (s.centroid.z() > z_base_ + o_.crown_height_m) break;
-      for (int c : s.children) {
-        if (owner_[c] >= 0 || !Tube(c)) continue;
-        std::vector<int> chain = TraceStem(c);
-        const Slice& last = t_.slices[chain.back()];
-        const Eigen::Vector3d rise = last.centroid - t_.slices[c].centroid;
-        if (rise.norm() >= 0.03 && rise.z() > rise.norm() * std::sin(M_PI / 3)) AddStem(chain, true);
+    AddStem(TraceStem(t_.root), false);
+    // Tillers: culms that part from a stem in the crown and stand steeply over the plant's base
+    // (at least 60 degrees; a petiole rises at about 45) for 3 cm or more. A tiller's own
+    // tillers (culms that part from it higher in the crown) are looked for in turn.
+    const Eigen::Vector3d base = t_.slices[t_.root].centroid;
+    for (size_t st = 0; st < out_.organs.size(); ++st) {
+      const std::vector<int> chain = out_.organs[st].slices;
+      for (int k : chain) {
+        if (!InCrown(k)) break;
+        for (int c : t_.slices[k].children) {
+          if (owner_[c] >= 0) continue;
+          const StemTrace tiller = TraceStem(c);
+          const Eigen::Vector3d rise = tiller.axis.back() - base;
+          if (tiller.axis.back().z() - tiller.axis.front().z() >= 0.03 && rise.z() > rise.norm() * std::cos(kTillerLean)) AddStem(tiller, true);
+        }
       }
     }
     const size_t stems = out_.organs.size();
@@ -80,49 +91,106 @@ class Segmenter {
   }
   bool InCrown(int k) const { return t_.slices[k].centroid.z() <= z_base_ + o_.crown_height_m; }
 
-  // The direction a chain is heading: over its last few slices.
-  Eigen::Vector3d Heading(const std::vector<int>& chain) const {
-    if (chain.size() < 2) return Eigen::Vector3d::UnitZ();
-    const size_t back = chain.size() >= 5 ? chain.size() - 5 : 0;
-    const Eigen::Vector3d d = t_.slices[chain.back()].centroid - t_.slices[chain[back]].centroid;
+  // A stem's slices from the base up, with where its axis crosses each.
+  struct StemTrace {
+    std::vector<int> chain;
+    std::vector<Eigen::Vector3d> axis;
+    std::vector<char> sure;  // the axis point is a tube's centroid or on the axis's line
+  };
+
+  // The direction the axis is heading: over its last 2 cm, or from the plant's base while it is
+  // shorter (a culm leaves the crown in line with the base; the crown's slices lean to the side).
+  Eigen::Vector3d Heading(const StemTrace& s) const {
+    const Eigen::Vector3d& top = s.axis.back();
+    Eigen::Vector3d from = t_.slices[t_.root].centroid;
+    const double top_geodesic = t_.slices[s.chain.back()].geodesic_m;
+    for (size_t i = s.chain.size(); i-- > 0;)
+      if (top_geodesic - t_.slices[s.chain[i]].geodesic_m >= 0.02) {
+        from = s.axis[i];
+        break;
+      }
+    const Eigen::Vector3d d = top - from;
     return d.norm() > 1e-9 ? d.normalized() : Eigen::Vector3d::UnitZ();
   }
 
-  // A stem from `start`: at each slice the child best aligned with the heading, while it is a
-  // tube, lies in the crown, or leads to a tube within junction_m (where organs leave it).
-  std::vector<int> TraceStem(int start) const {
-    std::vector<int> chain{start};
+  // Where the axis (the line through `from` along `dir`) crosses slice k: the centroid of the
+  // slice's nodes within thin_radius_m of it. Where a leaf leaves a culm at a narrow angle, the
+  // two share their level sets for centimetres; the culm goes on along its own line through them.
+  bool AxisCore(int k, const Eigen::Vector3d& from, const Eigen::Vector3d& dir, Eigen::Vector3d* core) const {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (uint32_t node : t_.slices[k].nodes) {
+      const Eigen::Vector3d p = out_.graph.nodes[node].cast<double>();
+      Eigen::Vector3d d = p - from;
+      d -= d.dot(dir) * dir;
+      if (d.norm() <= o_.thin_radius_m) sum += p, ++n;
+    }
+    if (n == 0) return false;
+    *core = sum / n;
+    return true;
+  }
+
+  // How high the stem traced from slice k reaches (traced once per slice).
+  double TopOf(int k) {
+    auto found = top_of_.find(k);
+    if (found != top_of_.end()) return found->second;
+    const double top = TraceStem(k).axis.back().z();
+    top_of_[k] = top;
+    return top;
+  }
+
+  // A stem from `start`. In the crown, where culms part wrapped in their leaves' bases and no
+  // slice is a tube, the way on is the child whose stem reaches highest (the main culm is the
+  // tallest). Above it, the child the axis runs on through, else the one best aligned with the
+  // heading, while it is a tube, its axis runs on through it, or it leads to a tube within
+  // junction_m (where organs leave it).
+  StemTrace TraceStem(int start) {
+    StemTrace s{{start}, {t_.slices[start].centroid}, {Tube(start)}};
     size_t last_tube = 0;
     while (true) {
-      const Eigen::Vector3d heading = Heading(chain);
+      const int k = s.chain.back();
+      const Eigen::Vector3d heading = Heading(s);
+      const bool crown = InCrown(k);
+      // A tiller stands steeply (see Run): one that heads off to the side has run into a leaf.
+      if (start != t_.root && !crown && heading.z() < std::cos(kTillerMostLean)) break;
       int best = -1;
-      double best_score = std::cos(M_PI / 3);
-      for (int c : t_.slices[chain.back()].children) {
+      double best_score = crown ? -std::numeric_limits<double>::infinity() : std::cos(M_PI / 3);
+      Eigen::Vector3d best_core = Eigen::Vector3d::Zero();
+      bool best_on_axis = false;
+      for (int c : t_.slices[k].children) {
         if (owner_[c] >= 0 || !Substantial(c)) continue;
-        const double score = t_.slices[c].direction.dot(heading);
-        if (score > best_score) best_score = score, best = c;
+        Eigen::Vector3d core = Eigen::Vector3d::Zero();
+        const bool on_axis = !crown && t_.slices[c].roundness >= kLeastJunctionRoundness && AxisCore(c, s.axis.back(), heading, &core);
+        const double score = crown ? TopOf(c) : (on_axis ? 2 : 0) + t_.slices[c].direction.dot(heading);
+        if (score > best_score) best_score = score, best = c, best_core = core, best_on_axis = on_axis;
       }
       if (best < 0) break;
-      chain.push_back(best);
-      if (Tube(best) || InCrown(best)) last_tube = chain.size() - 1;
-      if (t_.slices[chain.back()].geodesic_m - t_.slices[chain[last_tube]].geodesic_m > o_.junction_m) break;
+      s.chain.push_back(best);
+      s.axis.push_back(Tube(best) || !best_on_axis ? t_.slices[best].centroid : best_core);
+      s.sure.push_back(Tube(best) || best_on_axis);
+      if (Tube(best) || InCrown(best) || best_on_axis) last_tube = s.chain.size() - 1;
+      if (t_.slices[best].geodesic_m - t_.slices[s.chain[last_tube]].geodesic_m > o_.junction_m) break;
     }
-    chain.resize(last_tube + 1);
-    TrimTop(chain);
-    return chain;
+    s.chain.resize(last_tube + 1);
+    s.axis.resize(last_tube + 1);
+    s.sure.resize(last_tube + 1);
+    TrimTop(s);
+    return s;
   }
 
   // At the apex the chain may run on into the top petiole: its last part is cut where it turns
   // more than 35 degrees off the direction the stem kept below (over 1 cm at a time).
-  void TrimTop(std::vector<int>& chain) const {
+  void TrimTop(StemTrace& s) const {
     const size_t step = std::max<size_t>(2, static_cast<size_t>(0.01 / o_.slice_m));
-    if (chain.size() < 3 * step) return;
-    auto at = [&](size_t i) { return t_.slices[chain[i]].centroid; };
-    const Eigen::Vector3d axis = (at(chain.size() / 2) - at(0)).normalized();
-    for (size_t i = chain.size() / 2 + step; i < chain.size(); ++i) {
+    if (s.chain.size() < 3 * step) return;
+    auto at = [&](size_t i) { return s.axis[i]; };
+    const Eigen::Vector3d axis = (at(s.chain.size() / 2) - at(0)).normalized();
+    for (size_t i = s.chain.size() / 2 + step; i < s.chain.size(); ++i) {
       const Eigen::Vector3d d = at(i) - at(i - step);
       if (d.norm() > 1e-9 && d.normalized().dot(axis) < std::cos(35 * M_PI / 180)) {
-        chain.resize(i - step + 1);
+        s.chain.resize(i - step + 1);
+        s.axis.resize(i - step + 1);
+        s.sure.resize(i - step + 1);
         return;
       }
     }
@@ -153,29 +221,32 @@ class Segmenter {
     }
   }
 
-  int AddStem(const std::vector<int>& chain, bool tiller) {
-    const int id = NewOrgan(OrganClass::kStem, -1, t_.slices[chain.front()].centroid);
+  int AddStem(const StemTrace& s, bool tiller) {
+    const int id = NewOrgan(OrganClass::kStem, -1, s.axis.front());
     out_.organs[id].tiller = tiller;
-    for (int k : chain) Own(k, id);
+    for (size_t i = 0; i < s.chain.size(); ++i) {
+      Own(s.chain[i], id);
+      if (s.sure[i]) axis_of_[s.chain[i]] = s.axis[i];
+    }
     return id;
   }
 
-  // The stem's axis beside one of its slices: between its nearest tube slices (a slice where
-  // an organ leaves has its centroid pulled towards the organ).
+  // The stem's axis beside one of its slices: where the trace found it, else between the nearest
+  // slices where it did (a slice where an organ leaves has its centroid pulled towards the organ).
   Eigen::Vector3d AxisPoint(int stem, int slice) const {
+    if (auto sure = axis_of_.find(slice); sure != axis_of_.end()) return sure->second;
     const std::vector<int>& chain = out_.organs[stem].slices;
     const auto at = std::find(chain.begin(), chain.end(), slice) - chain.begin();
-    if (Tube(slice)) return t_.slices[slice].centroid;
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     int n = 0;
     for (auto k = at - 1; k >= 0; --k)
-      if (Tube(chain[k])) {
-        sum += t_.slices[chain[k]].centroid, ++n;
+      if (auto sure = axis_of_.find(chain[k]); sure != axis_of_.end()) {
+        sum += sure->second, ++n;
         break;
       }
     for (auto k = at + 1; k < static_cast<long>(chain.size()); ++k)
-      if (Tube(chain[k])) {
-        sum += t_.slices[chain[k]].centroid, ++n;
+      if (auto sure = axis_of_.find(chain[k]); sure != axis_of_.end()) {
+        sum += sure->second, ++n;
         break;
       }
     return n ? Eigen::Vector3d(sum / n) : t_.slices[slice].centroid;
@@ -259,6 +330,8 @@ class Segmenter {
   const LevelSetTree& t_;
   OrganSegmentation& out_;
   std::vector<int> owner_;      // organ of each slice
+  std::map<int, double> top_of_;              // TopOf
+  std::map<int, Eigen::Vector3d> axis_of_;    // a stem slice's axis point
   std::vector<int> unsettled_;  // slices whose nodes go to the nearest organ (shared leaf bases)
   double z_base_ = 0;
 };
@@ -349,6 +422,9 @@ OrganOptions OrganOptionsFor(const std::string& species) {
   if (species == "wheat" || species == "maize" || species == "sorghum") o.petiole_min_length_m = 5;
   if (species == "maize" || species == "sorghum") o.tube_max_radius_m = 0.012;
   if (species == "soybean") o.split_leaflets = 1;
+  // A wheat culm, 2-4 mm across, runs beside its leaves' blades for centimetres: cells grown with
+  // a sparse cloud's spacing join the two (leaf F 0.95 against 0.98 on plants at 1 mm spacing).
+  if (species == "wheat") o.scale_to_spacing = 0;
   return o;
 }
 

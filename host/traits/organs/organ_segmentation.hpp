@@ -43,7 +43,8 @@ struct OrganOptions {
 
 // The species' settings: grasses (wheat, maize, sorghum) have no petioles, a thin start off the
 // stem being the leaf's own base; maize's and sorghum's stems, wrapped in sheaths, are up to
-// 12 mm thick; soybean's leaves are trifoliate. generic (and any other name): the defaults.
+// 12 mm thick; soybean's leaves are trifoliate; wheat's graph keeps its cells on sparse clouds
+// (its thin culms run beside leaf blades). generic (and any other name): the defaults.
 inline constexpr const char* kOrganSpecies[] = {"soybean", "cotton", "wheat", "maize", "sorghum", "generic"};
 OrganOptions OrganOptionsFor(const std::string& species);
 
