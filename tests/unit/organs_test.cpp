@@ -150,11 +150,13 @@ struct Case {
 class SyntheticOrgans : public ::testing::TestWithParam<Case> {};
 
 // Plants of five species, six plants each: the leaves are found as instances. The floors are
-// today's method's, measured on these plants (mean F: soybean V3 0.98, V5 0.76, cotton V3 0.97,
-// V6 0.95, wheat V3 1.0, V5 0.97, maize V3 0.98, V5 0.92, sorghum V3 0.93, V8 0.95; mean leaf
-// IoU 0.86-0.97), held so that it does not get worse; they are not yet the goal (F 0.95 on
-// every plant). Maize at V8 (half-metre leaves arching over each other) is not held yet: F 0.84
-// with leaves cut in two.
+// today's method's, measured on these plants (mean F: soybean V3 0.98, V5 0.86, cotton V3 0.98,
+// V6 0.94, wheat V3 1.0, V5 0.93, maize V3 1.0, V5 0.96, sorghum V3 1.0, V8 0.95; mean leaf
+// IoU 0.87-0.99), held so that it does not get worse; they are not yet the goal (F 0.95 on
+// every plant). Wheat V5 was 0.97 before its culms were traced through the slices they share
+// with leaves: a stem that runs on along its line now cuts one leaf in two on 2 of 6 plants.
+// Maize at V8 (half-metre leaves arching over each other) is not held yet: F 0.84 with leaves
+// cut in two.
 TEST_P(SyntheticOrgans, LeavesAreFoundAsInstances) {
   double f = 0, iou = 0;
   const int samplings = 6;
@@ -164,12 +166,13 @@ TEST_P(SyntheticOrgans, LeavesAreFoundAsInstances) {
     iou += s.evaluation.semantic_iou.at("leaf") / samplings;
     EXPECT_NEAR(s.traits.plant.leaf_count, static_cast<double>(s.truth.size()), 2) << "plant " << seed;
   }
+  std::printf("%s %s: mean leaf F %.3f, leaf IoU %.3f\n", GetParam().species, GetParam().stage, f, iou);
   EXPECT_GE(f, GetParam().f_floor);
   EXPECT_GE(iou, 0.80);
 }
 
 INSTANTIATE_TEST_SUITE_P(Species, SyntheticOrgans,
-                         ::testing::Values(Case{"soybean", "V3", 0.9}, Case{"soybean", "V5", 0.7}, Case{"cotton", "V3", 0.9},
+                         ::testing::Values(Case{"soybean", "V3", 0.9}, Case{"soybean", "V5", 0.8}, Case{"cotton", "V3", 0.9},
                                            Case{"cotton", "V6", 0.9}, Case{"wheat", "V3", 0.9}, Case{"wheat", "V5", 0.9},
                                            Case{"maize", "V3", 0.9}, Case{"maize", "V5", 0.85}, Case{"sorghum", "V3", 0.85},
                                            Case{"sorghum", "V8", 0.85}),
@@ -179,7 +182,7 @@ INSTANTIATE_TEST_SUITE_P(Species, SyntheticOrgans,
 // cloud or a coarse scan has them): the graph grows with the spacing (1.25 times here) for the
 // species whose settings say so. Measured mean leaf-instance F with and without that: cotton V6
 // 0.84 and 0.45, soybean V3 0.96 and 0.78, maize V5 0.985 and 0.66 (a graph as fine as the points
-// cuts leaves into pieces); wheat V5 0.95 and 0.98 (larger cells join a culm to the leaf blades
+// cuts leaves into pieces); wheat V5 0.95 and 0.97 (larger cells join a culm to the leaf blades
 // beside it), so wheat's settings keep the graph as it is. Held: each species' own setting is
 // within 0.01 of the better of the two, and the floors below.
 TEST(SparseOrgans, TheGraphGrowsWithThePointSpacing) {
@@ -222,11 +225,12 @@ TEST(SparseOrgans, TheGraphGrowsWithThePointSpacing) {
 // bases (plant-synth's culms lean 14 degrees from one base point, as tillers fan out of a real
 // crown). A true culm counts as found when one predicted stem holds at least half of its points
 // above the crown (below it every culm is one stem, which no cloud resolves) and no other culm
-// was found in that stem. Measured over seeds 1-6 (the clouds are the same on every run): V5 10
-// of 18 culms, V7 15 of 30, the main stem taken as the main one in 2 of 6 plants at each stage.
-// Tracing the crown's slices by their direction alone found 5 of 18 and 1 of 30, and the main
-// stem in 1 and 0 plants. Held: 8 and 12 culms (a fifth below the measure, for a change of
-// settings that moves a culm or two), and the main stem in 2 plants of 6. The goal is all of them.
+// was found in that stem. Measured over seeds 1-6 (the clouds are the same on every run): V5 12
+// of 18 culms, V7 23 of 30, the main stem taken as the main one in 3 and 5 of 6 plants.
+// Tracing the crown's slices by their direction alone, and a stem only through its own
+// children in the level-set tree, found 5 of 18 and 1 of 30, and the main stem in 1 and 0
+// plants. Held: 10 and 18 culms (a fifth below the measure, for a change of settings that moves
+// a culm or two), and the main stem in 3 and 4 plants. The goal is all of them.
 TEST(Tillers, WheatCulmsAreTracedFromTheCrown) {
   for (const char* stage : {"V5", "V7"}) {
     int culms_true = 0, culms_found = 0, mains_found = 0;
@@ -262,8 +266,8 @@ TEST(Tillers, WheatCulmsAreTracedFromTheCrown) {
       }
     }
     std::printf("wheat %s: %d of %d culms found, the main stem as the main one in %d of 6 plants\n", stage, culms_found, culms_true, mains_found);
-    EXPECT_GE(culms_found, std::string(stage) == "V5" ? 8 : 12) << stage;
-    EXPECT_GE(mains_found, 2) << stage;
+    EXPECT_GE(culms_found, std::string(stage) == "V5" ? 10 : 18) << stage;
+    EXPECT_GE(mains_found, std::string(stage) == "V5" ? 3 : 4) << stage;
   }
 }
 

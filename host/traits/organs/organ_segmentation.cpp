@@ -1,5 +1,7 @@
 #include "organ_segmentation.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include "leaflets.hpp"
 #include "traits/filter/kdtree.hpp"
 
@@ -41,16 +43,13 @@ constexpr OptionField kOptionFields[] = {
 double& Field(OrganOptions& o, const OptionField& f) { return f.member ? o.*f.member : o.graph.*f.graph_member; }
 double Field(const OrganOptions& o, const OptionField& f) { return f.member ? o.*f.member : o.graph.*f.graph_member; }
 
-// A slice across a culm and the leaf leaving it is rounder than one across a bare leaf blade
-// (about 0.03 on plant-synth's wheat): the culm's round section widens the blade's thin line.
-constexpr double kLeastJunctionRoundness = 0.1;
 // A tiller rises at least 60 degrees over the plant's base (a petiole at about 45): it leans
 // at most 30 degrees, and a trace heading 35 degrees off the vertical has left it.
 constexpr double kTillerLean = M_PI / 6, kTillerMostLean = 35 * M_PI / 180;
 
 class Segmenter {
  public:
-  Segmenter(const OrganOptions& o, OrganSegmentation& out) : o_(o), t_(out.tree), out_(out) {
+  Segmenter(const OrganOptions& o, OrganSegmentation& out) : o_(o), t_(out.tree), out_(out), node_index_(out.graph.nodes) {
     owner_.assign(t_.slices.size(), -1);
     z_base_ = t_.slices[t_.root].centroid.z();
   }
@@ -114,20 +113,55 @@ class Segmenter {
   }
 
   // Where the axis (the line through `from` along `dir`) crosses slice k: the centroid of the
-  // slice's nodes within thin_radius_m of it. Where a leaf leaves a culm at a narrow angle, the
-  // two share their level sets for centimetres; the culm goes on along its own line through them.
+  // slice's nodes within thin_radius_m of it, where they are a round section (a culm's), not a
+  // line (a leaf blade's). Where a leaf leaves a culm at a narrow angle, the two share their level
+  // sets for centimetres; the culm goes on along its own line through them.
   bool AxisCore(int k, const Eigen::Vector3d& from, const Eigen::Vector3d& dir, Eigen::Vector3d* core) const {
+    std::vector<Eigen::Vector3d> offsets;
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    int n = 0;
     for (uint32_t node : t_.slices[k].nodes) {
       const Eigen::Vector3d p = out_.graph.nodes[node].cast<double>();
       Eigen::Vector3d d = p - from;
       d -= d.dot(dir) * dir;
-      if (d.norm() <= o_.thin_radius_m) sum += p, ++n;
+      if (d.norm() <= o_.thin_radius_m) sum += p, offsets.push_back(d);
     }
-    if (n == 0) return false;
-    *core = sum / n;
+    if (offsets.empty()) return false;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& d : offsets) mean += d;
+    mean /= static_cast<double>(offsets.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    double extent = 0;
+    for (const Eigen::Vector3d& d : offsets) cov += (d - mean) * (d - mean).transpose(), extent = std::max(extent, (d - mean).norm());
+    if (offsets.size() >= 3) {
+      // The section lies across dir: its two spreads are the covariance's two largest eigenvalues.
+      const Eigen::Vector3d l = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov, Eigen::EigenvaluesOnly).eigenvalues();
+      if (l(2) <= 0 || std::sqrt(std::max(0.0, l(1)) / l(2)) < o_.min_roundness) return false;
+    } else if (extent > o_.thin_radius_m / 2) {
+      return false;  // one or two cells: round only if they lie together
+    }
+    *core = sum / static_cast<double>(offsets.size());
     return true;
+  }
+
+  // The slice the axis runs into just ahead, wherever the level-set tree has put it: where a
+  // leaf touches a culm, the culm's level sets above may be reached through the leaf (a shorter
+  // way round), so they are not the children of the culm's own slices below.
+  int AlongTheAxis(const StemTrace& s, const Eigen::Vector3d& heading, Eigen::Vector3d* core) const {
+    std::vector<uint32_t> near;
+    for (double ahead = o_.slice_m; ahead <= o_.junction_m; ahead += o_.slice_m) {
+      const Eigen::Vector3d q = s.axis.back() + ahead * heading;
+      node_index_.Radius(q.cast<float>(), static_cast<float>(o_.thin_radius_m), near);
+      std::vector<int> tried;
+      for (uint32_t n : near) {
+        const int k = t_.slice_of_node[n];
+        if (k < 0 || owner_[k] >= 0 || std::find(tried.begin(), tried.end(), k) != tried.end() ||
+            std::find(s.chain.begin(), s.chain.end(), k) != s.chain.end())
+          continue;
+        tried.push_back(k);
+        if (AxisCore(k, s.axis.back(), heading, core) && (*core - s.axis.back()).dot(heading) > 0) return k;
+      }
+    }
+    return -1;
   }
 
   // How high the stem traced from slice k reaches (traced once per slice).
@@ -160,10 +194,14 @@ class Segmenter {
       for (int c : t_.slices[k].children) {
         if (owner_[c] >= 0 || !Substantial(c)) continue;
         Eigen::Vector3d core = Eigen::Vector3d::Zero();
-        const bool on_axis = !crown && t_.slices[c].roundness >= kLeastJunctionRoundness && AxisCore(c, s.axis.back(), heading, &core);
-        const double score = crown ? TopOf(c) : (on_axis ? 2 : 0) + t_.slices[c].direction.dot(heading);
+        const bool on_axis = !crown && AxisCore(c, s.axis.back(), heading, &core);
+        // Aligned from the axis, not from the slice before (whose centroid a leaf pulls aside).
+        const Eigen::Vector3d step = t_.slices[c].centroid - s.axis.back();
+        const double aligned = step.norm() > 1e-9 ? step.normalized().dot(heading) : 1;
+        const double score = crown ? TopOf(c) : (on_axis ? 2 : 0) + aligned;
         if (score > best_score) best_score = score, best = c, best_core = core, best_on_axis = on_axis;
       }
+      if (best < 0 && !crown) best = AlongTheAxis(s, heading, &best_core), best_on_axis = best >= 0;
       if (best < 0) break;
       s.chain.push_back(best);
       s.axis.push_back(Tube(best) || !best_on_axis ? t_.slices[best].centroid : best_core);
@@ -224,9 +262,12 @@ class Segmenter {
   int AddStem(const StemTrace& s, bool tiller) {
     const int id = NewOrgan(OrganClass::kStem, -1, s.axis.front());
     out_.organs[id].tiller = tiller;
+    // A tiller's culm runs down through the crown, where no cloud parts it from the others, to
+    // the plant's base.
+    if (tiller || !s.sure.front()) out_.organs[id].axis.push_back(t_.slices[t_.root].centroid);
     for (size_t i = 0; i < s.chain.size(); ++i) {
       Own(s.chain[i], id);
-      if (s.sure[i]) axis_of_[s.chain[i]] = s.axis[i];
+      if (s.sure[i]) axis_of_[s.chain[i]] = s.axis[i], out_.organs[id].axis.push_back(s.axis[i]);
     }
     return id;
   }
@@ -329,6 +370,7 @@ class Segmenter {
   const OrganOptions& o_;
   const LevelSetTree& t_;
   OrganSegmentation& out_;
+  KdTree node_index_;           // of the graph's nodes
   std::vector<int> owner_;      // organ of each slice
   std::map<int, double> top_of_;              // TopOf
   std::map<int, Eigen::Vector3d> axis_of_;    // a stem slice's axis point
@@ -369,16 +411,17 @@ void SettleJunctions(OrganSegmentation& s, const std::vector<int>& unsettled, st
   SpreadLabels(g, organ_of_node, [&](int organ) { return s.organs[organ].organ != OrganClass::kStem; }, before);
 }
 
-// The nearest point of a stem's axis (the polyline of its slices' centroids) to p.
-Eigen::Vector3d NearestOnAxis(const OrganSegmentation& s, const OrganRecord& stem, const Eigen::Vector3d& p, double* distance) {
+// The nearest point of a stem's axis (the polyline of its axis points) to p.
+Eigen::Vector3d NearestOnAxis(const OrganRecord& stem, const Eigen::Vector3d& p, double* distance) {
   *distance = std::numeric_limits<double>::infinity();
-  Eigen::Vector3d best = s.tree.slices[stem.slices.front()].centroid;
-  for (size_t i = 1; i < stem.slices.size(); ++i) {
-    const Eigen::Vector3d a = s.tree.slices[stem.slices[i - 1]].centroid, ab = s.tree.slices[stem.slices[i]].centroid - a;
+  Eigen::Vector3d best = stem.axis.front();
+  for (size_t i = 1; i < stem.axis.size(); ++i) {
+    const Eigen::Vector3d a = stem.axis[i - 1], ab = stem.axis[i] - a;
     const double u = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0;
     const Eigen::Vector3d foot = a + u * ab;
     if ((p - foot).norm() < *distance) *distance = (p - foot).norm(), best = foot;
   }
+  if (stem.axis.size() == 1) *distance = (p - best).norm();
   return best;
 }
 
@@ -400,12 +443,12 @@ void PlaceInsertions(OrganSegmentation& s) {
     for (uint32_t n : r.nodes)
       if (g.geodesic[n] > g.geodesic[base] + 0.005 && g.geodesic[n] < g.geodesic[base] + 0.015) ahead += g.nodes[n].cast<double>(), ++count;
     double best = 0;
-    r.insertion = NearestOnAxis(s, stem, b, &best);
+    r.insertion = NearestOnAxis(stem, b, &best);
     if (count > 0 && (ahead / count - b).norm() > 1e-6) {
       const Eigen::Vector3d back = (b - ahead / count).normalized();
       for (double t = 0.0005; t <= 0.02; t += 0.0005) {
         double d = 0;
-        const Eigen::Vector3d foot = NearestOnAxis(s, stem, b + t * back, &d);
+        const Eigen::Vector3d foot = NearestOnAxis(stem, b + t * back, &d);
         if (d < best) best = d, r.insertion = foot;
       }
     }
@@ -423,7 +466,7 @@ OrganOptions OrganOptionsFor(const std::string& species) {
   if (species == "maize" || species == "sorghum") o.tube_max_radius_m = 0.012;
   if (species == "soybean") o.split_leaflets = 1;
   // A wheat culm, 2-4 mm across, runs beside its leaves' blades for centimetres: cells grown with
-  // a sparse cloud's spacing join the two (leaf F 0.95 against 0.98 on plants at 1 mm spacing).
+  // a sparse cloud's spacing join the two (leaf F 0.95 against 0.97 on plants at 1 mm spacing).
   if (species == "wheat") o.scale_to_spacing = 0;
   return o;
 }

@@ -59,6 +59,7 @@ struct OrganRecord {
   std::vector<uint32_t> nodes;
   Eigen::Vector3d insertion{0, 0, 0};   // where it leaves its stem (a stem: its base)
   Eigen::Vector3d attachment{0, 0, 0};  // a leaf on the stem: its insertion; else NaN
+  std::vector<Eigen::Vector3d> axis;    // a stem: its axis, from the plant's base up
 };
 
 struct OrganSegmentation {
