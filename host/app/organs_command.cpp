@@ -11,6 +11,7 @@
 
 #include "apply_settings.hpp"
 #include "bootstrap_options.hpp"
+#include "organ_bootstrap.hpp"
 #include "organs_report.hpp"
 #include "traits/io/cloud_io.hpp"
 #include "traits/organs/labelled_truth.hpp"
@@ -57,26 +58,16 @@ int RunOrgans(const OrgansArgs& a) {
   const traits::OrganTraits t = traits::MeasureOrganTraits(*cloud, *seg);
   nlohmann::ordered_json j = OrgansJson(t, *seg, options, a.species);
   if (a.bootstrap.draws > 0) {
-    // The plant-level traits of each draw (segmented afresh): their spread says how far the
-    // segmentation itself moves with the cloud's own errors (a leaf split or joined in some draws).
     auto model = BootstrapModel(a.bootstrap, *cloud);
     if (!model) return Fail("--bootstrap: " + model.error().message);
     std::cerr << "phenorig organs: bootstrap of " << model->draws << " draws (scale sd " << model->scale_sd << ", point sd "
               << model->point_sd_m * 1000 << " mm)\n";
-    auto spread = traits::PerturbedSpread(*cloud, *model, [&](const traits::Cloud& drawn) -> Result<std::map<std::string, double>> {
-      auto s = segment(drawn);
-      if (!s) return tl::unexpected(s.error());
-      std::map<std::string, double> values;
-      const nlohmann::ordered_json drawn_json = OrgansJson(traits::MeasureOrganTraits(drawn, *s), *s, options, a.species);
-      for (const auto& [key, value] : drawn_json["plant"].items())
-        if (value.is_number()) values[key] = value.get<double>();
-      return values;
-    });
-    if (!spread) return Fail(a.cloud + ": --bootstrap: " + spread.error().message);
-    nlohmann::ordered_json sd;
-    for (const auto& [key, value] : j["plant"].items())
-      sd[key] = spread->count(key) ? nlohmann::ordered_json(spread->at(key).sd) : nlohmann::ordered_json(nullptr);
-    j["uncertainty"] = {{"plant", sd}};  // key: one standard deviation, in the trait's unit
+    auto report = [&](const traits::Cloud& c, const traits::OrganSegmentation& s) {
+      return OrgansJson(traits::MeasureOrganTraits(c, s), s, options, a.species);
+    };
+    auto uncertainty = OrganUncertainty(*cloud, *seg, j, *model, segment, report);
+    if (!uncertainty) return Fail(a.cloud + ": --bootstrap: " + uncertainty.error().message);
+    j["uncertainty"] = *uncertainty;
     j["uncertainty_method"] = {{"method", "parametric bootstrap"}, {"draws", model->draws}, {"scale_sd", model->scale_sd},
                                {"point_sd_m", model->point_sd_m}, {"seed", model->seed}};
   }
@@ -232,8 +223,9 @@ void AddOrgansCommand(CLI::App& app, int* exit_code) {
       ->check(CLI::IsMember({"json", "csv"}))
       ->capture_default_str();
   c->add_option("--columns", args->columns, "Column spec of a text cloud, e.g. x,y,z,r,g,b");
-  AddBootstrapOptions(c, args->bootstrap, "plant-level organ trait (leaf_count, haun_stage, ...)",
-                      "organs.json: \"uncertainty\": {\"plant\": {...}}");
+  AddBootstrapOptions(c, args->bootstrap, "plant-level and leaf trait (leaf_count, haun_stage, each leaf's length_m, ...)",
+                      "each draw segmented afresh, its leaves matched to the scan's by the points they share; organs.json: "
+                      "\"uncertainty\": {\"plant\": {...}, \"leaves\": [{\"instance\", \"draws_matched\", ...}]}");
   c->add_option("--set", args->settings,
                 "Change a setting, name=value: node_grid_m (0.002), link_radius_m (0.005), bridge_max_m (0.03), "
                 "base_radius_m (0.03), normal_penalty (3), slice_m (0.004), tube_max_radius_m (0.005), thin_radius_m "

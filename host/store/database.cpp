@@ -108,6 +108,12 @@ const std::vector<const char*> kMigrations = {
     R"sql(
     ALTER TABLE scans ADD COLUMN acquired_utc TEXT NOT NULL DEFAULT '';
     )sql",
+    // v11: each organ value carries its uncertainty too (one standard deviation, in its unit; a
+    // bootstrap of the organ step, its leaves matched draw by draw) and where it came from.
+    R"sql(
+    ALTER TABLE organ_values ADD COLUMN uncertainty REAL;
+    ALTER TABLE organ_values ADD COLUMN uncertainty_source TEXT NOT NULL DEFAULT '';
+    )sql",
 };
 
 constexpr const char* kJobColumns = "id, kind, scan_id, state, attempts, error, spec, backend, backend_id, reason";
@@ -579,13 +585,15 @@ Result<int64_t> Database::StoreTraits(int64_t scan_id, const Provenance& provena
       q.exec();
     }
     for (const OrganValue& o : organs) {
-      SQLite::Statement q(*db_, "INSERT INTO organ_values VALUES (?, ?, ?, ?, ?, ?)");
+      SQLite::Statement q(*db_, "INSERT INTO organ_values VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
       q.bind(1, static_cast<int64_t>(id));
       q.bind(2, o.instance);
       q.bind(3, o.organ);
       q.bind(4, o.name);
       q.bind(5, o.value);
       q.bind(6, o.unit);
+      if (o.uncertainty && std::isfinite(*o.uncertainty)) q.bind(7, *o.uncertainty), q.bind(8, o.uncertainty_source);
+      else q.bind(7), q.bind(8, "");
       q.exec();
     }
     t.commit();
@@ -688,14 +696,18 @@ Result<std::vector<ClimateSample>> Database::QueryClimate(const std::string& fro
 Result<std::vector<OrganRow>> Database::QueryOrgans(const TraitFilter& f) {
   return Locked(path_, [&] {
     SQLite::Statement q(*db_, "SELECT m.scan_id, s.plant_id, p.genotype, " + kScanTime + ", o.instance, o.organ, o.name, "
-                                          "o.value, o.unit, m.id FROM organ_values o JOIN measurements m ON m.id = o.measurement_id " +
+                                          "o.value, o.unit, m.id, o.uncertainty, o.uncertainty_source FROM organ_values o "
+                                          "JOIN measurements m ON m.id = o.measurement_id " +
                                   kFilteredScans + "ORDER BY s.plant_id, " + kScanTime + ", m.id, o.organ, o.instance, o.name");
     BindFilter(q, f);
     std::vector<OrganRow> out;
-    while (q.executeStep())
+    while (q.executeStep()) {
+      const std::optional<double> sd = q.getColumn(10).isNull() ? std::nullopt : std::optional<double>(q.getColumn(10).getDouble());
       out.push_back({q.getColumn(0).getInt64(), Text(q.getColumn(1)), Text(q.getColumn(2)), Text(q.getColumn(3)),
-                     {q.getColumn(4).getInt(), Text(q.getColumn(5)), Text(q.getColumn(6)), q.getColumn(7).getDouble(), Text(q.getColumn(8))},
+                     {q.getColumn(4).getInt(), Text(q.getColumn(5)), Text(q.getColumn(6)), q.getColumn(7).getDouble(), Text(q.getColumn(8)), sd,
+                      Text(q.getColumn(11))},
                      q.getColumn(9).getInt64()});
+    }
     return out;
   });
 }

@@ -97,6 +97,8 @@ struct OrganValue {
   std::string name;      // the organs.json key: length_m, width_m, ...
   double value = 0;
   std::string unit;
+  std::optional<double> uncertainty;  // one standard deviation, in its unit; none where unknown
+  std::string uncertainty_source;     // "bootstrap" (of the organ step), or empty
 };
 
 struct OrganRow {

@@ -63,7 +63,11 @@ TEST_F(OrgansCli, WritesTheLabelledCloudAndEveryKey) {
 // The bootstrap segments each draw afresh. A 1 % scale error alone leaves this V3 plant's three
 // leaves three (the count's SD 0) and spreads its pulled height, a length, by 1 % of it: over 8
 // draws the sample SD lies within 0.41-1.6 of the true one 95 % of the time (chi-square, 7
-// degrees of freedom). Points moved by 5 cm make the plant unrecognisable: its count spreads.
+// degrees of freedom). Each leaf is found in every draw, and its length spreads by at least
+// that much. Not by at most: the segmentation itself moves with the scale, since its cells do not
+// (the top leaf's length spreads by 13 %, its angle by 6 degrees: what this figure is for).
+// Points moved by 5 cm make the plant unrecognisable: its count spreads, and its leaves are not
+// found again in every draw.
 TEST_F(OrgansCli, TheBootstrapGivesThePlantsTraitsTheirSpreadOverDrawsSegmentedAfresh) {
   const std::string out = (dir_ / "bootstrap").string(), cloud = (dir_ / "plant.ply").string();
   const Output r = Shell("(" + kCli + " organs " + cloud + " --species wheat --bootstrap 8 --scale-sd 0.01 --point-sd-m 0 --out " + out +
@@ -78,9 +82,24 @@ TEST_F(OrgansCli, TheBootstrapGivesThePlantsTraitsTheirSpreadOverDrawsSegmentedA
   EXPECT_GT(sd["plant_height_pulled_m"].get<double>(), 0.41 * 0.01 * pulled);
   EXPECT_LT(sd["plant_height_pulled_m"].get<double>(), 1.6 * 0.01 * pulled);
   EXPECT_EQ(j["uncertainty_method"]["draws"], 8);
+  ASSERT_EQ(j["uncertainty"]["leaves"].size(), j["leaves"].size());
+  for (size_t i = 0; i < j["leaves"].size(); ++i) {
+    const auto& leaf = j["leaves"][i];
+    const auto& spread = j["uncertainty"]["leaves"][i];
+    EXPECT_EQ(spread["instance"], leaf["instance"]);
+    EXPECT_EQ(spread["draws_matched"], 8) << "leaf " << leaf["instance"];
+    const double length = leaf["length_m"].get<double>();
+    EXPECT_GT(spread["length_m"].get<double>(), 0.41 * 0.01 * length) << "leaf " << leaf["instance"];
+    EXPECT_TRUE(spread["angle_deg"].is_number()) << "leaf " << leaf["instance"];
+    EXPECT_FALSE(spread.contains("base")) << "a point has no SD of its own";
+  }
   const Output wild = Shell("(" + kCli + " organs " + cloud + " --species wheat --bootstrap 5 --point-sd-m 0.05 --out " + out + " 2>/dev/null)");
   ASSERT_EQ(wild.status, 0) << wild.text;
-  EXPECT_GT(nlohmann::json::parse(wild.text)["uncertainty"]["plant"]["leaf_count"].get<double>(), 0.5);
+  const auto w = nlohmann::json::parse(wild.text);
+  EXPECT_GT(w["uncertainty"]["plant"]["leaf_count"].get<double>(), 0.5);
+  int found_every_time = 0;
+  for (const auto& spread : w["uncertainty"]["leaves"]) found_every_time += spread["draws_matched"].get<int>() == 5;
+  EXPECT_LT(found_every_time, static_cast<int>(w["leaves"].size())) << w["uncertainty"].dump();
   const Output bad = Shell(kCli + " organs " + cloud + " --bootstrap 5 --recon " + (dir_ / "no-recon.json").string() + " --out " + out + " 2>&1");
   EXPECT_NE(bad.status, 0);
   EXPECT_NE(bad.text.find("no-recon.json: cannot be read"), std::string::npos) << bad.text;

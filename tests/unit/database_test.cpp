@@ -370,13 +370,18 @@ TEST(Database, OrganValuesGoWithTheirMeasurementAndTheLatestIsQueried) {
   auto scan = (*db)->CreateScan("A", "V3", "a", 36);
   ASSERT_TRUE(scan);
   ASSERT_TRUE((*db)->StoreTraits(*scan, {}, {{"leaf_count", {2, "1"}}},
-                                 {{4, "leaf", "length_m", 0.061, "m"}, {4, "leaf", "width_m", 0.03, "m"}, {0, "stem", "height_m", 0.2, "m"}}));
+                                 {{4, "leaf", "length_m", 0.061, "m", 0.002, "bootstrap"}, {4, "leaf", "width_m", 0.03, "m"},
+                                  {0, "stem", "height_m", 0.2, "m"}}));
   auto first = (*db)->QueryOrgans({"A", "", "", ""});
   ASSERT_TRUE(first);
   ASSERT_EQ(first->size(), 3u);
   EXPECT_EQ((*first)[0].value.organ, "leaf") << "ordered by organ, instance, trait";
   EXPECT_EQ((*first)[0].value.name, "length_m");
   EXPECT_DOUBLE_EQ((*first)[0].value.value, 0.061);
+  ASSERT_TRUE((*first)[0].value.uncertainty.has_value());
+  EXPECT_DOUBLE_EQ(*(*first)[0].value.uncertainty, 0.002);
+  EXPECT_EQ((*first)[0].value.uncertainty_source, "bootstrap");
+  EXPECT_FALSE((*first)[1].value.uncertainty.has_value()) << "a value without one stays without";
   // Measured again (other settings): the query gives the new values only, the old are kept.
   ASSERT_TRUE((*db)->StoreTraits(*scan, {0, "0.1.0", "again"}, {{"leaf_count", {1, "1"}}}, {{7, "leaf", "length_m", 0.058, "m"}}));
   auto latest = (*db)->QueryOrgans({"A", "", "", ""});

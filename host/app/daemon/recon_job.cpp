@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace phenorig::daemon {
@@ -160,14 +161,21 @@ Result<JobOrgans> ReadJobOrgans(const jobs::JobSpec& spec) {
   }
   // Per organ: every number it has but its instance; a leaf's stem (an instance too) as
   // stem_instance, so that a leaf's rank can be told main stem (0) from tiller.
+  // A leaf's values carry the bootstrap's SD where organs.json has one for them.
+  std::map<int, nlohmann::json> leaf_sd;
+  for (const auto& l : j.value("/uncertainty/leaves"_json_pointer, nlohmann::json::array()))
+    if (l.is_object() && l.contains("instance") && l["instance"].is_number_integer()) leaf_sd[l["instance"].get<int>()] = l;
   for (const auto& [list, organ] : {std::pair{"leaves", "leaf"}, std::pair{"stems", "stem"}}) {
     if (!j.contains(list) || !j[list].is_array()) continue;
     for (const auto& o : j[list]) {
       const int instance = o.value("instance", -1);
+      const auto sd = std::string(organ) == "leaf" && leaf_sd.count(instance) ? leaf_sd.at(instance) : nlohmann::json::object();
       for (const auto& [name, value] : o.items()) {
         if (!value.is_number() || name == "instance" || name == "points") continue;
-        if (name == "stem") out.organs.push_back({instance, organ, "stem_instance", value.get<double>(), "1"});
-        else out.organs.push_back({instance, organ, name, value.get<double>(), UnitOfKey(name)});
+        store::OrganValue v{instance, organ, name == "stem" ? "stem_instance" : name, value.get<double>(),
+                            name == "stem" ? "1" : UnitOfKey(name), std::nullopt, ""};
+        if (sd.contains(name) && sd[name].is_number()) v.uncertainty = sd[name].get<double>(), v.uncertainty_source = "bootstrap";
+        out.organs.push_back(std::move(v));
       }
     }
   }
