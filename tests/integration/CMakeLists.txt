@@ -86,7 +86,7 @@ phenorig_process_test(daemon_growth_tests daemon_growth_test.cpp
 # clock it shares with phenorigd, which scans it weekly; some 8 minutes. rig-sim's camera takes
 # the GVCP port.
 phenorig_process_test(daemon_season_tests daemon_season_test.cpp
-  LIBS PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
+  LIBS PkgConfig::HTTPLIB nlohmann_json::nlohmann_json phenorig_sched
   NEEDS phenorigd phenorig rig-sim
   TIMEOUT 900
   LOCK gige_loopback)

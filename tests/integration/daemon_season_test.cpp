@@ -20,6 +20,7 @@
 
 #include "child_process.hpp"
 #include "daemon_harness.hpp"
+#include "sched/schedule.hpp"
 
 namespace phenorig {
 namespace {
@@ -35,9 +36,9 @@ constexpr int kWeeks = 6;
 double TrueThermalTime(double days) { return kMean * days - kAmplitude / (2 * M_PI) * std::sin(2 * M_PI * days); }
 
 double DaysAfterSowing(const std::string& utc) {
-  std::tm tm{};
-  strptime(utc.c_str(), "%Y-%m-%dT%H:%M:%S", &tm);
-  return (static_cast<double>(timegm(&tm)) - 1777593600.0) / 86400;  // 2026-05-01T00:00:00Z
+  const auto t = phenorig::sched::ParseUtcIso(utc);
+  EXPECT_TRUE(t.has_value()) << utc;
+  return t ? (static_cast<double>(*t) - 1777593600.0) / 86400 : 0;  // 2026-05-01T00:00:00Z
 }
 
 TEST(DaemonSeason, WeeklyScansOfAPlantGrowingAlongALawGiveBackTheLawAndTheThermalTime) {

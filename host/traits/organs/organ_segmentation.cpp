@@ -164,7 +164,8 @@ class Segmenter {
     return -1;
   }
 
-  // How high the stem traced from slice k reaches (traced once per slice).
+  // How high the stem traced from slice k reaches, traced once per slice. The heights only
+  // compare the ways on; each stem is then traced afresh, passing over what other stems took.
   double TopOf(int k) {
     auto found = top_of_.find(k);
     if (found != top_of_.end()) return found->second;
