@@ -19,11 +19,11 @@ add_library(phenorig_traits STATIC traits/cloud.cpp traits/io/cloud_io.cpp trait
   traits/filter/reference_scale.cpp traits/filter/crop.cpp traits/measure/platform_traits.cpp
   traits/stats/validation.cpp traits/measure/presets.cpp traits/measure/trait_uncertainty.cpp traits/field/roughness.cpp traits/field/cloth_ground.cpp traits/field/plot_traits.cpp traits/field/regularise.cpp traits/field/plant_instances.cpp traits/field/growth_grid.cpp traits/field/leaf_attachment.cpp traits/field/instance_evaluation.cpp traits/field/instance_traits.cpp traits/field/instance_baselines.cpp traits/segment/hdbscan.cpp
   traits/organs/plant_graph.cpp traits/organs/level_set_tree.cpp traits/organs/organ_segmentation.cpp
-  traits/organs/octree_baseline.cpp traits/organs/leaflets.cpp traits/organs/leaf_geometry.cpp traits/organs/organ_traits.cpp traits/organs/organ_evaluation.cpp traits/organs/labelled_truth.cpp traits/organs/segmentation_from_labels.cpp)
+  traits/organs/octree_baseline.cpp traits/organs/leaflets.cpp traits/organs/leaf_geometry.cpp traits/organs/poisson_leaf_mesh.cpp traits/organs/organ_traits.cpp traits/organs/organ_evaluation.cpp traits/organs/labelled_truth.cpp traits/organs/segmentation_from_labels.cpp)
 target_include_directories(phenorig_traits PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PCL_INCLUDE_DIRS})
 find_package(Threads REQUIRED)
 target_link_libraries(phenorig_traits PUBLIC phenorig_util Eigen3::Eigen Threads::Threads
-  PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES} CGAL::CGAL qhull_r)
+  PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES} ${PCL_SURFACE_LIBRARIES} CGAL::CGAL qhull_r)
 
 
 # Field plot maps (GDAL/OGR): above the trait engine, which stays free of GDAL.

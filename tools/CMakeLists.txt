@@ -41,6 +41,9 @@ target_include_directories(bench_organs PRIVATE ${PCL_INCLUDE_DIRS})
 add_executable(bench_ground bench/bench_ground.cpp)
 target_link_libraries(bench_ground PRIVATE phenorig_traits ${PCL_LIBRARIES} pcl_segmentation pcl_filters pcl_search pcl_kdtree)
 target_include_directories(bench_ground PRIVATE ${PCL_INCLUDE_DIRS})
+# Leaves meshed by Poisson reconstruction (the peer, Open3D's, runs in bench_leaf_mesh.sh).
+add_executable(bench_leaf_mesh bench/bench_leaf_mesh.cpp)
+target_link_libraries(bench_leaf_mesh PRIVATE phenorig_traits nlohmann_json::nlohmann_json)
 # Plant instances in a plot against PCL's Euclidean clustering (pcl_segmentation).
 add_executable(bench_instances bench/bench_instances.cpp)
 target_link_libraries(bench_instances PRIVATE phenorig_traits phenorig_synth ${PCL_LIBRARIES} pcl_segmentation pcl_search pcl_kdtree)

@@ -98,6 +98,15 @@ test('the 3D view draws the scanned cloud, with nothing fetched from elsewhere',
   await shoot(page, 'plant-3d-organs');
   await page.getByLabel('colour by').selectOption('rgb');
   await expect(page.getByTestId('quality')).toContainText('frames registered');
+  // The organs table holds the API's organs, each leaf's length in mm with ± its bootstrap SD.
+  const served = (await (await request.get(`/api/scans/${scans[0].id}/organs`)).json()).organs;
+  const table = page.getByTestId('organs');
+  await expect(table.locator('tbody tr')).toHaveCount(served.length);
+  const leaf = served.find((o: { organ: string; uncertainty?: Record<string, number> }) => o.organ === 'leaf' && o.uncertainty?.length_m !== undefined);
+  expect(leaf).toBeTruthy();
+  const cell = table.locator(`tr[data-organ=leaf][data-instance="${leaf.instance}"] td[data-trait=length_m]`);
+  await expect(cell).toHaveText(`${(leaf.traits.length_m * 1000).toPrecision(3)} ± ${(leaf.uncertainty.length_m * 1000).toPrecision(2)}`);
+  await expect(table).toContainText("the job's bootstrap of its cloud");
   // Every stored frame as a thumbnail, in angle order.
   await expect(page.getByTestId('frames').getByRole('button')).toHaveCount(36);
   await expect(page.getByTestId('frames').getByRole('button').first()).toContainText('0°');

@@ -298,8 +298,10 @@ TEST(DaemonScan, ScansReconstructsAndMeasuresAPlantThroughTheCli) {
   // The job's organ step runs a bootstrap: a leaf found in its draws carries its length's SD.
   int leaves_with_sd = 0;
   for (const auto& organ : o["organs"])
-    if (organ["organ"] == "leaf" && organ.contains("uncertainty") && organ["uncertainty"].contains("length_m"))
+    if (organ["organ"] == "leaf" && organ.contains("uncertainty") && organ["uncertainty"].contains("length_m")) {
       leaves_with_sd += organ["uncertainty"]["length_m"].get<double>() >= 0;
+      EXPECT_EQ(organ["uncertainty_source"]["length_m"], "bootstrap");
+    }
   EXPECT_GT(leaves_with_sd, 0) << listed->body.substr(0, 600);
   const auto ply = c.Get(o["cloud"].get<std::string>());
   ASSERT_TRUE(ply && ply->status == 200);

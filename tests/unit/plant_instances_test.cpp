@@ -88,17 +88,20 @@ TEST(PlantInstances, EveryPlantIsFoundWhereItStandsAndMostAreMeasuredToACentimet
       // of its or be split, so each plant is held to two leaves either way.
       EXPECT_NEAR(traits.leaf_count, t->leaf_count, 2) << spacing << " m apart, plant " << k;
       const double area = traits.leaf_area_m2 / t->leaf_area_m2;
-      // A leaf meshed flat in its plane loses the cosine of its droop (about 5 % for these), its
-      // alpha shape half a point spacing of margin; leaves given to neighbours take more.
-      area_within += area > 0.75 && area < 1.1;
+      // Each leaf surface is meshed by Poisson reconstruction, which gives a whole leaf its area
+      // to a few per cent (poisson_leaf_mesh_test); a plant is further off where a leaf of its
+      // went to a neighbour, or a neighbour's to it.
+      area_within += std::abs(area - 1) <= 0.10;
     }
     // Measured: 12 and 12 of 12 heights, 12 and 12 of 12 cotyledon nodes; the bounds leave two
     // plants (whose organs go astray when given a neighbour's leaf, or robbed of a low one).
     EXPECT_GE(height_within_1cm, 10u) << spacing << " m apart";
     EXPECT_GE(node_within_1cm, 9u) << spacing << " m apart";
-    // Measured: 6 of 12 at 10 cm (where whole leaves still go to neighbours), 10 of 12 at 20 cm.
-    EXPECT_GE(area_within, spacing < 0.15 ? 5u : 9u) << spacing << " m apart";
-    std::printf("%.2f m apart: %zu of 12 heights and %zu of 12 cotyledon nodes within 1 cm, %zu of 12 leaf areas within -25 %% and +10 %%\n",
+    // Measured: 6 of 12 within 10 % at 10 cm (where whole leaves still go to neighbours), 9 of 12
+    // at 20 cm. (Meshed by a 2D alpha shape, which lost 5-25 % of each leaf, 6 and 10 of 12 fell
+    // within -25 % and +10 %.)
+    EXPECT_GE(area_within, spacing < 0.15 ? 5u : 8u) << spacing << " m apart";
+    std::printf("%.2f m apart: %zu of 12 heights and %zu of 12 cotyledon nodes within 1 cm, %zu of 12 leaf areas within 10 %%\n",
                 spacing, height_within_1cm, node_within_1cm, area_within);
   }
 }

@@ -182,7 +182,7 @@ paths:
       responses: {"200": {description: application/octet-stream}, "400": {description: a bad max_points}, "404": {description: no measured cloud yet}}
   /api/scans/{id}/organs:
     get:
-      summary: "The organs of a scan's latest measurement (a rig file with [plant] species): each with organ (leaf, stem), instance (its id in organs.ply) and traits (organs.json's keys: length_m, width_m, area_m2, mesh_area_m2, angle_deg, insertion_height_m, azimuth_deg, rank; height_m, base_diameter_m), and cloud, the labelled cloud's address."
+      summary: "The organs of a scan's latest measurement (a rig file with [plant] species): each with organ (leaf, stem), instance (its id in organs.ply) and traits (organs.json's keys: length_m, width_m, area_m2, mesh_area_m2, angle_deg, insertion_height_m, azimuth_deg, rank; height_m, base_diameter_m), where stored uncertainty (one SD per trait, in its unit) and uncertainty_source (per trait: bootstrap or repeatability), and cloud, the labelled cloud's address."
       parameters: [{name: id, in: path, required: true, schema: {type: integer}}]
       responses: {"200": {description: "{scan, organs, cloud}"}, "404": {description: no such scan, or it has no organs}}
   /api/scans/{id}/organs.ply:

@@ -107,7 +107,10 @@ void InstallScanRoutes(httplib::Server& server, RigService& service) {
         organs.push_back({{"organ", r.value.organ}, {"instance", r.value.instance}, {"traits", json::object()}});
       }
       organs[at[key]]["traits"][r.value.name] = r.value.value;
-      if (r.value.uncertainty) organs[at[key]]["uncertainty"][r.value.name] = *r.value.uncertainty;  // one SD, in its unit
+      if (r.value.uncertainty) {
+        organs[at[key]]["uncertainty"][r.value.name] = *r.value.uncertainty;  // one SD, in its unit
+        organs[at[key]]["uncertainty_source"][r.value.name] = r.value.uncertainty_source;
+      }
     }
     if (organs.empty()) return SendError(res, 404, "scan " + std::to_string(*path_id) + " has no organs (is [plant] species set in the rig file?)");
     Reply(res, 200, {{"scan", *path_id}, {"organs", organs}, {"cloud", "/api/scans/" + std::to_string(*path_id) + "/organs.ply"}});

@@ -8,17 +8,23 @@
 #include "traits/filter/local_plane.hpp"
 #include "traits/measure/cgal_geometry.hpp"
 #include "traits/organs/organ_traits.hpp"
+#include "traits/organs/poisson_leaf_mesh.hpp"
 
 namespace phenorig::traits {
 
 namespace {
 
-// The alpha-shape radius of a leaf's mesh: a few point spacings of a field cloud.
+// The alpha-shape radius of a leaf too sparse for Poisson: a few point spacings of a field cloud.
 constexpr double kLeafAlphaM = 0.005;
 
-// One leaf's area: its points projected on their least-squares plane, meshed by a 2D alpha shape.
+// One leaf's area: its points meshed by Poisson reconstruction (Liu et al.'s step 7), or, too
+// sparse for that, projected on their least-squares plane and meshed by a 2D alpha shape.
 double LeafArea(const Cloud& cloud, const std::vector<uint32_t>& points) {
   if (points.size() < 3) return 0;
+  std::vector<Eigen::Vector3f> own;
+  own.reserve(points.size());
+  for (uint32_t i : points) own.push_back(cloud.xyz[i]);
+  if (auto mesh = PoissonLeafMesh(own)) return mesh->area_m2;
   const PointSpread spread = SpreadOf(cloud.xyz, points);
   std::vector<Eigen::Vector2d> flat;
   for (uint32_t i : points) {
@@ -51,7 +57,9 @@ FieldPlantTraits MeasureFieldPlant(const Cloud& cloud, const std::vector<uint32_
     t.notes.push_back("organs: " + organs.error().message);
     return t;
   }
-  const OrganTraits traits = MeasureOrganTraits(alone, *organs);
+  OrganTraitOptions measure;
+  measure.poisson_leaves = leaf_of_point.empty();  // else the attachment's leaf surfaces are meshed below
+  const OrganTraits traits = MeasureOrganTraits(alone, *organs, measure);
   t.cotyledon_node_height_m = traits.plant.cotyledon_node_height_m;
   if (leaf_of_point.empty()) {
     t.leaf_count = traits.plant.leaf_count;

@@ -1,8 +1,8 @@
 // Traits of each plant found in a plot (Liu et al. 2026, step 7): its height above the ground;
 // its cotyledon node height from its organs (the single-plant organ segmentation, run on the
 // plant moved to stand at the origin); its leaves, as the paper clusters them by normals and
-// meshes them: the attachment method's leaf surfaces where it ran, each meshed in its own plane
-// by a 2D alpha shape, else the organs' leaves.
+// meshes them by Poisson reconstruction: the attachment method's leaf surfaces where it ran, else
+// the organs' leaves.
 #pragma once
 #include <Eigen/Core>
 
@@ -31,7 +31,10 @@ FieldPlantTraits MeasureFieldPlant(const Cloud& cloud, const std::vector<uint32_
                                    const std::vector<int>& leaf_of_point, const PlantInstance& plant, int instance,
                                    const std::string& species);
 
-// A leaf smaller than this (one side) is a scrap of one, not counted.
-inline constexpr double kSmallestLeafM2 = 1e-4;
+// A leaf smaller than this (one side) is a scrap of one, not counted. It was 1 cm^2 when leaves
+// were meshed by a 2D alpha shape, which gave such scraps about half their area; the Poisson
+// mesh gives them their whole area (a 36-point scrap at 200,000 points/m^2: 1.6 cm^2, against
+// the alpha shape's 0.7).
+inline constexpr double kSmallestLeafM2 = 2e-4;
 
 }  // namespace phenorig::traits

@@ -5,14 +5,25 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <queue>
 #include <unordered_map>
 
+#include "poisson_leaf_mesh.hpp"
 #include "traits/measure/cgal_geometry.hpp"
 
 namespace phenorig::traits {
 
 namespace {
+
+// The leaf's Poisson mesh's area, or nothing where its points are too few to mesh.
+std::optional<double> PoissonArea(const std::vector<uint32_t>& points, const std::vector<Eigen::Vector3f>& xyz) {
+  std::vector<Eigen::Vector3f> own;
+  own.reserve(points.size());
+  for (uint32_t i : points) own.push_back(xyz[i]);
+  auto mesh = PoissonLeafMesh(own);
+  return mesh ? std::optional<double>(mesh->area_m2) : std::nullopt;
+}
 
 struct MidribPosition {
   double s = 0;       // arc length from the base
@@ -49,7 +60,7 @@ double Quantile(std::vector<double> v, double q) {
 }  // namespace
 
 LeafGeometry MeasureLeaf(const PlantGraph& g, const std::vector<uint32_t>& nodes, const std::vector<uint32_t>& points,
-                         const std::vector<Eigen::Vector3f>& xyz, const Eigen::Vector3d& attachment, double alpha_m) {
+                         const std::vector<Eigen::Vector3f>& xyz, const Eigen::Vector3d& attachment, double alpha_m, bool poisson) {
   LeafGeometry leaf;
   leaf.points = points.size();
   if (nodes.empty()) return leaf;
@@ -130,7 +141,10 @@ LeafGeometry MeasureLeaf(const PlantGraph& g, const std::vector<uint32_t>& nodes
     const double sign = (xyz[points[k]].cast<double>() - m.foot).dot(side) >= 0 ? 1 : -1;
     unrolled.emplace_back(m.s, sign * m.offset);
   }
-  leaf.mesh_area_m2 = unrolled.size() >= 3 ? AlphaShapeArea2d(unrolled, alpha_m) : 0;
+  // The paper's mesh (Poisson, trimmed to the leaf); a leaf too sparse for it is unrolled flat
+  // and meshed by an alpha shape.
+  const std::optional<double> meshed = poisson ? PoissonArea(points, xyz) : std::nullopt;
+  leaf.mesh_area_m2 = meshed ? *meshed : unrolled.size() >= 3 ? AlphaShapeArea2d(unrolled, alpha_m) : 0;
 
   // The midrib's midpoint by arc length.
   Eigen::Vector3d mid = leaf.tip;

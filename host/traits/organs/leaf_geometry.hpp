@@ -18,7 +18,10 @@ struct LeafGeometry {
   // 0.9 of the half-width, and the quotient is the blade's edge without its outlying points.
   double width_m = 0;
   double area_m2 = 0;       // 0.75 x length x width (Duan et al. 2016)
-  double mesh_area_m2 = 0;  // the leaf unrolled along its midrib, meshed by a 2D alpha shape
+  // One side's area of the leaf meshed by Poisson reconstruction and trimmed to its points
+  // (poisson_leaf_mesh.hpp); a leaf too sparse for it is unrolled along its midrib and meshed by
+  // a 2D alpha shape.
+  double mesh_area_m2 = 0;
   double angle_deg = 0;     // from the horizontal to base -> the midrib's midpoint
   double azimuth_deg = 0;   // of that vector, counter-clockwise from +x, 0 to 360
   size_t points = 0;
@@ -27,8 +30,9 @@ struct LeafGeometry {
 // `nodes` are the leaf's graph nodes; `points` the cloud's points (through graph.node_of_point);
 // base is the node nearest the plant's base along the graph. The midrib starts at `attachment`
 // (the stem's axis, a petiole's end) when that is within 2 cm of the base: the cells where a
-// leaf meets its stem are the stem's. alpha_m is the mesh's alpha radius.
+// leaf meets its stem are the stem's. alpha_m is the sparse leaf's alpha radius; without
+// `poisson` every leaf is meshed that way (for callers that mesh the leaves themselves).
 LeafGeometry MeasureLeaf(const PlantGraph& graph, const std::vector<uint32_t>& nodes, const std::vector<uint32_t>& points,
-                         const std::vector<Eigen::Vector3f>& xyz, const Eigen::Vector3d& attachment, double alpha_m);
+                         const std::vector<Eigen::Vector3f>& xyz, const Eigen::Vector3d& attachment, double alpha_m, bool poisson = true);
 
 }  // namespace phenorig::traits

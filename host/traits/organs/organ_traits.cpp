@@ -73,7 +73,7 @@ OrganTraits MeasureOrganTraits(const Cloud& cloud, const OrganSegmentation& s, c
       l.instance = r.instance;
       l.stem = r.stem;
       l.insertion_height_m = r.insertion.z() - z_base;
-      l.geometry = MeasureLeaf(s.graph, r.nodes, points_of[r.instance], cloud.xyz, r.attachment, o.alpha_m);
+      l.geometry = MeasureLeaf(s.graph, r.nodes, points_of[r.instance], cloud.xyz, r.attachment, o.alpha_m, o.poisson_leaves);
       out.leaves.push_back(l);
     }
   }

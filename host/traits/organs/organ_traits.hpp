@@ -44,7 +44,8 @@ struct OrganTraits {
 
 struct OrganTraitOptions {
   double rank_gap_m = 0.005;  // leaves inserted closer than this in height are one node
-  double alpha_m = 0.005;     // a leaf mesh's alpha radius
+  double alpha_m = 0.005;     // the alpha radius of a leaf too sparse for a Poisson mesh
+  bool poisson_leaves = true;  // false: every leaf's mesh_area_m2 from the alpha shape (a caller meshing leaves itself)
 };
 
 OrganTraits MeasureOrganTraits(const Cloud& cloud, const OrganSegmentation& segmentation, const OrganTraitOptions& options = {});

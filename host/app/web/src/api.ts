@@ -174,3 +174,16 @@ export interface Growth {
   notes?: string[];
   error?: string;
 }
+
+// GET /api/scans/{id}/organs: the organs of a scan's latest measurement.
+export interface ScanOrgans {
+  scan: number;
+  organs: {
+    organ: string;  // leaf, stem, ...
+    instance: number;  // its id in organs.ply
+    traits: Record<string, number>;  // SI units: metres, square metres, degrees
+    uncertainty?: Record<string, number>;  // one SD per trait, in its unit
+    uncertainty_source?: Record<string, string>;  // bootstrap (the job's draws of its cloud) or repeatability
+  }[];
+  cloud: string;
+}

@@ -1,11 +1,13 @@
 // One plant: its scans by date with a frame of each, the 3D view of one scan or two side by
 // side, every trait as a time series (by date, days after sowing or thermal time) with its
-// uncertainty where the rig's repeatability gives one, and each scan's quality figures.
+// uncertainty where the rig's repeatability gives one, and each scan's quality figures and its
+// organs' traits with their SD.
 import { useEffect, useMemo, useRef, useState } from 'preact/hooks';
 import { ApiError, get, imageUrl, type Growth, type Plant, type Scan, type TraitRow } from '../api';
 import { useApi } from '../hooks';
 import { Chart, type Line } from '../components/chart';
 import { CloudView, type Colouring } from '../components/cloud_view';
+import { OrganTable } from '../components/organ_table';
 import { day, num } from '../format';
 
 function Thumbnail({ scan }: { scan: Scan }) {
@@ -207,6 +209,7 @@ export function PlantPage({ id }: { id: string }) {
               <div>
                 <CloudView scan={s} colouring={colouring} maxPoints={maxPoints} />
                 <Quality id={s} />
+                <OrganTable scan={s} />
                 <Frames scan={s} />
               </div>
             ))}
