@@ -8,25 +8,25 @@ namespace phenorig::app {
 
 namespace {
 
+// Each leaf's point count, by its instance id (the leaves a report lists, nothing else).
+std::map<int, size_t> LeafSizes(const std::vector<int>& instance_of_point, const nlohmann::ordered_json& leaves) {
+  std::map<int, size_t> size;
+  for (const auto& l : leaves) size[l["instance"].get<int>()] = 0;
+  for (int a : instance_of_point)
+    if (auto it = size.find(a); it != size.end()) ++it->second;
+  return size;
+}
+
 // For each of the scan's leaves, the draw's leaf that shares at least half of their points'
-// union with it; -1 for none.
-std::map<int, int> MatchLeaves(const std::vector<int>& own_instance, const std::vector<int>& drawn_instance,
-                               const nlohmann::ordered_json& own_leaves, const nlohmann::ordered_json& drawn_leaves) {
-  std::map<int, size_t> own_size, drawn_size;
+// union with it (so at most one each way); a leaf without one is left out.
+std::map<int, int> MatchLeaves(const std::vector<int>& own_instance, const std::map<int, size_t>& own_size,
+                               const std::vector<int>& drawn_instance, const std::map<int, size_t>& drawn_size) {
   std::map<std::pair<int, int>, size_t> shared;
-  std::map<int, bool> own_leaf, drawn_leaf;
-  for (const auto& l : own_leaves) own_leaf[l["instance"].get<int>()] = true;
-  for (const auto& l : drawn_leaves) drawn_leaf[l["instance"].get<int>()] = true;
-  for (size_t i = 0; i < own_instance.size(); ++i) {
-    const int a = own_instance[i], b = drawn_instance[i];
-    const bool in_a = own_leaf.count(a) > 0, in_b = drawn_leaf.count(b) > 0;
-    if (in_a) ++own_size[a];
-    if (in_b) ++drawn_size[b];
-    if (in_a && in_b) ++shared[{a, b}];
-  }
+  for (size_t i = 0; i < own_instance.size(); ++i)
+    if (own_size.count(own_instance[i]) && drawn_size.count(drawn_instance[i])) ++shared[{own_instance[i], drawn_instance[i]}];
   std::map<int, int> match;
   for (const auto& [pair, n] : shared) {
-    const double iou = static_cast<double>(n) / static_cast<double>(own_size[pair.first] + drawn_size[pair.second] - n);
+    const double iou = static_cast<double>(n) / static_cast<double>(own_size.at(pair.first) + drawn_size.at(pair.second) - n);
     if (iou >= 0.5) match[pair.first] = pair.second;
   }
   return match;
@@ -41,6 +41,7 @@ Result<nlohmann::ordered_json> OrganUncertainty(const traits::Cloud& cloud, cons
                                                 const OrganSegmenter& segment, const OrganReport& report) {
   std::map<int, const nlohmann::ordered_json*> own_leaf;
   for (const auto& l : own_report["leaves"]) own_leaf[l["instance"].get<int>()] = &l;
+  const std::map<int, size_t> own_size = LeafSizes(own.instance_of_point, own_report["leaves"]);
   std::map<int, int> matched_draws;
   auto spread = traits::PerturbedSpread(cloud, model, [&](const traits::Cloud& drawn) -> Result<std::map<std::string, double>> {
     auto s = segment(drawn);
@@ -51,7 +52,7 @@ Result<nlohmann::ordered_json> OrganUncertainty(const traits::Cloud& cloud, cons
       if (value.is_number()) values[key] = value.get<double>();
     std::map<int, const nlohmann::ordered_json*> drawn_leaf;
     for (const auto& l : j["leaves"]) drawn_leaf[l["instance"].get<int>()] = &l;
-    for (const auto& [mine, theirs] : MatchLeaves(own.instance_of_point, s->instance_of_point, own_report["leaves"], j["leaves"])) {
+    for (const auto& [mine, theirs] : MatchLeaves(own.instance_of_point, own_size, s->instance_of_point, LeafSizes(s->instance_of_point, j["leaves"]))) {
       ++matched_draws[mine];
       for (const auto& [key, value] : drawn_leaf.at(theirs)->items()) {
         if (!value.is_number() || key == "instance") continue;

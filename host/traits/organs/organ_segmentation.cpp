@@ -95,6 +95,11 @@ class Segmenter {
     std::vector<int> chain;
     std::vector<Eigen::Vector3d> axis;
     std::vector<char> sure;  // the axis point is a tube's centroid or on the axis's line
+    void Truncate(size_t n) {
+      chain.resize(n);
+      axis.resize(n);
+      sure.resize(n);
+    }
   };
 
   // The direction the axis is heading: over its last 2 cm, or from the plant's base while it is
@@ -210,9 +215,7 @@ class Segmenter {
       if (Tube(best) || InCrown(best) || best_on_axis) last_tube = s.chain.size() - 1;
       if (t_.slices[best].geodesic_m - t_.slices[s.chain[last_tube]].geodesic_m > o_.junction_m) break;
     }
-    s.chain.resize(last_tube + 1);
-    s.axis.resize(last_tube + 1);
-    s.sure.resize(last_tube + 1);
+    s.Truncate(last_tube + 1);
     TrimTop(s);
     return s;
   }
@@ -227,9 +230,7 @@ class Segmenter {
     for (size_t i = s.chain.size() / 2 + step; i < s.chain.size(); ++i) {
       const Eigen::Vector3d d = at(i) - at(i - step);
       if (d.norm() > 1e-9 && d.normalized().dot(axis) < std::cos(35 * M_PI / 180)) {
-        s.chain.resize(i - step + 1);
-        s.axis.resize(i - step + 1);
-        s.sure.resize(i - step + 1);
+        s.Truncate(i - step + 1);
         return;
       }
     }
