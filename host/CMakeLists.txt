@@ -79,7 +79,7 @@ target_link_libraries(phenorig_jobs PUBLIC phenorig_util nlohmann_json::nlohmann
 add_library(phenorig_allocator OBJECT util/jemalloc_config.cpp)
 target_link_libraries(phenorig_allocator PUBLIC PkgConfig::JEMALLOC)
 
-add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp app/traits_command.cpp app/bootstrap_options.cpp app/cloud_commands.cpp app/field_commands.cpp app/plots_command.cpp app/plants_in_plot_command.cpp app/json_csv.cpp
+add_executable(phenorig app/phenorig_main.cpp app/turntable_command.cpp app/traits_command.cpp app/bootstrap_options.cpp app/cloud_commands.cpp app/field_commands.cpp app/plots_command.cpp app/plot_measure.cpp app/plots_by_plot.cpp app/plants_in_plot_command.cpp app/json_csv.cpp
   app/client_commands.cpp app/job_command.cpp app/organs_command.cpp app/organs_report.cpp app/organ_bootstrap.cpp app/model_command.cpp app/growth_command.cpp
   app/climate_commands.cpp app/daemon_client.cpp app/rig_command.cpp)
 target_link_libraries(phenorig PRIVATE phenorig_allocator phenorig_rig phenorig_plc phenorig_traits phenorig_geo phenorig_analysis phenorig_jobs PkgConfig::HTTPLIB CLI11::CLI11

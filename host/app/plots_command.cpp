@@ -2,8 +2,10 @@
 // with the map's attributes and the plot's canopy roughness, height, cover, LAI and inclination.
 // The ground is found once for the whole field (the cloth's model: heights above the local
 // ground), then each plot is clipped by its polygon and measured on its own; a plot that cannot
-// be (an invalid polygon, no points inside) is named in one line and the others go on.
+// be (an invalid polygon, no points inside) is named in one line and the others go on. A LAS
+// larger than memory is read plot by plot instead (plots_by_plot.hpp).
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -11,101 +13,21 @@
 #include <limits>
 #include <memory>
 
-#include <nlohmann/json.hpp>
-
 #include "field_commands.hpp"
-#include "geo/plot_geojson.hpp"
-#include "json_csv.hpp"
 #include "geo/plot_map.hpp"
+#include "plot_measure.hpp"
+#include "plots_by_plot.hpp"
 #include "traits/field/cloth_ground.hpp"
-#include "traits/field/plant_instances.hpp"
 #include "traits/field/plot_traits.hpp"
 #include "traits/field/regularise.hpp"
 #include "traits/filter/morton.hpp"
 #include "traits/io/cloud_io.hpp"
-#include "util/atomic_file.hpp"
+#include "traits/io/las.hpp"
+#include "traits/io/mapped_file.hpp"
 
 namespace phenorig::app {
 
 namespace {
-
-struct PlotsArgs {
-  std::string cloud, map, crs, out, format = "csv", columns;
-  traits::ClothOptions cloth;
-  traits::PlotTraitOptions traits;
-  bool regularise = false;
-  bool count_plants = false;
-  std::string species = "generic";  // the plant-instance settings of --count-plants
-};
-
-// plant_count: plants-in-plot's instances in the plot, on its inliers and on a ground found
-// again for them (a finer cloth, and a threshold under the stems' lowest layer, which the plots'
-// ground is not).
-Result<size_t> CountPlants(const traits::Cloud& plot, const std::string& species) {
-  auto found = traits::FindPlantInstances(plot, traits::InstanceGroundOptions(true), traits::InstanceOptionsFor(species));
-  if (!found) return tl::unexpected(found.error());
-  return found->instances.plants.size();
-}
-
-// The results' keys, after the map's attributes (a contract: scripts read them by name).
-const std::vector<std::string> kResultKeys = {"canopy_roughness", "point_roughness_median_m", "point_roughness_iqr_m", "height_m",
-                                              "cover", "lai", "inclination", "plant_count", "points", "rows", "area_m2", "note"};
-
-std::string PlotsCsv(const geo::PlotMap& map, const std::vector<nlohmann::ordered_json>& results) {
-  std::string out;
-  for (const auto& name : map.attribute_names) out += CsvCell(name) + ",";
-  for (size_t k = 0; k < kResultKeys.size(); ++k) out += kResultKeys[k] + (k + 1 < kResultKeys.size() ? "," : "\n");
-  for (size_t i = 0; i < map.plots.size(); ++i) {
-    for (const auto& [name, value] : map.plots[i].attributes) out += CsvCell(value) + ",";
-    for (size_t k = 0; k < kResultKeys.size(); ++k)
-      out += CsvValue(results[i].value(kResultKeys[k], nlohmann::ordered_json())) + (k + 1 < kResultKeys.size() ? "," : "\n");
-  }
-  return out;
-}
-
-// Each point's plot (its index in the map; -1 in none), in one pass over the cloud: a point in
-// two plots' polygons goes to the earlier. Each polygon's bounding box is entered in the cells of
-// a coarse grid it covers, so a point is tested only against the polygons near it.
-std::vector<int> PlotOfEachPoint(const traits::Cloud& cloud, const geo::PlotMap& map) {
-  struct Candidate {
-    int plot;
-    const geo::Polygon* polygon;
-  };
-  Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
-  for (const geo::Plot& plot : map.plots)
-    for (const geo::Polygon& polygon : plot.polygons)
-      for (const auto& p : polygon.outer) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  std::vector<int> plot_of(cloud.size(), -1);
-  if (!(hi.x() >= lo.x())) return plot_of;  // no usable polygon
-  constexpr int kCells = 256;  // per side; a plot of a 100-plot map spans a few
-  const Eigen::Vector2d cell = ((hi - lo) / kCells).cwiseMax(Eigen::Vector2d::Constant(1e-6));
-  auto cell_of = [&](double v, int axis) { return std::clamp(static_cast<int>(std::floor((v - lo[axis]) / cell[axis])), 0, kCells - 1); };
-  std::vector<std::vector<Candidate>> grid(kCells * kCells);
-  for (size_t k = 0; k < map.plots.size(); ++k)
-    for (const geo::Polygon& polygon : map.plots[k].polygons) {
-      Eigen::Vector2d a = polygon.outer.front(), b = a;
-      for (const auto& p : polygon.outer) a = a.cwiseMin(p), b = b.cwiseMax(p);
-      for (int cx = cell_of(a.x(), 0); cx <= cell_of(b.x(), 0); ++cx)
-        for (int cy = cell_of(a.y(), 1); cy <= cell_of(b.y(), 1); ++cy) grid[cy * kCells + cx].push_back({static_cast<int>(k), &polygon});
-    }
-  for (uint32_t i = 0; i < cloud.size(); ++i) {
-    const Eigen::Vector3d w = cloud.World(i);
-    if (w.x() < lo.x() || w.x() > hi.x() || w.y() < lo.y() || w.y() > hi.y()) continue;
-    for (const Candidate& c : grid[cell_of(w.y(), 1) * kCells + cell_of(w.x(), 0)])  // in map order
-      if (geo::Contains(*c.polygon, w.x(), w.y())) {
-        plot_of[i] = c.plot;
-        break;
-      }
-  }
-  return plot_of;
-}
-
-nlohmann::ordered_json Unmeasured(const std::string& why) {
-  nlohmann::ordered_json r;
-  for (const auto& key : kResultKeys) r[key] = nullptr;
-  r["note"] = why;
-  return r;
-}
 
 int Run(const PlotsArgs& a) {
   auto fail = [](const std::string& m) {
@@ -113,13 +35,25 @@ int Run(const PlotsArgs& a) {
     return 1;
   };
   if (auto ok = a.cloth.Check(); !ok) return fail(ok.error().message);
+  std::string ext = std::filesystem::path(a.cloud).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".las") {
+    auto file = traits::MappedFile::Open(a.cloud);
+    if (!file) return fail(file.error().message);
+    auto las = traits::OpenLas(a.cloud, file->text());
+    if (!las) return fail(las.error().message);
+    if (a.plot_by_plot || static_cast<double>(las->info.points) > a.max_points_whole) {
+      if (!a.plot_by_plot)
+        std::cerr << a.cloud << ": " << las->info.points << " points, more than --max-points-whole: read plot by plot\n";
+      return RunPlotByPlot(a, *las);
+    }
+  } else if (a.plot_by_plot) {
+    return fail(a.cloud + ": --plot-by-plot reads LAS files (this is " + (ext.empty() ? "no LAS" : ext) + ")");
+  }
   auto cloud = ReadFieldCloud(a.cloud, a.columns);
   if (!cloud) return fail(cloud.error().message);
-  auto map = geo::ReadPlotMap(a.map, {cloud->crs, a.crs});
+  auto map = ReadPlotsMap(a, cloud->crs);
   if (!map) return fail(map.error().message);
-  if (!map->reprojected_from.empty())
-    std::cerr << a.map << ": reprojected from " << map->reprojected_from << " to the cloud's " << geo::CrsName(map->crs) << "\n";
-  if (cloud->crs.empty() && a.crs.empty()) std::cerr << "phenorig plots: neither the cloud nor " << a.map << " names a CRS: taken as the same\n";
   if (a.regularise) {
     traits::RegulariseReport report;
     auto regular = traits::Regularise(*cloud, {}, &report);
@@ -135,7 +69,12 @@ int Run(const PlotsArgs& a) {
   if (!ground) return fail(a.cloud + ": " + ground.error().message);
   std::fprintf(stderr, "ground: %zu of %zu points, %.2f s\n", ground->ground_points, cloud->size(), Since(t0));
 
-  const std::vector<int> plot_of = PlotOfEachPoint(*cloud, *map);
+  const PlotLocator locator(*map, 0);
+  std::vector<int> plot_of(cloud->size());
+  for (uint32_t i = 0; i < cloud->size(); ++i) {
+    const Eigen::Vector3d w = cloud->World(i);
+    plot_of[i] = locator.PlotOf(w.x(), w.y());
+  }
   std::vector<std::vector<uint32_t>> points_of(map->plots.size());
   for (uint32_t i = 0; i < cloud->size(); ++i)
     if (plot_of[i] >= 0) points_of[static_cast<size_t>(plot_of[i])].push_back(i);
@@ -145,15 +84,9 @@ int Run(const PlotsArgs& a) {
   size_t measured = 0;
   for (size_t k = 0; k < map->plots.size(); ++k) {
     const geo::Plot& plot = map->plots[k];
-    const std::string name = a.map + ": feature " + std::to_string(plot.feature) + " (plot " + plot.id + ")";
-    if (!plot.problem.empty()) {
-      std::cerr << name << ": " << plot.problem << "\n";
-      results.push_back(Unmeasured(plot.problem));
-      continue;
-    }
+    const std::string name = PlotName(a, plot);
     const std::vector<uint32_t>& inside = points_of[k];
-    if (inside.empty()) {
-      const std::string why = "no point of the cloud inside its polygon (does it lie outside the cloud?)";
+    if (const std::string why = WhyUnmeasurable(plot, inside.size()); !why.empty()) {
       std::cerr << name << ": " << why << "\n";
       results.push_back(Unmeasured(why));
       continue;
@@ -165,47 +98,16 @@ int Run(const PlotsArgs& a) {
     for (uint32_t i : inside) part.xyz.push_back(cloud->xyz[i]), hag.push_back(ground->height_above_ground_m[i]);
     if (a.count_plants && cloud->has_rgb())
       for (uint32_t i : inside) part.rgb.push_back(cloud->rgb[i]);
-    auto t = traits::MeasurePlot(part, plot.area_m2, a.traits);
-    if (!t) {
-      std::cerr << name << ": " << t.error().message << "\n";
-      results.push_back(Unmeasured(t.error().message));
-      continue;
+    PlotOutcome outcome = MeasureOnePlot(part, plot, name, k, map->plots.size(), a);
+    if (outcome.measured) {
+      for (size_t n = 0; n < inside.size(); ++n) row_of[inside[n]] = outcome.row[n], roughness_of[inside[n]] = outcome.roughness[n];
+      ++measured;
     }
-    for (size_t n = 0; n < inside.size(); ++n) row_of[inside[n]] = t->row[n], roughness_of[inside[n]] = t->point_roughness[n];
-    nlohmann::ordered_json r;
-    auto number = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); };
-    r["canopy_roughness"] = t->roughness ? number(t->roughness->canopy_roughness) : nullptr;
-    r["point_roughness_median_m"] = t->roughness ? number(t->roughness->median_m) : nullptr;
-    r["point_roughness_iqr_m"] = t->roughness ? number(t->roughness->iqr_m) : nullptr;
-    r["height_m"] = t->vegetation_points ? number(t->height_m) : nullptr;
-    r["cover"] = number(t->cover);
-    r["lai"] = number(t->lai);
-    r["inclination"] = number(t->inclination);
-    r["plant_count"] = nullptr;
-    if (a.count_plants) {
-      auto count = CountPlants(part, a.species);
-      if (count) r["plant_count"] = *count;
-      else std::cerr << name << ": plant_count: " << count.error().message << "\n";
-    }
-    r["points"] = t->points;
-    r["rows"] = t->rows_kept;
-    r["area_m2"] = plot.area_m2;
-    r["note"] = t->note;
-    if (!t->note.empty()) std::cerr << name << ": " << t->note << "\n";
-    std::fprintf(stderr, "plot %s (%zu of %zu): %zu points, %d rows (%d kept), CR %s\n", plot.id.c_str(), k + 1, map->plots.size(),
-                 t->points, t->rows_found, t->rows_kept, t->roughness ? std::to_string(t->roughness->canopy_roughness).c_str() : "none");
-    results.push_back(std::move(r));
-    ++measured;
+    results.push_back(std::move(outcome.result));
   }
-  const std::string table = a.format == "geojson" ? geo::PlotsGeoJson(*map, results) : PlotsCsv(*map, results);
-  if (a.out.empty()) {
-    std::cout << table;
-  } else {
-    std::error_code ec;
-    std::filesystem::create_directories(a.out, ec);
-    if (ec) return fail(a.out + ": cannot create the folder (" + ec.message() + ")");
-    const std::string file = a.out + (a.format == "geojson" ? "/plots.geojson" : "/plots.csv");
-    if (auto ok = WriteFileAtomically(file, table); !ok) return fail(ok.error().message);
+  std::string file;
+  if (!WritePlotsTable(a, *map, results, &file)) return 1;
+  if (!a.out.empty()) {
     // The labelled cloud: each point's plot (its index in the map, -1 outside every plot), row,
     // ground flag, height above the ground and roughness.
     auto as_float = [](const std::vector<int>& v) { return std::vector<float>(v.begin(), v.end()); };
@@ -255,6 +157,10 @@ void AddPlotsCommand(CLI::App& app, int* exit_code) {
               "1-2.5 cm above a finer ground of each plot's own)");
   c->add_option("--species", a->species, "The crop, for --count-plants (wheat, maize and sorghum leaves reach further)")
       ->capture_default_str();
+  c->add_flag("--plot-by-plot", a->plot_by_plot,
+              "Read a LAS a plot at a time (for a field larger than memory): each plot's ground is found on it and a margin "
+              "around it, and plots.ply holds the points inside the plots");
+  c->add_option("--max-points-whole", a->max_points_whole, "A LAS with more points than this is read plot by plot")->capture_default_str();
   c->add_flag("--regularise", a->regularise,
               "First regularise the field's point density as `phenorig regularise` does with its defaults (a photogrammetric "
               "cloud's holes and dense patches otherwise weigh on the roughness)");

@@ -199,6 +199,55 @@ TEST_F(PlotsCli, EachPlotGetsItsRowsHeightCoverAndRoughnessAndTheUnmeasurableAre
   EXPECT_GT(static_cast<double>(ground_right) / labelled->size(), 0.99);
 }
 
+TEST_F(PlotsCli, APlotByPlotReadingGivesThePlotsOfTheWholeOne) {
+  // The same field read plot by plot (as a LAS larger than memory is): each plot's ground is
+  // found on it and a metre around it, not on the whole field.
+  const std::string args = dir_ + "/field.las --plots " + dir_ + "/plots.geojson --drop-border-rows --voxel 0.04";
+  const Output whole = Shell(Quiet(kCli + " plots " + args));
+  const Output parts = Shell(kCli + " plots " + args + " --plot-by-plot --out " + dir_ + "/parts");
+  ASSERT_EQ(whole.status, 0) << whole.text;
+  ASSERT_EQ(parts.status, 0) << parts.text;
+  EXPECT_NE(parts.text.find("plot by plot: " + std::to_string(field_->cloud.size()) + " points"), std::string::npos) << parts.text;
+  EXPECT_NE(parts.text.find("plots.geojson: feature 2 (plot C): is not a valid polygon"), std::string::npos) << parts.text;
+  EXPECT_NE(parts.text.find("plot B (2 of 4)"), std::string::npos) << "progress per plot\n" << parts.text;
+  std::ifstream in(dir_ + "/parts/plots.csv");
+  auto a = ReadTable(whole.text), b = ReadTable(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
+  ASSERT_EQ(b.size(), 4u);
+  for (const std::string plot : {"A", "B"}) {
+    // The polygon test is the same, so the points and rows are.
+    EXPECT_EQ(b[plot]["points"], a[plot]["points"]) << plot;
+    EXPECT_EQ(b[plot]["rows"], a[plot]["rows"]) << plot;
+    // The heights rest on a cloth of its own, which differs from the field's by the relief's
+    // few millimetres at most: 5 mm; the roughness, which is about the points' own neighbours,
+    // by less than 1 %; cover and LAI by a few of the 4 cm cells a height threshold decides.
+    // Measured: all the same but plot B's height, 0.2 mm lower.
+    EXPECT_NEAR(std::stod(b[plot]["height_m"]), std::stod(a[plot]["height_m"]), 0.005) << plot;
+    EXPECT_NEAR(std::stod(b[plot]["canopy_roughness"]), std::stod(a[plot]["canopy_roughness"]), 0.01 * std::stod(a[plot]["canopy_roughness"]))
+        << plot;
+    EXPECT_NEAR(std::stod(b[plot]["cover"]), std::stod(a[plot]["cover"]), 0.01) << plot;
+  }
+  EXPECT_EQ(b["C"]["canopy_roughness"], "");
+  // plots.ply: the points inside the plots, plot after plot, at their places to the LAS's 1 mm.
+  auto labelled = traits::ReadCloud(dir_ + "/parts/plots.ply");
+  ASSERT_TRUE(labelled) << labelled.error().message;
+  EXPECT_EQ(labelled->size(), std::stoul(a["A"]["points"]) + std::stoul(a["B"]["points"]));
+  size_t ground_right = 0, in_order = 1;
+  for (size_t i = 0; i < labelled->size(); ++i) {
+    const Eigen::Vector3d w = labelled->World(i) - field_->cloud.origin;
+    ground_right += (labelled->scalars["ground"][i] == 1) == (w.z() - Soil(w.x(), w.y()) < 0.02);
+    in_order += i > 0 && labelled->scalars["plot"][i] != labelled->scalars["plot"][i - 1];
+  }
+  EXPECT_GT(static_cast<double>(ground_right) / labelled->size(), 0.99);
+  EXPECT_EQ(in_order, 2u) << "plot A's points, then plot B's";
+  // A LAS past --max-points-whole is read plot by plot, and says so; another format cannot be.
+  const Output big = Shell(ErrorsOnly(kCli + " plots " + args + " --max-points-whole 1000"));
+  EXPECT_NE(big.text.find("more than --max-points-whole: read plot by plot"), std::string::npos) << big.text;
+  ASSERT_TRUE(traits::WriteCloud(dir_ + "/field.ply", field_->cloud));
+  const Output ply = Shell(kCli + " plots " + dir_ + "/field.ply --plots " + dir_ + "/plots.geojson --plot-by-plot");
+  EXPECT_NE(ply.status, 0);
+  EXPECT_NE(ply.text.find("field.ply: --plot-by-plot reads LAS files"), std::string::npos) << ply.text;
+}
+
 TEST_F(PlotsCli, AMapInAnotherCrsIsReprojectedAndOneWithoutACrsIsRefusedUnlessStated) {
   // ogr2ogr's longitude/latitude copy of the map gives the same plots: the same points to a few
   // at the edges (its straight edges in degrees bow by micrometres in metres) and the same CR.

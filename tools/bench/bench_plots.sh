@@ -2,7 +2,8 @@
 # `phenorig plots` on a large synthetic field: 50M points (by default) over 100 plots of 3 x 4 m
 # on a 10 x 10 grid in UTM zone 14N, rows 0.76 m apart inside each plot, written as LAS 1.2 with
 # a 1 mm scale; the whole run's wall time and peak memory (GNU time), and the per-plot progress
-# it prints. There is no peer: no Debian package clips plots from a LAS. Usage:
+# it prints, read whole and plot by plot (--plot-by-plot), and how far the two readings' plots
+# differ. There is no peer: no Debian package clips plots from a LAS. Usage:
 # bench_plots.sh [build-dir] [points]
 set -euo pipefail
 build=${1:-build}
@@ -41,7 +42,20 @@ json.dump({"type": "FeatureCollection", "crs": {"type": "name", "properties": {"
            "features": plots}, open(f"{out}/plots.geojson", "w"))
 PY
 printf "phenorig plots: %s points, 100 plots (the LAS names no CRS: --crs states it)\n" "$points"
-/usr/bin/time -f "  wall %e s, peak %M KB" "$build/bin/phenorig" plots "$dir/field.las" --plots "$dir/plots.geojson" \
-  --crs EPSG:32614 --drop-border-rows --voxel 0.04 > "$dir/plots.csv" 2> "$dir/log"
-grep -E "^read|^ground|^plot P0000|^plot P0909|wall" "$dir/log"
-printf "  %s rows written\n" "$(($(wc -l < "$dir/plots.csv") - 1))"
+for mode in whole plot-by-plot; do
+  flag=$([ "$mode" = plot-by-plot ] && echo --plot-by-plot || echo --max-points-whole=1e12)
+  echo "$mode:"
+  /usr/bin/time -f "  wall %e s, peak %M KB" "$build/bin/phenorig" plots "$dir/field.las" --plots "$dir/plots.geojson" \
+    --crs EPSG:32614 --drop-border-rows --voxel 0.04 $flag > "$dir/$mode.csv" 2> "$dir/log"
+  grep -E "^read|^ground|^plot by plot|^plot P0000|^plot P0909|wall" "$dir/log"
+  printf "  %s rows written\n" "$(($(wc -l < "$dir/$mode.csv") - 1))"
+done
+# The two readings' plots side by side: each plot's ground differs only where the whole field's
+# cloth and the plot's own (with its margin) part.
+/usr/bin/python3 - "$dir" <<'PY'
+import csv, sys
+whole, parts = (list(csv.DictReader(open(f"{sys.argv[1]}/{m}.csv"))) for m in ("whole", "plot-by-plot"))
+for key in ("canopy_roughness", "height_m", "cover"):
+    d = [abs(float(a[key]) - float(b[key])) / max(abs(float(a[key])), 1e-9) for a, b in zip(whole, parts) if a[key] and b[key]]
+    print(f"  {key}: plot by plot against whole, largest relative difference {max(d):.4f} over {len(d)} plots")
+PY

@@ -149,7 +149,7 @@ Result<void> WriteCloud(const std::string& path, const Cloud& cloud, const PlyEx
   return ext == ".csv" || ext == ".xyz" || ext == ".txt" ? WriteCsv(path, cloud) : WritePly(path, cloud, extras);
 }
 
-void WritePly(std::ostream& out, const Cloud& cloud, const PlyExtras& extras) {
+void WritePlyHeader(std::ostream& out, const Cloud& cloud, const PlyExtras& extras, size_t points) {
   out << "ply\nformat binary_little_endian 1.0\ncomment written by phenorig\n";
   for (const std::string& c : extras.comments) out << "comment " << c << "\n";
   if (!cloud.crs.empty()) {
@@ -158,16 +158,19 @@ void WritePly(std::ostream& out, const Cloud& cloud, const PlyExtras& extras) {
     std::replace(crs.begin(), crs.end(), '\r', ' ');
     out << "comment crs " << crs << "\n";
   }
-  out << "element vertex " << cloud.size() << "\n";
+  out << "element vertex " << points << "\n";
   // Away from zero (a field's UTM), positions are written as doubles: float would round them.
-  const bool field = cloud.has_origin();
-  const char* position_type = field ? "double" : "float";
+  const char* position_type = cloud.has_origin() ? "double" : "float";
   for (const char* axis : {"x", "y", "z"}) out << "property " << position_type << " " << axis << "\n";
   if (cloud.has_normals()) out << "property float nx\nproperty float ny\nproperty float nz\n";
   if (cloud.has_rgb()) out << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   for (const auto& [name, values] : cloud.scalars)
     out << "property " << (extras.integer_fields.count(name) ? "int " : "float ") << name << "\n";
   out << "end_header\n";
+}
+
+void WritePlyRecords(std::ostream& out, const Cloud& cloud, const PlyExtras& extras) {
+  const bool field = cloud.has_origin();
   // Records are little-endian: this host is (x86-64 and the usual ARM boards). Packed a block
   // of records at a time into one reused buffer: a write per point costs more than the data,
   // and a buffer for the whole cloud costs its page faults (0.2 s for 48 MB here).
@@ -197,6 +200,11 @@ void WritePly(std::ostream& out, const Cloud& cloud, const PlyExtras& extras) {
     }
     out.write(buffer.data(), static_cast<std::streamsize>(w - buffer.data()));
   }
+}
+
+void WritePly(std::ostream& out, const Cloud& cloud, const PlyExtras& extras) {
+  WritePlyHeader(out, cloud, extras, cloud.size());
+  WritePlyRecords(out, cloud, extras);
 }
 
 Result<void> WritePly(const std::string& path, const Cloud& cloud, const PlyExtras& extras) {

@@ -61,6 +61,11 @@ struct PlyExtras {
 Result<void> WritePly(const std::string& path, const Cloud& cloud, const PlyExtras& extras = {});
 // The same bytes into a stream (a reply); the caller checks the stream.
 void WritePly(std::ostream& out, const Cloud& cloud, const PlyExtras& extras = {});
+// The same in two parts, for a file written a part at a time: the header for `points` points
+// shaped like `cloud` (origin, normals, colours, scalars), then each part's records (every part
+// shaped alike).
+void WritePlyHeader(std::ostream& out, const Cloud& cloud, const PlyExtras& extras, size_t points);
+void WritePlyRecords(std::ostream& out, const Cloud& cloud, const PlyExtras& extras = {});
 // CSV with a header line: x,y,z[,nx,ny,nz][,r,g,b][,scalar...] (world coordinates to 0.1 mm for
 // a cloud with an origin); readable back by ReadCloud.
 Result<void> WriteCsv(const std::string& path, const Cloud& cloud);

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "traits/cloud.hpp"
 #include "util/result.hpp"
@@ -31,6 +32,33 @@ struct LasInfo {
 
 // `bytes` is the whole file; messages name it `name`.
 Result<Cloud> ParseLas(const std::string& name, std::string_view bytes, LasInfo* info = nullptr);
+
+// A LAS file's points checked against the file but not decoded: the records stay in the bytes
+// (a mapped file, which must outlive this), so a field larger than memory is read a part at a
+// time. Every part shares one origin near the points, so parts line up in world coordinates.
+class LasPoints {
+ public:
+  LasInfo info;
+  std::string crs;  // as Cloud::crs
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  Eigen::Vector3d low = Eigen::Vector3d::Zero(), high = Eigen::Vector3d::Zero();  // the points' box, world coordinates
+
+  Eigen::Vector3d World(uint64_t i) const;  // point i's position, i < info.points
+  bool has_rgb() const { return rgb_ >= 0; }
+  Cloud ReadAll() const;
+  Cloud Read(const std::vector<uint64_t>& which) const;  // those points, in that order
+
+ private:
+  friend Result<LasPoints> OpenLas(const std::string& name, std::string_view bytes);
+  template <class Index>
+  Cloud Decode(size_t n, Index index) const;
+  const char* records_ = nullptr;
+  uint16_t record_ = 0;
+  Eigen::Vector3d scale_ = Eigen::Vector3d::Ones(), offset_ = Eigen::Vector3d::Zero();
+  bool extended_ = false;
+  int rgb_ = -1, nir_ = -1, rgb_shift_ = 0;
+};
+Result<LasPoints> OpenLas(const std::string& name, std::string_view bytes);
 
 struct LasWriteOptions {
   double scale = 0.001;  // coordinates are whole multiples of this (metres): 1 mm

@@ -72,7 +72,7 @@ std::string LazLine(const std::string& name) {
 
 }  // namespace
 
-Result<Cloud> ParseLas(const std::string& name, std::string_view bytes, LasInfo* info) {
+Result<LasPoints> OpenLas(const std::string& name, std::string_view bytes) {
   auto bad = [&](const std::string& what) { return Fail(ErrorCode::kInvalidArgument, name + ": " + what); };
   const char* d = bytes.data();
   const uint64_t size = bytes.size();
@@ -166,58 +166,75 @@ Result<Cloud> ParseLas(const std::string& name, std::string_view bytes, LasInfo*
     return bad("the header's scale factors or offsets are not usable (scale " + std::to_string(scale.x()) + ", " +
                std::to_string(scale.y()) + ", " + std::to_string(scale.z()) + ")");
 
-  const char* points = d + data_offset;
-  const size_t n = static_cast<size_t>(count);
-  auto world = [&](size_t i) -> Eigen::Vector3d {
-    const char* p = points + i * record;
-    return Eigen::Vector3d(Get<int32_t>(p, 0), Get<int32_t>(p, 4), Get<int32_t>(p, 8)).cwiseProduct(scale) + offset;
-  };
-  Cloud cloud;
-  cloud.crs = !crs.wkt.empty() ? crs.wkt : crs.epsg != 0 ? "EPSG:" + std::to_string(crs.epsg) : "";
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
-  for (size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d p = world(i);
-    lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  }
-  if (n > 0) cloud.origin = OriginFor(lo, hi);
-  cloud.xyz.resize(n);
-  for (size_t i = 0; i < n; ++i) cloud.xyz[i] = (world(i) - cloud.origin).cast<float>();
-
+  LasPoints view;
+  view.records_ = d + data_offset;
+  view.record_ = record;
+  view.scale_ = scale, view.offset_ = offset;
   const Layout layout = LayoutOf(format);
+  view.extended_ = layout.extended, view.rgb_ = layout.rgb, view.nir_ = layout.nir;
+  view.crs = !crs.wkt.empty() ? crs.wkt : crs.epsg != 0 ? "EPSG:" + std::to_string(crs.epsg) : "";
+  view.info.version_major = major, view.info.version_minor = minor;
+  view.info.point_format = format;
+  view.info.points = count;
+  view.info.scale = scale, view.info.offset = offset;
+  std::string software(d + kSoftware, 32);
+  view.info.software = software.substr(0, software.find('\0'));
+  // One pass over every record: the points' box (the origin every part read shares) and whether
+  // the colours are 16-bit (LAS says so; many writers store 8-bit values there: values above 255
+  // anywhere mean the file is 16-bit).
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
+  uint16_t top = 0;
+  for (uint64_t i = 0; i < count; ++i) {
+    const Eigen::Vector3d p = view.World(i);
+    lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    if (layout.rgb >= 0)
+      for (int c = 0; c < 3; ++c) top = std::max(top, Get<uint16_t>(view.records_ + i * record, layout.rgb + 2 * c));
+  }
+  if (count > 0) view.origin = OriginFor(lo, hi), view.low = lo, view.high = hi;
+  view.rgb_shift_ = top > 255 ? 8 : 0;
+  return view;
+}
+
+Eigen::Vector3d LasPoints::World(uint64_t i) const {
+  const char* p = records_ + i * record_;
+  return Eigen::Vector3d(Get<int32_t>(p, 0), Get<int32_t>(p, 4), Get<int32_t>(p, 8)).cwiseProduct(scale_) + offset_;
+}
+
+template <class Index>
+Cloud LasPoints::Decode(size_t n, Index index) const {
+  Cloud cloud;
+  cloud.crs = crs;
+  cloud.origin = origin;
+  cloud.xyz.resize(n);
+  for (size_t k = 0; k < n; ++k) cloud.xyz[k] = (World(index(k)) - origin).template cast<float>();
   std::vector<float> intensity(n), classification(n), return_number(n), returns(n), angle(n), user(n), source(n), nir;
-  for (size_t i = 0; i < n; ++i) {
-    const char* p = points + i * record;
-    intensity[i] = Get<uint16_t>(p, 12);
+  for (size_t k = 0; k < n; ++k) {
+    const char* p = records_ + index(k) * record_;
+    intensity[k] = Get<uint16_t>(p, 12);
     const uint8_t r = Get<uint8_t>(p, 14);
-    if (layout.extended) {
-      return_number[i] = r & 0x0F, returns[i] = r >> 4;
-      classification[i] = Get<uint8_t>(p, 16);
-      user[i] = Get<uint8_t>(p, 17);
-      angle[i] = static_cast<float>(Get<int16_t>(p, 18) * kExtendedAngleDeg);
-      source[i] = Get<uint16_t>(p, 20);
+    if (extended_) {
+      return_number[k] = r & 0x0F, returns[k] = r >> 4;
+      classification[k] = Get<uint8_t>(p, 16);
+      user[k] = Get<uint8_t>(p, 17);
+      angle[k] = static_cast<float>(Get<int16_t>(p, 18) * kExtendedAngleDeg);
+      source[k] = Get<uint16_t>(p, 20);
     } else {
-      return_number[i] = r & 0x07, returns[i] = (r >> 3) & 0x07;
-      classification[i] = Get<uint8_t>(p, 15) & 0x1F;
-      angle[i] = Get<int8_t>(p, 16);
-      user[i] = Get<uint8_t>(p, 17);
-      source[i] = Get<uint16_t>(p, 18);
+      return_number[k] = r & 0x07, returns[k] = (r >> 3) & 0x07;
+      classification[k] = Get<uint8_t>(p, 15) & 0x1F;
+      angle[k] = Get<int8_t>(p, 16);
+      user[k] = Get<uint8_t>(p, 17);
+      source[k] = Get<uint16_t>(p, 18);
     }
   }
-  if (layout.rgb >= 0) {
-    // LAS says 16-bit channels; many writers store 8-bit values there. Values above 255 anywhere
-    // mean the file is 16-bit.
-    uint16_t top = 0;
-    for (size_t i = 0; i < n; ++i)
-      for (int c = 0; c < 3; ++c) top = std::max(top, Get<uint16_t>(points + i * record, layout.rgb + 2 * c));
-    const int shift = top > 255 ? 8 : 0;
+  if (rgb_ >= 0) {
     cloud.rgb.resize(n);
-    for (size_t i = 0; i < n; ++i)
+    for (size_t k = 0; k < n; ++k)
       for (int c = 0; c < 3; ++c)
-        cloud.rgb[i][c] = static_cast<uint8_t>(Get<uint16_t>(points + i * record, layout.rgb + 2 * c) >> shift);
+        cloud.rgb[k][c] = static_cast<uint8_t>(Get<uint16_t>(records_ + index(k) * record_, rgb_ + 2 * c) >> rgb_shift_);
   }
-  if (layout.nir >= 0) {
+  if (nir_ >= 0) {
     nir.resize(n);
-    for (size_t i = 0; i < n; ++i) nir[i] = Get<uint16_t>(points + i * record, layout.nir);
+    for (size_t k = 0; k < n; ++k) nir[k] = Get<uint16_t>(records_ + index(k) * record_, nir_);
   }
   auto keep = [&](const char* field, std::vector<float>& values) {
     if (std::any_of(values.begin(), values.end(), [](float v) { return v != 0; })) cloud.scalars[field] = std::move(values);
@@ -230,16 +247,22 @@ Result<Cloud> ParseLas(const std::string& name, std::string_view bytes, LasInfo*
   keep(kUserData, user);
   keep(kPointSourceId, source);
   keep(kNir, nir);
-
-  if (info != nullptr) {
-    info->version_major = major, info->version_minor = minor;
-    info->point_format = format;
-    info->points = count;
-    info->scale = scale, info->offset = offset;
-    std::string software(d + kSoftware, 32);
-    info->software = software.substr(0, software.find('\0'));
-  }
   return cloud;
+}
+
+Cloud LasPoints::ReadAll() const {
+  return Decode(static_cast<size_t>(info.points), [](size_t k) { return static_cast<uint64_t>(k); });
+}
+
+Cloud LasPoints::Read(const std::vector<uint64_t>& which) const {
+  return Decode(which.size(), [&](size_t k) { return which[k]; });
+}
+
+Result<Cloud> ParseLas(const std::string& name, std::string_view bytes, LasInfo* info) {
+  auto view = OpenLas(name, bytes);
+  if (!view) return tl::unexpected(view.error());
+  if (info != nullptr) *info = view->info;
+  return view->ReadAll();
 }
 
 }  // namespace phenorig::traits
