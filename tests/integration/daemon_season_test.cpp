@@ -10,6 +10,7 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -73,13 +74,17 @@ TEST(DaemonSeason, WeeklyScansOfAPlantGrowingAlongALawGiveBackTheLawAndTheTherma
                          "application/json");
   ASSERT_EQ(schedule->status, 201) << schedule->body;
 
-  // The operator: each waiting scan is served (the plant's barcode read) as soon as it shows.
+  // The operator: each waiting scan is served (the plant's barcode read) as soon as it shows,
+  // the season's kWeeks of them. On a busy machine the last jobs may end after the next week's
+  // slot has come: that scan waits, unserved, and is not part of the season.
   std::map<int64_t, json> stored;
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(static_cast<int>(7 * 86400 * (kWeeks + 1) / kScale) + 120);
   while (stored.size() < static_cast<size_t>(kWeeks) && std::chrono::steady_clock::now() < until) {
     const json status = json::parse(c.Get("/api/status")->body);
-    if (!status["waiting_scans"].empty()) (void)c.Post("/api/barcode", R"({"code": "W1"})", "application/json");
-    for (const auto& s : json::parse(c.Get("/api/scans")->body)) {
+    const json scans = json::parse(c.Get("/api/scans")->body);
+    const auto served = std::count_if(scans.begin(), scans.end(), [](const json& s) { return s["state"] != "waiting"; });
+    if (!status["waiting_scans"].empty() && served < kWeeks) (void)c.Post("/api/barcode", R"({"code": "W1"})", "application/json");
+    for (const auto& s : scans) {
       const int64_t id = s["id"].get<int64_t>();
       if (stored.count(id) || s["state"] != "stored") continue;
       const json full = json::parse(c.Get("/api/scans/" + std::to_string(id))->body);
