@@ -107,9 +107,11 @@ test('the 3D view draws the scanned cloud, with nothing fetched from elsewhere',
   const cell = table.locator(`tr[data-organ=leaf][data-instance="${leaf.instance}"] td[data-trait=length_m]`);
   await expect(cell).toHaveText(`${(leaf.traits.length_m * 1000).toPrecision(3)} ± ${(leaf.uncertainty.length_m * 1000).toPrecision(2)}`);
   await expect(table).toContainText("the job's bootstrap of its cloud");
-  // Every stored frame as a thumbnail, in angle order.
+  // Every stored frame as a thumbnail, in angle order; each loads as it scrolls into view (the
+  // organs table above may have pushed the strip below the window).
   await expect(page.getByTestId('frames').getByRole('button')).toHaveCount(36);
   await expect(page.getByTestId('frames').getByRole('button').first()).toContainText('0°');
+  await page.getByTestId('frames').getByRole('button').first().scrollIntoViewIfNeeded();
   await expect(page.getByTestId('frames').locator('img').first()).toBeVisible();
   await shoot(page, 'plant-3d');
   expect(elsewhere).toEqual([]);  // three.js and every asset come from phenorigd itself
