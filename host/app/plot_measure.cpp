@@ -56,16 +56,18 @@ PlotLocator::PlotLocator(const geo::PlotMap& map, double margin_m) {
   if (all.empty()) return;  // no usable polygon
   cell_ = ((high_ - low_) / kCells).cwiseMax(Eigen::Vector2d::Constant(1e-6));
   grid_.resize(kCells * kCells);
-  auto cell_of = [&](double v, int axis) { return std::clamp(static_cast<int>(std::floor((v - low_[axis]) / cell_[axis])), 0, kCells - 1); };
   for (const Candidate& c : all)  // in map order
-    for (int cx = cell_of(c.low.x(), 0); cx <= cell_of(c.high.x(), 0); ++cx)
-      for (int cy = cell_of(c.low.y(), 1); cy <= cell_of(c.high.y(), 1); ++cy) grid_[cy * kCells + cx].push_back(c);
+    for (int cx = CellOf(c.low.x(), 0); cx <= CellOf(c.high.x(), 0); ++cx)
+      for (int cy = CellOf(c.low.y(), 1); cy <= CellOf(c.high.y(), 1); ++cy) grid_[cy * kCells + cx].push_back(c);
+}
+
+int PlotLocator::CellOf(double v, int axis) const {
+  return std::clamp(static_cast<int>(std::floor((v - low_[axis]) / cell_[axis])), 0, kCells - 1);
 }
 
 const std::vector<PlotLocator::Candidate>& PlotLocator::CellAt(double x, double y) const {
   if (grid_.empty() || x < low_.x() || x > high_.x() || y < low_.y() || y > high_.y()) return none_;
-  auto cell_of = [&](double v, int axis) { return std::clamp(static_cast<int>(std::floor((v - low_[axis]) / cell_[axis])), 0, kCells - 1); };
-  return grid_[cell_of(y, 1) * kCells + cell_of(x, 0)];
+  return grid_[CellOf(y, 1) * kCells + CellOf(x, 0)];
 }
 
 int PlotLocator::PlotOf(double x, double y) const {
@@ -98,6 +100,22 @@ std::string WhyUnmeasurable(const geo::Plot& plot, size_t points_inside) {
 
 std::string PlotName(const PlotsArgs& a, const geo::Plot& plot) {
   return a.map + ": feature " + std::to_string(plot.feature) + " (plot " + plot.id + ")";
+}
+
+int PlotsFailed(const std::string& message) {
+  std::cerr << "phenorig plots: " << message << "\n";
+  return 1;
+}
+
+traits::Cloud PlotPart(const traits::Cloud& from, const std::vector<uint32_t>& inside, const std::vector<float>& height, bool colours) {
+  traits::Cloud part;
+  part.origin = from.origin;
+  part.crs = from.crs;
+  std::vector<float>& hag = part.scalars["height_above_ground_m"];
+  for (uint32_t i : inside) part.xyz.push_back(from.xyz[i]), hag.push_back(height[i]);
+  if (colours && from.has_rgb())
+    for (uint32_t i : inside) part.rgb.push_back(from.rgb[i]);
+  return part;
 }
 
 nlohmann::ordered_json Unmeasured(const std::string& why) {
@@ -154,12 +172,12 @@ bool WritePlotsTable(const PlotsArgs& a, const geo::PlotMap& map, const std::vec
   std::error_code ec;
   std::filesystem::create_directories(a.out, ec);
   if (ec) {
-    std::cerr << "phenorig plots: " << a.out << ": cannot create the folder (" << ec.message() << ")\n";
+    PlotsFailed(a.out + ": cannot create the folder (" + ec.message() + ")");
     return false;
   }
   *written = a.out + (a.format == "geojson" ? "/plots.geojson" : "/plots.csv");
   if (auto ok = WriteFileAtomically(*written, table); !ok) {
-    std::cerr << "phenorig plots: " << ok.error().message << "\n";
+    PlotsFailed(ok.error().message);
     return false;
   }
   return true;

@@ -45,6 +45,7 @@ class PlotLocator {
     const geo::Polygon* polygon;
     Eigen::Vector2d low, high;  // the polygon's box, grown by the margin
   };
+  int CellOf(double v, int axis) const;
   const std::vector<Candidate>& CellAt(double x, double y) const;
   static constexpr int kCells = 256;  // per side; a plot of a 100-plot map spans a few
   Eigen::Vector2d low_, high_, cell_;
@@ -66,6 +67,11 @@ Result<geo::PlotMap> ReadPlotsMap(const PlotsArgs& a, const std::string& cloud_c
 std::string WhyUnmeasurable(const geo::Plot& plot, size_t points_inside);
 // "MAP: feature F (plot ID)": how a plot is named in what is said of it.
 std::string PlotName(const PlotsArgs& a, const geo::Plot& plot);
+// Says `message` on stderr as the command's own line; returns the exit status 1.
+int PlotsFailed(const std::string& message);
+// The points `inside` of `from` as a plot's cloud: positions, their heights above the ground
+// (`height`, per point of `from`) as height_above_ground_m, and colours where asked and present.
+traits::Cloud PlotPart(const traits::Cloud& from, const std::vector<uint32_t>& inside, const std::vector<float>& height, bool colours);
 // A row of nulls with the reason in `note`.
 nlohmann::ordered_json Unmeasured(const std::string& why);
 // `part`: the plot's points with their height_above_ground_m (and colours for --count-plants).

@@ -46,10 +46,7 @@ traits::Cloud Labelled(const traits::Cloud& part, const std::vector<uint32_t>& i
 }  // namespace
 
 int RunPlotByPlot(const PlotsArgs& a, const traits::LasPoints& las) {
-  auto fail = [](const std::string& m) {
-    std::cerr << "phenorig plots: " << m << "\n";
-    return 1;
-  };
+  const auto fail = PlotsFailed;
   if (a.regularise) return fail("--regularise works on the whole field: it cannot be combined with reading it plot by plot");
   auto map = ReadPlotsMap(a, las.crs);
   if (!map) return fail(map.error().message);
@@ -127,13 +124,7 @@ int RunPlotByPlot(const PlotsArgs& a, const traits::LasPoints& las) {
       if (ply.is_open()) traits::WritePlyRecords(ply, Labelled(around, inside, static_cast<int>(k), PlotOutcome{}, none), extras);
       continue;
     }
-    traits::Cloud part;
-    part.origin = around.origin;
-    part.crs = around.crs;
-    std::vector<float>& hag = part.scalars["height_above_ground_m"];
-    for (uint32_t i : inside) part.xyz.push_back(around.xyz[i]), hag.push_back(ground->height_above_ground_m[i]);
-    if (a.count_plants && around.has_rgb())
-      for (uint32_t i : inside) part.rgb.push_back(around.rgb[i]);
+    const traits::Cloud part = PlotPart(around, inside, ground->height_above_ground_m, a.count_plants);
     PlotOutcome outcome = MeasureOnePlot(part, plot, name, k, plots, a);
     if (ply.is_open()) traits::WritePlyRecords(ply, Labelled(around, inside, static_cast<int>(k), outcome, *ground), extras);
     measured += outcome.measured;

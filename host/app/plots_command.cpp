@@ -30,10 +30,7 @@ namespace phenorig::app {
 namespace {
 
 int Run(const PlotsArgs& a) {
-  auto fail = [](const std::string& m) {
-    std::cerr << "phenorig plots: " << m << "\n";
-    return 1;
-  };
+  const auto fail = PlotsFailed;
   if (auto ok = a.cloth.Check(); !ok) return fail(ok.error().message);
   std::string ext = std::filesystem::path(a.cloud).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -91,13 +88,7 @@ int Run(const PlotsArgs& a) {
       results.push_back(Unmeasured(why));
       continue;
     }
-    traits::Cloud part;
-    part.origin = cloud->origin;
-    part.crs = cloud->crs;
-    std::vector<float>& hag = part.scalars["height_above_ground_m"];
-    for (uint32_t i : inside) part.xyz.push_back(cloud->xyz[i]), hag.push_back(ground->height_above_ground_m[i]);
-    if (a.count_plants && cloud->has_rgb())
-      for (uint32_t i : inside) part.rgb.push_back(cloud->rgb[i]);
+    const traits::Cloud part = PlotPart(*cloud, inside, ground->height_above_ground_m, a.count_plants);
     PlotOutcome outcome = MeasureOnePlot(part, plot, name, k, map->plots.size(), a);
     if (outcome.measured) {
       for (size_t n = 0; n < inside.size(); ++n) row_of[inside[n]] = outcome.row[n], roughness_of[inside[n]] = outcome.roughness[n];

@@ -21,10 +21,7 @@ constexpr double kLeafAlphaM = 0.005;
 // sparse for that, projected on their least-squares plane and meshed by a 2D alpha shape.
 double LeafArea(const Cloud& cloud, const std::vector<uint32_t>& points) {
   if (points.size() < 3) return 0;
-  std::vector<Eigen::Vector3f> own;
-  own.reserve(points.size());
-  for (uint32_t i : points) own.push_back(cloud.xyz[i]);
-  if (auto mesh = PoissonLeafMesh(own)) return mesh->area_m2;
+  if (auto mesh = PoissonLeafMesh(cloud.xyz, points)) return mesh->area_m2;
   const PointSpread spread = SpreadOf(cloud.xyz, points);
   std::vector<Eigen::Vector2d> flat;
   for (uint32_t i : points) {

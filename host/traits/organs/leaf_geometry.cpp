@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <optional>
 #include <queue>
 #include <unordered_map>
 
@@ -15,15 +14,6 @@
 namespace phenorig::traits {
 
 namespace {
-
-// The leaf's Poisson mesh's area, or nothing where its points are too few to mesh.
-std::optional<double> PoissonArea(const std::vector<uint32_t>& points, const std::vector<Eigen::Vector3f>& xyz) {
-  std::vector<Eigen::Vector3f> own;
-  own.reserve(points.size());
-  for (uint32_t i : points) own.push_back(xyz[i]);
-  auto mesh = PoissonLeafMesh(own);
-  return mesh ? std::optional<double>(mesh->area_m2) : std::nullopt;
-}
 
 struct MidribPosition {
   double s = 0;       // arc length from the base
@@ -55,6 +45,38 @@ double Quantile(std::vector<double> v, double q) {
   const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
   std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
   return v[k];
+}
+
+// The leaf unrolled flat along its midrib (each point at its arc length and signed offset) and
+// meshed by a 2D alpha shape. Which side of the midrib a point is on: against the normal (least
+// spread) of its strip's points, so that a twisted blade unrolls flat.
+double UnrolledArea(const std::vector<MidribPosition>& placed, const std::vector<uint32_t>& points, const std::vector<Eigen::Vector3f>& xyz,
+                    double length_m, int strips, double alpha_m) {
+  std::vector<Eigen::Matrix3d> scatter(strips, Eigen::Matrix3d::Zero());
+  std::vector<Eigen::Vector3d> strip_sum(strips, Eigen::Vector3d::Zero());
+  std::vector<int> strip_of(points.size()), strip_count(strips, 0);
+  for (size_t k = 0; k < points.size(); ++k) {
+    const int b = length_m > 0 ? std::min(strips - 1, static_cast<int>(placed[k].s / length_m * strips)) : 0;
+    const Eigen::Vector3d p = xyz[points[k]].cast<double>();
+    strip_of[k] = b;
+    strip_sum[b] += p, scatter[b] += p * p.transpose(), ++strip_count[b];
+  }
+  std::vector<Eigen::Vector3d> strip_normal(strips, Eigen::Vector3d::UnitZ());
+  for (int b = 0; b < strips; ++b) {
+    if (strip_count[b] < 3) continue;
+    const Eigen::Vector3d m = strip_sum[b] / strip_count[b];
+    const Eigen::Matrix3d cov = scatter[b] / strip_count[b] - m * m.transpose();
+    strip_normal[b] = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0);
+  }
+  std::vector<Eigen::Vector2d> unrolled;
+  unrolled.reserve(points.size());
+  for (size_t k = 0; k < points.size(); ++k) {
+    const MidribPosition& m = placed[k];
+    const Eigen::Vector3d side = m.tangent.cross(strip_normal[strip_of[k]]);
+    const double sign = (xyz[points[k]].cast<double>() - m.foot).dot(side) >= 0 ? 1 : -1;
+    unrolled.emplace_back(m.s, sign * m.offset);
+  }
+  return unrolled.size() >= 3 ? AlphaShapeArea2d(unrolled, alpha_m) : 0;
 }
 
 }  // namespace
@@ -99,7 +121,7 @@ LeafGeometry MeasureLeaf(const PlantGraph& g, const std::vector<uint32_t>& nodes
   leaf.base = leaf.midrib.front();
   leaf.tip = leaf.midrib.back();
 
-  // Width and the unrolled leaf from the points' places along and across the midrib.
+  // Width (and a sparse leaf's unrolled mesh) from the points' places along and across the midrib.
   const int strips = 10;
   std::vector<std::vector<double>> across(strips);
   std::vector<MidribPosition> placed;
@@ -115,36 +137,13 @@ LeafGeometry MeasureLeaf(const PlantGraph& g, const std::vector<uint32_t>& nodes
   leaf.width_m = 2 * widest / 0.9;
   leaf.area_m2 = 0.75 * leaf.length_m * leaf.width_m;
 
-  // Which side of the midrib a point is on: against the normal (least spread) of its strip's
-  // points, so that a twisted blade unrolls flat.
-  std::vector<Eigen::Matrix3d> scatter(strips, Eigen::Matrix3d::Zero());
-  std::vector<Eigen::Vector3d> strip_sum(strips, Eigen::Vector3d::Zero());
-  std::vector<int> strip_of(points.size()), strip_count(strips, 0);
-  for (size_t k = 0; k < points.size(); ++k) {
-    const int b = leaf.length_m > 0 ? std::min(strips - 1, static_cast<int>(placed[k].s / leaf.length_m * strips)) : 0;
-    const Eigen::Vector3d p = xyz[points[k]].cast<double>();
-    strip_of[k] = b;
-    strip_sum[b] += p, scatter[b] += p * p.transpose(), ++strip_count[b];
-  }
-  std::vector<Eigen::Vector3d> strip_normal(strips, Eigen::Vector3d::UnitZ());
-  for (int b = 0; b < strips; ++b) {
-    if (strip_count[b] < 3) continue;
-    const Eigen::Vector3d m = strip_sum[b] / strip_count[b];
-    const Eigen::Matrix3d cov = scatter[b] / strip_count[b] - m * m.transpose();
-    strip_normal[b] = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0);
-  }
-  std::vector<Eigen::Vector2d> unrolled;
-  unrolled.reserve(points.size());
-  for (size_t k = 0; k < points.size(); ++k) {
-    const MidribPosition& m = placed[k];
-    const Eigen::Vector3d side = m.tangent.cross(strip_normal[strip_of[k]]);
-    const double sign = (xyz[points[k]].cast<double>() - m.foot).dot(side) >= 0 ? 1 : -1;
-    unrolled.emplace_back(m.s, sign * m.offset);
-  }
   // The paper's mesh (Poisson, trimmed to the leaf); a leaf too sparse for it is unrolled flat
   // and meshed by an alpha shape.
-  const std::optional<double> meshed = poisson ? PoissonArea(points, xyz) : std::nullopt;
-  leaf.mesh_area_m2 = meshed ? *meshed : unrolled.size() >= 3 ? AlphaShapeArea2d(unrolled, alpha_m) : 0;
+  leaf.mesh_area_m2 = [&] {
+    if (poisson)
+      if (auto mesh = PoissonLeafMesh(xyz, points)) return mesh->area_m2;
+    return UnrolledArea(placed, points, xyz, leaf.length_m, strips, alpha_m);
+  }();
 
   // The midrib's midpoint by arc length.
   Eigen::Vector3d mid = leaf.tip;

@@ -184,4 +184,12 @@ Result<LeafMesh> PoissonLeafMesh(const std::vector<Eigen::Vector3f>& points, con
   return mesh;
 }
 
+Result<LeafMesh> PoissonLeafMesh(const std::vector<Eigen::Vector3f>& xyz, const std::vector<uint32_t>& indices,
+                                 const PoissonLeafOptions& options) {
+  std::vector<Eigen::Vector3f> points;
+  points.reserve(indices.size());
+  for (uint32_t i : indices) points.push_back(xyz[i]);
+  return PoissonLeafMesh(points, options);
+}
+
 }  // namespace phenorig::traits

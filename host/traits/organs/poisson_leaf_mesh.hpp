@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include "util/result.hpp"
@@ -40,5 +41,8 @@ struct LeafMesh {
 };
 
 Result<LeafMesh> PoissonLeafMesh(const std::vector<Eigen::Vector3f>& points, const PoissonLeafOptions& options = {});
+// The same for the leaf made of xyz[indices].
+Result<LeafMesh> PoissonLeafMesh(const std::vector<Eigen::Vector3f>& xyz, const std::vector<uint32_t>& indices,
+                                 const PoissonLeafOptions& options = {});
 
 }  // namespace phenorig::traits
